@@ -692,7 +692,8 @@ def main(argv=None):
     """Command-line entry point; returns the exit status."""
     parser = argparse.ArgumentParser(
         prog="plot.py", description="Plot a cpwalk run directory (log.csv + summary.json).")
-    parser.add_argument("run_dir", metavar="RUN_DIR", help="directory with log.csv and summary.json")
+    parser.add_argument("run_dir", metavar="RUN_DIR",
+                        help="directory with log.csv and summary.json")
     parser.add_argument("--format", choices=FORMATS, default="png", help="output format (png)")
     parser.add_argument("--out", metavar="OUTDIR", default=None,
                         help="output directory (default: RUN_DIR)")
