@@ -1,0 +1,727 @@
+// Goldfarb–Idnani dual active-set method for dense strictly convex QPs.
+//
+// Reference: D. Goldfarb, A. Idnani, "A numerically stable dual method for solving strictly
+// convex quadratic programs", Math. Programming 27 (1983) 1–33. Step numbers in the comments
+// ("GI step 1", "2(a)", ...) refer to the algorithm as stated in §3 of that paper.
+//
+// Representation (see docs/qp.md): every active constraint is written nᵀx ≥ b. With H = L Lᵀ the
+// paper's operator J = L⁻ᵀ Q, Q = [Q1 Q2] orthogonal, Jᵀ N = [R; 0]. We keep only Q1 (n×q,
+// orthonormal columns) and the upper-triangular R (q×q), never Q2: since Q2 Q2ᵀ = I − Q1 Q1ᵀ,
+//   d1 = J1ᵀ n_p = Q1ᵀ L⁻¹ n_p,   z = J2 J2ᵀ n_p = L⁻ᵀ (I − Q1 Q1ᵀ) L⁻¹ n_p,   r = R⁻¹ d1.
+// Adding a constraint appends one Gram–Schmidt column to Q1 (classical GS with DGKS
+// re-orthogonalisation, Daniel–Gragg–Kaufman–Stewart 1976), dropping one removes a column of R
+// and restores the triangle with Givens rotations applied to rows of R and columns of Q1.
+// Cost per iteration: O(n² + qn) instead of O(n²) Householder/Givens work on a full n×n J.
+
+#include "cpwalk/qp/dense_qp.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Jacobi>
+
+#include "cpwalk/core/check.hpp"
+
+namespace cpwalk::qp {
+
+std::string_view to_string(QpStatus s) {
+  switch (s) {
+    case QpStatus::kOptimal:
+      return "optimal";
+    case QpStatus::kInfeasible:
+      return "infeasible";
+    case QpStatus::kMaxIterations:
+      return "max_iterations";
+    case QpStatus::kTimeLimit:
+      return "time_limit";
+    case QpStatus::kNumericalFailure:
+      return "numerical_failure";
+    case QpStatus::kInvalidInput:
+      return "invalid_input";
+  }
+  return "unknown";
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+void check_settings(const QpSettings& s) {
+  require_int_range("QpSettings.max_iterations", s.max_iterations, 1, 100000000);
+  require_nonnegative("QpSettings.time_limit", s.time_limit);
+  require_range("QpSettings.feasibility_tolerance", s.feasibility_tolerance, 0.0, 1.0);
+  require_range("QpSettings.dependency_tolerance", s.dependency_tolerance, 0.0, 1e-2);
+}
+
+// Constraint state codes (per constraint index, bounds first, then rows).
+constexpr signed char kInactive = 0;
+constexpr signed char kActiveLower = 1;
+constexpr signed char kActiveUpper = 2;
+
+}  // namespace
+
+struct DenseQpSolver::Workspace {
+  Workspace(int max_n, int max_m)
+      : L(max_n, max_n),
+        Q(max_n, max_n),
+        R(max_n, max_n),
+        u(max_n),
+        act_b(max_n),
+        x(max_n),
+        x_save(max_n),
+        u_save(max_n),
+        ghat(max_n),
+        bp(max_n),
+        d1(max_n),
+        c(max_n),
+        w(max_n),
+        z(max_n),
+        r(max_n),
+        tmp(max_n),
+        tmp2(max_n),
+        hx(max_n),
+        res(max_n),
+        s(max_m),
+        row_norm(max_m),
+        act_index(max_n),
+        act_upper(max_n),
+        act_eq(max_n),
+        state(max_n + max_m),
+        guess(max_n + max_m) {
+    L.setZero();
+    Q.setZero();
+    R.setZero();
+  }
+
+  // ---- problem views for the current solve ----
+  const QpProblem* prob = nullptr;
+  const CRefMatX* linv = nullptr;  // non-null in inverse-factor mode
+  int n = 0;
+  int m = 0;
+
+  // ---- factorisation ----
+  MatX L;  // Cholesky factor (lower) when H is given
+  MatX Q;  // columns 0..q-1: Q1
+  MatX R;  // top-left q×q: upper triangular
+  int q = 0;
+
+  // ---- active set (GI convention: n_jᵀx ≥ b_j, multiplier u_j ≥ 0 unless equality) ----
+  VecX u, act_b;
+  VecX x, x_save, u_save, ghat;
+  VecX bp, d1, c, w, z, r, tmp, tmp2, hx, res;
+  VecX s, row_norm;  // s = A x; Euclidean row norms of A
+  std::vector<int> act_index;
+  std::vector<char> act_upper;
+  std::vector<char> act_eq;
+  std::vector<signed char> state;
+
+  std::vector<ActiveConstraint> guess;
+  int guess_count = 0;
+
+  // v ← L⁻¹ v
+  void apply_linv(Eigen::Ref<VecX> v) {
+    if (linv) {
+      tmp2.head(n).noalias() = linv->triangularView<Eigen::Lower>() * v;
+      v = tmp2.head(n);
+    } else {
+      L.topLeftCorner(n, n).triangularView<Eigen::Lower>().solveInPlace(v);
+    }
+  }
+  // v ← L⁻ᵀ v
+  void apply_linvt(Eigen::Ref<VecX> v) {
+    if (linv) {
+      tmp2.head(n).noalias() = linv->triangularView<Eigen::Lower>().transpose() * v;
+      v = tmp2.head(n);
+    } else {
+      L.topLeftCorner(n, n).triangularView<Eigen::Lower>().transpose().solveInPlace(v);
+    }
+  }
+
+  double sign(bool upper) const { return upper ? -1.0 : 1.0; }
+
+  // Right-hand side b of constraint (index, side) written as nᵀx ≥ b.
+  double rhs(int idx, bool upper) const {
+    if (idx < n) return upper ? -prob->ub[idx] : prob->lb[idx];
+    const int i = idx - n;
+    return upper ? -prob->ubA[i] : prob->lbA[i];
+  }
+
+  // nᵀ v for the normal of constraint (index, side).
+  double normal_dot(int idx, bool upper, const VecX& v) const {
+    if (idx < n) return sign(upper) * v[idx];
+    return sign(upper) * prob->A.row(idx - n).dot(v.head(n));
+  }
+
+  // bp ← L⁻¹ n_p. For a bound, n_p = ±e_i and L⁻¹e_i is column i of L⁻¹ (zero above i).
+  void normal_image(int idx, bool upper) {
+    const double sg = sign(upper);
+    if (idx < n) {
+      bp.head(n).setZero();
+      if (linv) {
+        bp.segment(idx, n - idx) = sg * linv->col(idx).tail(n - idx);
+      } else {
+        bp[idx] = sg;
+        L.block(idx, idx, n - idx, n - idx)
+            .triangularView<Eigen::Lower>()
+            .solveInPlace(bp.segment(idx, n - idx));
+      }
+    } else {
+      bp.head(n) = sg * prob->A.row(idx - n).transpose();
+      apply_linv(bp.head(n));
+    }
+  }
+
+  // GI step 2(a) in the Q1 representation: d1 = Q1ᵀ bp, w = (I − Q1 Q1ᵀ) bp (CGS with DGKS
+  // re-orthogonalisation). Returns ‖w‖.
+  double decompose() {
+    if (q == 0) {
+      w.head(n) = bp.head(n);
+      return w.head(n).norm();
+    }
+    const auto Q1 = Q.topLeftCorner(n, q);
+    d1.head(q).noalias() = Q1.transpose() * bp.head(n);
+    w.head(n) = bp.head(n);
+    w.head(n).noalias() -= Q1 * d1.head(q);
+    double rho = w.head(n).norm();
+    const double bnorm = bp.head(n).norm();
+    if (rho < 0.7071 * bnorm) {
+      c.head(q).noalias() = Q1.transpose() * w.head(n);
+      w.head(n).noalias() -= Q1 * c.head(q);
+      d1.head(q) += c.head(q);
+      rho = w.head(n).norm();
+    }
+    return rho;
+  }
+
+  // Append the constraint whose decomposition (d1, w, rho) was just computed.
+  void add_to_factorisation(int idx, bool upper, bool eq, double rho, double mult) {
+    Q.col(q).head(n) = w.head(n) / rho;
+    if (q > 0) R.col(q).head(q) = d1.head(q);
+    R(q, q) = rho;
+    act_index[q] = idx;
+    act_upper[q] = upper ? 1 : 0;
+    act_eq[q] = eq ? 1 : 0;
+    act_b[q] = rhs(idx, upper);
+    u[q] = mult;
+    state[idx] = upper ? kActiveUpper : kActiveLower;
+    ++q;
+  }
+
+  // Remove active constraint k: shift columns of R left (upper Hessenberg from column k on) and
+  // restore the triangle with Givens rotations G_j on rows (j, j+1) of R; Q1 ← Q1 G_j keeps
+  // Q1 R = L⁻¹ N.
+  void drop(int k) {
+    state[act_index[k]] = kInactive;
+    for (int j = k; j + 1 < q; ++j) {
+      act_index[j] = act_index[j + 1];
+      act_upper[j] = act_upper[j + 1];
+      act_eq[j] = act_eq[j + 1];
+      act_b[j] = act_b[j + 1];
+      u[j] = u[j + 1];
+      R.col(j).head(j + 2) = R.col(j + 1).head(j + 2);
+    }
+    for (int j = k; j + 1 < q; ++j) {
+      Eigen::JacobiRotation<double> G;
+      double rr = 0.0;
+      G.makeGivens(R(j, j), R(j + 1, j), &rr);
+      R(j, j) = rr;
+      R(j + 1, j) = 0.0;
+      if (j + 1 < q - 1) {
+        auto Rb = R.block(0, j + 1, q, q - 2 - j);
+        Rb.applyOnTheLeft(j, j + 1, G.adjoint());
+      }
+      auto Q1 = Q.block(0, 0, n, q);
+      Q1.applyOnTheRight(j, j + 1, G);
+    }
+    --q;
+  }
+
+  // Solution of the equality-constrained QP on the working set (all active as equalities):
+  //   R u = R⁻ᵀ b + Q1ᵀ ĝ,  x = L⁻ᵀ (Q1 R⁻ᵀ b − (I − Q1 Q1ᵀ) ĝ),  ĝ = L⁻¹ g.
+  void solve_working_set_eqp() {
+    if (q == 0) {
+      x.head(n) = -ghat.head(n);
+      apply_linvt(x.head(n));
+      return;
+    }
+    const auto Q1 = Q.topLeftCorner(n, q);
+    const auto Rt = R.topLeftCorner(q, q).triangularView<Eigen::Upper>();
+    c.head(q) = act_b.head(q);
+    Rt.transpose().solveInPlace(c.head(q));  // c = R⁻ᵀ b
+    d1.head(q).noalias() = Q1.transpose() * ghat.head(n);
+    u.head(q) = c.head(q) + d1.head(q);
+    Rt.solveInPlace(u.head(q));
+    d1.head(q) = c.head(q) + d1.head(q);  // Q1ᵀ(·) of (Q1 c − ĝ + Q1 Q1ᵀ ĝ) equals c + Q1ᵀĝ
+    x.head(n) = -ghat.head(n);
+    x.head(n).noalias() += Q1 * d1.head(q);
+    apply_linvt(x.head(n));
+  }
+};
+
+DenseQpSolver::DenseQpSolver(int max_variables, int max_rows, const QpSettings& settings) {
+  require_int_range("DenseQpSolver.max_variables", max_variables, 1, 100000);
+  require_int_range("DenseQpSolver.max_rows", max_rows, 0, 1000000);
+  check_settings(settings);
+  settings_ = settings;
+  max_n_ = max_variables;
+  max_m_ = max_rows;
+  ws_ = std::make_unique<Workspace>(max_n_, max_m_);
+  result_.x = VecX::Zero(max_n_);
+  result_.y_bounds = VecX::Zero(max_n_);
+  result_.y_rows = VecX::Zero(max_m_);
+  result_.active_set.reserve(static_cast<size_t>(max_n_));
+}
+
+DenseQpSolver::~DenseQpSolver() = default;
+DenseQpSolver::DenseQpSolver(DenseQpSolver&&) noexcept = default;
+DenseQpSolver& DenseQpSolver::operator=(DenseQpSolver&&) noexcept = default;
+
+void DenseQpSolver::set_settings(const QpSettings& s) {
+  check_settings(s);
+  settings_ = s;
+}
+
+void DenseQpSolver::set_working_set_guess(const ActiveConstraint* guess, int count) {
+  Workspace& ws = *ws_;
+  const int cap = static_cast<int>(ws.guess.size());
+  const int k = (guess == nullptr || count < 0) ? 0 : std::min(count, cap);
+  for (int i = 0; i < k; ++i) ws.guess[i] = guess[i];
+  ws.guess_count = k;
+}
+
+const QpResult& DenseQpSolver::solve(const QpProblem& problem) { return run(problem, nullptr); }
+
+const QpResult& DenseQpSolver::solve_with_inverse_factor(const QpProblem& problem,
+                                                         CRefMatX Linv) {
+  return run(problem, &Linv);
+}
+
+namespace {
+
+bool lower_finite(const CRefMatX& M) {
+  const Eigen::Index n = M.rows();
+  for (Eigen::Index j = 0; j < n; ++j)
+    if (!M.col(j).tail(n - j).allFinite()) return false;
+  return true;
+}
+
+}  // namespace
+
+const QpResult& DenseQpSolver::run(const QpProblem& p, const CRefMatX* linv) {
+  const auto t_start = Clock::now();
+  Workspace& ws = *ws_;
+  QpResult& res = result_;
+  res.iterations = 0;
+  res.objective = kNaN;
+  res.active_count = 0;
+  res.active_set.clear();
+  res.stationarity_residual = kNaN;
+  res.primal_residual = kNaN;
+  res.dual_residual = kNaN;
+  res.complementarity_residual = kNaN;
+
+  auto finish = [&](QpStatus st) -> const QpResult& {
+    res.status = st;
+    res.solve_time = std::chrono::duration<double>(Clock::now() - t_start).count();
+    return res;
+  };
+  auto invalid = [&]() -> const QpResult& {
+    res.x.setConstant(kNaN);
+    res.y_bounds.setZero();
+    res.y_rows.setZero();
+    return finish(QpStatus::kInvalidInput);
+  };
+
+  // ---- input validation ----
+  const Eigen::Index n_e = p.g.size();
+  const Eigen::Index m_e = p.A.rows();
+  if (n_e < 1 || n_e > max_n_ || m_e > max_m_) return invalid();
+  const int n = static_cast<int>(n_e);
+  const int m = static_cast<int>(m_e);
+  if (m > 0 && p.A.cols() != n) return invalid();
+  if (p.lbA.size() != m || p.ubA.size() != m || p.lb.size() != n || p.ub.size() != n)
+    return invalid();
+  const bool have_h = p.H.rows() == n && p.H.cols() == n;
+  if (linv) {
+    if (linv->rows() != n || linv->cols() != n) return invalid();
+    if (!(have_h || (p.H.rows() == 0 && p.H.cols() == 0))) return invalid();
+    if (!lower_finite(*linv)) return invalid();
+    for (int i = 0; i < n; ++i)
+      if ((*linv)(i, i) == 0.0) return invalid();
+  } else if (!have_h) {
+    return invalid();
+  }
+  if (have_h && !p.H.allFinite()) return invalid();
+  if (!p.g.allFinite()) return invalid();
+  if (m > 0 && !p.A.allFinite()) return invalid();
+  for (int i = 0; i < n; ++i) {
+    const double l = p.lb[i], u = p.ub[i];
+    if (std::isnan(l) || std::isnan(u) || l > u || l == kInf || u == -kInf) return invalid();
+  }
+  for (int i = 0; i < m; ++i) {
+    const double l = p.lbA[i], u = p.ubA[i];
+    if (std::isnan(l) || std::isnan(u) || l > u || l == kInf || u == -kInf) return invalid();
+  }
+
+  ws.prob = &p;
+  ws.linv = linv;
+  ws.n = n;
+  ws.m = m;
+  ws.q = 0;
+  std::fill(ws.state.begin(), ws.state.begin() + n + m, kInactive);
+
+  // ---- factorisation H = L Lᵀ (only when H is given) ----
+  if (!linv) {
+    auto Lb = ws.L.topLeftCorner(n, n);
+    Lb = p.H;
+    Eigen::Ref<MatX> Lr(Lb);
+    Eigen::LLT<Eigen::Ref<MatX>, Eigen::Lower> llt(Lr);
+    if (llt.info() != Eigen::Success) return invalid();
+    for (int i = 0; i < n; ++i)
+      if (!(ws.L(i, i) > 0.0) || !std::isfinite(ws.L(i, i))) return invalid();
+  }
+
+  const double ftol = settings_.feasibility_tolerance;
+  const double dep_tol = settings_.dependency_tolerance;
+  const int max_it = settings_.max_iterations;
+  const double tlim = settings_.time_limit;
+  int iterations = 0;
+  QpStatus status = QpStatus::kOptimal;
+
+  auto out_of_budget = [&]() -> bool {
+    if (iterations >= max_it) {
+      status = QpStatus::kMaxIterations;
+      return true;
+    }
+    if (tlim > 0.0 && std::chrono::duration<double>(Clock::now() - t_start).count() > tlim) {
+      status = QpStatus::kTimeLimit;
+      return true;
+    }
+    return false;
+  };
+
+  // GI step 0: unconstrained minimum x = −H⁻¹g = −L⁻ᵀ L⁻¹ g.
+  ws.ghat.head(n) = p.g;
+  ws.apply_linv(ws.ghat.head(n));
+  ws.solve_working_set_eqp();
+
+  // Row norms (used to scale violations when choosing the constraint to add).
+  if (m > 0) {
+    ws.row_norm.head(m).setZero();
+    for (int j = 0; j < n; ++j) ws.row_norm.head(m) += p.A.col(j).cwiseAbs2();
+    ws.row_norm.head(m) = ws.row_norm.head(m).cwiseSqrt();
+  }
+
+  // Forced add (equalities, warm-start guess): factorisation update only, no step.
+  auto force_add = [&](int idx, bool upper, bool eq) {
+    ws.normal_image(idx, upper);
+    const double bnorm = ws.bp.head(n).norm();
+    if (ws.q >= n || !(bnorm > 0.0)) return;
+    const double rho = ws.decompose();
+    if (!(rho > dep_tol * bnorm)) return;  // dependent on the working set: skip
+    ws.add_to_factorisation(idx, upper, eq, rho, 0.0);
+    ++iterations;
+  };
+
+  bool budget_hit = false;
+  // Equalities first (GI handle them before any inequality; never dropped).
+  for (int i = 0; i < n && !budget_hit; ++i)
+    if (p.lb[i] == p.ub[i]) {
+      force_add(i, false, true);
+      budget_hit = out_of_budget();
+    }
+  for (int i = 0; i < m && !budget_hit; ++i)
+    if (p.lbA[i] == p.ubA[i]) {
+      force_add(n + i, false, true);
+      budget_hit = out_of_budget();
+    }
+  // Warm start: the caller's guess, skipping invalid / dependent / already active entries.
+  if (settings_.warm_start) {
+    for (int k = 0; k < ws.guess_count && !budget_hit; ++k) {
+      const int idx = ws.guess[k].index;
+      const bool upper = ws.guess[k].upper;
+      if (idx < 0 || idx >= n + m || ws.state[idx] != kInactive) continue;
+      const double lo = idx < n ? p.lb[idx] : p.lbA[idx - n];
+      const double hi = idx < n ? p.ub[idx] : p.ubA[idx - n];
+      if (lo == hi) continue;  // an equality: already handled
+      if (upper ? !std::isfinite(hi) : !std::isfinite(lo)) continue;
+      force_add(idx, upper, false);
+      budget_hit = out_of_budget();
+    }
+  }
+  // x, u = solution with the working set as equalities; then drop inequalities whose multiplier
+  // has the wrong sign until the pair (x, W) is an S-pair (the starting condition of GI).
+  if (ws.q > 0) {
+    for (;;) {
+      ws.solve_working_set_eqp();
+      if (budget_hit) break;
+      bool dropped = false;
+      for (int j = ws.q - 1; j >= 0; --j) {
+        if (!ws.act_eq[j] && ws.u[j] < 0.0) {
+          ws.drop(j);
+          ++iterations;
+          dropped = true;
+        }
+      }
+      if (!dropped) break;
+      budget_hit = out_of_budget();
+    }
+    for (int j = 0; j < ws.q; ++j)
+      if (!ws.act_eq[j]) ws.u[j] = std::max(ws.u[j], 0.0);
+  }
+  if (!ws.x.head(n).allFinite()) status = QpStatus::kNumericalFailure;
+
+  // ---- main GI loop ----
+  while (!budget_hit && status == QpStatus::kOptimal) {
+    // GI step 1: choose a violated constraint p (largest violation scaled by the normal's norm).
+    if (m > 0) ws.s.head(m).noalias() = p.A * ws.x.head(n);
+    int pidx = -1;
+    bool pupper = false;
+    double best = 0.0, s_p = 0.0;
+    for (int i = 0; i < n; ++i) {
+      if (ws.state[i] != kInactive) continue;
+      const double xi = ws.x[i];
+      const double vl = p.lb[i] - xi, vu = xi - p.ub[i];
+      if (vl > ftol * std::max(1.0, std::abs(p.lb[i])) && vl > best) {
+        best = vl, pidx = i, pupper = false, s_p = -vl;
+      } else if (vu > ftol * std::max(1.0, std::abs(p.ub[i])) && vu > best) {
+        best = vu, pidx = i, pupper = true, s_p = -vu;
+      }
+    }
+    for (int i = 0; i < m; ++i) {
+      if (ws.state[n + i] != kInactive) continue;
+      const double ax = ws.s[i];
+      const double vl = p.lbA[i] - ax, vu = ax - p.ubA[i];
+      const double rn = ws.row_norm[i] > 0.0 ? ws.row_norm[i] : 1.0;
+      if (vl > ftol * std::max(1.0, std::abs(p.lbA[i])) && vl / rn > best) {
+        best = vl / rn, pidx = n + i, pupper = false, s_p = -vl;
+      } else if (vu > ftol * std::max(1.0, std::abs(p.ubA[i])) && vu / rn > best) {
+        best = vu / rn, pidx = n + i, pupper = true, s_p = -vu;
+      }
+    }
+    if (pidx < 0) break;  // all constraints satisfied: (x, u) is optimal
+    const bool p_is_eq = pidx < n ? p.lb[pidx] == p.ub[pidx] : p.lbA[pidx - n] == p.ubA[pidx - n];
+    if (ws.row_norm.size() > 0 && pidx >= n && ws.row_norm[pidx - n] == 0.0) {
+      status = QpStatus::kInfeasible;  // 0 ≥ b with b > 0
+      break;
+    }
+
+    ws.normal_image(pidx, pupper);
+    const double bnorm = ws.bp.head(n).norm();
+    double u_p = 0.0;
+    // GI step 2: partial / full steps until p is added.
+    for (;;) {
+      if (out_of_budget()) {
+        budget_hit = true;
+        break;
+      }
+      const int q = ws.q;
+      // 2(a): step directions z (primal) and r (dual).
+      const double rho = q < n ? ws.decompose() : 0.0;
+      if (q >= n) ws.d1.head(q).noalias() = ws.Q.topLeftCorner(n, q).transpose() * ws.bp.head(n);
+      bool dependent = !(rho > dep_tol * bnorm);
+      double nz = 0.0;
+      if (!dependent) {
+        ws.z.head(n) = ws.w.head(n);
+        ws.apply_linvt(ws.z.head(n));
+        nz = ws.normal_dot(pidx, pupper, ws.z);
+        if (!(nz > 0.0)) dependent = true;
+      }
+      if (q > 0) {
+        ws.r.head(q) = ws.d1.head(q);
+        ws.R.topLeftCorner(q, q).triangularView<Eigen::Upper>().solveInPlace(ws.r.head(q));
+      }
+      // 2(b): partial step length t1 (first active inequality whose multiplier reaches 0) and
+      // full step length t2 (makes p active).
+      double t1 = kInf;
+      int k = -1;
+      for (int j = 0; j < q; ++j) {
+        if (ws.act_eq[j] || !(ws.r[j] > 0.0)) continue;
+        const double t = ws.u[j] / ws.r[j];
+        if (t < t1) t1 = t, k = j;
+      }
+      const double t2 = dependent ? kInf : -s_p / nz;
+      // 2(c): take the step.
+      if (t1 == kInf && t2 == kInf) {
+        status = QpStatus::kInfeasible;
+        break;
+      }
+      if (dependent) {  // dual step only
+        if (q > 0) ws.u.head(q) -= t1 * ws.r.head(q);
+        u_p += t1;
+        ws.u[k] = 0.0;
+        ws.drop(k);
+        ++iterations;
+        continue;
+      }
+      const double t = std::min(t1, t2);
+      if (!std::isfinite(t)) {
+        status = QpStatus::kNumericalFailure;
+        break;
+      }
+      ws.x.head(n) += t * ws.z.head(n);
+      if (q > 0) ws.u.head(q) -= t * ws.r.head(q);
+      u_p += t;
+      s_p += t * nz;
+      if (t2 <= t1) {  // full step: add p to the working set
+        for (int j = 0; j < q; ++j)
+          if (!ws.act_eq[j] && ws.u[j] < 0.0) ws.u[j] = 0.0;
+        ws.add_to_factorisation(pidx, pupper, p_is_eq, rho, u_p);
+        ++iterations;
+        break;
+      }
+      ws.u[k] = 0.0;  // partial step: drop k and recompute the directions
+      ws.drop(k);
+      ++iterations;
+    }
+    if (!ws.x.head(n).allFinite() || !ws.u.head(ws.q).allFinite()) {
+      status = QpStatus::kNumericalFailure;
+      break;
+    }
+  }
+
+  // ---- iterative refinement of (x, u) on the final working set (needs H) ----
+  // One step of fixed-precision refinement on the KKT system of the working set:
+  //   H δx − N δu = −(Hx + g − N u),  Nᵀ δx = b − Nᵀ x.
+  // Accepted only if it reduces the stationarity residual and keeps the inactive constraints
+  // satisfied; it matters for ill-conditioned H and costs O(n² + mn).
+  auto stationarity = [&](const VecX& xv, const VecX& uv, double* scale) {
+    ws.hx.head(n).noalias() = p.H * xv.head(n);
+    ws.res.head(n) = ws.hx.head(n) + p.g;
+    ws.tmp.head(n).setZero();  // N u
+    for (int j = 0; j < ws.q; ++j) {
+      const int idx = ws.act_index[j];
+      const double sg = ws.sign(ws.act_upper[j]);
+      if (idx < n)
+        ws.tmp[idx] += sg * uv[j];
+      else
+        ws.tmp.head(n) += (sg * uv[j]) * p.A.row(idx - n).transpose();
+    }
+    ws.res.head(n) -= ws.tmp.head(n);
+    *scale = 1.0 + ws.hx.head(n).lpNorm<Eigen::Infinity>() + p.g.lpNorm<Eigen::Infinity>() +
+             ws.tmp.head(n).lpNorm<Eigen::Infinity>();
+    return ws.res.head(n).lpNorm<Eigen::Infinity>() / *scale;
+  };
+
+  if (status == QpStatus::kOptimal && have_h) {
+    double scale = 1.0;
+    const double st0 = stationarity(ws.x, ws.u, &scale);
+    if (st0 > 1e-13) {
+      const int q = ws.q;
+      ws.x_save.head(n) = ws.x.head(n);
+      ws.u_save.head(q) = ws.u.head(q);
+      // ĝ ← L⁻¹ (stationarity residual); act_b temporarily ← b − Nᵀx.
+      ws.ghat.head(n) = ws.res.head(n);
+      ws.apply_linv(ws.ghat.head(n));
+      for (int j = 0; j < q; ++j) {
+        ws.r[j] = ws.act_b[j];
+        ws.act_b[j] = ws.act_b[j] - ws.normal_dot(ws.act_index[j], ws.act_upper[j], ws.x);
+      }
+      ws.solve_working_set_eqp();  // x ← δx, u ← δu
+      for (int j = 0; j < q; ++j) ws.act_b[j] = ws.r[j];
+      ws.x.head(n) += ws.x_save.head(n);
+      ws.u.head(q) += ws.u_save.head(q);
+      double scale1 = 1.0;
+      bool ok = ws.x.head(n).allFinite() && ws.u.head(q).allFinite();
+      if (ok) ok = stationarity(ws.x, ws.u, &scale1) < st0;
+      if (ok) {
+        for (int j = 0; j < q && ok; ++j)
+          if (!ws.act_eq[j] && ws.u[j] < -1e-12 * (1.0 + ws.u.head(q).lpNorm<Eigen::Infinity>()))
+            ok = false;
+      }
+      if (ok) {
+        if (m > 0) ws.s.head(m).noalias() = p.A * ws.x.head(n);
+        for (int i = 0; i < n && ok; ++i)
+          if (ws.state[i] == kInactive &&
+              (p.lb[i] - ws.x[i] > ftol * std::max(1.0, std::abs(p.lb[i])) ||
+               ws.x[i] - p.ub[i] > ftol * std::max(1.0, std::abs(p.ub[i]))))
+            ok = false;
+        for (int i = 0; i < m && ok; ++i)
+          if (ws.state[n + i] == kInactive &&
+              (p.lbA[i] - ws.s[i] > ftol * std::max(1.0, std::abs(p.lbA[i])) ||
+               ws.s[i] - p.ubA[i] > ftol * std::max(1.0, std::abs(p.ubA[i]))))
+            ok = false;
+      }
+      if (!ok) {
+        ws.x.head(n) = ws.x_save.head(n);
+        ws.u.head(q) = ws.u_save.head(q);
+      } else {
+        for (int j = 0; j < q; ++j)
+          if (!ws.act_eq[j]) ws.u[j] = std::max(ws.u[j], 0.0);
+      }
+    }
+  }
+
+  // ---- results ----
+  res.iterations = iterations;
+  res.x.head(n) = ws.x.head(n);
+  res.y_bounds.head(n).setZero();
+  if (m > 0) res.y_rows.head(m).setZero();
+  res.active_count = ws.q;
+  for (int j = 0; j < ws.q; ++j) {
+    const int idx = ws.act_index[j];
+    // Hx + g = Σ u_j n_j, n_j = ±(e_i or a_i)  ⇒  y = u for an upper side, −u for a lower side.
+    const double y = ws.act_upper[j] ? ws.u[j] : -ws.u[j];
+    if (idx < n)
+      res.y_bounds[idx] = y;
+    else
+      res.y_rows[idx - n] = y;
+    res.active_set.push_back({idx, ws.act_eq[j] ? false : static_cast<bool>(ws.act_upper[j])});
+  }
+  if (status == QpStatus::kNumericalFailure) {
+    res.x.setConstant(kNaN);
+    return finish(status);
+  }
+
+  // Objective and KKT residuals (docs/qp.md "Tolerances").
+  {
+    double scale = 1.0;
+    if (have_h) {
+      const double st = stationarity(ws.x, ws.u, &scale);
+      res.stationarity_residual = st;
+      res.objective = 0.5 * ws.x.head(n).dot(ws.hx.head(n)) + p.g.dot(ws.x.head(n));
+    } else {
+      // Hx = N u − g at a stationary point.
+      ws.tmp.head(n).setZero();
+      for (int j = 0; j < ws.q; ++j) {
+        const int idx = ws.act_index[j];
+        const double sg = ws.sign(ws.act_upper[j]);
+        if (idx < n)
+          ws.tmp[idx] += sg * ws.u[j];
+        else
+          ws.tmp.head(n) += (sg * ws.u[j]) * p.A.row(idx - n).transpose();
+      }
+      res.objective = 0.5 * ws.x.head(n).dot(ws.tmp.head(n) - p.g) + p.g.dot(ws.x.head(n));
+    }
+    if (m > 0) ws.s.head(m).noalias() = p.A * ws.x.head(n);
+    double pr = 0.0, cp = 0.0;
+    const double ymax = std::max(res.y_bounds.head(n).lpNorm<Eigen::Infinity>(),
+                                 m > 0 ? res.y_rows.head(m).lpNorm<Eigen::Infinity>() : 0.0);
+    auto check = [&](double v, double lo, double hi, double y) {
+      double viol = 0.0;
+      if (std::isfinite(lo)) viol = std::max(viol, lo - v);
+      if (std::isfinite(hi)) viol = std::max(viol, v - hi);
+      const double bmag = std::max(std::isfinite(lo) ? std::abs(lo) : 0.0,
+                                   std::isfinite(hi) ? std::abs(hi) : 0.0);
+      pr = std::max(pr, viol / (1.0 + std::abs(v) + bmag));
+      if (y != 0.0) {
+        const double slack = y > 0.0 ? hi - v : v - lo;
+        cp = std::max(cp, std::abs(y) * std::abs(slack) / ((1.0 + ymax) * (1.0 + bmag)));
+      }
+    };
+    for (int i = 0; i < n; ++i) check(ws.x[i], p.lb[i], p.ub[i], res.y_bounds[i]);
+    for (int i = 0; i < m; ++i) check(ws.s[i], p.lbA[i], p.ubA[i], res.y_rows[i]);
+    double du = 0.0;
+    for (int j = 0; j < ws.q; ++j)
+      if (!ws.act_eq[j]) du = std::max(du, -ws.u[j]);
+    res.primal_residual = pr;
+    res.dual_residual = du / (1.0 + ymax);
+    res.complementarity_residual = cp;
+  }
+  if (status == QpStatus::kOptimal && !res.x.head(n).allFinite()) status = QpStatus::kNumericalFailure;
+  return finish(status);
+}
+
+}  // namespace cpwalk::qp

@@ -1,0 +1,653 @@
+// Property tests of cpwalk::qp::DenseQpSolver: KKT residuals on thousands of seeded random
+// problems, infeasibility, statuses, warm start, inverse-factor mode.
+
+#include <gtest/gtest.h>
+
+#include <random>
+#include <string>
+#include <vector>
+
+#include "../oracle/qp_random.hpp"
+#include "cpwalk/core/check.hpp"
+#include "cpwalk/qp/dense_qp.hpp"
+
+namespace {
+
+using cpwalk::kInf;
+using cpwalk::kNaN;
+using cpwalk::MatX;
+using cpwalk::VecX;
+using namespace cpwalk::qp;
+using cpwalk::qp::testing::Kkt;
+using cpwalk::qp::testing::kkt_residuals;
+using cpwalk::qp::testing::random_qp;
+using cpwalk::qp::testing::RandomQp;
+using cpwalk::qp::testing::RandomQpOptions;
+using cpwalk::qp::testing::rel_diff;
+
+constexpr double kKktTol = 1e-8;
+
+// Runs `count` random problems drawn by `make`, checks optimality + KKT at `tol`; returns the
+// worst residual seen.
+template <class Make>
+double run_family(const char* name, int count, uint64_t seed, Make make, double tol = kKktTol) {
+  std::mt19937_64 rng(seed);
+  double worst = 0.0;
+  int max_it = 0;
+  for (int k = 0; k < count; ++k) {
+    const RandomQp q = make(rng);
+    DenseQpSolver solver(std::max(1, q.n()), std::max(1, q.m()));
+    const QpResult& r = solver.solve(q.problem());
+    EXPECT_EQ(r.status, QpStatus::kOptimal) << name << " problem " << k << " n=" << q.n()
+                                            << " m=" << q.m();
+    if (r.status != QpStatus::kOptimal) continue;
+    const Kkt e = kkt_residuals(q.problem(), r);
+    EXPECT_LE(e.max(), tol) << name << " problem " << k << ": stat " << e.stationarity
+                            << " primal " << e.primal << " dual " << e.dual << " compl "
+                            << e.complementarity;
+    // The solver's own report agrees (same order of magnitude; its scaling differs slightly).
+    EXPECT_LE(r.stationarity_residual, 10 * tol) << name << " " << k;
+    EXPECT_LE(r.primal_residual, 10 * tol) << name << " " << k;
+    EXPECT_LE(r.dual_residual, 10 * tol) << name << " " << k;
+    EXPECT_LE(r.complementarity_residual, 10 * tol) << name << " " << k;
+    EXPECT_TRUE(r.x.head(q.n()).allFinite());
+    EXPECT_EQ(r.active_count, static_cast<int>(r.active_set.size()));
+    worst = std::max(worst, e.max());
+    max_it = std::max(max_it, r.iterations);
+  }
+  std::printf("[ qp ] %-28s %5d problems, worst KKT residual %.2e, max iterations %d\n", name,
+              count, worst, max_it);
+  return worst;
+}
+
+int rand_int(std::mt19937_64& rng, int lo, int hi) {
+  return std::uniform_int_distribution<int>(lo, hi)(rng);
+}
+
+TEST(qp_kkt, RandomWellConditioned) {
+  run_family("well-conditioned", 2000, 1, [](std::mt19937_64& rng) {
+    RandomQpOptions o;
+    o.n = rand_int(rng, 1, 40);
+    o.m = rand_int(rng, 0, 60);
+    o.cond = std::pow(10.0, std::uniform_real_distribution<double>(0, 3)(rng));
+    return random_qp(o, rng);
+  });
+}
+
+TEST(qp_kkt, RandomIllConditioned) {
+  // cond(H) from 1e6 to 1e10, with H scaled by up to 1e±3.
+  run_family("ill-conditioned", 600, 2, [](std::mt19937_64& rng) {
+    RandomQpOptions o;
+    o.n = rand_int(rng, 2, 40);
+    o.m = rand_int(rng, 0, 60);
+    o.cond = std::pow(10.0, std::uniform_real_distribution<double>(6, 10)(rng));
+    o.hessian_scale = std::pow(10.0, std::uniform_real_distribution<double>(-3, 3)(rng));
+    return random_qp(o, rng);
+  });
+}
+
+TEST(qp_kkt, Degenerate) {
+  // Duplicate, parallel and linear-combination rows: redundant active constraints.
+  run_family("degenerate", 1000, 3, [](std::mt19937_64& rng) {
+    RandomQpOptions o;
+    o.n = rand_int(rng, 2, 30);
+    o.m = rand_int(rng, 2, 60);
+    o.cond = std::pow(10.0, std::uniform_real_distribution<double>(0, 6)(rng));
+    o.frac_duplicate_rows = 0.15;
+    o.frac_parallel_rows = 0.15;
+    o.frac_combination_rows = 0.15;
+    o.width = 0.2 * std::uniform_real_distribution<double>(0, 1)(rng);  // many active
+    return random_qp(o, rng);
+  });
+}
+
+TEST(qp_kkt, TightAtOnePoint) {
+  // Many constraints pass exactly through the feasible point (width 0): heavy degeneracy.
+  run_family("tight", 500, 4, [](std::mt19937_64& rng) {
+    RandomQpOptions o;
+    o.n = rand_int(rng, 2, 25);
+    o.m = rand_int(rng, 1, 50);
+    o.width = std::uniform_real_distribution<double>(0, 1)(rng) < 0.5 ? 0.0 : 1e-9;
+    o.frac_duplicate_rows = 0.1;
+    o.frac_combination_rows = 0.1;
+    return random_qp(o, rng);
+  });
+}
+
+TEST(qp_kkt, EqualitiesRowsAndBounds) {
+  run_family("equalities", 500, 5, [](std::mt19937_64& rng) {
+    RandomQpOptions o;
+    o.n = rand_int(rng, 2, 30);
+    o.m = rand_int(rng, 1, 30);
+    o.frac_eq_rows = 0.5;
+    o.frac_fixed_vars = 0.3;
+    o.max_equalities = o.n - 1;
+    return random_qp(o, rng);
+  });
+}
+
+TEST(qp_kkt, BoundsOnly) {
+  run_family("bounds only (m=0)", 500, 6, [](std::mt19937_64& rng) {
+    RandomQpOptions o;
+    o.n = rand_int(rng, 1, 50);
+    o.m = 0;
+    o.frac_bounded_vars = 0.6;
+    o.frac_lower_vars = 0.15;
+    o.frac_upper_vars = 0.15;
+    o.frac_fixed_vars = 0.05;
+    o.cond = std::pow(10.0, std::uniform_real_distribution<double>(0, 8)(rng));
+    return random_qp(o, rng);
+  });
+}
+
+TEST(qp_kkt, RowsOnly) {
+  run_family("rows only", 500, 7, [](std::mt19937_64& rng) {
+    RandomQpOptions o;
+    o.n = rand_int(rng, 1, 40);
+    o.m = rand_int(rng, 1, 80);
+    o.frac_bounded_vars = o.frac_lower_vars = o.frac_upper_vars = o.frac_fixed_vars = 0.0;
+    return random_qp(o, rng);
+  });
+}
+
+TEST(qp_kkt, OneSidedRows) {
+  run_family("one-sided rows", 500, 8, [](std::mt19937_64& rng) {
+    RandomQpOptions o;
+    o.n = rand_int(rng, 1, 40);
+    o.m = rand_int(rng, 1, 80);
+    o.frac_eq_rows = 0.0;
+    o.frac_lower_rows = 0.5;
+    o.frac_upper_rows = 0.5;
+    o.frac_free_rows = 0.0;
+    return random_qp(o, rng);
+  });
+}
+
+TEST(qp_kkt, Unconstrained) {
+  run_family("unconstrained", 200, 9, [](std::mt19937_64& rng) {
+    RandomQpOptions o;
+    o.n = rand_int(rng, 1, 60);
+    o.m = 0;
+    o.frac_bounded_vars = o.frac_lower_vars = o.frac_upper_vars = o.frac_fixed_vars = 0.0;
+    o.cond = std::pow(10.0, std::uniform_real_distribution<double>(0, 10)(rng));
+    return random_qp(o, rng);
+  });
+}
+
+TEST(qp_kkt, ControllerSize) {
+  // n = 136, m = 256 two-sided rows, a few bounds; the unconstrained minimiser close to the
+  // feasible set so that ~10–30 rows end up active.
+  run_family("controller size 136x256", 40, 10, [](std::mt19937_64& rng) {
+    RandomQpOptions o;
+    o.n = 136;
+    o.m = 256;
+    o.cond = 1e4;
+    o.frac_eq_rows = 0.0;
+    o.frac_lower_rows = o.frac_upper_rows = o.frac_free_rows = 0.0;
+    o.frac_bounded_vars = 0.05;
+    o.frac_lower_vars = o.frac_upper_vars = o.frac_fixed_vars = 0.0;
+    o.width = 5.0;
+    o.pull = 1.0;
+    return random_qp(o, rng);
+  });
+}
+
+TEST(qp_kkt, FixedVariablesAndEqualityRowsMixed) {
+  // lb = ub on variables and lbA = ubA on rows describing the same constraint (dependent
+  // equalities, consistent): the duplicate must be skipped, not reported infeasible.
+  const int n = 4;
+  MatX H = MatX::Identity(n, n);
+  VecX g = VecX::Constant(n, -1.0);
+  MatX A(2, n);
+  A << 1, 0, 0, 0,  // x0 = 0.5 again, as a row
+      1, 1, 0, 0;
+  VecX lbA(2), ubA(2);
+  lbA << 0.5, 1.0;
+  ubA << 0.5, 1.0;
+  VecX lb = VecX::Constant(n, -kInf), ub = VecX::Constant(n, kInf);
+  lb[0] = ub[0] = 0.5;
+  DenseQpSolver s(n, 2);
+  const QpResult& r = s.solve({H, g, A, lbA, ubA, lb, ub});
+  ASSERT_EQ(r.status, QpStatus::kOptimal);
+  EXPECT_NEAR(r.x[0], 0.5, 1e-12);
+  EXPECT_NEAR(r.x[1], 0.5, 1e-12);
+  EXPECT_NEAR(r.x[2], 1.0, 1e-12);
+  EXPECT_LE(kkt_residuals({H, g, A, lbA, ubA, lb, ub}, r).max(), 1e-12);
+}
+
+TEST(qp_kkt, KnownSmallProblem) {
+  // min ½‖x‖² − x0 − x1 s.t. x0 + x1 ≤ 1 → x = (½, ½), y_row = ½ (upper side).
+  MatX H = MatX::Identity(2, 2);
+  VecX g(2);
+  g << -1, -1;
+  MatX A(1, 2);
+  A << 1, 1;
+  VecX lbA(1), ubA(1);
+  lbA << -kInf;
+  ubA << 1.0;
+  VecX lb = VecX::Constant(2, -kInf), ub = VecX::Constant(2, kInf);
+  DenseQpSolver s(2, 1);
+  const QpResult& r = s.solve({H, g, A, lbA, ubA, lb, ub});
+  ASSERT_EQ(r.status, QpStatus::kOptimal);
+  EXPECT_NEAR(r.x[0], 0.5, 1e-14);
+  EXPECT_NEAR(r.x[1], 0.5, 1e-14);
+  EXPECT_NEAR(r.y_rows[0], 0.5, 1e-14);
+  EXPECT_NEAR(r.objective, -0.75, 1e-14);
+  ASSERT_EQ(r.active_count, 1);
+  EXPECT_EQ(r.active_set[0].index, 2);
+  EXPECT_TRUE(r.active_set[0].upper);
+}
+
+// ---- infeasibility ----
+
+TEST(qp_status, ContradictoryRows) {
+  MatX H = MatX::Identity(3, 3);
+  VecX g = VecX::Zero(3);
+  MatX A(2, 3);
+  A << 1, 1, 0, 1, 1, 0;
+  VecX lbA(2), ubA(2);
+  lbA << 1.0, -kInf;
+  ubA << kInf, 0.0;
+  VecX lb = VecX::Constant(3, -kInf), ub = VecX::Constant(3, kInf);
+  DenseQpSolver s(3, 2);
+  EXPECT_EQ(s.solve({H, g, A, lbA, ubA, lb, ub}).status, QpStatus::kInfeasible);
+}
+
+TEST(qp_status, ContradictoryEqualities) {
+  MatX H = MatX::Identity(3, 3);
+  VecX g = VecX::Zero(3);
+  MatX A(2, 3);
+  A << 1, 2, 3, 2, 4, 6;
+  VecX lbA(2), ubA(2);
+  lbA << 1.0, 3.0;
+  ubA = lbA;
+  VecX lb = VecX::Constant(3, -kInf), ub = VecX::Constant(3, kInf);
+  DenseQpSolver s(3, 2);
+  EXPECT_EQ(s.solve({H, g, A, lbA, ubA, lb, ub}).status, QpStatus::kInfeasible);
+}
+
+TEST(qp_status, BoundsAgainstRow) {
+  // x ≥ 1 componentwise and Σx ≤ n − 1.
+  const int n = 5;
+  MatX H = MatX::Identity(n, n);
+  VecX g = VecX::Zero(n);
+  MatX A = MatX::Ones(1, n);
+  VecX lbA(1), ubA(1);
+  lbA << -kInf;
+  ubA << n - 1.0;
+  VecX lb = VecX::Ones(n), ub = VecX::Constant(n, kInf);
+  DenseQpSolver s(n, 1);
+  EXPECT_EQ(s.solve({H, g, A, lbA, ubA, lb, ub}).status, QpStatus::kInfeasible);
+}
+
+TEST(qp_status, RandomInfeasible) {
+  // Random feasible problems plus one row that cuts the feasible set of two others away:
+  // a_1ᵀx ≥ 1, a_2ᵀx ≥ 1 and (a_1 + a_2)ᵀx ≤ 1.
+  std::mt19937_64 rng(11);
+  for (int k = 0; k < 300; ++k) {
+    RandomQpOptions o;
+    o.n = rand_int(rng, 2, 20);
+    o.m = rand_int(rng, 2, 30);
+    RandomQp q = random_qp(o, rng);
+    const int m = q.m() + 3;
+    q.A.conservativeResize(m, Eigen::NoChange);
+    q.lbA.conservativeResize(m);
+    q.ubA.conservativeResize(m);
+    VecX a1 = VecX::Random(q.n()), a2 = VecX::Random(q.n());
+    q.A.row(m - 3) = a1.transpose();
+    q.A.row(m - 2) = a2.transpose();
+    q.A.row(m - 1) = (a1 + a2).transpose();
+    q.lbA.tail(3) << 1.0, 1.0, -kInf;
+    q.ubA.tail(3) << kInf, kInf, 1.0;
+    DenseQpSolver s(q.n(), m);
+    EXPECT_EQ(s.solve(q.problem()).status, QpStatus::kInfeasible) << k;
+  }
+}
+
+TEST(qp_status, ZeroRowViolated) {
+  MatX H = MatX::Identity(2, 2);
+  VecX g = VecX::Zero(2);
+  MatX A = MatX::Zero(1, 2);
+  VecX lbA(1), ubA(1);
+  lbA << 1.0;
+  ubA << 2.0;
+  VecX lb = VecX::Constant(2, -kInf), ub = VecX::Constant(2, kInf);
+  DenseQpSolver s(2, 1);
+  EXPECT_EQ(s.solve({H, g, A, lbA, ubA, lb, ub}).status, QpStatus::kInfeasible);
+  lbA[0] = -1.0;  // satisfied by every x
+  EXPECT_EQ(s.solve({H, g, A, lbA, ubA, lb, ub}).status, QpStatus::kOptimal);
+}
+
+// ---- invalid input ----
+
+struct SmallProblem {
+  MatX H = MatX::Identity(3, 3);
+  VecX g = VecX::Ones(3);
+  MatX A = MatX::Ones(2, 3);
+  VecX lbA = VecX::Constant(2, -1.0);
+  VecX ubA = VecX::Constant(2, 1.0);
+  VecX lb = VecX::Constant(3, -2.0);
+  VecX ub = VecX::Constant(3, 2.0);
+  QpProblem problem() const { return {H, g, A, lbA, ubA, lb, ub}; }
+};
+
+TEST(qp_status, InvalidInput) {
+  DenseQpSolver s(3, 2);
+  auto expect_invalid = [&](const SmallProblem& p, const char* what) {
+    const QpResult& r = s.solve(p.problem());
+    EXPECT_EQ(r.status, QpStatus::kInvalidInput) << what;
+    EXPECT_NE(r.status, QpStatus::kOptimal) << what;
+  };
+  {
+    SmallProblem p;
+    EXPECT_EQ(s.solve(p.problem()).status, QpStatus::kOptimal);
+  }
+  {
+    SmallProblem p;
+    p.H(1, 2) = kNaN;
+    expect_invalid(p, "NaN in H");
+  }
+  {
+    SmallProblem p;
+    p.H(0, 0) = kInf;
+    expect_invalid(p, "inf in H");
+  }
+  {
+    SmallProblem p;
+    p.g[1] = kNaN;
+    expect_invalid(p, "NaN in g");
+  }
+  {
+    SmallProblem p;
+    p.g[1] = -kInf;
+    expect_invalid(p, "inf in g");
+  }
+  {
+    SmallProblem p;
+    p.A(1, 1) = kNaN;
+    expect_invalid(p, "NaN in A");
+  }
+  {
+    SmallProblem p;
+    p.A(0, 1) = kInf;
+    expect_invalid(p, "inf in A");
+  }
+  {
+    SmallProblem p;
+    p.lb[0] = kNaN;
+    expect_invalid(p, "NaN lb");
+  }
+  {
+    SmallProblem p;
+    p.ubA[1] = kNaN;
+    expect_invalid(p, "NaN ubA");
+  }
+  {
+    SmallProblem p;
+    p.lb[2] = 3.0;
+    expect_invalid(p, "lb > ub");
+  }
+  {
+    SmallProblem p;
+    p.lbA[0] = 1.5;
+    expect_invalid(p, "lbA > ubA");
+  }
+  {
+    SmallProblem p;
+    p.lb[0] = kInf;
+    p.ub[0] = kInf;
+    expect_invalid(p, "lb = +inf");
+  }
+  {
+    SmallProblem p;
+    p.H(2, 2) = -1.0;
+    expect_invalid(p, "H indefinite");
+  }
+  {
+    SmallProblem p;
+    p.H(2, 2) = 0.0;
+    expect_invalid(p, "H singular");
+  }
+  {
+    SmallProblem p;
+    p.lb = VecX::Zero(2);
+    expect_invalid(p, "lb wrong size");
+  }
+  {
+    SmallProblem p;
+    p.A = MatX::Ones(2, 2);
+    expect_invalid(p, "A wrong cols");
+  }
+  {
+    SmallProblem p;
+    p.H = MatX::Identity(2, 2);
+    expect_invalid(p, "H wrong size");
+  }
+  {
+    SmallProblem p;
+    p.A = MatX::Ones(3, 3);
+    p.lbA = VecX::Zero(3);
+    p.ubA = VecX::Zero(3);
+    expect_invalid(p, "m > max_rows");
+  }
+  {
+    SmallProblem p;
+    p.H = MatX::Identity(4, 4);
+    p.g = VecX::Zero(4);
+    p.lb = VecX::Zero(4);
+    p.ub = VecX::Zero(4);
+    p.A = MatX::Zero(2, 4);
+    expect_invalid(p, "n > max_variables");
+  }
+  {
+    SmallProblem p;
+    p.g = VecX(0);
+    p.H = MatX(0, 0);
+    p.lb = p.ub = VecX(0);
+    p.A = MatX(2, 0);
+    expect_invalid(p, "n = 0");
+  }
+  {
+    SmallProblem p;
+    MatX Linv = MatX::Identity(3, 3);
+    Linv(1, 1) = 0.0;
+    EXPECT_EQ(s.solve_with_inverse_factor(p.problem(), Linv).status, QpStatus::kInvalidInput);
+    Linv(1, 1) = kNaN;
+    EXPECT_EQ(s.solve_with_inverse_factor(p.problem(), Linv).status, QpStatus::kInvalidInput);
+    MatX L2 = MatX::Identity(2, 2);
+    EXPECT_EQ(s.solve_with_inverse_factor(p.problem(), L2).status, QpStatus::kInvalidInput);
+  }
+}
+
+TEST(qp_status, MaxIterationsAndTimeLimit) {
+  std::mt19937_64 rng(12);
+  RandomQpOptions o;
+  o.n = 30;
+  o.m = 60;
+  o.width = 0.1;
+  const RandomQp q = random_qp(o, rng);
+  DenseQpSolver s(o.n, o.m);
+  const QpResult& ref = s.solve(q.problem());
+  ASSERT_EQ(ref.status, QpStatus::kOptimal);
+  ASSERT_GT(ref.iterations, 3);
+  QpSettings st;
+  st.max_iterations = 2;
+  s.set_settings(st);
+  const QpResult& r = s.solve(q.problem());
+  EXPECT_EQ(r.status, QpStatus::kMaxIterations);
+  EXPECT_LE(r.iterations, 2);
+  EXPECT_TRUE(r.x.head(o.n).allFinite());
+  st.max_iterations = 500;
+  st.time_limit = 1e-12;
+  s.set_settings(st);
+  EXPECT_EQ(s.solve(q.problem()).status, QpStatus::kTimeLimit);
+  st.time_limit = 10.0;
+  s.set_settings(st);
+  EXPECT_EQ(s.solve(q.problem()).status, QpStatus::kOptimal);
+}
+
+TEST(qp_status, ToString) {
+  EXPECT_EQ(to_string(QpStatus::kOptimal), "optimal");
+  EXPECT_EQ(to_string(QpStatus::kInfeasible), "infeasible");
+  EXPECT_EQ(to_string(QpStatus::kMaxIterations), "max_iterations");
+  EXPECT_EQ(to_string(QpStatus::kTimeLimit), "time_limit");
+  EXPECT_EQ(to_string(QpStatus::kNumericalFailure), "numerical_failure");
+  EXPECT_EQ(to_string(QpStatus::kInvalidInput), "invalid_input");
+}
+
+TEST(qp_config, BadSizesAndSettingsThrow) {
+  auto expect_throw_naming = [](auto&& f, const std::string& field) {
+    try {
+      f();
+      ADD_FAILURE() << "no throw for " << field;
+    } catch (const cpwalk::ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  };
+  expect_throw_naming([] { DenseQpSolver s(0, 3); }, "max_variables");
+  expect_throw_naming([] { DenseQpSolver s(3, -1); }, "max_rows");
+  QpSettings bad;
+  bad.max_iterations = 0;
+  expect_throw_naming([&] { DenseQpSolver s(3, 3, bad); }, "max_iterations");
+  bad = {};
+  bad.time_limit = -1.0;
+  expect_throw_naming([&] { DenseQpSolver s(3, 3, bad); }, "time_limit");
+  bad = {};
+  bad.feasibility_tolerance = kNaN;
+  DenseQpSolver ok(3, 3);
+  expect_throw_naming([&] { ok.set_settings(bad); }, "feasibility_tolerance");
+  bad = {};
+  bad.dependency_tolerance = -1.0;
+  expect_throw_naming([&] { ok.set_settings(bad); }, "dependency_tolerance");
+  EXPECT_NO_THROW(DenseQpSolver(3, 0));
+}
+
+// ---- warm start ----
+
+TEST(qp_warm_start, AnyGuessGivesTheColdSolution) {
+  std::mt19937_64 rng(13);
+  double worst = 0.0;
+  for (int k = 0; k < 400; ++k) {
+    RandomQpOptions o;
+    o.n = rand_int(rng, 1, 30);
+    o.m = rand_int(rng, 0, 50);
+    o.width = std::uniform_real_distribution<double>(0.05, 1.0)(rng);
+    if (k % 3 == 0) {
+      o.frac_duplicate_rows = o.frac_parallel_rows = o.frac_combination_rows = 0.1;
+    }
+    const RandomQp q = random_qp(o, rng);
+    DenseQpSolver cold(o.n, std::max(1, o.m)), warm(o.n, std::max(1, o.m));
+    const QpResult& rc = cold.solve(q.problem());
+    ASSERT_EQ(rc.status, QpStatus::kOptimal) << k;
+    const VecX xc = rc.x.head(o.n);
+    const std::vector<ActiveConstraint> exact(rc.active_set.begin(), rc.active_set.end());
+    for (int trial = 0; trial < 6; ++trial) {
+      std::vector<ActiveConstraint> guess;
+      if (trial == 0) {
+        guess = exact;  // the optimal working set
+      } else if (trial == 1) {
+        guess = exact;  // optimal set with sides flipped
+        for (auto& c : guess) c.upper = !c.upper;
+      } else {
+        const int len = rand_int(rng, 0, 2 * (o.n + o.m));
+        for (int i = 0; i < len; ++i)  // nonsense: out of range, duplicates, both sides
+          guess.push_back({rand_int(rng, -3, o.n + o.m + 3), rand_int(rng, 0, 1) == 1});
+      }
+      warm.set_working_set_guess(guess.data(), static_cast<int>(guess.size()));
+      const QpResult& rw = warm.solve(q.problem());
+      ASSERT_EQ(rw.status, QpStatus::kOptimal) << k << " trial " << trial;
+      const double d = rel_diff(rw.x.head(o.n), xc);
+      EXPECT_LE(d, 1e-8) << k << " trial " << trial;
+      EXPECT_LE(kkt_residuals(q.problem(), rw).max(), kKktTol) << k << " trial " << trial;
+      worst = std::max(worst, d);
+      if (trial == 0) {
+        EXPECT_LE(rw.iterations, rc.iterations) << k;
+      }
+    }
+  }
+  std::printf("[ qp ] warm vs cold: worst relative difference in x %.2e\n", worst);
+}
+
+TEST(qp_warm_start, ExactGuessIsCheapOnControllerSize) {
+  std::mt19937_64 rng(14);
+  RandomQpOptions o;
+  o.n = 136;
+  o.m = 256;
+  o.cond = 1e4;
+  o.frac_eq_rows = o.frac_lower_rows = o.frac_upper_rows = o.frac_free_rows = 0.0;
+  o.frac_bounded_vars = 0.05;
+  o.frac_lower_vars = o.frac_upper_vars = o.frac_fixed_vars = 0.0;
+  o.width = 5.0;
+  o.pull = 1.0;
+  const RandomQp q = random_qp(o, rng);
+  DenseQpSolver s(o.n, o.m);
+  const QpResult& rc = s.solve(q.problem());
+  ASSERT_EQ(rc.status, QpStatus::kOptimal);
+  const VecX xc = rc.x.head(o.n);
+  const int cold_it = rc.iterations;
+  const std::vector<ActiveConstraint> exact(rc.active_set.begin(), rc.active_set.end());
+  s.set_working_set_guess(exact.data(), static_cast<int>(exact.size()));
+  const QpResult& rw = s.solve(q.problem());
+  ASSERT_EQ(rw.status, QpStatus::kOptimal);
+  EXPECT_LE(rel_diff(rw.x.head(o.n), xc), 1e-9);
+  EXPECT_EQ(rw.iterations, static_cast<int>(exact.size()));  // forced adds only, no drops
+  EXPECT_LE(rw.iterations, cold_it);
+  // warm_start = false ignores the guess.
+  QpSettings st;
+  st.warm_start = false;
+  s.set_settings(st);
+  EXPECT_EQ(s.solve(q.problem()).iterations, cold_it);
+}
+
+// ---- inverse factor ----
+
+TEST(qp_inverse_factor, SameAsSolve) {
+  std::mt19937_64 rng(15);
+  double worst = 0.0;
+  for (int k = 0; k < 300; ++k) {
+    RandomQpOptions o;
+    o.n = rand_int(rng, 1, 40);
+    o.m = rand_int(rng, 0, 60);
+    o.cond = std::pow(10.0, std::uniform_real_distribution<double>(0, 6)(rng));
+    const RandomQp q = random_qp(o, rng);
+    const MatX L = Eigen::LLT<MatX>(q.H).matrixL();
+    const MatX Linv = L.triangularView<Eigen::Lower>().solve(MatX::Identity(o.n, o.n));
+    DenseQpSolver a(o.n, std::max(1, o.m)), b(o.n, std::max(1, o.m));
+    const QpResult& ra = a.solve(q.problem());
+    const QpResult& rb = b.solve_with_inverse_factor(q.problem(), Linv);
+    ASSERT_EQ(ra.status, QpStatus::kOptimal);
+    ASSERT_EQ(rb.status, QpStatus::kOptimal);
+    const double d = rel_diff(rb.x.head(o.n), ra.x.head(o.n));
+    EXPECT_LE(d, 1e-8) << k;
+    EXPECT_LE(kkt_residuals(q.problem(), rb).max(), kKktTol) << k;
+    EXPECT_NEAR(ra.objective, rb.objective, 1e-8 * (1 + std::abs(ra.objective))) << k;
+    worst = std::max(worst, d);
+    // Without H: same x, objective from the multipliers, no stationarity report.
+    QpProblem no_h{MatX(0, 0), q.g, q.A, q.lbA, q.ubA, q.lb, q.ub};
+    const QpResult& rc = b.solve_with_inverse_factor(no_h, Linv);
+    ASSERT_EQ(rc.status, QpStatus::kOptimal);
+    EXPECT_LE(rel_diff(rc.x.head(o.n), ra.x.head(o.n)), 1e-8) << k;
+    EXPECT_NEAR(rc.objective, ra.objective, 1e-7 * (1 + std::abs(ra.objective))) << k;
+    EXPECT_TRUE(std::isnan(rc.stationarity_residual));
+  }
+  std::printf("[ qp ] inverse factor vs H: worst relative difference in x %.2e\n", worst);
+}
+
+TEST(qp_inverse_factor, VariableSizesInOneSolver) {
+  // One solver, problem sizes changing from call to call below the maxima.
+  std::mt19937_64 rng(16);
+  DenseQpSolver s(50, 80);
+  for (int k = 0; k < 200; ++k) {
+    RandomQpOptions o;
+    o.n = rand_int(rng, 1, 50);
+    o.m = rand_int(rng, 0, 80);
+    const RandomQp q = random_qp(o, rng);
+    const QpResult& r = s.solve(q.problem());
+    ASSERT_EQ(r.status, QpStatus::kOptimal) << k;
+    EXPECT_LE(kkt_residuals(q.problem(), r).max(), kKktTol) << k;
+    // The previous solution's working set is a guess for a different problem: still correct.
+    s.set_working_set_guess(r.active_set.data(), r.active_count);
+  }
+}
+
+}  // namespace
