@@ -1,0 +1,109 @@
+#pragma once
+// Settings of the walking controller: plain structs with defaults, SI units in the comments.
+// Defaults are the values that ran on iCub (formulation notes §1, §3), in the equations' notation.
+
+#include "cpwalk/qp/dense_qp.hpp"
+
+namespace cpwalk {
+
+/// Cost weights of eqs. (7), (23), (24).
+struct MpcWeights {
+  double cp_tracking = 1.5;       ///< γ: CP against its self-generated reference (eq. 23)
+  double com_velocity = 0.8;      ///< β: stride-averaged CoM velocity against the command (eq. 7)
+  double zmp_variation = 0.2;     ///< κ: ZMP variation Δp (eq. 23)
+  double yaw_rate = 1.0;          ///< α_θ: yaw rate against the command (eq. 7)
+  double yaw_rate_stride = 0.1;   ///< stride-averaged yaw rate against the command
+  double yaw_jerk = 1e-6;         ///< κ_θ: yaw jerk (eq. 23)
+  double foot_yaw = 1.0;          ///< γ_θ: trunk yaw against the footstep yaws (eqs. 15, 23)
+  bool operator==(const MpcWeights&) const = default;
+};
+
+/// Step bounds of eqs. (26)–(28), in the frame of the stance foot.
+struct StepBounds {
+  double max_forward = 0.15;   ///< m, l_x: Δf_x ≤ max_forward
+  double max_backward = 0.15;  ///< m: Δf_x ≥ −max_backward
+  double min_width = 0.155;    ///< m, l_y,min ≤ |Δf_y| (sign fixed by the swinging foot)
+  double max_width = 0.20;     ///< m, |Δf_y| ≤ l_y0
+  double max_turn = 0.55;      ///< rad, l_θ: |θ_{s+1} − θ_s| ≤ max_turn
+  bool operator==(const StepBounds&) const = default;
+};
+
+/// Velocity command limits (robot frame). Commands beyond them are saturated and reported.
+struct VelocityLimits {
+  double vx = 0.22;   ///< m/s, |vx| ≤ vx (step bound: 0.15 m per 0.64 s step = 0.234 m/s)
+  double vy = 0.035;  ///< m/s, |vy| ≤ vy ((max_width − min_width) per stride = 0.035 m/s)
+  double wz = 0.3;    ///< rad/s, |wz| ≤ wz
+  bool operator==(const VelocityLimits&) const = default;
+};
+
+struct WalkingControllerSettings {
+  double sampling_time = 0.04;  ///< s, T: MPC sampling time and control period
+  double step_duration = 0.64;  ///< s, T_sp: a whole multiple of T
+  int steps_in_horizon = 4;     ///< m: footsteps in the horizon (current + m−1 future)
+  MpcWeights weights;
+  StepBounds step_bounds;
+  VelocityLimits velocity_limits;
+  double cop_margin = 0.005;           ///< m, ZMP reference kept this far inside the sole edges
+  double swing_apex = 0.028;           ///< m, apex height of the swing foot
+  double landing_freeze_time = 0.08;   ///< s, the landing pose is fixed this long before touch-down
+  double swing_max_speed = 1.5;        ///< m/s, landing pose reachable from the swing foot's
+                                       ///< position in the time left (re-planning bound)
+  double standing_cp_gain = 2.0;       ///< standing: p = ξ + k(ξ − ξ_d), dimensionless
+  qp::QpSettings qp;                   ///< both MPC QPs
+  bool operator==(const WalkingControllerSettings&) const = default;
+
+  int samples_per_step() const;   ///< T_sp / T
+  int horizon_samples() const;    ///< m · T_sp / T (the maximal horizon N)
+  /// Throws ConfigError naming the field (e.g. "controller.step_duration = 0.5: expected …").
+  void validate() const;
+};
+
+/// Throws ConfigError naming the field when QP settings are unusable: max_iterations >= 1,
+/// time_limit >= 0, feasibility_tolerance > 0, dependency_tolerance in (0, 1) (all finite). Messages have no prefix
+/// ("max_iterations = 0: expected ..."); WalkingControllerSettings::validate() adds "qp.".
+void validate_qp_settings(const qp::QpSettings& s);
+
+template <class V>
+void visit_fields(V& v, MpcWeights& s) {
+  v("cp_tracking", s.cp_tracking, "gamma, CP tracking (eq. 23)");
+  v("com_velocity", s.com_velocity, "beta, stride-averaged CoM velocity (eq. 7)");
+  v("zmp_variation", s.zmp_variation, "kappa, ZMP variation (eq. 23)");
+  v("yaw_rate", s.yaw_rate, "alpha_theta, yaw rate (eq. 7)");
+  v("yaw_rate_stride", s.yaw_rate_stride, "stride-averaged yaw rate");
+  v("yaw_jerk", s.yaw_jerk, "kappa_theta, yaw jerk (eq. 23)");
+  v("foot_yaw", s.foot_yaw, "gamma_theta, trunk yaw vs footstep yaws (eq. 23)");
+}
+
+template <class V>
+void visit_fields(V& v, StepBounds& s) {
+  v("max_forward", s.max_forward, "m, l_x (eq. 26)");
+  v("max_backward", s.max_backward, "m (eq. 26)");
+  v("min_width", s.min_width, "m, l_y,min (eq. 27)");
+  v("max_width", s.max_width, "m, l_y0 (eq. 27)");
+  v("max_turn", s.max_turn, "rad, l_theta (eq. 28)");
+}
+
+template <class V>
+void visit_fields(V& v, VelocityLimits& s) {
+  v("vx", s.vx, "m/s");
+  v("vy", s.vy, "m/s");
+  v("wz", s.wz, "rad/s");
+}
+
+template <class V>
+void visit_fields(V& v, WalkingControllerSettings& s) {
+  v("sampling_time", s.sampling_time, "s, T");
+  v("step_duration", s.step_duration, "s, T_sp, a multiple of T");
+  v("steps_in_horizon", s.steps_in_horizon, "footsteps in the horizon, m");
+  v("weights", s.weights, "cost weights");
+  v("step_bounds", s.step_bounds, "step bounds (eqs. 26-28)");
+  v("velocity_limits", s.velocity_limits, "command saturation");
+  v("cop_margin", s.cop_margin, "m, ZMP kept inside the sole edges by this margin");
+  v("swing_apex", s.swing_apex, "m, swing-foot apex height");
+  v("landing_freeze_time", s.landing_freeze_time, "s, landing pose frozen before touch-down");
+  v("swing_max_speed", s.swing_max_speed, "m/s, re-planning reach of the swing foot");
+  v("standing_cp_gain", s.standing_cp_gain, "standing balance CP gain");
+  v("qp", s.qp, "QP solver settings");
+}
+
+}  // namespace cpwalk
