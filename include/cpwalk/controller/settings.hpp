@@ -59,8 +59,9 @@ struct WalkingControllerSettings {
 };
 
 /// Throws ConfigError naming the field when QP settings are unusable: max_iterations >= 1,
-/// time_limit >= 0, feasibility_tolerance > 0, dependency_tolerance in (0, 1) (all finite). Messages have no prefix
-/// ("max_iterations = 0: expected ..."); WalkingControllerSettings::validate() adds "qp.".
+/// time_limit >= 0, feasibility_tolerance > 0, dependency_tolerance in (0, 1) (all finite).
+/// Messages have no prefix ("max_iterations = 0: expected ..."); WalkingControllerSettings::
+/// validate() adds "qp.". Implemented in src/controller/settings.cpp.
 void validate_qp_settings(const qp::QpSettings& s);
 
 template <class V>
