@@ -1,0 +1,65 @@
+cmake_minimum_required(VERSION 3.20)
+project(cpwalk VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(CPWALK_BUILD_TESTS "Build the tests" ON)
+option(CPWALK_BUILD_BENCH "Build the benchmarks" ON)
+option(CPWALK_BUILD_APPS "Build the cpwalk command-line tool" ON)
+option(CPWALK_NATIVE "Optimise for this machine (-march=native)" OFF)
+
+include(GNUInstallDirs)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+
+# ---- the library: one folder per stage under src/ and include/cpwalk/ ----
+file(GLOB_RECURSE CPWALK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(cpwalk ${CPWALK_SOURCES})
+add_library(cpwalk::cpwalk ALIAS cpwalk)
+target_include_directories(cpwalk PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(cpwalk PUBLIC Eigen3::Eigen PRIVATE yaml-cpp)
+target_compile_options(cpwalk PRIVATE -Wall -Wextra -Wpedantic)
+if(CPWALK_NATIVE)
+  target_compile_options(cpwalk PUBLIC -march=native)
+endif()
+set_target_properties(cpwalk PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_definitions(cpwalk PRIVATE
+  CPWALK_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/cpwalk"
+  CPWALK_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
+if(CPWALK_BUILD_APPS)
+  add_subdirectory(apps/cli)
+endif()
+if(CPWALK_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(CPWALK_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+# ---- install + exported package: find_package(cpwalk) → cpwalk::cpwalk ----
+include(CMakePackageConfigHelpers)
+install(TARGETS cpwalk EXPORT cpwalkTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/cpwalk DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY scenarios DESTINATION ${CMAKE_INSTALL_DATADIR}/cpwalk)
+install(FILES python/cpwalk/plot.py DESTINATION ${CMAKE_INSTALL_DATADIR}/cpwalk/python/cpwalk)
+install(EXPORT cpwalkTargets NAMESPACE cpwalk:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cpwalk)
+configure_package_config_file(cmake/cpwalkConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/cpwalkConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cpwalk)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/cpwalkConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/cpwalkConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/cpwalkConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cpwalk)

@@ -1,0 +1,292 @@
+// cpwalk — the command-line tool: run scenarios, benchmark the controller, plot runs.
+// Exit codes: 0 success (a fall is a result, not an error), 1 runtime failure, 2 bad input.
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "cpwalk/core/check.hpp"
+#include "cpwalk/io/run_output.hpp"
+#include "cpwalk/io/yaml_io.hpp"
+#include "cpwalk/qp/qp_io.hpp"
+#include "cpwalk/sim/lipm_simulator.hpp"
+#include "cpwalk/sim/scenario_runner.hpp"
+
+#ifndef CPWALK_SOURCE_DIR
+#define CPWALK_SOURCE_DIR ""
+#endif
+#ifndef CPWALK_DATA_DIR
+#define CPWALK_DATA_DIR ""
+#endif
+
+namespace fs = std::filesystem;
+using namespace cpwalk;
+
+namespace {
+
+std::string plot_script() {
+  for (const std::string base : {std::string(CPWALK_SOURCE_DIR), std::string(CPWALK_DATA_DIR)}) {
+    if (base.empty()) continue;
+    const fs::path p = fs::path(base) / "python" / "cpwalk" / "plot.py";
+    if (fs::exists(p)) return p.string();
+  }
+  return {};
+}
+
+int run_plot(const std::string& dir, const std::string& format, bool quiet) {
+  const std::string script = plot_script();
+  if (script.empty()) {
+    std::cerr << "cpwalk: plot script not found (looked in " << CPWALK_SOURCE_DIR << " and "
+              << CPWALK_DATA_DIR << ")\n";
+    return 1;
+  }
+  std::string cmd = "/usr/bin/python3 '" + script + "' '" + dir + "' --format " + format;
+  if (quiet) cmd += " > /dev/null";
+  const int rc = std::system(cmd.c_str());
+  if (rc != 0) {
+    std::cerr << "cpwalk: plotting failed (" << cmd << ")\n";
+    return WIFEXITED(rc) ? WEXITSTATUS(rc) : 1;
+  }
+  return 0;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+double pct(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * (v.size() - 1) + 0.5))];
+}
+
+struct Stats {
+  double median, p99, max;
+};
+Stats stats(const std::vector<double>& v) {
+  return {median(v), pct(v, 0.99), v.empty() ? 0 : *std::max_element(v.begin(), v.end())};
+}
+
+// The Table I closed loop; for each cycle, also solves the cycle's two QPs with the reference
+// path (the same solver, cold, on the plain dense problem: it factors H itself, no warm start).
+struct BenchResult {
+  std::vector<double> cycle, reference, qp_structured, qp_reference;
+  bool fallen = false;
+};
+
+BenchResult bench_loop(const Scenario& sc, bool with_reference) {
+  BenchResult br;
+  WalkingController ctrl(sc.controller, sc.robot);
+  LipmSimulator sim(sc.robot, sc.lipm);
+  qp::QpSettings cold = sc.controller.qp;
+  cold.warm_start = false;
+  qp::DenseQpSolver ref_t(ctrl.translation_mpc().last_qp_result().x.size() > 0
+                              ? static_cast<int>(ctrl.translation_mpc().last_qp_result().x.size())
+                              : 2 * sc.controller.horizon_samples() + 2 * sc.controller.steps_in_horizon,
+                          ctrl.translation_mpc().max_rows(), cold);
+  qp::DenseQpSolver ref_o(sc.controller.horizon_samples() + sc.controller.steps_in_horizon - 1,
+                          std::max(1, sc.controller.steps_in_horizon - 2), cold);
+  const double T = sc.controller.sampling_time;
+  const long cycles = static_cast<long>(sc.duration / T);
+  using Clock = std::chrono::steady_clock;
+  for (long k = 0; k < cycles; ++k) {
+    ControllerInput in = sim.measure();
+    in.time = k * T;
+    const CommandSegment c = sc.command_at(in.time);
+    in.command = VelocityCommand{c.vx, c.vy, c.wz};
+    const ControllerOutput& out = ctrl.step(in);
+    br.cycle.push_back(out.total_us);
+    if (with_reference && ctrl.solved_qps_last_cycle()) {
+      const double structured_qp = 1e6 * (ctrl.translation_mpc().last_qp_result().solve_time +
+                                          ctrl.orientation_mpc().last_qp_result().solve_time);
+      const auto t0 = Clock::now();
+      ref_o.solve(ctrl.orientation_mpc().last_problem());
+      ref_t.solve(ctrl.translation_mpc().last_problem());
+      const double ref_qp = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+      br.qp_structured.push_back(structured_qp);
+      br.qp_reference.push_back(ref_qp);
+      br.reference.push_back(out.total_us - structured_qp + ref_qp);
+    }
+    sim.advance(out, T);
+    if (sim.state().fallen) {
+      br.fallen = true;
+      break;
+    }
+  }
+  return br;
+}
+
+std::string json_stats(const Stats& s) {
+  char b[160];
+  std::snprintf(b, sizeof b, "{\"median\": %.3f, \"p99\": %.3f, \"max\": %.3f}", s.median, s.p99,
+                s.max);
+  return b;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"cpwalk: capture-point MPC walking controller (run, bench, plot)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "cpwalk 0.1.0");
+
+  // --- run ---
+  auto* run = app.add_subcommand("run", "Run a scenario file in closed loop");
+  std::string scenario_path, out_dir, sim_name = "lipm", dump_dir, format = "png";
+  bool no_plot = false, quiet = false;
+  run->add_option("scenario", scenario_path, "Scenario YAML file (see docs/scenarios.md)")
+      ->required();
+  run->add_option("--out", out_dir, "Output directory (default: out/<scenario name>)");
+  run->add_option("--sim", sim_name, "Simulator: lipm");
+  run->add_option("--dump-qp", dump_dir, "Write every QP solved to this directory (docs/qp.md)");
+  run->add_flag("--no-plot", no_plot, "Do not draw the figures");
+  run->add_option("--format", format, "Figure format: png, svg or pdf")
+      ->check(CLI::IsMember({"png", "svg", "pdf"}));
+  run->add_flag("-q,--quiet", quiet, "Print only the output directory");
+
+  // --- bench ---
+  auto* bench = app.add_subcommand("bench", "Time the controller cycle on the Table I loop");
+  bool bench_json = false, bench_sweep = false;
+  std::string bench_scenario;
+  bench->add_flag("--json", bench_json, "Print a JSON object");
+  bench->add_flag("--horizons", bench_sweep, "Also time horizons of 2 to 8 steps");
+  bench->add_option("--scenario", bench_scenario, "Scenario to loop (default: the paper's Table I)");
+
+  // --- plot ---
+  auto* plot = app.add_subcommand("plot", "Draw the standard figures of a run directory");
+  std::string plot_dir;
+  plot->add_option("dir", plot_dir, "Run directory (log.csv, summary.json)")->required();
+  plot->add_option("--format", format, "png, svg or pdf")->check(CLI::IsMember({"png", "svg", "pdf"}));
+
+  // --- check ---
+  auto* check = app.add_subcommand("check", "Validate a scenario file and print it with defaults");
+  std::string check_path;
+  check->add_option("scenario", check_path, "Scenario YAML file")->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+
+  try {
+    if (*run) {
+      Scenario sc = load_scenario_file(scenario_path);
+      if (out_dir.empty()) out_dir = "out/" + sc.name;
+      RunOptions opt;
+      opt.sim = sim_name;
+      if (!dump_dir.empty()) {
+        fs::create_directories(dump_dir);
+        opt.after_cycle = [&](long cycle, double, const WalkingController& c) {
+          if (!c.solved_qps_last_cycle()) return;
+          char name[64];
+          std::snprintf(name, sizeof name, "/cycle_%06ld_orientation.qp", cycle);
+          std::ofstream fo(dump_dir + name);
+          qp::write_problem(fo, c.orientation_mpc().last_problem(),
+                            c.orientation_mpc().last_qp_result());
+          std::snprintf(name, sizeof name, "/cycle_%06ld_translation.qp", cycle);
+          std::ofstream ft(dump_dir + name);
+          qp::write_problem(ft, c.translation_mpc().last_problem(),
+                            c.translation_mpc().last_qp_result());
+        };
+      }
+      const RunLog log = run_scenario(sc, opt);
+      write_run(log, out_dir);
+      if (!quiet) {
+        std::printf("scenario %s (%s): %.2f s simulated, %s, %d steps\n", log.scenario.c_str(),
+                    log.sim.c_str(), log.duration_s, log.fallen ? "FELL" : "no fall", log.steps);
+        std::printf("cycle: median %.1f us, p99 %.1f us, max %.1f us; real-time factor %.0fx\n",
+                    log.cycle_us_median, log.cycle_us_p99, log.cycle_us_max,
+                    log.real_time_factor);
+        if (log.fallback_cycles || log.invalid_cycles)
+          std::printf("fallback cycles: %d, invalid-input cycles: %d\n", log.fallback_cycles,
+                      log.invalid_cycles);
+        std::printf("outputs: %s/log.csv, %s/summary.json\n", out_dir.c_str(), out_dir.c_str());
+      } else {
+        std::printf("%s\n", out_dir.c_str());
+      }
+      if (!no_plot) {
+        const int rc = run_plot(out_dir, format, quiet);
+        if (rc != 0) return 1;
+      }
+      return 0;
+    }
+    if (*plot) return run_plot(plot_dir, format, false) == 0 ? 0 : 2;
+    if (*check) {
+      const Scenario sc = load_scenario_file(check_path);
+      std::cout << to_yaml(sc);
+      return 0;
+    }
+    if (*bench) {
+      Scenario sc;
+      if (!bench_scenario.empty()) {
+        sc = load_scenario_file(bench_scenario);
+      } else {
+        sc = parse_scenario(
+            "name: table1\nduration: 20\ncommands:\n"
+            "  - {t: 0, vx: 0.06, vy: 0.03, wz: 0}\n  - {t: 6, vx: 0, vy: 0, wz: -0.1}\n"
+            "  - {t: 14, vx: 0.05, vy: 0, wz: -0.05}\n",
+            "table1 (built in)");
+      }
+      const BenchResult br = bench_loop(sc, true);
+      const Stats c = stats(br.cycle), r = stats(br.reference);
+      const Stats qs = stats(br.qp_structured), qr = stats(br.qp_reference);
+      const double ratio = c.median > 0 ? r.median / c.median : 0;
+      std::vector<std::pair<int, Stats>> sweep;
+      if (bench_sweep) {
+        for (int m = 2; m <= 8; ++m) {
+          Scenario s2 = sc;
+          s2.controller.steps_in_horizon = m;
+          sweep.emplace_back(m, stats(bench_loop(s2, false).cycle));
+        }
+      }
+      if (bench_json) {
+        std::printf("{\"scenario\": \"%s\", \"cycles\": %zu, \"fallen\": %s,\n", sc.name.c_str(),
+                    br.cycle.size(), br.fallen ? "true" : "false");
+        std::printf(" \"cycle_us\": %s,\n \"reference_cycle_us\": %s,\n \"ratio\": %.3f,\n",
+                    json_stats(c).c_str(), json_stats(r).c_str(), ratio);
+        std::printf(" \"qp_us\": %s,\n \"reference_qp_us\": %s", json_stats(qs).c_str(),
+                    json_stats(qr).c_str());
+        if (!sweep.empty()) {
+          std::printf(",\n \"horizons\": [");
+          for (std::size_t i = 0; i < sweep.size(); ++i)
+            std::printf("%s{\"steps\": %d, \"cycle_us\": %s}", i ? ", " : "", sweep[i].first,
+                        json_stats(sweep[i].second).c_str());
+          std::printf("]");
+        }
+        std::printf("\n}\n");
+      } else {
+        std::printf("Table I closed loop, %zu cycles (%s)\n", br.cycle.size(),
+                    br.fallen ? "FELL" : "no fall");
+        std::printf("%-34s %10s %10s %10s\n", "", "median us", "p99 us", "max us");
+        std::printf("%-34s %10.1f %10.1f %10.1f\n", "controller cycle (both QPs)", c.median, c.p99,
+                    c.max);
+        std::printf("%-34s %10.1f %10.1f %10.1f\n", "  of which QP solves", qs.median, qs.p99, qs.max);
+        std::printf("%-34s %10.1f %10.1f %10.1f\n", "reference cycle (cold, plain dense)",
+                    r.median, r.p99, r.max);
+        std::printf("%-34s %10.1f %10.1f %10.1f\n", "  of which QP solves", qr.median, qr.p99, qr.max);
+        std::printf("ratio reference/controller (median): %.2f\n", ratio);
+        for (const auto& [m, s] : sweep)
+          std::printf("horizon %d steps (%3d samples): median %8.1f  p99 %8.1f  max %8.1f us\n", m,
+                      m * sc.controller.samples_per_step(), s.median, s.p99, s.max);
+      }
+      return 0;
+    }
+  } catch (const ConfigError& e) {
+    std::cerr << "cpwalk: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "cpwalk: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

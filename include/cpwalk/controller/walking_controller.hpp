@@ -1,0 +1,134 @@
+#pragma once
+// The walking controller: one call per control cycle (Fig. 2 of the paper without the
+// compensator). Given the estimated state and a velocity command it solves the orientation QP,
+// substitutes its footstep yaws into the translation QP, and returns the CoM/CP/ZMP references,
+// the support foot, the re-planned landing pose and the swing-foot trajectory.
+//
+// Gait: the robot starts standing on both feet (a CP balance law keeps the ZMP in the hull of the
+// soles). When stepping is requested, one double-support step (T_sp, CoP free in the hull of
+// both soles) shifts the weight, then single-support steps of T_sp alternate. Support switches
+// at step boundaries (fixed step timing, as in the paper).
+//
+// Errors: the constructor throws ConfigError on bad settings; step() never throws and never
+// returns NaN: bad input or a failed QP gives a status and the last safe plan.
+
+#include <array>
+
+#include "cpwalk/controller/settings.hpp"
+#include "cpwalk/gait/swing_foot.hpp"
+#include "cpwalk/model/robot_description.hpp"
+#include "cpwalk/model/support_polygon.hpp"
+#include "cpwalk/mpc/orientation_mpc.hpp"
+#include "cpwalk/mpc/translation_mpc.hpp"
+
+namespace cpwalk {
+
+/// Velocity command in the robot (CoM) frame.
+struct VelocityCommand {
+  double vx = 0.0;  ///< m/s, forward
+  double vy = 0.0;  ///< m/s, left
+  double wz = 0.0;  ///< rad/s, yaw rate
+  bool operator==(const VelocityCommand&) const = default;
+};
+
+/// The estimated state and the command for one cycle (world frame).
+struct ControllerInput {
+  double time = 0.0;            ///< s
+  Vec3 com{0, 0, 0};            ///< m (z is informative; the LIPM uses z_c)
+  Vec2 com_velocity{0, 0};      ///< m/s
+  double yaw = 0.0;             ///< rad, trunk (CoM frame) yaw
+  double yaw_rate = 0.0;        ///< rad/s
+  Pose2 left_foot, right_foot;  ///< sole-centre poses on the ground (or as last placed)
+  VelocityCommand command;      ///< robot frame
+  bool walk = true;             ///< request stepping (latched: once stepping, the robot steps)
+};
+
+enum class CycleStatus : int {
+  kOk = 0,
+  kFallbackPreviousPlan = 1,  ///< a QP failed: the previous plan, shifted by one cycle
+  kFallbackCapture = 2,       ///< no usable plan: ZMP at the point of the support closest to ξ
+  kInvalidInput = 3,          ///< NaN/inf or inconsistent input: last safe plan kept
+};
+
+enum class GaitMode : int { kStanding = 0, kStepping = 1 };
+
+struct ControllerOutput {
+  CycleStatus status = CycleStatus::kOk;
+  GaitMode mode = GaitMode::kStanding;
+  bool command_saturated = false;
+  VelocityCommand command;  ///< the command after saturation
+  Support support = Support::kDouble;
+  long step_index = 0;        ///< steps started since the controller was created
+  double phase = 0.0;         ///< elapsed fraction of the current step, [0, 1)
+  bool touchdown_at_cycle_end = false;  ///< the swing foot lands at the end of this cycle
+  // References: ZMP over [t, t+T]; CoM, CP and yaw at t+T.
+  Vec2 zmp_ref{0, 0};
+  Vec3 com_ref{0, 0, 0};
+  Vec2 com_velocity_ref{0, 0};
+  Vec2 cp_ref{0, 0};
+  double yaw_ref = 0.0, yaw_rate_ref = 0.0;
+  Pose2 stance_foot;  ///< current footstep (in double support: the mid pose)
+  Pose2 landing;      ///< planned landing pose of the swing foot (next footstep)
+  SwingFootState swing;              ///< at time t (in double support: the next lifting foot)
+  SwingFootTrajectory swing_trajectory;  ///< evaluate at any t in [t, t+T] for the IK
+  qp::QpStatus orientation_status = qp::QpStatus::kOptimal;
+  qp::QpStatus translation_status = qp::QpStatus::kOptimal;
+  int orientation_iterations = 0, translation_iterations = 0, active_constraints = 0;
+  double orientation_us = 0.0, translation_us = 0.0, total_us = 0.0;  ///< wall time, µs
+};
+
+class WalkingController {
+ public:
+  /// Validates settings and robot (throws ConfigError naming the field), allocates everything.
+  WalkingController(const WalkingControllerSettings& settings, const RobotDescription& robot);
+
+  /// One control cycle. Allocates nothing, never throws.
+  const ControllerOutput& step(const ControllerInput& in);
+
+  const ControllerOutput& output() const { return out_; }
+  const WalkingControllerSettings& settings() const { return s_; }
+  const RobotDescription& robot() const { return robot_; }
+  const OrientationMpc& orientation_mpc() const { return orientation_; }
+  const TranslationMpc& translation_mpc() const { return translation_; }
+  /// True when the last cycle solved both QPs (so their last_problem() is this cycle's).
+  bool solved_qps_last_cycle() const { return solved_last_; }
+
+ private:
+  bool input_valid(const ControllerInput& in) const;
+  VelocityCommand saturate(const VelocityCommand& c, bool& saturated) const;
+  void standing_cycle(const ControllerInput& in);
+  void stepping_cycle(const ControllerInput& in);
+  void fallback(const ControllerInput& in, CycleStatus why);
+  Polygon2 support_polygon(const ControllerInput& in) const;
+
+  WalkingControllerSettings s_;
+  RobotDescription robot_;
+  int ns_, m_;
+  double omega_;
+  LipmDiscrete lipm_;
+  OrientationMpc orientation_;
+  TranslationMpc translation_;
+  SupportRegion sole_region_;
+  ControllerOutput out_;
+  // gait state
+  GaitMode mode_ = GaitMode::kStanding;
+  Support step0_ = Support::kDouble;  // support of the current step
+  Support first_stance_ = Support::kLeft;
+  int j_ = 0;
+  long cycle_ = 0, step_id_ = 0;
+  bool have_landing_ = false;
+  Pose2 landing_;
+  SwingFootTrajectory swing_;
+  Vec2 last_zmp_{0, 0};
+  bool have_last_zmp_ = false;
+  double yaw_acc_ = 0.0;
+  bool solved_last_ = false;
+  // last safe plan (for fallback)
+  VecX plan_zmp_x_, plan_zmp_y_, plan_com_x_, plan_com_y_, plan_cp_x_, plan_cp_y_;
+  int plan_len_ = 0, plan_age_ = 0;
+  static constexpr int kMaxPlanAge = 5;
+};
+
+std::string_view to_string(CycleStatus s);
+
+}  // namespace cpwalk

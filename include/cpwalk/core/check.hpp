@@ -1,0 +1,62 @@
+#pragma once
+// Validation helpers used at construction / configuration time only. Each throws
+// std::invalid_argument with a message that names the field, the bad value and what was expected.
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+#include "cpwalk/core/types.hpp"
+
+namespace cpwalk {
+
+/// Error raised for a bad setting or input at configuration time.
+class ConfigError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+namespace detail {
+inline std::string describe(double v) {
+  std::ostringstream os;
+  os.precision(17);
+  os << v;
+  return os.str();
+}
+}  // namespace detail
+
+[[noreturn]] inline void fail_field(std::string_view field, std::string_view value,
+                                    std::string_view expected) {
+  std::string msg;
+  msg.append(field).append(" = ").append(value).append(": expected ").append(expected);
+  throw ConfigError(msg);
+}
+
+inline void require_finite(std::string_view field, double v) {
+  if (!std::isfinite(v)) fail_field(field, detail::describe(v), "a finite number");
+}
+
+inline void require_positive(std::string_view field, double v) {
+  if (!std::isfinite(v) || !(v > 0.0)) fail_field(field, detail::describe(v), "a finite number > 0");
+}
+
+inline void require_nonnegative(std::string_view field, double v) {
+  if (!std::isfinite(v) || !(v >= 0.0))
+    fail_field(field, detail::describe(v), "a finite number >= 0");
+}
+
+inline void require_range(std::string_view field, double v, double lo, double hi) {
+  if (!std::isfinite(v) || v < lo || v > hi)
+    fail_field(field, detail::describe(v),
+               "a number in [" + detail::describe(lo) + ", " + detail::describe(hi) + "]");
+}
+
+inline void require_int_range(std::string_view field, int v, int lo, int hi) {
+  if (v < lo || v > hi)
+    fail_field(field, std::to_string(v),
+               "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+}
+
+}  // namespace cpwalk

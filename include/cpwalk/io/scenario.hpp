@@ -1,0 +1,98 @@
+#pragma once
+// A scenario: what to run (duration, velocity commands, pushes, forces) and overrides of the
+// controller, robot and simulator settings. Loaded from YAML (docs/scenarios.md).
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "cpwalk/controller/settings.hpp"
+#include "cpwalk/model/robot_description.hpp"
+#include "cpwalk/sim/lipm_simulator_settings.hpp"
+
+namespace cpwalk {
+
+/// Piecewise-constant velocity command from time t on (robot frame).
+struct CommandSegment {
+  double t = 0.0;   ///< s
+  double vx = 0.0;  ///< m/s
+  double vy = 0.0;  ///< m/s
+  double wz = 0.0;  ///< rad/s
+  bool operator==(const CommandSegment&) const = default;
+};
+
+/// A push: impulse (N·s, world frame) spread over `duration` (0 = instantaneous velocity jump).
+struct Push {
+  double t = 0.0;                        ///< s
+  std::array<double, 3> impulse{0, 0, 0};  ///< N·s, world frame
+  double duration = 0.0;                 ///< s
+  bool operator==(const Push&) const = default;
+};
+
+/// A sustained external force and torque (world frame) applied from t for `duration`.
+struct ExternalForce {
+  double t = 0.0;                        ///< s
+  double duration = 0.0;                 ///< s
+  std::string target = "com";            ///< "com", "hands", or a body name (full robot)
+  std::array<double, 3> force{0, 0, 0};   ///< N, world frame
+  std::array<double, 3> torque{0, 0, 0};  ///< N·m, world frame
+  bool operator==(const ExternalForce&) const = default;
+};
+
+struct Scenario {
+  std::string name = "scenario";
+  double duration = 10.0;      ///< s
+  double start_stepping = 0.0; ///< s: the robot stands on both feet until then, then steps
+  std::vector<CommandSegment> commands;  ///< sorted by t; before the first: zero
+  std::vector<Push> pushes;
+  std::vector<ExternalForce> forces;
+  WalkingControllerSettings controller;
+  RobotDescription robot;
+  LipmSimSettings lipm;
+  bool operator==(const Scenario&) const = default;
+
+  /// Command in force at time t (zero before the first segment).
+  CommandSegment command_at(double t) const;
+  /// Throws ConfigError naming the field: non-positive duration, unsorted commands, NaN values,
+  /// negative push durations, unknown force target kinds, and the nested settings' validate().
+  void validate() const;
+};
+
+template <class V>
+void visit_fields(V& v, CommandSegment& s) {
+  v("t", s.t, "s");
+  v("vx", s.vx, "m/s, robot frame");
+  v("vy", s.vy, "m/s, robot frame");
+  v("wz", s.wz, "rad/s");
+}
+
+template <class V>
+void visit_fields(V& v, Push& s) {
+  v("t", s.t, "s");
+  v("impulse", s.impulse, "N*s, world frame");
+  v("duration", s.duration, "s, 0 = instantaneous");
+}
+
+template <class V>
+void visit_fields(V& v, ExternalForce& s) {
+  v("t", s.t, "s");
+  v("duration", s.duration, "s");
+  v("target", s.target, "com | hands | body name");
+  v("force", s.force, "N, world frame");
+  v("torque", s.torque, "N*m, world frame");
+}
+
+template <class V>
+void visit_fields(V& v, Scenario& s) {
+  v("name", s.name, "scenario name");
+  v("duration", s.duration, "s");
+  v("start_stepping", s.start_stepping, "s, stepping starts at this time");
+  v("commands", s.commands, "piecewise-constant velocity commands");
+  v("pushes", s.pushes, "impulsive pushes");
+  v("forces", s.forces, "sustained external forces");
+  v("controller", s.controller, "controller settings overrides");
+  v("robot", s.robot, "robot description overrides");
+  v("lipm", s.lipm, "ideal-robot simulator overrides");
+}
+
+}  // namespace cpwalk

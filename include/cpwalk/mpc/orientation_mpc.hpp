@@ -1,0 +1,72 @@
+#pragma once
+// The orientation QP, solved first each cycle (paper §II-C, §II-E.1, eqs. (5)–(7), (15), (23), (28)).
+//
+//   min  α_θ/2 ‖θ̇ − θ̇_ref‖² + β_θ/2 ‖Ē θ − θ̇_ref‖² + κ_θ/2 ‖u‖² + γ_θ/2 ‖θ − θ*‖²
+//   over u = [yaw jerk (N); θ_f,1 … θ_f,m−1]
+//   with θ = S_θ θ_k + U_θ u (6),  θ* = H^c θ_f,0 + H^f θ_f,1:m−1 (15),
+//        |θ_f,s − θ_f,s−1| ≤ l_θ (28)
+//
+// Ē is the stride average of eq. (4) applied to the yaw (the "stride-averaged yaw rate" term of
+// notes §1.1). Yaws are expressed relative to the current footstep yaw θ_f,0. The Hessian
+// depends only on the phase j, so its inverse Cholesky factor is built for every j at
+// construction; a cycle builds only the gradient.
+
+#include <array>
+#include <vector>
+
+#include "cpwalk/controller/settings.hpp"
+#include "cpwalk/prediction/yaw_prediction.hpp"
+#include "cpwalk/qp/dense_qp.hpp"
+#include "cpwalk/reference/horizon.hpp"
+
+namespace cpwalk {
+
+inline constexpr int kMaxSteps = 10;
+
+struct OrientationMpcInput {
+  HorizonLayout layout;
+  double yaw = 0.0;        ///< rad, trunk (CoM frame) yaw θ_k
+  double yaw_rate = 0.0;   ///< rad/s
+  double yaw_acc = 0.0;    ///< rad/s²
+  double foot_yaw0 = 0.0;  ///< rad, yaw θ_f,0 of the current footstep (world)
+  double yaw_rate_ref = 0.0;  ///< rad/s, command
+  bool step1_fixed = false;   ///< the yaw of footstep 1 is known (placed, or frozen)
+  double step1_yaw = 0.0;     ///< rad (world), used when step1_fixed
+};
+
+struct OrientationMpcResult {
+  qp::QpStatus status = qp::QpStatus::kInvalidInput;
+  int iterations = 0;
+  double solve_time = 0.0;  ///< s
+  int samples = 0;          ///< N
+  std::array<double, kMaxSteps> foot_yaws{};  ///< rad, world: [0] = θ_f,0, then the plan
+  VecX trunk_yaw;       ///< rad, samples 0..N (0 = current)
+  VecX trunk_yaw_rate;  ///< rad/s, samples 0..N
+  double yaw_acc_next = 0.0;  ///< rad/s², θ̈ at sample 1
+};
+
+class OrientationMpc {
+ public:
+  explicit OrientationMpc(const WalkingControllerSettings& settings);
+  /// One solve. Allocates nothing. On a non-optimal status the plan fields keep their previous
+  /// values; the caller decides the fallback (see WalkingController).
+  const OrientationMpcResult& solve(const OrientationMpcInput& in);
+  const OrientationMpcResult& result() const { return result_; }
+  /// The last QP (for --dump-qp and tests).
+  qp::QpProblem last_problem() const;
+  const qp::QpResult& last_qp_result() const { return solver_.result(); }
+
+ private:
+  WalkingControllerSettings s_;
+  int ns_, m_, nmax_;
+  YawPrediction pred_;
+  MatX EU_max_;                     // stride-average of U_θ, (N_max−2n+1)×N_max
+  std::vector<MatX> H_, Linv_;      // per phase j
+  qp::DenseQpSolver solver_;
+  VecX g_, lb_, ub_, lbA_, ubA_, s_th_, s_dth_, tmp_;
+  MatX A_;
+  int n_ = 0, rows_ = 0, j_ = 0;
+  OrientationMpcResult result_;
+};
+
+}  // namespace cpwalk

@@ -1,0 +1,110 @@
+#pragma once
+// The translation QP (paper §II-B, D, E.2, F; eqs. (2)–(4), (7)–(14), (16)–(27), (29)), solved
+// after the orientation QP with its footstep yaws substituted.
+//
+//   min  Σ_h β/2 ‖E c_h − ċ_h^ref‖² + κ/2 ‖Δp_h‖² + γ/2 ‖ξ_h − ξ*_h‖²                  (24)
+//   over z = [ξ_x (N); ξ_y (N); Δf_1 … Δf_{m−1} (2(m−1)); ξ_N^rel (2)]
+//   s.t. step bounds on Δf (26)(27) — simple bounds, the lateral sign fixed by the swinging foot
+//        CoP in the rotated support polygon of the stance footstep at every sample (29)
+//
+// The predicted CP ξ replaces the ZMP p as decision variable (cp_prediction.hpp): p = P_ξ ξ + …
+// is an invertible change of variables, so the optimum is that of the paper's QP in p, but the
+// Hessian is well conditioned. Its ξ–ξ block (γI + κ(DP_ξ)ᵀDP_ξ + β(EG_c)ᵀEG_c) depends only on
+// the phase j and is the same for x and y; it is factored for every j at construction. A cycle
+// only builds the coupling to the 2m footstep/ξ_N variables (phase and yaw dependent), forms the
+// inverse Cholesky factor by a Schur complement, and hands it to the QP solver.
+//
+// Positions are relative to the current footstep f_0 inside the QP (translation invariance).
+
+#include <array>
+#include <vector>
+
+#include "cpwalk/controller/settings.hpp"
+#include "cpwalk/model/robot_description.hpp"
+#include "cpwalk/model/support_polygon.hpp"
+#include "cpwalk/mpc/orientation_mpc.hpp"
+#include "cpwalk/prediction/cp_prediction.hpp"
+#include "cpwalk/qp/dense_qp.hpp"
+#include "cpwalk/reference/horizon.hpp"
+
+namespace cpwalk {
+
+struct TranslationMpcInput {
+  HorizonLayout layout;
+  long cycle = 0;        ///< absolute control-cycle counter (for warm-start bookkeeping)
+  long step_id = 0;      ///< absolute index of footstep 0
+  Vec2 com{0, 0};        ///< m, c_k (world)
+  Vec2 cp{0, 0};         ///< m, ξ_k (world)
+  Vec2 previous_zmp{0, 0};  ///< m, p_{k−1} (world)
+  Vec2 f0{0, 0};         ///< m, current footstep (stance sole centre, or the double-support point)
+  std::array<double, kMaxSteps> yaws{};      ///< rad, θ_0 … θ_{m−1} (from the orientation QP)
+  std::array<Support, kMaxSteps> feet{};     ///< foot of each step; kDouble only for step 0
+  SupportRegion region0;  ///< support region of step 0, world-oriented, relative to f0
+  const double* trunk_yaw = nullptr;  ///< rad, predicted trunk yaw at samples 0..N
+  Vec2 velocity_ref{0, 0};  ///< m/s, command in the robot frame (vx, vy)
+  bool step1_fixed = false;   ///< Δf_1 known (the foot is placed, or the landing is frozen)
+  Vec2 step1_value{0, 0};     ///< m, Δf_1 in the frame of step 0 when fixed
+  Vec2 step1_lo{-kInf, -kInf};  ///< m, extra box on Δf_1 (swing-foot reach), frame of step 0
+  Vec2 step1_hi{kInf, kInf};
+};
+
+struct TranslationMpcResult {
+  qp::QpStatus status = qp::QpStatus::kInvalidInput;
+  int iterations = 0;
+  double solve_time = 0.0;  ///< s, QP only
+  double build_time = 0.0;  ///< s, assembling the QP
+  int samples = 0;          ///< N
+  int active = 0;           ///< active constraints at the optimum
+  // Plan (world frame), first `samples` entries valid: p_k..p_{k+N−1}; ξ, c, ξ* at k+1..k+N.
+  VecX zmp_x, zmp_y, cp_x, cp_y, com_x, com_y, cp_ref_x, cp_ref_y;
+  std::array<Vec2, kMaxSteps> footsteps{};  ///< f_0 … f_{m−1}
+  Vec2 cp_end{0, 0};                        ///< ξ_N (world)
+};
+
+class TranslationMpc {
+ public:
+  TranslationMpc(const WalkingControllerSettings& settings, const RobotDescription& robot);
+  /// One solve. Allocates nothing.
+  const TranslationMpcResult& solve(const TranslationMpcInput& in);
+  const TranslationMpcResult& result() const { return result_; }
+  /// The last QP as the solver saw it (for --dump-qp and tests).
+  qp::QpProblem last_problem() const;
+  const qp::QpResult& last_qp_result() const { return solver_.result(); }
+  /// The region of a single-support footstep in the sole frame (with the CoP margin).
+  const SupportRegion& sole_region() const { return sole_region_; }
+  int max_rows() const { return rows_max_; }
+
+ private:
+  void build(const TranslationMpcInput& in);
+  void warm_start_guess(const TranslationMpcInput& in);
+  void remember_active_set(const TranslationMpcInput& in);
+
+  WalkingControllerSettings s_;
+  RobotDescription robot_;
+  int ns_, m_, nmax_, nw_, rows_max_;
+  CpPrediction pred_;
+  SupportRegion sole_region_;
+  MatX DP_max_, EG_max_;           // D P_ξ and E G_c for N_max
+  std::vector<MatX> H0_, L0inv_;   // per phase j
+  qp::DenseQpSolver solver_;
+  // workspace
+  MatX Xi_f_, Fx_, Fy_, Gx_, Gy_, Yx_, Yy_, S_, L22_, L22inv_, K_, H_, Linv_, A_;
+  VecX Xi_N_, g_, lb_, ub_, lbA_, ubA_, cc_x_, cc_y_, tmp_, brow_;
+  std::vector<int> row_interval_, row_slab_;
+  std::array<std::pair<int, int>, kMaxSteps> boundary_{};  // (interval, step) of SS→SS switches
+  int nboundary_ = 0;
+  int N_ = 0, n_ = 0, rows_ = 0;
+  // warm start memory: rows by (absolute interval, slab), bounds by (absolute step, component)
+  struct Remembered {
+    bool row;
+    long key;  // absolute interval (row) or absolute step (bound)
+    int sub;   // slab (row) or component 0/1 (bound)
+    bool upper;
+  };
+  std::vector<Remembered> remembered_;
+  int remembered_count_ = 0;
+  std::vector<qp::ActiveConstraint> guess_;
+  TranslationMpcResult result_;
+};
+
+}  // namespace cpwalk

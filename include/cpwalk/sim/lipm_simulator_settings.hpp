@@ -1,0 +1,38 @@
+#pragma once
+// Settings of the ideal robot: a linear inverted pendulum integrated exactly (eq. 1) with the
+// controller's ZMP clamped to the real support polygon.
+
+#include <cstdint>
+
+namespace cpwalk {
+
+struct LipmSimSettings {
+  double time_step = 0.001;      ///< s, integration step (pushes and forces are resolved at it)
+  double mass_scale = 1.0;       ///< actual mass / the controller's mass (model mismatch)
+  double com_height_scale = 1.0; ///< actual CoM height / the controller's z_c (model mismatch)
+  double noise_com_position = 0.0;  ///< m, std-dev of Gaussian noise on the measured CoM
+  double noise_com_velocity = 0.0;  ///< m/s, std-dev on the measured CoM velocity
+  double noise_zmp = 0.0;           ///< m, std-dev on the measured ZMP
+  int delay_cycles = 0;             ///< control cycles of measurement delay
+  std::uint64_t seed = 1;           ///< noise seed (runs are deterministic)
+  /// A fall is declared when the CoM is this far (horizontally) from the support polygon: the
+  /// LIPM no longer describes a robot whose leg cannot reach under its CoM (≈ z_c·tan 25°).
+  double fall_com_distance = 0.25;  ///< m
+  bool operator==(const LipmSimSettings&) const = default;
+  void validate() const;
+};
+
+template <class V>
+void visit_fields(V& v, LipmSimSettings& s) {
+  v("time_step", s.time_step, "s, integration step");
+  v("mass_scale", s.mass_scale, "actual/model mass");
+  v("com_height_scale", s.com_height_scale, "actual/model CoM height");
+  v("noise_com_position", s.noise_com_position, "m, measurement noise std-dev");
+  v("noise_com_velocity", s.noise_com_velocity, "m/s, measurement noise std-dev");
+  v("noise_zmp", s.noise_zmp, "m, measurement noise std-dev");
+  v("delay_cycles", s.delay_cycles, "control cycles of measurement delay");
+  v("seed", s.seed, "noise seed");
+  v("fall_com_distance", s.fall_com_distance, "m, CoM distance from support that is a fall");
+}
+
+}  // namespace cpwalk

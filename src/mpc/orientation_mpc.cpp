@@ -1,0 +1,151 @@
+#include "cpwalk/mpc/orientation_mpc.hpp"
+
+#include <chrono>
+
+#include "cpwalk/core/check.hpp"
+
+namespace cpwalk {
+
+namespace {
+int rows_for(int m) { return m > 2 ? m - 2 : 1; }
+}  // namespace
+
+OrientationMpc::OrientationMpc(const WalkingControllerSettings& s)
+    : s_(s),
+      ns_(s.samples_per_step()),
+      m_(s.steps_in_horizon),
+      nmax_(s.horizon_samples()),
+      pred_(s.sampling_time, s.horizon_samples()),
+      solver_(s.horizon_samples() + s.steps_in_horizon - 1, rows_for(s.steps_in_horizon), s.qp) {
+  if (m_ > kMaxSteps) require_int_range("steps_in_horizon", m_, 2, kMaxSteps);
+  const double Tsp = s.step_duration;
+  const auto& w = s.weights;
+  // Stride average of the yaw: row r = (θ_{r+2n} − θ_r)/(2T_sp).
+  const int Rmax = nmax_ - 2 * ns_ + 1;
+  EU_max_.setZero(std::max(Rmax, 0), nmax_);
+  for (int r = 0; r < Rmax; ++r) {
+    EU_max_.row(r) = pred_.U_theta().row(r + 2 * ns_ - 1) / (2 * Tsp);
+    if (r >= 1) EU_max_.row(r) -= pred_.U_theta().row(r - 1) / (2 * Tsp);
+  }
+  H_.resize(ns_);
+  Linv_.resize(ns_);
+  for (int j = 0; j < ns_; ++j) {
+    HorizonLayout L{ns_, m_, j, s.sampling_time};
+    const int N = L.samples(), nf = m_ - 1, n = N + nf;
+    const int R = std::max(N - 2 * ns_ + 1, 0);
+    const auto U = pred_.U_theta().topLeftCorner(N, N);
+    const auto Ud = pred_.U_dtheta().topLeftCorner(N, N);
+    const auto EU = EU_max_.topLeftCorner(R, N);
+    MatX Hf = MatX::Zero(N, nf);  // eq. (15): H^f
+    for (int i = 0; i < N; ++i) {
+      const int st = L.step_of_interval(i);
+      if (st >= 1) Hf(i, st - 1) = 1.0;
+    }
+    MatX H = MatX::Zero(n, n);
+    H.topLeftCorner(N, N) = w.yaw_rate * Ud.transpose() * Ud +
+                            w.yaw_rate_stride * EU.transpose() * EU +
+                            w.yaw_jerk * MatX::Identity(N, N) + w.foot_yaw * U.transpose() * U;
+    H.topRightCorner(N, nf) = -w.foot_yaw * U.transpose() * Hf;
+    H.bottomLeftCorner(nf, N) = H.topRightCorner(N, nf).transpose();
+    H.bottomRightCorner(nf, nf) = w.foot_yaw * Hf.transpose() * Hf;
+    Eigen::LLT<MatX> llt(H);
+    if (llt.info() != Eigen::Success)
+      fail_field("weights", "yaw weights", "a positive definite orientation Hessian");
+    MatX L0 = llt.matrixL();
+    Linv_[j] = L0.triangularView<Eigen::Lower>().solve(MatX::Identity(n, n));
+    H_[j] = H;
+  }
+  const int n_max = nmax_ + m_ - 1;
+  g_.setZero(n_max);
+  lb_.setZero(n_max);
+  ub_.setZero(n_max);
+  A_.setZero(rows_for(m_), n_max);
+  lbA_.setZero(rows_for(m_));
+  ubA_.setZero(rows_for(m_));
+  s_th_.setZero(nmax_);
+  s_dth_.setZero(nmax_);
+  tmp_.setZero(nmax_);
+  result_.trunk_yaw.setZero(nmax_ + 1);
+  result_.trunk_yaw_rate.setZero(nmax_ + 1);
+}
+
+qp::QpProblem OrientationMpc::last_problem() const {
+  return qp::QpProblem{H_[j_], g_.head(n_), A_.topLeftCorner(rows_, n_), lbA_.head(rows_),
+                       ubA_.head(rows_), lb_.head(n_), ub_.head(n_)};
+}
+
+const OrientationMpcResult& OrientationMpc::solve(const OrientationMpcInput& in) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const HorizonLayout& L = in.layout;
+  const int N = L.samples(), nf = m_ - 1, n = N + nf;
+  const int R = std::max(N - 2 * ns_ + 1, 0);
+  const double Tsp = s_.step_duration;
+  const auto& w = s_.weights;
+  j_ = L.elapsed;
+  n_ = n;
+  // Relative state θ̃ = θ − θ_f,0.
+  const Vec3 th(in.yaw - in.foot_yaw0, in.yaw_rate, in.yaw_acc);
+  s_th_.head(N).noalias() = pred_.S_theta().topRows(N) * th;
+  s_dth_.head(N).noalias() = pred_.S_dtheta().topRows(N) * th;
+  const double wref = in.yaw_rate_ref;
+  // Gradient (eq. 33, in the notation of eq. 24).
+  auto gj = g_.head(N);
+  tmp_.head(N) = s_dth_.head(N).array() - wref;
+  gj.noalias() = w.yaw_rate * pred_.U_dtheta().topLeftCorner(N, N).transpose() * tmp_.head(N);
+  gj.noalias() += w.foot_yaw * pred_.U_theta().topLeftCorner(N, N).transpose() * s_th_.head(N);
+  for (int r = 0; r < R; ++r) {
+    const double prev = r >= 1 ? s_th_(r - 1) : th(0);
+    const double eps = (s_th_(r + 2 * ns_ - 1) - prev) / (2 * Tsp) - wref;
+    gj.noalias() += (w.yaw_rate_stride * eps) * EU_max_.row(r).head(N).transpose();
+  }
+  for (int f = 0; f < nf; ++f) g_(N + f) = 0.0;
+  for (int i = 0; i < N; ++i) {
+    const int st = L.step_of_interval(i);
+    if (st >= 1) g_(N + st - 1) -= w.foot_yaw * s_th_(i);
+  }
+  // Bounds: jerk free; eq. (28) for step 1 as a bound, the others as rows.
+  lb_.head(N).setConstant(-kInf);
+  ub_.head(N).setConstant(kInf);
+  const double lt = s_.step_bounds.max_turn;
+  lb_.segment(N, nf).setConstant(-kInf);
+  ub_.segment(N, nf).setConstant(kInf);
+  if (in.step1_fixed) {
+    lb_(N) = ub_(N) = wrap_angle(in.step1_yaw - in.foot_yaw0);
+  } else {
+    lb_(N) = -lt;
+    ub_(N) = lt;
+  }
+  rows_ = m_ > 2 ? m_ - 2 : 0;
+  A_.topLeftCorner(std::max(rows_, 1), n).setZero();
+  for (int q = 2; q < m_; ++q) {
+    const int r = q - 2;
+    A_(r, N + q - 1) = 1.0;
+    A_(r, N + q - 2) = -1.0;
+    lbA_(r) = -lt;
+    ubA_(r) = lt;
+  }
+  const qp::QpProblem prob{H_[j_], g_.head(n), A_.topLeftCorner(rows_, n), lbA_.head(rows_),
+                           ubA_.head(rows_), lb_.head(n), ub_.head(n)};
+  const qp::QpResult& qr = solver_.solve_with_inverse_factor(prob, Linv_[j_]);
+  result_.status = qr.status;
+  result_.iterations = qr.iterations;
+  result_.samples = N;
+  if (qr.status == qp::QpStatus::kOptimal) {
+    const auto u = qr.x.head(N);
+    result_.foot_yaws[0] = in.foot_yaw0;
+    for (int f = 0; f < nf; ++f) result_.foot_yaws[f + 1] = in.foot_yaw0 + qr.x(N + f);
+    result_.trunk_yaw(0) = in.yaw;
+    result_.trunk_yaw_rate(0) = in.yaw_rate;
+    result_.trunk_yaw.segment(1, N).noalias() = pred_.U_theta().topLeftCorner(N, N) * u;
+    result_.trunk_yaw.segment(1, N) += s_th_.head(N);
+    result_.trunk_yaw.segment(1, N).array() += in.foot_yaw0;
+    result_.trunk_yaw_rate.segment(1, N).noalias() = pred_.U_dtheta().topLeftCorner(N, N) * u;
+    result_.trunk_yaw_rate.segment(1, N) += s_dth_.head(N);
+    result_.yaw_acc_next = in.yaw_acc + s_.sampling_time * u(0);
+  }
+  result_.solve_time =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return result_;
+}
+
+}  // namespace cpwalk

@@ -1,0 +1,410 @@
+#include "cpwalk/mpc/translation_mpc.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "cpwalk/core/check.hpp"
+#include "cpwalk/reference/cp_reference.hpp"
+#include "cpwalk/reference/footsteps.hpp"
+
+namespace cpwalk {
+
+namespace {
+
+// In-place Cholesky of a small SPD matrix (lower factor), returns false if not PD.
+bool small_cholesky(MatX& M, int n) {
+  for (int j = 0; j < n; ++j) {
+    double d = M(j, j);
+    for (int k = 0; k < j; ++k) d -= M(j, k) * M(j, k);
+    if (!(d > 0.0) || !std::isfinite(d)) return false;
+    d = std::sqrt(d);
+    M(j, j) = d;
+    for (int i = j + 1; i < n; ++i) {
+      double v = M(i, j);
+      for (int k = 0; k < j; ++k) v -= M(i, k) * M(j, k);
+      M(i, j) = v / d;
+    }
+    for (int i = 0; i < j; ++i) M(i, j) = 0.0;
+  }
+  return true;
+}
+
+// Inverse of a small lower-triangular matrix.
+void small_lower_inverse(const MatX& L, MatX& Li, int n) {
+  for (int c = 0; c < n; ++c) {
+    for (int r = 0; r < n; ++r) {
+      if (r < c) {
+        Li(r, c) = 0.0;
+        continue;
+      }
+      double v = (r == c) ? 1.0 : 0.0;
+      for (int k = c; k < r; ++k) v -= L(r, k) * Li(k, c);
+      Li(r, c) = v / L(r, r);
+    }
+  }
+}
+
+}  // namespace
+
+TranslationMpc::TranslationMpc(const WalkingControllerSettings& s, const RobotDescription& robot)
+    : s_(s),
+      robot_(robot),
+      ns_(s.samples_per_step()),
+      m_(s.steps_in_horizon),
+      nmax_(s.horizon_samples()),
+      nw_(2 * s.steps_in_horizon),
+      rows_max_(0),
+      pred_(robot.omega(), s.sampling_time, s.horizon_samples()),
+      sole_region_(region_of(place_polygon(robot.sole_polygon, Pose2{}), Vec2::Zero(),
+                             s.cop_margin)),
+      solver_(2 * s.horizon_samples() + 2 * s.steps_in_horizon,
+              s.samples_per_step() * SupportRegion::kMax +
+                  s.horizon_samples() * region_of(place_polygon(robot.sole_polygon, Pose2{}),
+                                                  Vec2::Zero(), s.cop_margin)
+                                            .count,
+              s.qp) {
+  if (m_ > kMaxSteps) require_int_range("steps_in_horizon", m_, 2, kMaxSteps);
+  rows_max_ = solver_.max_rows();
+  const double Tsp = s.step_duration;
+  const auto& w = s.weights;
+  // D P_ξ: Δp_i = p_i − p_{i−1} (eq. 23) as a function of ξ.
+  MatX D = MatX::Identity(nmax_, nmax_);
+  for (int i = 1; i < nmax_; ++i) D(i, i - 1) = -1.0;
+  DP_max_ = D * pred_.P_xi();
+  // E G_c: stride-averaged CoM velocity (eq. 4) as a function of ξ.
+  EG_max_ = stride_average_matrix(nmax_, ns_, Tsp) * pred_.G_c();
+  H0_.resize(ns_);
+  L0inv_.resize(ns_);
+  for (int j = 0; j < ns_; ++j) {
+    const int N = nmax_ - j;
+    const int R = std::max(N - 2 * ns_ + 1, 0);
+    const auto DP = DP_max_.topLeftCorner(N, N);
+    const auto EG = EG_max_.topLeftCorner(R, N);
+    MatX H0 = w.cp_tracking * MatX::Identity(N, N);
+    H0.noalias() += w.zmp_variation * DP.transpose() * DP;
+    H0.noalias() += w.com_velocity * EG.transpose() * EG;
+    Eigen::LLT<MatX> llt(H0);
+    if (llt.info() != Eigen::Success)
+      fail_field("weights", "translation weights", "a positive definite Hessian");
+    MatX L0 = llt.matrixL();
+    L0inv_[j] = L0.triangularView<Eigen::Lower>().solve(MatX::Identity(N, N));
+    H0_[j] = std::move(H0);
+  }
+  const int n_max = 2 * nmax_ + nw_;
+  Xi_f_.setZero(nmax_, m_);
+  Xi_N_.setZero(nmax_);
+  Fx_.setZero(m_ + 1, nw_);
+  Fy_.setZero(m_ + 1, nw_);
+  Gx_.setZero(nmax_, nw_);
+  Gy_.setZero(nmax_, nw_);
+  Yx_.setZero(nmax_, nw_);
+  Yy_.setZero(nmax_, nw_);
+  S_.setZero(nw_, nw_);
+  L22_.setZero(nw_, nw_);
+  L22inv_.setZero(nw_, nw_);
+  K_.setZero(nw_, nmax_);
+  H_.setZero(n_max, n_max);
+  Linv_.setZero(n_max, n_max);
+  A_.setZero(rows_max_, n_max);
+  g_.setZero(n_max);
+  lb_.setZero(n_max);
+  ub_.setZero(n_max);
+  lbA_.setZero(rows_max_);
+  ubA_.setZero(rows_max_);
+  cc_x_.setZero(nmax_);
+  cc_y_.setZero(nmax_);
+  tmp_.setZero(nmax_);
+  brow_.setZero(nw_);
+  row_interval_.assign(rows_max_, 0);
+  row_slab_.assign(rows_max_, 0);
+  remembered_.resize(n_max + rows_max_);
+  guess_.resize(n_max + rows_max_);
+  for (VecX* v : {&result_.zmp_x, &result_.zmp_y, &result_.cp_x, &result_.cp_y, &result_.com_x,
+                  &result_.com_y, &result_.cp_ref_x, &result_.cp_ref_y})
+    v->setZero(nmax_);
+}
+
+qp::QpProblem TranslationMpc::last_problem() const {
+  return qp::QpProblem{H_.topLeftCorner(n_, n_), g_.head(n_),         A_.topLeftCorner(rows_, n_),
+                       lbA_.head(rows_),         ubA_.head(rows_),    lb_.head(n_),
+                       ub_.head(n_)};
+}
+
+void TranslationMpc::build(const TranslationMpcInput& in) {
+  const HorizonLayout& L = in.layout;
+  const int N = L.samples(), nw = nw_, n = 2 * N + nw, j = L.elapsed;
+  const double Tsp = s_.step_duration, omega = robot_.omega();
+  const auto& w = s_.weights;
+  const double gamma = w.cp_tracking;
+  N_ = N;
+  n_ = n;
+  // --- CP reference, eqs. (8)–(14), and footsteps, eqs. (16)–(22) ---
+  cp_reference_matrices(omega, Tsp, L, Xi_f_, Xi_N_);
+  footstep_matrices(in.yaws.data(), m_, Fx_, Fy_);
+  // ξ*_h − f_0,h = G_h w: G_h = Ξ_f F_h(0:m) + Ξ_ξN F_h(m)
+  auto Gx = Gx_.topLeftCorner(N, nw);
+  auto Gy = Gy_.topLeftCorner(N, nw);
+  Gx.noalias() = Xi_f_.topLeftCorner(N, m_) * Fx_.topRows(m_);
+  Gy.noalias() = Xi_f_.topLeftCorner(N, m_) * Fy_.topRows(m_);
+  Gx.noalias() += Xi_N_.head(N) * Fx_.row(m_);
+  Gy.noalias() += Xi_N_.head(N) * Fy_.row(m_);
+
+  // --- Hessian (eq. 30 in the ξ variables) and its inverse Cholesky factor ---
+  const MatX& L0inv = L0inv_[j];
+  auto H = H_.topLeftCorner(n, n);
+  H.setZero();
+  H.topLeftCorner(N, N) = H0_[j];
+  H.block(N, N, N, N) = H0_[j];
+  H.block(0, 2 * N, N, nw) = -gamma * Gx;
+  H.block(N, 2 * N, N, nw) = -gamma * Gy;
+  auto Hw = H.block(2 * N, 2 * N, nw, nw);
+  Hw.noalias() = gamma * Gx.transpose() * Gx;
+  Hw.noalias() += gamma * Gy.transpose() * Gy;
+  // ZMP variation relative to the footsteps: at a switch between two single-support steps the
+  // ZMP's jump by the step itself, f_s − f_{s−1} = B_h w, is not penalised (docs/formulation.md):
+  //   κ/2 ‖D P_ξ ξ_h + δ_h − B_h w‖²  adds −κ (DP)ᵀB_h to the ξ–w block and κ B_hᵀB_h to w–w.
+  // Only the first interval of each step s ≥ 1 has a row in B_h; D P_ξ row i has the entries
+  // a (col i), b − a (col i−1), −b (col i−2).
+  nboundary_ = 0;
+  for (int st = 1; st < m_; ++st) {
+    if (in.feet[st - 1] == Support::kDouble) continue;
+    const int i = L.first_interval(st);
+    if (i <= 0 || i >= N) continue;
+    boundary_[nboundary_++] = {i, st};
+  }
+  const double kappa = w.zmp_variation;
+  const double dpv[3] = {pred_.a(), pred_.b() - pred_.a(), -pred_.b()};
+  for (int k = 0; k < nboundary_; ++k) {
+    const auto [i, st] = boundary_[k];
+    for (int h = 0; h < 2; ++h) {
+      const MatX& F = h == 0 ? Fx_ : Fy_;
+      brow_ = (F.row(st) - F.row(st - 1)).transpose();
+      for (int c = 0; c < 3; ++c) {
+        const int col = i - c;
+        if (col < 0) continue;
+        H.row(h * N + col).segment(2 * N, nw) -= (kappa * dpv[c]) * brow_.transpose();
+      }
+      Hw.noalias() += kappa * brow_ * brow_.transpose();
+    }
+  }
+  H.block(2 * N, 0, nw, 2 * N) = H.block(0, 2 * N, 2 * N, nw).transpose();
+  // Schur complement: L = [L0 0 0; 0 L0 0; Yxᵀ Yyᵀ L22], Y_h = L0⁻¹ C_h, C_h = H_{ξ_h w}.
+  auto Yx = Yx_.topLeftCorner(N, nw);
+  auto Yy = Yy_.topLeftCorner(N, nw);
+  Yx.noalias() = L0inv.triangularView<Eigen::Lower>() * H.block(0, 2 * N, N, nw);
+  Yy.noalias() = L0inv.triangularView<Eigen::Lower>() * H.block(N, 2 * N, N, nw);
+  S_ = Hw;
+  S_.noalias() -= Yx.transpose() * Yx;
+  S_.noalias() -= Yy.transpose() * Yy;
+  L22_ = S_;
+  const bool pd = small_cholesky(L22_, nw);
+  small_lower_inverse(L22_, L22inv_, nw);
+  auto Linv = Linv_.topLeftCorner(n, n);
+  Linv.setZero();
+  Linv.topLeftCorner(N, N) = L0inv;
+  Linv.block(N, N, N, N) = L0inv;
+  Linv.block(2 * N, 2 * N, nw, nw) = L22inv_;
+  auto K = K_.topLeftCorner(nw, N);
+  K.noalias() = Yx.transpose() * L0inv.triangularView<Eigen::Lower>();
+  Linv.block(2 * N, 0, nw, N).noalias() = -L22inv_ * K;
+  K.noalias() = Yy.transpose() * L0inv.triangularView<Eigen::Lower>();
+  Linv.block(2 * N, N, nw, N).noalias() = -L22inv_ * K;
+  if (!pd) Linv(0, 0) = kNaN;  // reported by the solver as invalid input
+
+  // --- gradient (eq. 33 in the ξ variables), relative to f_0 ---
+  const double a = pred_.a(), b = pred_.b();
+  const int R = std::max(N - 2 * ns_ + 1, 0);
+  const MatX& Sc = pred_.S_c();
+  const MatX& Uc = pred_.U_c();
+  for (int h = 0; h < 2; ++h) {
+    const double c0 = in.com(h) - in.f0(h), xi0 = in.cp(h) - in.f0(h);
+    const double pprev = in.previous_zmp(h) - in.f0(h);
+    VecX& cc = h == 0 ? cc_x_ : cc_y_;
+    for (int k = 0; k < N; ++k) cc(k) = Sc(k, 0) * c0 + Sc(k, 1) * xi0 + Uc(k, 0) * b * xi0;
+    auto gh = g_.segment(h * N, N);
+    const double d0 = b * xi0 - pprev, d1 = -b * xi0;
+    gh = (w.zmp_variation * d0) * DP_max_.row(0).head(N).transpose();
+    gh += (w.zmp_variation * d1) * DP_max_.row(1).head(N).transpose();
+    for (int r = 0; r < R; ++r) {
+      const double th = 0.5 * (in.trunk_yaw[r] + in.trunk_yaw[r + 2 * ns_]);
+      const double c = std::cos(th), sn = std::sin(th);
+      const double vref = h == 0 ? c * in.velocity_ref.x() - sn * in.velocity_ref.y()
+                                 : sn * in.velocity_ref.x() + c * in.velocity_ref.y();
+      const double prev = r >= 1 ? cc(r - 1) : c0;
+      tmp_(r) = (cc(r + 2 * ns_ - 1) - prev) / (2 * Tsp) - vref;
+    }
+    if (R > 0)
+      gh.noalias() += w.com_velocity * EG_max_.topLeftCorner(R, N).transpose() * tmp_.head(R);
+  }
+  // w gradient of the relative ZMP variation: −κ B_hᵀ δ_h (δ_h is non-zero in rows 0 and 1 only).
+  g_.segment(2 * N, nw).setZero();
+  for (int k = 0; k < nboundary_; ++k) {
+    const auto [i, st] = boundary_[k];
+    if (i > 1) continue;
+    for (int h = 0; h < 2; ++h) {
+      const MatX& F = h == 0 ? Fx_ : Fy_;
+      const double xi0 = in.cp(h) - in.f0(h);
+      const double pprev = in.previous_zmp(h) - in.f0(h);
+      const double delta = i == 0 ? b * xi0 - pprev : -b * xi0;
+      brow_ = (F.row(st) - F.row(st - 1)).transpose();
+      g_.segment(2 * N, nw) -= (w.zmp_variation * delta) * brow_;
+    }
+  }
+
+  // --- bounds: ξ free; step bounds (26)(27) on Δf; ξ_N free ---
+  lb_.head(2 * N).setConstant(-kInf);
+  ub_.head(2 * N).setConstant(kInf);
+  const StepBounds& sb = s_.step_bounds;
+  for (int q = 1; q < m_; ++q) {
+    const int ix = 2 * N + 2 * (q - 1);
+    lb_(ix) = -sb.max_backward;
+    ub_(ix) = sb.max_forward;
+    const bool left = in.feet[q] == Support::kLeft;
+    const double scale = in.feet[q - 1] == Support::kDouble ? 0.5 : 1.0;
+    lb_(ix + 1) = left ? scale * sb.min_width : -scale * sb.max_width;
+    ub_(ix + 1) = left ? scale * sb.max_width : -scale * sb.min_width;
+  }
+  lb_.segment(2 * N + nw - 2, 2).setConstant(-kInf);
+  ub_.segment(2 * N + nw - 2, 2).setConstant(kInf);
+  {
+    const int ix = 2 * N;
+    for (int c = 0; c < 2; ++c) {
+      if (in.step1_fixed) {
+        lb_(ix + c) = ub_(ix + c) = in.step1_value(c);
+        continue;
+      }
+      const double lo = std::max(lb_(ix + c), in.step1_lo(c));
+      const double hi = std::min(ub_(ix + c), in.step1_hi(c));
+      if (lo <= hi) {
+        lb_(ix + c) = lo;
+        ub_(ix + c) = hi;
+      } else {  // the swing foot cannot reach the step bounds in time: closest reachable point
+        const double centre = 0.5 * (in.step1_lo(c) + in.step1_hi(c));
+        lb_(ix + c) = ub_(ix + c) = std::clamp(centre, lb_(ix + c), ub_(ix + c));
+      }
+    }
+  }
+
+  // --- CoP in the support polygon of the stance footstep, eq. (29) ---
+  std::array<SupportRegion, kMaxSteps> regions;
+  regions[0] = in.region0;
+  for (int q = 1; q < m_; ++q) regions[q] = rotated(sole_region_, in.yaws[q]);
+  int r = 0;
+  auto A = A_.topLeftCorner(rows_max_, n);
+  for (int i = 0; i < N; ++i) {
+    const int st = L.step_of_interval(i);
+    const SupportRegion& reg = regions[st];
+    for (int d = 0; d < reg.count && r < rows_max_; ++d, ++r) {
+      A.row(r).setZero();
+      const double nx = reg.normal[d].x(), ny = reg.normal[d].y();
+      A(r, i) = a * nx;
+      A(r, N + i) = a * ny;
+      double off = 0.0;
+      if (i >= 1) {
+        A(r, i - 1) = b * nx;
+        A(r, N + i - 1) = b * ny;
+      } else {
+        off = b * (nx * (in.cp.x() - in.f0.x()) + ny * (in.cp.y() - in.f0.y()));
+      }
+      if (st >= 1)
+        A.row(r).segment(2 * N, nw) = -(nx * Fx_.row(st) + ny * Fy_.row(st));
+      lbA_(r) = reg.lo[d] - off;
+      ubA_(r) = reg.hi[d] - off;
+      row_interval_[r] = i;
+      row_slab_[r] = d;
+    }
+  }
+  rows_ = r;
+}
+
+void TranslationMpc::warm_start_guess(const TranslationMpcInput& in) {
+  // Map the previous active set (by absolute time/step) onto this cycle's indices.
+  const int N = N_;
+  int count = 0;
+  for (int k = 0; k < remembered_count_; ++k) {
+    const Remembered& rm = remembered_[k];
+    if (rm.row) {
+      const long i = rm.key - in.cycle;
+      if (i < 0 || i >= N) continue;
+      // rows are ordered by interval; find the first row of interval i
+      int lo = 0, hi = rows_;
+      while (lo < hi) {
+        const int mid = (lo + hi) / 2;
+        if (row_interval_[mid] < i) lo = mid + 1; else hi = mid;
+      }
+      const int idx = lo + rm.sub;
+      if (idx < rows_ && row_interval_[idx] == i && row_slab_[idx] == rm.sub)
+        guess_[count++] = qp::ActiveConstraint{n_ + idx, rm.upper};
+    } else {
+      const long q = rm.key - in.step_id;
+      if (q < 1 || q >= m_) continue;
+      const int idx = 2 * N + 2 * static_cast<int>(q - 1) + rm.sub;
+      if (lb_(idx) == ub_(idx)) continue;
+      guess_[count++] = qp::ActiveConstraint{idx, rm.upper};
+    }
+  }
+  solver_.set_working_set_guess(guess_.data(), count);
+}
+
+void TranslationMpc::remember_active_set(const TranslationMpcInput& in) {
+  const qp::QpResult& qr = solver_.result();
+  int count = 0;
+  for (int k = 0; k < qr.active_count; ++k) {
+    const qp::ActiveConstraint& ac = qr.active_set[k];
+    if (ac.index >= n_) {
+      const int r = ac.index - n_;
+      remembered_[count++] = Remembered{true, in.cycle + row_interval_[r], row_slab_[r], ac.upper};
+    } else if (ac.index >= 2 * N_ && ac.index < 2 * N_ + nw_ - 2) {
+      const int v = ac.index - 2 * N_;
+      remembered_[count++] = Remembered{false, in.step_id + v / 2 + 1, v % 2, ac.upper};
+    }
+  }
+  remembered_count_ = count;
+}
+
+const TranslationMpcResult& TranslationMpc::solve(const TranslationMpcInput& in) {
+  const auto t0 = std::chrono::steady_clock::now();
+  build(in);
+  if (s_.qp.warm_start) warm_start_guess(in);
+  const auto t1 = std::chrono::steady_clock::now();
+  const qp::QpProblem prob = last_problem();
+  const qp::QpResult& qr = solver_.solve_with_inverse_factor(prob, Linv_.topLeftCorner(n_, n_));
+  const auto t2 = std::chrono::steady_clock::now();
+  result_.build_time = std::chrono::duration<double>(t1 - t0).count();
+  result_.solve_time = std::chrono::duration<double>(t2 - t1).count();
+  result_.status = qr.status;
+  result_.iterations = qr.iterations;
+  result_.samples = N_;
+  result_.active = qr.active_count;
+  if (qr.status != qp::QpStatus::kOptimal) {
+    remembered_count_ = 0;
+    return result_;
+  }
+  remember_active_set(in);
+  const int N = N_;
+  const double a = pred_.a(), b = pred_.b();
+  const auto wv = qr.x.segment(2 * N, nw_);
+  for (int h = 0; h < 2; ++h) {
+    const auto xi = qr.x.segment(h * N, N);
+    const double f0 = in.f0(h), xi0 = in.cp(h) - f0;
+    VecX& zmp = h == 0 ? result_.zmp_x : result_.zmp_y;
+    VecX& cp = h == 0 ? result_.cp_x : result_.cp_y;
+    VecX& com = h == 0 ? result_.com_x : result_.com_y;
+    VecX& ref = h == 0 ? result_.cp_ref_x : result_.cp_ref_y;
+    const VecX& cc = h == 0 ? cc_x_ : cc_y_;
+    for (int i = 0; i < N; ++i) zmp(i) = f0 + a * xi(i) + b * (i == 0 ? xi0 : xi(i - 1));
+    cp.head(N) = xi.array() + f0;
+    com.head(N).noalias() = pred_.G_c().topLeftCorner(N, N) * xi;
+    com.head(N) += cc.head(N);
+    com.head(N).array() += f0;
+    ref.head(N).noalias() = (h == 0 ? Gx_ : Gy_).topLeftCorner(N, nw_) * wv;
+    ref.head(N).array() += f0;
+  }
+  for (int st = 0; st < m_; ++st)
+    result_.footsteps[st] = in.f0 + Vec2(Fx_.row(st).dot(wv), Fy_.row(st).dot(wv));
+  result_.cp_end = in.f0 + Vec2(Fx_.row(m_).dot(wv), Fy_.row(m_).dot(wv));
+  return result_;
+}
+
+}  // namespace cpwalk

@@ -1,0 +1,119 @@
+#include "cpwalk/sim/lipm_simulator.hpp"
+
+#include <cmath>
+
+#include "cpwalk/model/lipm.hpp"
+
+namespace cpwalk {
+
+LipmSimulator::LipmSimulator(const RobotDescription& robot, const LipmSimSettings& settings)
+    : robot_(robot), s_(settings), rng_(settings.seed) {
+  robot_.validate();
+  s_.validate();
+  omega_ = std::sqrt(robot.gravity / (robot.com_height * s_.com_height_scale));
+  mass_ = robot.mass * s_.mass_scale;
+  delay_.resize(s_.delay_cycles + 1);
+  reset();
+}
+
+void LipmSimulator::reset(const Pose2& mid) {
+  const Mat2 R = rotation2(mid.yaw);
+  const Vec2 off = R * Vec2(0.0, 0.5 * robot_.foot_separation);
+  state_ = LipmState{};
+  state_.left_foot = Pose2{mid.x + off.x(), mid.y + off.y(), mid.yaw};
+  state_.right_foot = Pose2{mid.x - off.x(), mid.y - off.y(), mid.yaw};
+  state_.com = mid.position();
+  state_.cp = mid.position();
+  state_.zmp = mid.position();
+  state_.yaw = mid.yaw;
+  state_.support = Support::kDouble;
+  impulses_.clear();
+  rng_.seed(s_.seed);
+  delay_head_ = 0;
+  for (auto& d : delay_) d = Sample{state_.com, Vec2::Zero(), state_.zmp, state_.yaw, 0.0};
+}
+
+Polygon2 LipmSimulator::support_polygon() const {
+  const Polygon2 lp = place_polygon(robot_.sole_polygon, state_.left_foot);
+  const Polygon2 rp = place_polygon(robot_.sole_polygon, state_.right_foot);
+  if (state_.support == Support::kLeft) return lp;
+  if (state_.support == Support::kRight) return rp;
+  return hull_of(lp, rp);
+}
+
+void LipmSimulator::add_impulse(double t, const Vec2& impulse) { impulses_.push_back({t, impulse}); }
+
+void LipmSimulator::push_sample() {
+  std::normal_distribution<double> n01(0.0, 1.0);
+  Sample smp;
+  smp.com = state_.com;
+  smp.vel = omega_ * (state_.cp - state_.com);
+  smp.zmp = state_.zmp;
+  smp.yaw = state_.yaw;
+  smp.yaw_rate = state_.yaw_rate;
+  if (s_.noise_com_position > 0) smp.com += s_.noise_com_position * Vec2(n01(rng_), n01(rng_));
+  if (s_.noise_com_velocity > 0) smp.vel += s_.noise_com_velocity * Vec2(n01(rng_), n01(rng_));
+  if (s_.noise_zmp > 0) smp.zmp += s_.noise_zmp * Vec2(n01(rng_), n01(rng_));
+  delay_head_ = (delay_head_ + 1) % static_cast<int>(delay_.size());
+  delay_[delay_head_] = smp;
+}
+
+Vec2 LipmSimulator::measured_zmp() const {
+  const int n = static_cast<int>(delay_.size());
+  return delay_[(delay_head_ + 1) % n].zmp;
+}
+
+ControllerInput LipmSimulator::measure() const {
+  // The oldest entry of the delay line is `delay_cycles` cycles old.
+  const int n = static_cast<int>(delay_.size());
+  const Sample& smp = delay_[(delay_head_ + 1) % n];
+  ControllerInput in;
+  in.time = state_.time;
+  in.com = Vec3(smp.com.x(), smp.com.y(), robot_.com_height);
+  in.com_velocity = smp.vel;
+  in.yaw = smp.yaw;
+  in.yaw_rate = smp.yaw_rate;
+  in.left_foot = state_.left_foot;
+  in.right_foot = state_.right_foot;
+  return in;
+}
+
+void LipmSimulator::advance(const ControllerOutput& out, double period) {
+  if (state_.fallen) return;
+  state_.support = out.support;
+  const Polygon2 poly = support_polygon();
+  // The ZMP a real foot can produce: the command clamped to the support polygon.
+  const Vec2 p = closest_point(poly, out.zmp_ref);
+  state_.zmp = p;
+  const int steps = std::max(1, static_cast<int>(std::lround(period / s_.time_step)));
+  const double dt = period / steps;
+  for (int k = 0; k < steps; ++k) {
+    const double t = state_.time + k * dt;
+    for (const auto& imp : impulses_) {
+      if (imp.first >= t - 1e-12 && imp.first < t + dt - 1e-12) {
+        // ċ jumps by J/m, c does not: ξ jumps by J/(mω).
+        state_.cp += imp.second / (mass_ * omega_);
+      }
+    }
+    Vec2 peff = p;
+    if (force_) peff -= force_(t + 0.5 * dt, force_user_) / (mass_ * omega_ * omega_);
+    for (int h = 0; h < 2; ++h) {
+      const Vec2 x = lipm_propagate(omega_, Vec2(state_.com(h), state_.cp(h)), peff(h), dt);
+      state_.com(h) = x(0);
+      state_.cp(h) = x(1);
+    }
+  }
+  state_.time += period;
+  state_.yaw = out.yaw_ref;
+  state_.yaw_rate = out.yaw_rate_ref;
+  if (out.touchdown_at_cycle_end) {
+    Pose2& swing = out.support == Support::kLeft ? state_.right_foot : state_.left_foot;
+    swing = out.landing;
+  }
+  if (distance_to(poly, state_.com) > s_.fall_com_distance || !std::isfinite(state_.com.x()) ||
+      !std::isfinite(state_.com.y()))
+    state_.fallen = true;
+  push_sample();
+}
+
+}  // namespace cpwalk

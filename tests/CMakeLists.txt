@@ -1,0 +1,28 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Unit and scenario tests: every tests/unit/test_*.cpp and tests/scenario/test_*.cpp is a test
+# source, compiled into one GoogleTest executable per folder.
+file(GLOB CPWALK_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.cpp)
+add_executable(cpwalk_unit_tests ${CPWALK_UNIT_TESTS})
+target_link_libraries(cpwalk_unit_tests PRIVATE cpwalk::cpwalk GTest::gtest_main)
+target_compile_definitions(cpwalk_unit_tests PRIVATE
+  CPWALK_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CPWALK_BINARY_DIR="${PROJECT_BINARY_DIR}")
+gtest_discover_tests(cpwalk_unit_tests DISCOVERY_TIMEOUT 60)
+
+file(GLOB CPWALK_SCENARIO_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scenario/test_*.cpp)
+if(CPWALK_SCENARIO_TESTS)
+  add_executable(cpwalk_scenario_tests ${CPWALK_SCENARIO_TESTS})
+  target_link_libraries(cpwalk_scenario_tests PRIVATE cpwalk::cpwalk GTest::gtest_main)
+  target_compile_definitions(cpwalk_scenario_tests PRIVATE
+    CPWALK_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CPWALK_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(cpwalk_scenario_tests DISCOVERY_TIMEOUT 60)
+endif()
+
+# Oracle tests (independent solvers; may link GPL code, never the library itself).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/oracle/CMakeLists.txt)
+  add_subdirectory(oracle)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/packaging/CMakeLists.txt)
+  add_subdirectory(packaging)
+endif()
