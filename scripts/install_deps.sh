@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# Install the Debian packages cpwalk needs to build, test and plot. Idempotent: when every
+# package is already installed it makes no apt call at all. Everything comes from Debian's
+# archive; nothing else is downloaded.
+#
+# To add a dependency, add its Debian package name to PACKAGES below (one array, one place).
+set -euo pipefail
+
+PACKAGES=(
+  # build
+  cmake g++ make pkg-config
+  libeigen3-dev libyaml-cpp-dev libcli11-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  clang-format
+  # tests, plots and the test-side oracle
+  python3-numpy python3-matplotlib python3-cvxopt libalglib-dev
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  status=$(dpkg-query -W -f='${db:Status-Status}' "$p" 2>/dev/null || true)
+  [[ "$status" == installed ]] || missing+=("$p")
+done
+
+if ((${#missing[@]} == 0)); then
+  echo "install_deps: all ${#PACKAGES[@]} packages already installed"
+  exit 0
+fi
+
+if [[ $(id -u) -eq 0 ]]; then
+  SUDO=()
+elif command -v sudo >/dev/null 2>&1; then
+  SUDO=(sudo)
+else
+  echo "install_deps: error: missing packages: ${missing[*]}" >&2
+  echo "install_deps: error: installing them needs root, and sudo is not available." >&2
+  echo "install_deps: run this script as root, or install them with apt-get yourself." >&2
+  exit 1
+fi
+
+echo "install_deps: installing: ${missing[*]}"
+"${SUDO[@]}" env DEBIAN_FRONTEND=noninteractive apt-get update -q
+"${SUDO[@]}" env DEBIAN_FRONTEND=noninteractive \
+  apt-get install -y -q --no-install-recommends "${missing[@]}"
+echo "install_deps: done"
