@@ -59,6 +59,7 @@ void check_settings(const QpSettings& s) {
 constexpr signed char kInactive = 0;
 constexpr signed char kActiveLower = 1;
 constexpr signed char kActiveUpper = 2;
+constexpr signed char kPending = 3;  // collected for a forced add
 
 }  // namespace
 
@@ -89,6 +90,12 @@ struct DenseQpSolver::Workspace {
         act_upper(max_n),
         act_eq(max_n),
         state(max_n + max_m),
+        cand_index(max_n + max_m),
+        cand_col(max_n + max_m),
+        cand_upper(max_n + max_m),
+        cand_eq(max_n + max_m),
+        Nb(max_n, max_n),
+        Bb(max_n, max_n),
         guess(max_n + max_m) {
     L.setZero();
     Q.setZero();
@@ -117,8 +124,29 @@ struct DenseQpSolver::Workspace {
   std::vector<char> act_eq;
   std::vector<signed char> state;
 
+  std::vector<int> cand_index, cand_col;  // forced-add candidates; their column in Nb/Bb
+  std::vector<char> cand_upper, cand_eq;
+  MatX Nb, Bb;  // batch of normals (columns) and Bb = L⁻¹ Nb
+
   std::vector<ActiveConstraint> guess;
   int guess_count = 0;
+
+  // Bb(:, 0..k-1) = Linv · Nb(:, 0..k-1) for lower-triangular Linv, by panels of 32 columns of
+  // Linv: a small triangular block times a panel plus one general product below it. Every
+  // piece is small enough for Eigen's stack-allocated blocking buffers (no heap).
+  void linv_times_batch(int k) {
+    constexpr int kPanel = 32;
+    auto B = Bb.topLeftCorner(n, k);
+    B.setZero();
+    for (int j0 = 0; j0 < n; j0 += kPanel) {
+      const int w = std::min(kPanel, n - j0);
+      const auto Np = Nb.block(j0, 0, w, k);
+      B.middleRows(j0, w).noalias() +=
+          linv->block(j0, j0, w, w).triangularView<Eigen::Lower>() * Np;
+      const int below = n - j0 - w;
+      if (below > 0) B.bottomRows(below).noalias() += linv->block(j0 + w, j0, below, w) * Np;
+    }
+  }
 
   // v ← L⁻¹ v
   void apply_linv(Eigen::Ref<VecX> v) {
@@ -300,12 +328,15 @@ const QpResult& DenseQpSolver::solve_with_inverse_factor(const QpProblem& proble
 
 namespace {
 
-bool lower_finite(const CRefMatX& M) {
-  const Eigen::Index n = M.rows();
-  for (Eigen::Index j = 0; j < n; ++j)
-    if (!M.col(j).tail(n - j).allFinite()) return false;
+// x·0 is 0 for finite x and NaN for ±inf/NaN: one vectorised pass (Eigen's allFinite() is not).
+template <class M>
+bool all_finite(const M& a) {
+  for (Eigen::Index j = 0; j < a.cols(); ++j)
+    if (!((a.col(j).array() * 0.0).sum() == 0.0)) return false;
   return true;
 }
+
+
 
 }  // namespace
 
@@ -347,15 +378,16 @@ const QpResult& DenseQpSolver::run(const QpProblem& p, const CRefMatX* linv) {
   if (linv) {
     if (linv->rows() != n || linv->cols() != n) return invalid();
     if (!(have_h || (p.H.rows() == 0 && p.H.cols() == 0))) return invalid();
-    if (!lower_finite(*linv)) return invalid();
     for (int i = 0; i < n; ++i)
       if ((*linv)(i, i) == 0.0) return invalid();
   } else if (!have_h) {
     return invalid();
   }
-  if (have_h && !p.H.allFinite()) return invalid();
-  if (!p.g.allFinite()) return invalid();
-  if (m > 0 && !p.A.allFinite()) return invalid();
+  // Finiteness of the big matrices is checked without extra passes over them (memory traffic
+  // dominates the cost of a warm-started solve): a NaN/inf in the lower triangle of Linv shows
+  // up in L⁻¹g, in that of H in the Cholesky diagonal, anywhere in H in Hx (computed at the
+  // end), in A in its row norms (computed with the first product A x).
+  if (!all_finite(p.g)) return invalid();
   for (int i = 0; i < n; ++i) {
     const double l = p.lb[i], u = p.ub[i];
     if (std::isnan(l) || std::isnan(u) || l > u || l == kInf || u == -kInf) return invalid();
@@ -402,57 +434,93 @@ const QpResult& DenseQpSolver::run(const QpProblem& p, const CRefMatX* linv) {
     return false;
   };
 
-  // GI step 0: unconstrained minimum x = −H⁻¹g = −L⁻ᵀ L⁻¹ g.
+  // ĝ = L⁻¹ g (GI step 0's unconstrained minimum is x = −L⁻ᵀ ĝ, computed below together with
+  // the warm start).
   ws.ghat.head(n) = p.g;
   ws.apply_linv(ws.ghat.head(n));
-  ws.solve_working_set_eqp();
+  if (!all_finite(ws.ghat.head(n))) return invalid();
 
-  // Row norms (used to scale violations when choosing the constraint to add).
-  if (m > 0) {
-    ws.row_norm.head(m).setZero();
-    for (int j = 0; j < n; ++j) ws.row_norm.head(m) += p.A.col(j).cwiseAbs2();
-    ws.row_norm.head(m) = ws.row_norm.head(m).cwiseSqrt();
-  }
-
-  // Forced add (equalities, warm-start guess): factorisation update only, no step.
-  auto force_add = [&](int idx, bool upper, bool eq) {
-    ws.normal_image(idx, upper);
-    const double bnorm = ws.bp.head(n).norm();
-    if (ws.q >= n || !(bnorm > 0.0)) return;
-    const double rho = ws.decompose();
-    if (!(rho > dep_tol * bnorm)) return;  // dependent on the working set: skip
-    ws.add_to_factorisation(idx, upper, eq, rho, 0.0);
-    ++iterations;
+  // s = A x. A NaN/inf anywhere in A makes s non-finite (NaN·0 = inf·0 = NaN), so the first
+  // product also validates A (a finite A whose product overflows is rejected the same way).
+  // Row norms, used to scale violations when choosing the constraint to add, are computed
+  // lazily, only for rows found violated (NaN = not computed yet).
+  bool s_current = false;  // s = A x for the current x
+  auto compute_s = [&]() -> bool {
+    s_current = true;
+    if (m == 0) return true;
+    ws.s.head(m).noalias() = p.A * ws.x.head(n);
+    return all_finite(ws.s.head(m));
   };
+  auto row_norm = [&](int i) -> double {
+    if (std::isnan(ws.row_norm[i])) ws.row_norm[i] = p.A.row(i).norm();
+    return ws.row_norm[i];
+  };
+  if (m > 0) ws.row_norm.head(m).setConstant(kNaN);
 
-  bool budget_hit = false;
+  // Forced adds (equalities, then the warm-start guess): factorisation update only, no step.
+  // Candidates are collected first (invalid, duplicate and infinite-side entries skipped) so
+  // that in inverse-factor mode L⁻¹ n_j can be formed for a whole batch with one blocked
+  // triangular product (one pass over Linv instead of one per constraint).
+  int ncand = 0;
+  auto push_candidate = [&](int idx, bool upper, bool eq) {
+    ws.state[idx] = kPending;
+    ws.cand_index[ncand] = idx;
+    ws.cand_upper[ncand] = upper ? 1 : 0;
+    ws.cand_eq[ncand] = eq ? 1 : 0;
+    ++ncand;
+  };
   // Equalities first (GI handle them before any inequality; never dropped).
-  for (int i = 0; i < n && !budget_hit; ++i)
-    if (p.lb[i] == p.ub[i]) {
-      force_add(i, false, true);
-      budget_hit = out_of_budget();
-    }
-  for (int i = 0; i < m && !budget_hit; ++i)
-    if (p.lbA[i] == p.ubA[i]) {
-      force_add(n + i, false, true);
-      budget_hit = out_of_budget();
-    }
-  // Warm start: the caller's guess, skipping invalid / dependent / already active entries.
+  for (int i = 0; i < n; ++i)
+    if (p.lb[i] == p.ub[i]) push_candidate(i, false, true);
+  for (int i = 0; i < m; ++i)
+    if (p.lbA[i] == p.ubA[i]) push_candidate(n + i, false, true);
   if (settings_.warm_start) {
-    for (int k = 0; k < ws.guess_count && !budget_hit; ++k) {
+    for (int k = 0; k < ws.guess_count; ++k) {
       const int idx = ws.guess[k].index;
       const bool upper = ws.guess[k].upper;
       if (idx < 0 || idx >= n + m || ws.state[idx] != kInactive) continue;
       const double lo = idx < n ? p.lb[idx] : p.lbA[idx - n];
       const double hi = idx < n ? p.ub[idx] : p.ubA[idx - n];
-      if (lo == hi) continue;  // an equality: already handled
       if (upper ? !std::isfinite(hi) : !std::isfinite(lo)) continue;
-      force_add(idx, upper, false);
+      push_candidate(idx, upper, false);
+    }
+  }
+  bool budget_hit = false;
+  for (int c0 = 0; c0 < ncand && !budget_hit && ws.q < n; c0 += n) {
+    const int cn = std::min(n, ncand - c0);
+    int nrows = 0;  // batch the rows of A of this chunk
+    if (linv) {
+      for (int c = c0; c < c0 + cn; ++c) {
+        const int idx = ws.cand_index[c];
+        if (idx < n) continue;
+        ws.Nb.col(nrows).head(n) = ws.sign(ws.cand_upper[c]) * p.A.row(idx - n).transpose();
+        ws.cand_col[c] = nrows++;
+      }
+      if (nrows > 0) ws.linv_times_batch(nrows);
+    }
+    for (int c = c0; c < c0 + cn && !budget_hit; ++c) {
+      const int idx = ws.cand_index[c];
+      const bool upper = ws.cand_upper[c];
+      ws.state[idx] = kInactive;
+      if (ws.q >= n) continue;
+      if (linv && idx >= n)
+        ws.bp.head(n) = ws.Bb.col(ws.cand_col[c]).head(n);
+      else
+        ws.normal_image(idx, upper);
+      const double bnorm = ws.bp.head(n).norm();
+      if (!(bnorm > 0.0)) continue;
+      const double rho = ws.decompose();
+      if (!(rho > dep_tol * bnorm)) continue;  // dependent on the working set: skip
+      ws.add_to_factorisation(idx, upper, ws.cand_eq[c], rho, 0.0);
+      ++iterations;
       budget_hit = out_of_budget();
     }
   }
+  for (int c = 0; c < ncand; ++c)  // entries not reached (budget / full rank)
+    if (ws.state[ws.cand_index[c]] == kPending) ws.state[ws.cand_index[c]] = kInactive;
   // x, u = solution with the working set as equalities; then drop inequalities whose multiplier
   // has the wrong sign until the pair (x, W) is an S-pair (the starting condition of GI).
+  if (ws.q == 0) ws.solve_working_set_eqp();  // x = −L⁻ᵀ ĝ
   if (ws.q > 0) {
     for (;;) {
       ws.solve_working_set_eqp();
@@ -476,7 +544,7 @@ const QpResult& DenseQpSolver::run(const QpProblem& p, const CRefMatX* linv) {
   // ---- main GI loop ----
   while (!budget_hit && status == QpStatus::kOptimal) {
     // GI step 1: choose a violated constraint p (largest violation scaled by the normal's norm).
-    if (m > 0) ws.s.head(m).noalias() = p.A * ws.x.head(n);
+    if (!compute_s()) return invalid();
     int pidx = -1;
     bool pupper = false;
     double best = 0.0, s_p = 0.0;
@@ -494,16 +562,19 @@ const QpResult& DenseQpSolver::run(const QpProblem& p, const CRefMatX* linv) {
       if (ws.state[n + i] != kInactive) continue;
       const double ax = ws.s[i];
       const double vl = p.lbA[i] - ax, vu = ax - p.ubA[i];
-      const double rn = ws.row_norm[i] > 0.0 ? ws.row_norm[i] : 1.0;
-      if (vl > ftol * std::max(1.0, std::abs(p.lbA[i])) && vl / rn > best) {
+      const bool low = vl > ftol * std::max(1.0, std::abs(p.lbA[i]));
+      const bool up = !low && vu > ftol * std::max(1.0, std::abs(p.ubA[i]));
+      if (!low && !up) continue;
+      const double rn = std::max(row_norm(i), std::numeric_limits<double>::min());
+      if (low && vl / rn > best) {
         best = vl / rn, pidx = n + i, pupper = false, s_p = -vl;
-      } else if (vu > ftol * std::max(1.0, std::abs(p.ubA[i])) && vu / rn > best) {
+      } else if (up && vu / rn > best) {
         best = vu / rn, pidx = n + i, pupper = true, s_p = -vu;
       }
     }
     if (pidx < 0) break;  // all constraints satisfied: (x, u) is optimal
     const bool p_is_eq = pidx < n ? p.lb[pidx] == p.ub[pidx] : p.lbA[pidx - n] == p.ubA[pidx - n];
-    if (ws.row_norm.size() > 0 && pidx >= n && ws.row_norm[pidx - n] == 0.0) {
+    if (pidx >= n && ws.row_norm[pidx - n] == 0.0) {
       status = QpStatus::kInfeasible;  // 0 ≥ b with b > 0
       break;
     }
@@ -562,6 +633,7 @@ const QpResult& DenseQpSolver::run(const QpProblem& p, const CRefMatX* linv) {
         break;
       }
       ws.x.head(n) += t * ws.z.head(n);
+      s_current = false;
       if (q > 0) ws.u.head(q) -= t * ws.r.head(q);
       u_p += t;
       s_p += t * nz;
@@ -605,9 +677,11 @@ const QpResult& DenseQpSolver::run(const QpProblem& p, const CRefMatX* linv) {
     return ws.res.head(n).lpNorm<Eigen::Infinity>() / *scale;
   };
 
+  double st_final = kNaN;  // stationarity residual at the returned (x, u); hx = H x
   if (status == QpStatus::kOptimal && have_h) {
     double scale = 1.0;
     const double st0 = stationarity(ws.x, ws.u, &scale);
+    st_final = st0;
     if (st0 > 1e-13) {
       const int q = ws.q;
       ws.x_save.head(n) = ws.x.head(n);
@@ -624,15 +698,16 @@ const QpResult& DenseQpSolver::run(const QpProblem& p, const CRefMatX* linv) {
       ws.x.head(n) += ws.x_save.head(n);
       ws.u.head(q) += ws.u_save.head(q);
       double scale1 = 1.0;
-      bool ok = ws.x.head(n).allFinite() && ws.u.head(q).allFinite();
-      if (ok) ok = stationarity(ws.x, ws.u, &scale1) < st0;
+      bool ok = all_finite(ws.x.head(n)) && all_finite(ws.u.head(q));
+      double st1 = kNaN;
+      if (ok) ok = (st1 = stationarity(ws.x, ws.u, &scale1)) < st0;
       if (ok) {
         for (int j = 0; j < q && ok; ++j)
           if (!ws.act_eq[j] && ws.u[j] < -1e-12 * (1.0 + ws.u.head(q).lpNorm<Eigen::Infinity>()))
             ok = false;
       }
       if (ok) {
-        if (m > 0) ws.s.head(m).noalias() = p.A * ws.x.head(n);
+        compute_s();
         for (int i = 0; i < n && ok; ++i)
           if (ws.state[i] == kInactive &&
               (p.lb[i] - ws.x[i] > ftol * std::max(1.0, std::abs(p.lb[i])) ||
@@ -647,7 +722,10 @@ const QpResult& DenseQpSolver::run(const QpProblem& p, const CRefMatX* linv) {
       if (!ok) {
         ws.x.head(n) = ws.x_save.head(n);
         ws.u.head(q) = ws.u_save.head(q);
+        s_current = false;
+        st_final = stationarity(ws.x, ws.u, &scale1);  // restores hx
       } else {
+        st_final = st1;
         for (int j = 0; j < q; ++j)
           if (!ws.act_eq[j]) ws.u[j] = std::max(ws.u[j], 0.0);
       }
@@ -679,7 +757,8 @@ const QpResult& DenseQpSolver::run(const QpProblem& p, const CRefMatX* linv) {
   {
     double scale = 1.0;
     if (have_h) {
-      const double st = stationarity(ws.x, ws.u, &scale);
+      const double st = std::isnan(st_final) ? stationarity(ws.x, ws.u, &scale) : st_final;
+      if (!all_finite(ws.hx.head(n))) return invalid();  // NaN/inf in H
       res.stationarity_residual = st;
       res.objective = 0.5 * ws.x.head(n).dot(ws.hx.head(n)) + p.g.dot(ws.x.head(n));
     } else {
@@ -695,7 +774,7 @@ const QpResult& DenseQpSolver::run(const QpProblem& p, const CRefMatX* linv) {
       }
       res.objective = 0.5 * ws.x.head(n).dot(ws.tmp.head(n) - p.g) + p.g.dot(ws.x.head(n));
     }
-    if (m > 0) ws.s.head(m).noalias() = p.A * ws.x.head(n);
+    if (!s_current && !compute_s()) return invalid();
     double pr = 0.0, cp = 0.0;
     const double ymax = std::max(res.y_bounds.head(n).lpNorm<Eigen::Infinity>(),
                                  m > 0 ? res.y_rows.head(m).lpNorm<Eigen::Infinity>() : 0.0);
