@@ -38,7 +38,7 @@ if ((${#bad[@]})); then
   echo "check_format: ${#bad[@]} of ${#files[@]} files are not clang-formatted:"
   for f in "${bad[@]}"; do
     echo "  $f"
-    "$CLANG_FORMAT" --dry-run --Werror "$f" 2>&1 | head -n 6 | sed 's/^/    /'
+    "$CLANG_FORMAT" --dry-run --Werror "$f" 2>&1 | head -n 3 | sed 's/^/    /'
   done
   echo "check_format: fix with: clang-format -i <files>"
   exit 1

@@ -15,7 +15,7 @@ BUILD_QUIET=1 bash scripts/build.sh "$BUILD_DIR"
 
 echo "test: running ctest (-j${CTEST_JOBS:-2})"
 rc=0
-ctest --test-dir "$BUILD_DIR" --output-on-failure -j"${CTEST_JOBS:-2}" \
+ctest --test-dir "$BUILD_DIR" --output-on-failure --no-tests=error -j"${CTEST_JOBS:-2}" \
   ${CTEST_ARGS:-} >"$BUILD_DIR/ctest.log" 2>&1 || rc=$?
 # Quiet-ish: drop the per-test "Passed" lines, keep failures, their output and the summary.
 grep -v -E '^ *(Start +[0-9]+:|[0-9]+/[0-9]+ Test +#[0-9]+: .* +Passed +)' "$BUILD_DIR/ctest.log" || true
