@@ -153,7 +153,9 @@ void TranslationMpc::build(const TranslationMpcInput& in) {
   // --- Hessian (eq. 30 in the ξ variables) and its inverse Cholesky factor ---
   const MatX& L0inv = L0inv_[j];
   auto H = H_.topLeftCorner(n, n);
-  H.setZero();
+  // Every entry is written below except the two ξ_x–ξ_y blocks, which are zero.
+  H.block(0, N, N, N).setZero();
+  H.block(N, 0, N, N).setZero();
   H.topLeftCorner(N, N) = H0_[j];
   H.block(N, N, N, N) = H0_[j];
   H.block(0, 2 * N, N, nw) = -gamma * Gx;
@@ -201,7 +203,10 @@ void TranslationMpc::build(const TranslationMpcInput& in) {
   const bool pd = small_cholesky(L22_, nw);
   small_lower_inverse(L22_, L22inv_, nw);
   auto Linv = Linv_.topLeftCorner(n, n);
-  Linv.setZero();
+  // Lower block-triangular: zero the blocks above the diagonal blocks and between ξ_x and ξ_y.
+  Linv.block(0, N, N, N).setZero();
+  Linv.block(N, 0, N, N).setZero();
+  Linv.block(0, 2 * N, 2 * N, nw).setZero();
   Linv.topLeftCorner(N, N) = L0inv;
   Linv.block(N, N, N, N) = L0inv;
   Linv.block(2 * N, 2 * N, nw, nw) = L22inv_;
@@ -290,13 +295,16 @@ void TranslationMpc::build(const TranslationMpcInput& in) {
   std::array<SupportRegion, kMaxSteps> regions;
   regions[0] = in.region0;
   for (int q = 1; q < m_; ++q) regions[q] = rotated(sole_region_, in.yaws[q]);
+  int rows = 0;
+  for (int i = 0; i < N; ++i) rows += regions[L.step_of_interval(i)].count;
+  rows = std::min(rows, rows_max_);
+  auto A = A_.topLeftCorner(rows, n);
+  A.setZero();
   int r = 0;
-  auto A = A_.topLeftCorner(rows_max_, n);
   for (int i = 0; i < N; ++i) {
     const int st = L.step_of_interval(i);
     const SupportRegion& reg = regions[st];
-    for (int d = 0; d < reg.count && r < rows_max_; ++d, ++r) {
-      A.row(r).setZero();
+    for (int d = 0; d < reg.count && r < rows; ++d, ++r) {
       const double nx = reg.normal[d].x(), ny = reg.normal[d].y();
       A(r, i) = a * nx;
       A(r, N + i) = a * ny;
