@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <random>
 #include <vector>
 
@@ -23,7 +24,6 @@ using cpwalk::MatX;
 using cpwalk::VecX;
 using namespace cpwalk::qp;
 namespace qpt = cpwalk::qp::testing;
-using Clock = std::chrono::steady_clock;
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
@@ -31,13 +31,20 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+// Thread CPU time (µs): insensitive to other processes competing for the cores.
+double cpu_us() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e6 * static_cast<double>(ts.tv_sec) + 1e-3 * static_cast<double>(ts.tv_nsec);
+}
+
 template <class F>
-double time_min_of(int repeats, F&& f) {  // best of `repeats` runs, in µs
+double time_min_of(int repeats, F&& f) {  // best of `repeats` runs, thread CPU µs
   double best = 1e300;
   for (int r = 0; r < repeats; ++r) {
-    const auto t0 = Clock::now();
+    const double t0 = cpu_us();
     f();
-    best = std::min(best, std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+    best = std::min(best, cpu_us() - t0);
   }
   return best;
 }
@@ -61,8 +68,8 @@ int main(int argc, char** argv) {
   o.pull = pull;
 
   DenseQpSolver solver(o.n, o.m);
-  std::vector<double> t_h, t_linv, t_warm, t_shift, t_ipm, t_bleic, active, it_cold, diff_ipm,
-      diff_bleic;
+  std::vector<double> t_h, t_linv, t_warm, t_shift, t_ipm, t_bleic, active, it_cold, it_shift,
+      diff_ipm, diff_bleic;
   for (int k = 0; k < problems; ++k) {
     const qpt::RandomQp q = qpt::random_qp(o, rng);
     const QpProblem p = q.problem();
@@ -84,11 +91,13 @@ int main(int argc, char** argv) {
     // Warm start from the exact optimal working set (Linv given).
     solver.set_working_set_guess(ws.data(), static_cast<int>(ws.size()));
     t_warm.push_back(time_min_of(repeats, [&] { solver.solve_with_inverse_factor(p, Linv); }));
-    // Warm start from a neighbouring problem's working set (g perturbed by 5 %), as in the
-    // controller where the previous cycle's set is shifted and reused.
-    VecX g2 = q.g + 0.05 * q.g.norm() / std::sqrt(double(o.n)) * VecX::Random(o.n);
+    // Warm start from a neighbouring problem's working set (the unconstrained minimiser moved
+    // by 1 % of the problem's scale), as in the controller where the previous cycle's set is
+    // shifted and reused.
+    VecX g2 = q.g - q.H * (0.01 * o.pull * VecX::Random(o.n));
     const QpProblem p2{q.H, g2, q.A, q.lbA, q.ubA, q.lb, q.ub};
     t_shift.push_back(time_min_of(repeats, [&] { solver.solve_with_inverse_factor(p2, Linv); }));
+    it_shift.push_back(solver.result().iterations);
     solver.set_working_set_guess(nullptr, 0);
 
     qpt::AlglibQp ipm, bleic;
@@ -108,6 +117,9 @@ int main(int argc, char** argv) {
   std::printf("median active constraints %.0f (min %.0f, max %.0f), median cold iterations %.0f\n",
               median(active), *std::min_element(active.begin(), active.end()),
               *std::max_element(active.begin(), active.end()), median(it_cold));
+  std::printf("median iterations warm from the neighbour's set: %.0f\n", median(it_shift));
+  std::printf("times: thread CPU time, best of %d runs per problem, median over problems\n",
+              repeats);
   std::printf("%-48s %12s %10s\n", "solver", "median µs", "ALGLIB/us");
   const double ipm = median(t_ipm), bleic = median(t_bleic);
   auto row = [&](const char* name, double t) {

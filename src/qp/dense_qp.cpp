@@ -321,8 +321,7 @@ void DenseQpSolver::set_working_set_guess(const ActiveConstraint* guess, int cou
 
 const QpResult& DenseQpSolver::solve(const QpProblem& problem) { return run(problem, nullptr); }
 
-const QpResult& DenseQpSolver::solve_with_inverse_factor(const QpProblem& problem,
-                                                         CRefMatX Linv) {
+const QpResult& DenseQpSolver::solve_with_inverse_factor(const QpProblem& problem, CRefMatX Linv) {
   return run(problem, &Linv);
 }
 
@@ -335,8 +334,6 @@ bool all_finite(const M& a) {
     if (!((a.col(j).array() * 0.0).sum() == 0.0)) return false;
   return true;
 }
-
-
 
 }  // namespace
 
@@ -782,8 +779,8 @@ const QpResult& DenseQpSolver::run(const QpProblem& p, const CRefMatX* linv) {
       double viol = 0.0;
       if (std::isfinite(lo)) viol = std::max(viol, lo - v);
       if (std::isfinite(hi)) viol = std::max(viol, v - hi);
-      const double bmag = std::max(std::isfinite(lo) ? std::abs(lo) : 0.0,
-                                   std::isfinite(hi) ? std::abs(hi) : 0.0);
+      const double bmag =
+          std::max(std::isfinite(lo) ? std::abs(lo) : 0.0, std::isfinite(hi) ? std::abs(hi) : 0.0);
       pr = std::max(pr, viol / (1.0 + std::abs(v) + bmag));
       if (y != 0.0) {
         const double slack = y > 0.0 ? hi - v : v - lo;
@@ -799,7 +796,8 @@ const QpResult& DenseQpSolver::run(const QpProblem& p, const CRefMatX* linv) {
     res.dual_residual = du / (1.0 + ymax);
     res.complementarity_residual = cp;
   }
-  if (status == QpStatus::kOptimal && !res.x.head(n).allFinite()) status = QpStatus::kNumericalFailure;
+  if (status == QpStatus::kOptimal && !res.x.head(n).allFinite())
+    status = QpStatus::kNumericalFailure;
   return finish(status);
 }
 

@@ -173,8 +173,8 @@ bool read_problem(std::istream& is, QpRecord& rec) {
   if (count < 0 || static_cast<long>(t.size()) != 2 + 2 * count) r.fail("bad active list");
   rec.active_set.clear();
   for (long k = 0; k < count; ++k)
-    rec.active_set.push_back({static_cast<int>(std::strtol(t[2 + 2 * k].c_str(), nullptr, 10)),
-                              t[3 + 2 * k] == "1"});
+    rec.active_set.push_back(
+        {static_cast<int>(std::strtol(t[2 + 2 * k].c_str(), nullptr, 10)), t[3 + 2 * k] == "1"});
   r.need();
   if (r.tokens() != std::vector<std::string>{"end"}) r.fail("expected 'end'");
   return true;

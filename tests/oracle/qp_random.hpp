@@ -16,7 +16,7 @@ namespace cpwalk::qp::testing {
 struct RandomQpOptions {
   int n = 10;
   int m = 10;
-  double cond = 1e2;          ///< condition number of H (eigenvalues log-spaced in [1, cond])
+  double cond = 1e2;           ///< condition number of H (eigenvalues log-spaced in [1, cond])
   double hessian_scale = 1.0;  ///< H is multiplied by this
   // Row kinds (fractions; the rest are two-sided inequalities).
   double frac_eq_rows = 0.1;
@@ -32,9 +32,9 @@ struct RandomQpOptions {
   double frac_lower_vars = 0.1;
   double frac_upper_vars = 0.1;
   double frac_fixed_vars = 0.03;
-  double width = 1.0;        ///< typical half-width of two-sided ranges around the feasible point
-  double pull = 3.0;         ///< distance of the unconstrained minimiser from the feasible point
-  int max_equalities = -1;   ///< cap on fixed vars + equality rows (−1: n/2)
+  double width = 1.0;       ///< typical half-width of two-sided ranges around the feasible point
+  double pull = 3.0;        ///< distance of the unconstrained minimiser from the feasible point
+  int max_equalities = -1;  ///< cap on fixed vars + equality rows (−1: n/2)
 };
 
 struct RandomQp {
@@ -186,14 +186,14 @@ inline Kkt kkt_residuals(const QpProblem& p, const VecX& x_full, const VecX& yb_
   }
   const double xn = x.lpNorm<Eigen::Infinity>();
   const double h_inf = p.H.cwiseAbs().rowwise().sum().maxCoeff();
-  k.stationarity = st.lpNorm<Eigen::Infinity>() /
-                   (1.0 + h_inf * xn + p.g.lpNorm<Eigen::Infinity>() + aty_norm +
-                    yb.lpNorm<Eigen::Infinity>());
+  k.stationarity =
+      st.lpNorm<Eigen::Infinity>() /
+      (1.0 + h_inf * xn + p.g.lpNorm<Eigen::Infinity>() + aty_norm + yb.lpNorm<Eigen::Infinity>());
   const double ymax =
       std::max(yb.lpNorm<Eigen::Infinity>(), m > 0 ? yr.lpNorm<Eigen::Infinity>() : 0.0);
   auto one = [&](double v, double lo, double hi, double y, double a1) {
-    const double bmag = std::max(std::isfinite(lo) ? std::abs(lo) : 0.0,
-                                 std::isfinite(hi) ? std::abs(hi) : 0.0);
+    const double bmag =
+        std::max(std::isfinite(lo) ? std::abs(lo) : 0.0, std::isfinite(hi) ? std::abs(hi) : 0.0);
     const double sc = 1.0 + a1 * xn + bmag;
     double viol = 0.0;
     if (std::isfinite(lo)) viol = std::max(viol, lo - v);

@@ -65,9 +65,10 @@ TEST(AlglibOracle, SameSolutionOnRandomProblems) {
     worst_f = std::max(worst_f, std::abs(fo - fa) / scale);
     ++compared;
   }
-  std::printf("[ qp oracle ] ALGLIB dense IPM: %d problems, worst ‖Δx‖∞/(1+‖x‖∞) %.2e, "
-              "worst |Δf|/(1+|f|) %.2e\n",
-              compared, worst_x, worst_f);
+  std::printf(
+      "[ qp oracle ] ALGLIB dense IPM: %d problems, worst ‖Δx‖∞/(1+‖x‖∞) %.2e, "
+      "worst |Δf|/(1+|f|) %.2e\n",
+      compared, worst_x, worst_f);
 }
 
 TEST(AlglibOracle, InfeasibleProblemsAgree) {

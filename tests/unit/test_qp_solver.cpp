@@ -38,13 +38,12 @@ double run_family(const char* name, int count, uint64_t seed, Make make, double 
     const RandomQp q = make(rng);
     DenseQpSolver solver(std::max(1, q.n()), std::max(1, q.m()));
     const QpResult& r = solver.solve(q.problem());
-    EXPECT_EQ(r.status, QpStatus::kOptimal) << name << " problem " << k << " n=" << q.n()
-                                            << " m=" << q.m();
+    EXPECT_EQ(r.status, QpStatus::kOptimal)
+        << name << " problem " << k << " n=" << q.n() << " m=" << q.m();
     if (r.status != QpStatus::kOptimal) continue;
     const Kkt e = kkt_residuals(q.problem(), r);
-    EXPECT_LE(e.max(), tol) << name << " problem " << k << ": stat " << e.stationarity
-                            << " primal " << e.primal << " dual " << e.dual << " compl "
-                            << e.complementarity;
+    EXPECT_LE(e.max(), tol) << name << " problem " << k << ": stat " << e.stationarity << " primal "
+                            << e.primal << " dual " << e.dual << " compl " << e.complementarity;
     // The solver's own report agrees (same order of magnitude; its scaling differs slightly).
     EXPECT_LE(r.stationarity_residual, 10 * tol) << name << " " << k;
     EXPECT_LE(r.primal_residual, 10 * tol) << name << " " << k;

@@ -21,10 +21,10 @@ namespace cpwalk::qp {
 
 /// Solver settings (plain struct, defaults).
 struct QpSettings {
-  int max_iterations = 500;           ///< active-set changes (adds + drops) per solve
-  double time_limit = 0.0;            ///< s of wall time per solve; 0 = no limit
+  int max_iterations = 500;             ///< active-set changes (adds + drops) per solve
+  double time_limit = 0.0;              ///< s of wall time per solve; 0 = no limit
   double feasibility_tolerance = 1e-9;  ///< constraint violation accepted as satisfied
-  bool warm_start = true;             ///< use the caller's initial working set when given
+  bool warm_start = true;               ///< use the caller's initial working set when given
   /// A new constraint whose normal, mapped by L⁻¹, keeps less than this fraction of its norm
   /// outside the span of the working set is treated as linearly dependent on it.
   double dependency_tolerance = 1e-12;
@@ -78,21 +78,21 @@ struct QpResult {
   /// KKT residuals at the returned point (computed after every solve that got past input
   /// validation; see docs/qp.md "Tolerances" for the scaling). NaN when not computable
   /// (e.g. solve_with_inverse_factor without H).
-  double stationarity_residual = kNaN;    ///< ‖Hx+g+y_b+Aᵀy_r‖∞ / (1+‖Hx‖∞+‖g‖∞+‖Aᵀy_r‖∞+‖y_b‖∞)
-  double primal_residual = kNaN;          ///< max bound/row violation / (1+‖x‖∞ + max|finite bound|)
-  double dual_residual = kNaN;            ///< largest wrong-signed multiplier / (1+‖y‖∞)
+  double stationarity_residual = kNaN;  ///< ‖Hx+g+y_b+Aᵀy_r‖∞ / (1+‖Hx‖∞+‖g‖∞+‖Aᵀy_r‖∞+‖y_b‖∞)
+  double primal_residual = kNaN;  ///< max bound/row violation / (1+‖x‖∞ + max|finite bound|)
+  double dual_residual = kNaN;    ///< largest wrong-signed multiplier / (1+‖y‖∞)
   double complementarity_residual = kNaN;  ///< max |y_i|·slack_i / (1+‖y‖∞)(1+‖slack‖)
 };
 
 /// Problem data for one solve, as views (no copies). n = g.size(), m = A.rows() (m may be 0).
 struct QpProblem {
-  CRefMatX H;     ///< n×n symmetric positive definite (ignored when Linv is given)
-  CRefVecX g;     ///< n
-  CRefMatX A;     ///< m×n
-  CRefVecX lbA;   ///< m
-  CRefVecX ubA;   ///< m
-  CRefVecX lb;    ///< n
-  CRefVecX ub;    ///< n
+  CRefMatX H;    ///< n×n symmetric positive definite (ignored when Linv is given)
+  CRefVecX g;    ///< n
+  CRefMatX A;    ///< m×n
+  CRefVecX lbA;  ///< m
+  CRefVecX ubA;  ///< m
+  CRefVecX lb;   ///< n
+  CRefVecX ub;   ///< n
 };
 
 class DenseQpSolver {
