@@ -19,6 +19,15 @@ if(CPWALK_SCENARIO_TESTS)
   gtest_discover_tests(cpwalk_scenario_tests DISCOVERY_TIMEOUT 60)
 endif()
 
+# The control cycle allocates no heap memory: its own executable, since it replaces malloc and
+# operator new with counting versions.
+add_executable(cpwalk_alloc_tests alloc/test_controller_alloc.cpp)
+target_link_libraries(cpwalk_alloc_tests PRIVATE cpwalk::cpwalk GTest::gtest_main)
+gtest_discover_tests(cpwalk_alloc_tests DISCOVERY_TIMEOUT 60)
+
+# Plots drawn from a synthetic run (Debian's python3 with numpy and matplotlib).
+add_test(NAME python_plot COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/python/test_plot.py)
+
 # Oracle tests (independent solvers; may link GPL code, never the library itself).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/oracle/CMakeLists.txt)
   add_subdirectory(oracle)

@@ -1,0 +1,125 @@
+// The control cycle allocates no heap memory (issue 2 §7, style practice 2). malloc and operator
+// new are replaced by counting versions in this executable; the counters must not move across
+// WalkingController::step() once it has run its first cycle, through standing, gait initiation,
+// walking and turning, a push, invalid input and QP failures (fallback paths).
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <limits>
+#include <new>
+
+#include "cpwalk/controller/walking_controller.hpp"
+#include "cpwalk/sim/lipm_simulator.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}
+
+extern "C" {
+void* __libc_malloc(size_t);
+void* __libc_calloc(size_t, size_t);
+void* __libc_realloc(void*, size_t);
+void __libc_free(void*);
+void* malloc(size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_malloc(size);
+}
+void* calloc(size_t count, size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_calloc(count, size);
+}
+void* realloc(void* p, size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_realloc(p, size);
+}
+}
+
+void* operator new(std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = __libc_malloc(size ? size : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return operator new(size); }
+void operator delete(void* p) noexcept { __libc_free(p); }
+void operator delete[](void* p) noexcept { __libc_free(p); }
+void operator delete(void* p, std::size_t) noexcept { __libc_free(p); }
+void operator delete[](void* p, std::size_t) noexcept { __libc_free(p); }
+
+using namespace cpwalk;
+
+namespace {
+
+struct LoopStats {
+  long allocations = 0;
+  long cycles = 0;
+  int fallbacks = 0, invalid = 0;
+};
+
+LoopStats closed_loop(const WalkingControllerSettings& cs, int cycles, bool hostile) {
+  const RobotDescription robot;
+  WalkingController ctrl(cs, robot);
+  LipmSimulator sim(robot, LipmSimSettings{});
+  sim.add_impulse(5.0, Vec2(6.0, 2.0));
+  LoopStats st;
+  for (int k = 0; k < cycles; ++k) {
+    const double t = k * cs.sampling_time;
+    ControllerInput in = sim.measure();
+    in.time = t;
+    in.walk = t >= 0.4;
+    in.command = t < 6 ? VelocityCommand{0.06, 0.03, 0.0}
+                 : t < 12 ? VelocityCommand{0.0, 0.0, -0.1}
+                          : VelocityCommand{0.5, 0.0, 0.05};  // saturated
+    if (hostile && k % 97 == 50) in.com_velocity.x() = std::numeric_limits<double>::quiet_NaN();
+    if (hostile && k % 131 == 70) in.command.wz = std::numeric_limits<double>::infinity();
+    const long before = g_allocations.load();
+    const ControllerOutput& out = ctrl.step(in);
+    const long after = g_allocations.load();
+    if (k > 0) st.allocations += after - before;  // the first cycle may touch lazy statics
+    if (out.status == CycleStatus::kFallbackPreviousPlan || out.status == CycleStatus::kFallbackCapture)
+      ++st.fallbacks;
+    if (out.status == CycleStatus::kInvalidInput) ++st.invalid;
+    sim.advance(out, cs.sampling_time);
+    ++st.cycles;
+    if (sim.state().fallen) break;
+  }
+  return st;
+}
+
+TEST(ControllerAllocation, CounterWorks) {
+  const long before = g_allocations.load();
+  VecX v(1000);
+  v.setZero();
+  EXPECT_GT(g_allocations.load(), before);
+}
+
+TEST(ControllerAllocation, NoHeapInTheCycle) {
+  const LoopStats st = closed_loop(WalkingControllerSettings{}, 500, false);
+  EXPECT_EQ(st.cycles, 500);
+  EXPECT_EQ(st.allocations, 0);
+}
+
+TEST(ControllerAllocation, NoHeapOnInvalidInputAndFallbacks) {
+  const LoopStats st = closed_loop(WalkingControllerSettings{}, 500, true);
+  EXPECT_GT(st.invalid, 0);
+  EXPECT_EQ(st.allocations, 0);
+  // A QP iteration budget too small to converge: the fallback ladder acts, still without heap.
+  WalkingControllerSettings tight;
+  tight.qp.max_iterations = 1;
+  tight.qp.warm_start = false;
+  const LoopStats st2 = closed_loop(tight, 300, false);
+  EXPECT_GT(st2.fallbacks, 0);
+  EXPECT_EQ(st2.allocations, 0);
+}
+
+TEST(ControllerAllocation, OtherHorizons) {
+  for (int m : {2, 3, 6}) {
+    WalkingControllerSettings cs;
+    cs.steps_in_horizon = m;
+    const LoopStats st = closed_loop(cs, 200, false);
+    EXPECT_EQ(st.allocations, 0) << m << " steps";
+  }
+}
+
+}  // namespace

@@ -1,0 +1,156 @@
+// Closed-loop scenarios on the ideal robot (issue 2, §7): the acceptance criteria as properties.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "cpwalk/io/yaml_io.hpp"
+#include "cpwalk/sim/scenario_runner.hpp"
+#include "run_checks.hpp"
+
+using namespace cpwalk;
+using namespace cpwalk::testing;
+
+namespace {
+
+Scenario load(const std::string& name) {
+  return load_scenario_file(std::string(CPWALK_SOURCE_DIR) + "/scenarios/" + name + ".yaml");
+}
+
+void expect_basic(const RunLog& log, const Scenario& sc) {
+  EXPECT_FALSE(log.fallen) << sc.name << " fell at " << log.fall_time;
+  EXPECT_NEAR(log.duration_s, sc.duration, 1e-6);
+  for (double v : log.data) ASSERT_TRUE(std::isfinite(v)) << sc.name << ": non-finite log value";
+  EXPECT_LE(worst_outside(log, "zmp_ref"), 1e-6) << sc.name;
+  EXPECT_EQ(overlapping_cycles(log), 0) << sc.name;
+  const StepBounds& b = sc.controller.step_bounds;
+  const StepBoundsCheck sbc =
+      check_step_bounds(log, b.max_forward, b.max_backward, b.min_width, b.max_width, b.max_turn);
+  EXPECT_GT(sbc.steps, 5);
+  EXPECT_LE(sbc.worst, 1e-6) << sc.name << ": a step beyond the bounds of eqs. (26)-(28)";
+  EXPECT_EQ(log.fallback_cycles, 0);
+}
+
+TEST(ClosedLoop, TableIVelocityTracking) {
+  const Scenario sc = load("table1");
+  const RunLog log = run_scenario(sc);
+  expect_basic(log, sc);
+  for (std::size_t s = 0; s < sc.commands.size(); ++s) {
+    const CommandSegment& c = sc.commands[s];
+    const double t1 = s + 1 < sc.commands.size() ? sc.commands[s + 1].t : sc.duration;
+    const SegmentError e = tracking_error(log, c.t, t1, c.vx, c.vy, c.wz);
+    ASSERT_GT(e.samples, 10);
+    EXPECT_LE(std::abs(e.vx), 0.01) << "segment " << s;
+    EXPECT_LE(std::abs(e.vy), 0.01) << "segment " << s;
+    EXPECT_LE(std::abs(e.wz), 0.01) << "segment " << s;
+  }
+}
+
+TEST(ClosedLoop, TurnInPlace) {
+  const Scenario sc = load("turn_in_place");
+  const RunLog log = run_scenario(sc);
+  expect_basic(log, sc);
+  const SegmentError e = tracking_error(log, 0.0, sc.duration, 0.0, 0.0, 0.1);
+  EXPECT_LE(std::abs(e.wz), 0.01);
+  EXPECT_LE(std::hypot(e.vx, e.vy), 0.01);
+  const auto yaw = log.column("yaw");
+  EXPECT_GT(yaw.back(), 1.5);  // about 0.1 rad/s for ~18 s of stepping
+}
+
+TEST(ClosedLoop, WalkForwardFastest) {
+  const Scenario sc = load("walk_forward");
+  ASSERT_NEAR(sc.commands[0].vx, sc.controller.velocity_limits.vx, 1e-12);
+  const RunLog log = run_scenario(sc);
+  expect_basic(log, sc);
+  const SegmentError e = tracking_error(log, 0.0, sc.duration, sc.commands[0].vx, 0.0, 0.0);
+  EXPECT_LE(std::abs(e.vx), 0.01);
+  EXPECT_GT(log.column("com_x").back(), 3.5);
+}
+
+TEST(ClosedLoop, StopAndGo) {
+  const Scenario sc = load("stop_and_go");
+  const RunLog log = run_scenario(sc);
+  expect_basic(log, sc);
+  // The stop segments end stepping in place (stride speed small at their end).
+  const SegmentError stop = tracking_error(log, 5.0, 9.0, 0.0, 0.0, 0.0);
+  EXPECT_LE(std::hypot(stop.vx, stop.vy), 0.02);
+}
+
+TEST(ClosedLoop, IdenticalRunsGiveIdenticalLogs) {
+  const Scenario sc = load("push_forward");
+  const RunLog a = run_scenario(sc), b = run_scenario(sc);
+  ASSERT_EQ(a.columns, b.columns);
+  ASSERT_EQ(a.data.size(), b.data.size());
+  // Wall-clock columns are the only ones allowed to differ.
+  std::vector<bool> timing(a.columns.size(), false);
+  for (std::size_t c = 0; c < a.columns.size(); ++c)
+    timing[c] = a.columns[c] == "cycle_us" || a.columns[c] == "orientation_us" ||
+                a.columns[c] == "translation_us";
+  for (std::size_t i = 0; i < a.data.size(); ++i)
+    if (!timing[i % a.columns.size()])
+      ASSERT_EQ(a.data[i], b.data[i]) << "column " << a.columns[i % a.columns.size()] << " row "
+                                      << i / a.columns.size();
+}
+
+// Pushes while stepping in place, in the middle of single support (33 kg robot).
+struct PushCase {
+  const char* scenario;
+  double jx, jy;
+};
+
+class PushRecovery : public ::testing::TestWithParam<PushCase> {};
+
+TEST_P(PushRecovery, SurvivedWithCopAndStepAdjustment) {
+  const PushCase pc = GetParam();
+  const Scenario sc = load(pc.scenario);
+  ASSERT_EQ(sc.pushes.size(), 1u);
+  EXPECT_NEAR(sc.pushes[0].impulse[0], pc.jx, 1e-12);
+  EXPECT_NEAR(sc.pushes[0].impulse[1], pc.jy, 1e-12);
+  EXPECT_NEAR(sc.robot.mass, 33.1, 0.5);
+  const RunLog log = run_scenario(sc);
+  expect_basic(log, sc);
+  Scenario calm = sc;
+  calm.pushes.clear();
+  const RunLog ref = run_scenario(calm);
+  ASSERT_FALSE(ref.fallen);
+
+  // The push lands in the middle of a single-support phase.
+  const double tp = sc.pushes[0].t + 0.5 * sc.pushes[0].duration;
+  const std::size_t kp = static_cast<std::size_t>(std::lround(tp / log.sampling_time));
+  EXPECT_NEAR(value(log, kp, "phase"), 0.5, 0.07);
+  EXPECT_LT(value(log, kp, "support"), 2.0);
+
+  const Vec2 dir = Vec2(pc.jx, pc.jy).normalized();
+  // CoP moves inside the foot toward the push during the rest of the step.
+  const std::size_t n_rest = static_cast<std::size_t>(
+      std::lround((1.0 - value(log, kp, "phase")) * sc.controller.samples_per_step()));
+  double cop_shift = 0.0;
+  for (std::size_t k = kp + 1; k < kp + n_rest; ++k)
+    cop_shift = std::max(cop_shift, dir.dot(Vec2(value(log, k, "zmp_ref_x") - value(ref, k, "zmp_ref_x"),
+                                                 value(log, k, "zmp_ref_y") - value(ref, k, "zmp_ref_y"))));
+  EXPECT_GT(cop_shift, 0.005) << "the CoP did not move toward the push";
+  // The footsteps move toward the push: the landing planned just before touch-down, for the
+  // swing foot and for the next step (when the push is toward the stance foot's side, the swing
+  // foot cannot cross it: the step bounds of eq. (27) hold it, and the next step moves).
+  double step_shift = 0.0;
+  for (int step = 0; step < 2; ++step) {
+    const std::size_t kt = kp + n_rest - 1 + step * sc.controller.samples_per_step();
+    const Vec2 shift(value(log, kt, "next_x") - value(ref, kt, "next_x"),
+                     value(log, kt, "next_y") - value(ref, kt, "next_y"));
+    step_shift = std::max(step_shift, dir.dot(shift));
+  }
+  EXPECT_GT(step_shift, 0.01) << "no footstep moved toward the push";
+  // Back to stepping in place: small stride speed over the last seconds.
+  const SegmentError end = tracking_error(log, sc.duration - 3.0, sc.duration, 0, 0, 0, 0.0);
+  EXPECT_LE(std::hypot(end.vx, end.vy), 0.02);
+}
+
+INSTANTIATE_TEST_SUITE_P(Ideal, PushRecovery,
+                         ::testing::Values(PushCase{"push_forward", 8.0, 0.0},
+                                           PushCase{"push_backward", -6.0, 0.0},
+                                           PushCase{"push_left", 0.0, 3.0},
+                                           PushCase{"push_right", 0.0, -3.0}),
+                         [](const auto& info) { return std::string(info.param.scenario); });
+
+}  // namespace
