@@ -1,0 +1,166 @@
+// Swing-foot trajectories (gait/swing_foot.hpp): quintic boundary conditions, the swing profile
+// (rest at lift-off and touch-down, apex at mid-step), C² continuity across a re-plan, landing on
+// the last landing pose, yaw unwrapping across ±π.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "cpwalk/gait/swing_foot.hpp"
+
+using cpwalk::Pose2;
+using cpwalk::Quintic;
+using cpwalk::SwingFootState;
+using cpwalk::SwingFootTrajectory;
+using cpwalk::Vec3;
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+// Tolerances: the quintic is evaluated in double precision on t ≤ 1 s with coefficients up to
+// ~1e4 (accelerations of 1e2 over 0.05 s): 1e-9 absolute on p, v, a is several orders above
+// round-off and far below anything physical.
+constexpr double kTol = 1e-9;
+}  // namespace
+
+TEST(swing_foot, QuinticBoundaryConditions) {
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> u(-1, 1), dur(0.05, 1.0);
+  for (int k = 0; k < 200; ++k) {
+    const double p0 = u(rng), v0 = u(rng), a0 = 5 * u(rng);
+    const double p1 = u(rng), v1 = u(rng), a1 = 5 * u(rng), T = dur(rng);
+    const Quintic q = Quintic::between(p0, v0, a0, p1, v1, a1, T);
+    const Vec3 s0 = q.evaluate(0.0), s1 = q.evaluate(T);
+    EXPECT_NEAR(s0(0), p0, kTol);
+    EXPECT_NEAR(s0(1), v0, kTol);
+    EXPECT_NEAR(s0(2), a0, kTol);
+    EXPECT_NEAR(s1(0), p1, kTol * 10);
+    EXPECT_NEAR(s1(1), v1, kTol * 10);
+    EXPECT_NEAR(s1(2), a1, kTol * 100);
+    // the derivatives returned are those of the position (central differences at mid-time)
+    const double t = 0.37 * T, h = 1e-5;
+    // (truncation error h²/6·|p'''| relative ~1e-7 for these coefficients: relative 1e-6)
+    const Vec3 st = q.evaluate(t);
+    EXPECT_NEAR(st(1), (q.evaluate(t + h)(0) - q.evaluate(t - h)(0)) / (2 * h),
+                1e-6 * (1 + std::abs(st(1))));
+    EXPECT_NEAR(st(2), (q.evaluate(t + h)(1) - q.evaluate(t - h)(1)) / (2 * h),
+                1e-6 * (1 + std::abs(st(2))));
+    // clamped outside [0, T]
+    EXPECT_EQ(q.evaluate(-1.0), s0);
+    EXPECT_EQ(q.evaluate(T + 1.0), s1);
+  }
+  const Quintic c = Quintic::between(1, 2, 3, 4, 5, 6, 0.0);  // non-positive duration: constant p1
+  EXPECT_EQ(c.evaluate(0.3), Vec3(4, 0, 0));
+}
+
+TEST(swing_foot, HeightProfile) {
+  for (double Tsp : {0.4, 0.64}) {
+    for (double apex : {0.028, 0.05}) {
+      const Vec3 z0 = SwingFootTrajectory::height_profile(0.0, Tsp, apex);
+      const Vec3 z1 = SwingFootTrajectory::height_profile(Tsp, Tsp, apex);
+      const Vec3 zm = SwingFootTrajectory::height_profile(0.5 * Tsp, Tsp, apex);
+      EXPECT_NEAR(z0.norm(), 0.0, kTol);
+      EXPECT_NEAR(z1.norm(), 0.0, kTol);
+      EXPECT_NEAR(zm(0), apex, kTol);
+      EXPECT_NEAR(zm(1), 0.0, kTol);
+      // continuous at lift-off, touch-down and mid-step, non-negative, apex is the maximum
+      for (double e : {1e-7}) {
+        EXPECT_NEAR(SwingFootTrajectory::height_profile(e, Tsp, apex)(0), 0.0, 1e-9);
+        EXPECT_NEAR(SwingFootTrajectory::height_profile(Tsp - e, Tsp, apex)(0), 0.0, 1e-9);
+        const Vec3 a = SwingFootTrajectory::height_profile(0.5 * Tsp - e, Tsp, apex);
+        const Vec3 b = SwingFootTrajectory::height_profile(0.5 * Tsp + e, Tsp, apex);
+        EXPECT_NEAR(a(0), b(0), 1e-8);
+        EXPECT_NEAR(a(1), b(1), 1e-5);
+        EXPECT_NEAR(a(2), b(2), 1e-3 * apex / (Tsp * Tsp) + 1e-6);
+      }
+      for (int k = 0; k <= 100; ++k) {
+        const double z = SwingFootTrajectory::height_profile(k * Tsp / 100, Tsp, apex)(0);
+        EXPECT_GE(z, -kTol);
+        EXPECT_LE(z, apex + kTol);
+      }
+      EXPECT_EQ(SwingFootTrajectory::height_profile(-0.1, Tsp, apex), Vec3::Zero());
+      EXPECT_EQ(SwingFootTrajectory::height_profile(Tsp + 0.1, Tsp, apex), Vec3::Zero());
+    }
+  }
+}
+
+// A swing with re-plans every 0.04 s towards moving targets: at rest at lift-off and touch-down,
+// C² across each re-plan, lands exactly on the last landing pose.
+TEST(swing_foot, ReplannedSwingIsSmoothAndLands) {
+  std::mt19937_64 rng(32);
+  std::uniform_real_distribution<double> u(-0.05, 0.05);
+  const double Tsp = 0.64, apex = 0.028, t0 = 3.2, T = 0.04;
+  for (int trial = 0; trial < 10; ++trial) {
+    SwingFootTrajectory sw;
+    const Pose2 lift{0.1, -0.07, 0.2};
+    sw.start(lift, Tsp, apex, t0);
+    EXPECT_DOUBLE_EQ(sw.t_start(), t0);
+    EXPECT_DOUBLE_EQ(sw.t_end(), t0 + Tsp);
+    // before any re-plan: at the lift-off pose, at rest
+    const SwingFootState s0 = sw.evaluate(t0);
+    EXPECT_NEAR(s0.position.x(), lift.x, kTol);
+    EXPECT_NEAR(s0.position.y(), lift.y, kTol);
+    EXPECT_NEAR(s0.position.z(), 0.0, kTol);
+    EXPECT_NEAR(s0.yaw, lift.yaw, kTol);
+    EXPECT_NEAR(s0.velocity.norm() + s0.acceleration.norm(), 0.0, kTol);
+    EXPECT_NEAR(std::abs(s0.yaw_rate) + std::abs(s0.yaw_acc), 0.0, kTol);
+    Pose2 target{0.35, 0.09, 0.4};
+    for (int k = 0; k < 16; ++k) {
+      const double t = t0 + k * T;
+      const SwingFootState before = sw.evaluate(t);
+      target = Pose2{target.x + u(rng), target.y + u(rng), target.yaw + 2 * u(rng)};
+      sw.replan(t, target);
+      const SwingFootState after = sw.evaluate(t);
+      EXPECT_NEAR((before.position - after.position).norm(), 0.0, kTol) << k;
+      EXPECT_NEAR((before.velocity - after.velocity).norm(), 0.0, kTol) << k;
+      EXPECT_NEAR((before.acceleration - after.acceleration).norm(), 0.0, 1e-7) << k;
+      EXPECT_NEAR(before.yaw, after.yaw, kTol);
+      EXPECT_NEAR(before.yaw_rate, after.yaw_rate, kTol);
+      EXPECT_NEAR(before.yaw_acc, after.yaw_acc, 1e-7);
+      EXPECT_EQ(sw.landing(), target);
+      // mid-step: the apex height (the height profile does not depend on re-plans)
+      EXPECT_NEAR(sw.evaluate(t0 + 0.5 * Tsp).position.z(), apex, kTol);
+    }
+    const SwingFootState e = sw.evaluate(sw.t_end());
+    EXPECT_NEAR(e.position.x(), target.x, kTol);
+    EXPECT_NEAR(e.position.y(), target.y, kTol);
+    EXPECT_NEAR(e.position.z(), 0.0, kTol);
+    EXPECT_NEAR(std::remainder(e.yaw - target.yaw, 2 * kPi), 0.0, kTol);
+    EXPECT_NEAR(e.velocity.norm() + e.acceleration.norm(), 0.0, 1e-6);
+    EXPECT_NEAR(std::abs(e.yaw_rate) + std::abs(e.yaw_acc), 0.0, 1e-6);
+    // after the end: the landing pose, at rest
+    const SwingFootState late = sw.evaluate(sw.t_end() + 0.5);
+    EXPECT_NEAR(late.position.x(), target.x, kTol);
+    EXPECT_NEAR(late.position.y(), target.y, kTol);
+    EXPECT_NEAR(late.position.z(), 0.0, kTol);
+  }
+}
+
+// The landing yaw is reached the short way round: from 3.0 rad to −3.0 rad is +0.283 rad, not
+// −6.0 rad; the yaw stays continuous (no 2π jump) and lands on the target modulo 2π.
+TEST(swing_foot, YawUnwrapsAcrossPi) {
+  for (double sign : {1.0, -1.0}) {
+    SwingFootTrajectory sw;
+    const double Tsp = 0.64, t0 = 0.0;
+    const double y0 = sign * 3.0, y1 = -sign * 3.0;
+    sw.start(Pose2{0, 0, y0}, Tsp, 0.028, t0);
+    sw.replan(t0, Pose2{0.2, 0.1, y1});
+    double prev = sw.evaluate(t0).yaw;
+    double total = 0.0;
+    for (int k = 1; k <= 64; ++k) {
+      const double y = sw.evaluate(t0 + k * Tsp / 64).yaw;
+      EXPECT_LT(std::abs(y - prev), 0.05);
+      total += y - prev;
+      prev = y;
+    }
+    EXPECT_NEAR(total, sign * (2 * kPi - 6.0), 1e-9);
+    EXPECT_NEAR(std::remainder(sw.evaluate(t0 + Tsp).yaw - y1, 2 * kPi), 0.0, 1e-9);
+    // a further re-plan mid-swing towards a wrapped target keeps the yaw continuous
+    const double tm = t0 + 0.32;
+    const double before = sw.evaluate(tm).yaw;
+    sw.replan(tm, Pose2{0.2, 0.1, y1 + sign * 2 * kPi});
+    EXPECT_NEAR(sw.evaluate(tm).yaw, before, 1e-12);
+    EXPECT_NEAR(std::remainder(sw.evaluate(t0 + Tsp).yaw - y1, 2 * kPi), 0.0, 1e-9);
+    EXPECT_LT(std::abs(sw.evaluate(t0 + Tsp).yaw - before), 0.3);
+  }
+}
