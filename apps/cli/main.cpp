@@ -88,10 +88,11 @@ BenchResult bench_loop(const Scenario& sc, bool with_reference) {
   LipmSimulator sim(sc.robot, sc.lipm);
   qp::QpSettings cold = sc.controller.qp;
   cold.warm_start = false;
-  qp::DenseQpSolver ref_t(ctrl.translation_mpc().last_qp_result().x.size() > 0
-                              ? static_cast<int>(ctrl.translation_mpc().last_qp_result().x.size())
-                              : 2 * sc.controller.horizon_samples() + 2 * sc.controller.steps_in_horizon,
-                          ctrl.translation_mpc().max_rows(), cold);
+  qp::DenseQpSolver ref_t(
+      ctrl.translation_mpc().last_qp_result().x.size() > 0
+          ? static_cast<int>(ctrl.translation_mpc().last_qp_result().x.size())
+          : 2 * sc.controller.horizon_samples() + 2 * sc.controller.steps_in_horizon,
+      ctrl.translation_mpc().max_rows(), cold);
   qp::DenseQpSolver ref_o(sc.controller.horizon_samples() + sc.controller.steps_in_horizon - 1,
                           std::max(1, sc.controller.steps_in_horizon - 2), cold);
   const double T = sc.controller.sampling_time;
@@ -158,13 +159,15 @@ int main(int argc, char** argv) {
   std::string bench_scenario;
   bench->add_flag("--json", bench_json, "Print a JSON object");
   bench->add_flag("--horizons", bench_sweep, "Also time horizons of 2 to 8 steps");
-  bench->add_option("--scenario", bench_scenario, "Scenario to loop (default: the paper's Table I)");
+  bench->add_option("--scenario", bench_scenario,
+                    "Scenario to loop (default: the paper's Table I)");
 
   // --- plot ---
   auto* plot = app.add_subcommand("plot", "Draw the standard figures of a run directory");
   std::string plot_dir;
   plot->add_option("dir", plot_dir, "Run directory (log.csv, summary.json)")->required();
-  plot->add_option("--format", format, "png, svg or pdf")->check(CLI::IsMember({"png", "svg", "pdf"}));
+  plot->add_option("--format", format, "png, svg or pdf")
+      ->check(CLI::IsMember({"png", "svg", "pdf"}));
 
   // --- check ---
   auto* check = app.add_subcommand("check", "Validate a scenario file and print it with defaults");
@@ -205,8 +208,7 @@ int main(int argc, char** argv) {
         std::printf("scenario %s (%s): %.2f s simulated, %s, %d steps\n", log.scenario.c_str(),
                     log.sim.c_str(), log.duration_s, log.fallen ? "FELL" : "no fall", log.steps);
         std::printf("cycle: median %.1f us, p99 %.1f us, max %.1f us; real-time factor %.0fx\n",
-                    log.cycle_us_median, log.cycle_us_p99, log.cycle_us_max,
-                    log.real_time_factor);
+                    log.cycle_us_median, log.cycle_us_p99, log.cycle_us_max, log.real_time_factor);
         if (log.fallback_cycles || log.invalid_cycles)
           std::printf("fallback cycles: %d, invalid-input cycles: %d\n", log.fallback_cycles,
                       log.invalid_cycles);
@@ -270,10 +272,12 @@ int main(int argc, char** argv) {
         std::printf("%-34s %10s %10s %10s\n", "", "median us", "p99 us", "max us");
         std::printf("%-34s %10.1f %10.1f %10.1f\n", "controller cycle (both QPs)", c.median, c.p99,
                     c.max);
-        std::printf("%-34s %10.1f %10.1f %10.1f\n", "  of which QP solves", qs.median, qs.p99, qs.max);
-        std::printf("%-34s %10.1f %10.1f %10.1f\n", "reference cycle (cold, plain dense)",
-                    r.median, r.p99, r.max);
-        std::printf("%-34s %10.1f %10.1f %10.1f\n", "  of which QP solves", qr.median, qr.p99, qr.max);
+        std::printf("%-34s %10.1f %10.1f %10.1f\n", "  of which QP solves", qs.median, qs.p99,
+                    qs.max);
+        std::printf("%-34s %10.1f %10.1f %10.1f\n", "reference cycle (cold, plain dense)", r.median,
+                    r.p99, r.max);
+        std::printf("%-34s %10.1f %10.1f %10.1f\n", "  of which QP solves", qr.median, qr.p99,
+                    qr.max);
         std::printf("ratio reference/controller (median): %.2f\n", ratio);
         for (const auto& [m, s] : sweep)
           std::printf("horizon %d steps (%3d samples): median %8.1f  p99 %8.1f  max %8.1f us\n", m,

@@ -22,10 +22,14 @@ double mean_yaw(double a, double b) { return a + 0.5 * wrap_angle(b - a); }
 
 std::string_view to_string(CycleStatus s) {
   switch (s) {
-    case CycleStatus::kOk: return "ok";
-    case CycleStatus::kFallbackPreviousPlan: return "fallback_previous_plan";
-    case CycleStatus::kFallbackCapture: return "fallback_capture";
-    case CycleStatus::kInvalidInput: return "invalid_input";
+    case CycleStatus::kOk:
+      return "ok";
+    case CycleStatus::kFallbackPreviousPlan:
+      return "fallback_previous_plan";
+    case CycleStatus::kFallbackCapture:
+      return "fallback_capture";
+    case CycleStatus::kInvalidInput:
+      return "invalid_input";
   }
   return "unknown";
 }
@@ -51,17 +55,22 @@ WalkingController::WalkingController(const WalkingControllerSettings& settings,
       translation_(settings, robot),
       sole_region_(translation_.sole_region()) {
   const int N = s_.horizon_samples();
-  for (VecX* v : {&plan_zmp_x_, &plan_zmp_y_, &plan_com_x_, &plan_com_y_, &plan_cp_x_,
-                  &plan_cp_y_})
+  for (VecX* v : {&plan_zmp_x_, &plan_zmp_y_, &plan_com_x_, &plan_com_y_, &plan_cp_x_, &plan_cp_y_})
     v->setZero(N);
+}
+
+void WalkingController::set_qp_settings(const qp::QpSettings& q) {
+  validate_qp_settings(q);
+  orientation_.set_qp_settings(q);
+  translation_.set_qp_settings(q);
+  s_.qp = q;
 }
 
 bool WalkingController::input_valid(const ControllerInput& in) const {
   if (!std::isfinite(in.time) || !std::isfinite(in.com.x()) || !std::isfinite(in.com.y()) ||
       !finite2(in.com_velocity) || !std::isfinite(in.yaw) || !std::isfinite(in.yaw_rate) ||
-      !finite_pose(in.left_foot) || !finite_pose(in.right_foot) ||
-      !std::isfinite(in.command.vx) || !std::isfinite(in.command.vy) ||
-      !std::isfinite(in.command.wz))
+      !finite_pose(in.left_foot) || !finite_pose(in.right_foot) || !std::isfinite(in.command.vx) ||
+      !std::isfinite(in.command.vy) || !std::isfinite(in.command.wz))
     return false;
   // Feet farther apart than any step allows, or the CoM absurdly far: not a state to plan from.
   const double reach = 2.0 * (s_.step_bounds.max_width + s_.step_bounds.max_forward) + 1.0;
@@ -102,7 +111,8 @@ const ControllerOutput& WalkingController::step(const ControllerInput& in) {
       step0_ = Support::kDouble;
       j_ = 0;
       ++step_id_;
-      const bool go_left = out_.command.vy > 0.0 || (out_.command.vy == 0.0 && out_.command.wz > 0.0);
+      const bool go_left =
+          out_.command.vy > 0.0 || (out_.command.vy == 0.0 && out_.command.wz > 0.0);
       first_stance_ = go_left ? Support::kRight : Support::kLeft;
       have_landing_ = false;
     }
@@ -175,9 +185,9 @@ void WalkingController::stepping_cycle(const ControllerInput& in) {
   Pose2 stance;
   SupportRegion region0;
   if (ds) {
-    stance = Pose2{0.5 * (in.left_foot.x + in.right_foot.x),
-                   0.5 * (in.left_foot.y + in.right_foot.y),
-                   mean_yaw(in.left_foot.yaw, in.right_foot.yaw)};
+    stance =
+        Pose2{0.5 * (in.left_foot.x + in.right_foot.x), 0.5 * (in.left_foot.y + in.right_foot.y),
+              mean_yaw(in.left_foot.yaw, in.right_foot.yaw)};
     if (!make_region(support_polygon(in), stance.position(), s_.cop_margin, region0)) {
       fallback(in, CycleStatus::kInvalidInput);
       ++j_;

@@ -63,8 +63,8 @@ std::string summary_json(const RunLog& log) {
     o << (i ? ", " : "") << "[" << num(log.sole_polygon[i].x()) << ", "
       << num(log.sole_polygon[i].y()) << "]";
   o << "],\n";
-  o << "  \"cycle_us\": {\"median\": " << num(log.cycle_us_median) << ", \"p99\": "
-    << num(log.cycle_us_p99) << ", \"max\": " << num(log.cycle_us_max) << "},\n";
+  o << "  \"cycle_us\": {\"median\": " << num(log.cycle_us_median)
+    << ", \"p99\": " << num(log.cycle_us_p99) << ", \"max\": " << num(log.cycle_us_max) << "},\n";
   o << "  \"real_time_factor\": " << num(log.real_time_factor) << ",\n";
   o << "  \"step_duration\": " << num(log.step_duration) << ",\n";
   o << "  \"sampling_time\": " << num(log.sampling_time) << ",\n";
@@ -76,8 +76,8 @@ std::string summary_json(const RunLog& log) {
   for (std::size_t i = 0; i < log.pushes.size(); ++i) {
     const Push& p = log.pushes[i];
     o << (i ? ", " : "") << "{\"t\": " << num(p.t) << ", \"impulse\": [" << num(p.impulse[0])
-      << ", " << num(p.impulse[1]) << ", " << num(p.impulse[2]) << "], \"duration\": "
-      << num(p.duration) << "}";
+      << ", " << num(p.impulse[1]) << ", " << num(p.impulse[2])
+      << "], \"duration\": " << num(p.duration) << "}";
   }
   o << "]\n}\n";
   return o.str();

@@ -85,7 +85,9 @@ Vec2 closest_point(const Polygon2& poly, const Vec2& p) {
   return best;
 }
 
-double distance_to(const Polygon2& poly, const Vec2& p) { return (closest_point(poly, p) - p).norm(); }
+double distance_to(const Polygon2& poly, const Vec2& p) {
+  return (closest_point(poly, p) - p).norm();
+}
 
 Vec2 centroid(const Polygon2& poly) {
   Vec2 c = Vec2::Zero();
@@ -130,9 +132,10 @@ bool make_region(const Polygon2& poly, const Vec2& origin, double margin, Suppor
     }
     ++r.count;
   }
-  // The margin must leave the origin's neighbourhood non-empty for one-sided slabs too.
+  // The shrunk region must contain the origin (the footstep point or the double-support point):
+  // a region that does not is empty or of no use as a support, whatever its other slabs.
   for (int d = 0; d < r.count; ++d)
-    if (r.hi[d] < 0.0 && r.lo[d] == -kInf) {
+    if (r.hi[d] < 0.0 || r.lo[d] > 0.0) {
       r = SupportRegion{};
       return false;
     }
@@ -142,8 +145,8 @@ bool make_region(const Polygon2& poly, const Vec2& origin, double margin, Suppor
 SupportRegion region_of(const Polygon2& poly, const Vec2& origin, double margin) {
   SupportRegion r;
   if (!make_region(poly, origin, margin, r))
-    fail_field("support polygon", std::to_string(poly.count) + " vertices with margin " +
-                                      detail::describe(margin),
+    fail_field("support polygon",
+               std::to_string(poly.count) + " vertices with margin " + detail::describe(margin),
                "a convex polygon of at most 16 edges that the margin (cop_margin) does not empty");
   return r;
 }

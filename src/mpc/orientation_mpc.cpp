@@ -70,8 +70,9 @@ OrientationMpc::OrientationMpc(const WalkingControllerSettings& s)
 }
 
 qp::QpProblem OrientationMpc::last_problem() const {
-  return qp::QpProblem{H_[j_], g_.head(n_), A_.topLeftCorner(rows_, n_), lbA_.head(rows_),
-                       ubA_.head(rows_), lb_.head(n_), ub_.head(n_)};
+  return qp::QpProblem{H_[j_],           g_.head(n_),      A_.topLeftCorner(rows_, n_),
+                       lbA_.head(rows_), ubA_.head(rows_), lb_.head(n_),
+                       ub_.head(n_)};
 }
 
 const OrientationMpcResult& OrientationMpc::solve(const OrientationMpcInput& in) {
@@ -124,8 +125,9 @@ const OrientationMpcResult& OrientationMpc::solve(const OrientationMpcInput& in)
     lbA_(r) = -lt;
     ubA_(r) = lt;
   }
-  const qp::QpProblem prob{H_[j_], g_.head(n), A_.topLeftCorner(rows_, n), lbA_.head(rows_),
-                           ubA_.head(rows_), lb_.head(n), ub_.head(n)};
+  const qp::QpProblem prob{H_[j_],           g_.head(n),       A_.topLeftCorner(rows_, n),
+                           lbA_.head(rows_), ubA_.head(rows_), lb_.head(n),
+                           ub_.head(n)};
   const qp::QpResult& qr = solver_.solve_with_inverse_factor(prob, Linv_[j_]);
   result_.status = qr.status;
   result_.iterations = qr.iterations;
@@ -143,8 +145,7 @@ const OrientationMpcResult& OrientationMpc::solve(const OrientationMpcInput& in)
     result_.trunk_yaw_rate.segment(1, N) += s_dth_.head(N);
     result_.yaw_acc_next = in.yaw_acc + s_.sampling_time * u(0);
   }
-  result_.solve_time =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  result_.solve_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result_;
 }
 

@@ -56,8 +56,8 @@ TranslationMpc::TranslationMpc(const WalkingControllerSettings& s, const RobotDe
       nw_(2 * s.steps_in_horizon),
       rows_max_(0),
       pred_(robot.omega(), s.sampling_time, s.horizon_samples()),
-      sole_region_(region_of(place_polygon(robot.sole_polygon, Pose2{}), Vec2::Zero(),
-                             s.cop_margin)),
+      sole_region_(
+          region_of(place_polygon(robot.sole_polygon, Pose2{}), Vec2::Zero(), s.cop_margin)),
       solver_(2 * s.horizon_samples() + 2 * s.steps_in_horizon,
               s.samples_per_step() * SupportRegion::kMax +
                   s.horizon_samples() * region_of(place_polygon(robot.sole_polygon, Pose2{}),
@@ -126,8 +126,12 @@ TranslationMpc::TranslationMpc(const WalkingControllerSettings& s, const RobotDe
 }
 
 qp::QpProblem TranslationMpc::last_problem() const {
-  return qp::QpProblem{H_.topLeftCorner(n_, n_), g_.head(n_),         A_.topLeftCorner(rows_, n_),
-                       lbA_.head(rows_),         ubA_.head(rows_),    lb_.head(n_),
+  return qp::QpProblem{H_.topLeftCorner(n_, n_),
+                       g_.head(n_),
+                       A_.topLeftCorner(rows_, n_),
+                       lbA_.head(rows_),
+                       ubA_.head(rows_),
+                       lb_.head(n_),
                        ub_.head(n_)};
 }
 
@@ -315,8 +319,7 @@ void TranslationMpc::build(const TranslationMpcInput& in) {
       } else {
         off = b * (nx * (in.cp.x() - in.f0.x()) + ny * (in.cp.y() - in.f0.y()));
       }
-      if (st >= 1)
-        A.row(r).segment(2 * N, nw) = -(nx * Fx_.row(st) + ny * Fy_.row(st));
+      if (st >= 1) A.row(r).segment(2 * N, nw) = -(nx * Fx_.row(st) + ny * Fy_.row(st));
       lbA_(r) = reg.lo[d] - off;
       ubA_(r) = reg.hi[d] - off;
       row_interval_[r] = i;
@@ -339,7 +342,10 @@ void TranslationMpc::warm_start_guess(const TranslationMpcInput& in) {
       int lo = 0, hi = rows_;
       while (lo < hi) {
         const int mid = (lo + hi) / 2;
-        if (row_interval_[mid] < i) lo = mid + 1; else hi = mid;
+        if (row_interval_[mid] < i)
+          lo = mid + 1;
+        else
+          hi = mid;
       }
       const int idx = lo + rm.sub;
       if (idx < rows_ && row_interval_[idx] == i && row_slab_[idx] == rm.sub)

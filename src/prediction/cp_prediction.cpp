@@ -17,7 +17,7 @@ CpPrediction::CpPrediction(double omega, double T, int max_samples)
   U_c_.setZero(N, N);
   U_xi_.setZero(N, N);
   // eq. (2): S = [A; A²; …; A^N], U = lower-triangular Toeplitz of A^{i−j} B.
-  Mat2 Ak = lipm_.A;  // A^{i+1}
+  Mat2 Ak = lipm_.A;   // A^{i+1}
   Vec2 AkB = lipm_.B;  // A^i B
   for (int i = 0; i < N; ++i) {
     S_c_.row(i) = Ak.row(0);

@@ -41,7 +41,9 @@ Polygon2 LipmSimulator::support_polygon() const {
   return hull_of(lp, rp);
 }
 
-void LipmSimulator::add_impulse(double t, const Vec2& impulse) { impulses_.push_back({t, impulse}); }
+void LipmSimulator::add_impulse(double t, const Vec2& impulse) {
+  impulses_.push_back({t, impulse});
+}
 
 void LipmSimulator::push_sample() {
   std::normal_distribution<double> n01(0.0, 1.0);

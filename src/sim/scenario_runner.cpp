@@ -34,8 +34,7 @@ const char* const kColumns[] = {
     // beyond the required set
     "status", "mode", "phase", "step", "sat_vx", "sat_vy", "sat_wz", "saturated", "com_ref_x",
     "com_ref_y", "cp_ref_x", "cp_ref_y", "yaw_ref", "swing_x", "swing_y", "swing_z", "swing_yaw",
-    "orientation_us", "translation_us", "qp_iterations", "active_constraints", "ext_fx",
-    "ext_fy"};
+    "orientation_us", "translation_us", "qp_iterations", "active_constraints", "ext_fx", "ext_fy"};
 
 struct ForceSchedule {
   const Scenario* sc;
@@ -139,7 +138,8 @@ RunLog run_scenario(const Scenario& sc, const RunOptions& opt) {
     put(out.landing.y);
     put(out.landing.yaw);
     put(out.total_us);
-    put(std::max(static_cast<int>(out.orientation_status), static_cast<int>(out.translation_status)));
+    put(std::max(static_cast<int>(out.orientation_status),
+                 static_cast<int>(out.translation_status)));
     put(st.fallen ? 1.0 : 0.0);
     put(static_cast<int>(out.status));
     put(static_cast<int>(out.mode));
@@ -167,7 +167,8 @@ RunLog run_scenario(const Scenario& sc, const RunOptions& opt) {
     log.data.insert(log.data.end(), row.begin(), row.end());
     cyc.push_back(out.total_us);
     if (out.command_saturated) ++log.saturated_cycles;
-    if (out.status == CycleStatus::kFallbackPreviousPlan || out.status == CycleStatus::kFallbackCapture)
+    if (out.status == CycleStatus::kFallbackPreviousPlan ||
+        out.status == CycleStatus::kFallbackCapture)
       ++log.fallback_cycles;
     if (out.status == CycleStatus::kInvalidInput) ++log.invalid_cycles;
     log.duration_s = t + T;
@@ -177,7 +178,8 @@ RunLog run_scenario(const Scenario& sc, const RunOptions& opt) {
       break;
     }
   }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   log.scenario = sc.name;
   log.sim = opt.sim;
   log.cycle_us_median = percentile(cyc, 0.5);

@@ -68,7 +68,7 @@ LoopStats closed_loop(const WalkingControllerSettings& cs, int cycles, bool host
     ControllerInput in = sim.measure();
     in.time = t;
     in.walk = t >= 0.4;
-    in.command = t < 6 ? VelocityCommand{0.06, 0.03, 0.0}
+    in.command = t < 6    ? VelocityCommand{0.06, 0.03, 0.0}
                  : t < 12 ? VelocityCommand{0.0, 0.0, -0.1}
                           : VelocityCommand{0.5, 0.0, 0.05};  // saturated
     if (hostile && k % 97 == 50) in.com_velocity.x() = std::numeric_limits<double>::quiet_NaN();
@@ -77,7 +77,8 @@ LoopStats closed_loop(const WalkingControllerSettings& cs, int cycles, bool host
     const ControllerOutput& out = ctrl.step(in);
     const long after = g_allocations.load();
     if (k > 0) st.allocations += after - before;  // the first cycle may touch lazy statics
-    if (out.status == CycleStatus::kFallbackPreviousPlan || out.status == CycleStatus::kFallbackCapture)
+    if (out.status == CycleStatus::kFallbackPreviousPlan ||
+        out.status == CycleStatus::kFallbackCapture)
       ++st.fallbacks;
     if (out.status == CycleStatus::kInvalidInput) ++st.invalid;
     sim.advance(out, cs.sampling_time);

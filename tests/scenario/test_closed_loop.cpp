@@ -89,8 +89,8 @@ TEST(ClosedLoop, IdenticalRunsGiveIdenticalLogs) {
                 a.columns[c] == "translation_us";
   for (std::size_t i = 0; i < a.data.size(); ++i)
     if (!timing[i % a.columns.size()])
-      ASSERT_EQ(a.data[i], b.data[i]) << "column " << a.columns[i % a.columns.size()] << " row "
-                                      << i / a.columns.size();
+      ASSERT_EQ(a.data[i], b.data[i])
+          << "column " << a.columns[i % a.columns.size()] << " row " << i / a.columns.size();
 }
 
 // Pushes while stepping in place, in the middle of single support (33 kg robot).
@@ -127,8 +127,9 @@ TEST_P(PushRecovery, SurvivedWithCopAndStepAdjustment) {
       std::lround((1.0 - value(log, kp, "phase")) * sc.controller.samples_per_step()));
   double cop_shift = 0.0;
   for (std::size_t k = kp + 1; k < kp + n_rest; ++k)
-    cop_shift = std::max(cop_shift, dir.dot(Vec2(value(log, k, "zmp_ref_x") - value(ref, k, "zmp_ref_x"),
-                                                 value(log, k, "zmp_ref_y") - value(ref, k, "zmp_ref_y"))));
+    cop_shift =
+        std::max(cop_shift, dir.dot(Vec2(value(log, k, "zmp_ref_x") - value(ref, k, "zmp_ref_x"),
+                                         value(log, k, "zmp_ref_y") - value(ref, k, "zmp_ref_y"))));
   EXPECT_GT(cop_shift, 0.005) << "the CoP did not move toward the push";
   // The footsteps move toward the push: the landing planned just before touch-down, for the
   // swing foot and for the next step (when the push is toward the stance foot's side, the swing

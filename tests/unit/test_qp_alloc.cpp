@@ -16,9 +16,6 @@ namespace {
 std::atomic<long> g_allocations{0};
 }
 
-// Shared with the other allocation tests of this executable (alloc_counter.hpp).
-extern "C" long cpwalk_test_allocation_count() { return g_allocations.load(); }
-
 // The replacements below are the only ones in the cpwalk_unit_tests executable; other tests read
 // the counter through tests/unit/alloc_counter.hpp.
 extern "C" long cpwalk_test_allocation_count() { return g_allocations.load(); }

@@ -8,13 +8,13 @@ namespace cpwalk {
 
 /// Cost weights of eqs. (7), (23), (24).
 struct MpcWeights {
-  double cp_tracking = 1.5;       ///< γ: CP against its self-generated reference (eq. 23)
-  double com_velocity = 0.8;      ///< β: stride-averaged CoM velocity against the command (eq. 7)
-  double zmp_variation = 0.2;     ///< κ: ZMP variation Δp (eq. 23)
-  double yaw_rate = 1.0;          ///< α_θ: yaw rate against the command (eq. 7)
-  double yaw_rate_stride = 0.1;   ///< stride-averaged yaw rate against the command
-  double yaw_jerk = 1e-6;         ///< κ_θ: yaw jerk (eq. 23)
-  double foot_yaw = 1.0;          ///< γ_θ: trunk yaw against the footstep yaws (eqs. 15, 23)
+  double cp_tracking = 1.5;      ///< γ: CP against its self-generated reference (eq. 23)
+  double com_velocity = 0.8;     ///< β: stride-averaged CoM velocity against the command (eq. 7)
+  double zmp_variation = 0.2;    ///< κ: ZMP variation Δp (eq. 23)
+  double yaw_rate = 1.0;         ///< α_θ: yaw rate against the command (eq. 7)
+  double yaw_rate_stride = 0.1;  ///< stride-averaged yaw rate against the command
+  double yaw_jerk = 1e-6;        ///< κ_θ: yaw jerk (eq. 23)
+  double foot_yaw = 1.0;         ///< γ_θ: trunk yaw against the footstep yaws (eqs. 15, 23)
   bool operator==(const MpcWeights&) const = default;
 };
 
@@ -43,17 +43,17 @@ struct WalkingControllerSettings {
   MpcWeights weights;
   StepBounds step_bounds;
   VelocityLimits velocity_limits;
-  double cop_margin = 0.005;           ///< m, ZMP reference kept this far inside the sole edges
-  double swing_apex = 0.028;           ///< m, apex height of the swing foot
-  double landing_freeze_time = 0.08;   ///< s, the landing pose is fixed this long before touch-down
-  double swing_max_speed = 1.5;        ///< m/s, landing pose reachable from the swing foot's
-                                       ///< position in the time left (re-planning bound)
-  double standing_cp_gain = 2.0;       ///< standing: p = ξ + k(ξ − ξ_d), dimensionless
-  qp::QpSettings qp;                   ///< both MPC QPs
+  double cop_margin = 0.005;          ///< m, ZMP reference kept this far inside the sole edges
+  double swing_apex = 0.028;          ///< m, apex height of the swing foot
+  double landing_freeze_time = 0.08;  ///< s, the landing pose is fixed this long before touch-down
+  double swing_max_speed = 1.5;       ///< m/s, landing pose reachable from the swing foot's
+                                      ///< position in the time left (re-planning bound)
+  double standing_cp_gain = 2.0;      ///< standing: p = ξ + k(ξ − ξ_d), dimensionless
+  qp::QpSettings qp;                  ///< both MPC QPs
   bool operator==(const WalkingControllerSettings&) const = default;
 
-  int samples_per_step() const;   ///< T_sp / T
-  int horizon_samples() const;    ///< m · T_sp / T (the maximal horizon N)
+  int samples_per_step() const;  ///< T_sp / T
+  int horizon_samples() const;   ///< m · T_sp / T (the maximal horizon N)
   /// Throws ConfigError naming the field (e.g. "controller.step_duration = 0.5: expected …").
   void validate() const;
 };

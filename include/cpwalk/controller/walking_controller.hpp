@@ -58,8 +58,8 @@ struct ControllerOutput {
   bool command_saturated = false;
   VelocityCommand command;  ///< the command after saturation
   Support support = Support::kDouble;
-  long step_index = 0;        ///< steps started since the controller was created
-  double phase = 0.0;         ///< elapsed fraction of the current step, [0, 1)
+  long step_index = 0;                  ///< steps started since the controller was created
+  double phase = 0.0;                   ///< elapsed fraction of the current step, [0, 1)
   bool touchdown_at_cycle_end = false;  ///< the swing foot lands at the end of this cycle
   // References: ZMP over [t, t+T]; CoM, CP and yaw at t+T.
   Vec2 zmp_ref{0, 0};
@@ -67,9 +67,9 @@ struct ControllerOutput {
   Vec2 com_velocity_ref{0, 0};
   Vec2 cp_ref{0, 0};
   double yaw_ref = 0.0, yaw_rate_ref = 0.0;
-  Pose2 stance_foot;  ///< current footstep (in double support: the mid pose)
-  Pose2 landing;      ///< planned landing pose of the swing foot (next footstep)
-  SwingFootState swing;              ///< at time t (in double support: the next lifting foot)
+  Pose2 stance_foot;                     ///< current footstep (in double support: the mid pose)
+  Pose2 landing;                         ///< planned landing pose of the swing foot (next footstep)
+  SwingFootState swing;                  ///< at time t (in double support: the next lifting foot)
   SwingFootTrajectory swing_trajectory;  ///< evaluate at any t in [t, t+T] for the IK
   qp::QpStatus orientation_status = qp::QpStatus::kOptimal;
   qp::QpStatus translation_status = qp::QpStatus::kOptimal;
@@ -84,6 +84,10 @@ class WalkingController {
 
   /// One control cycle. Allocates nothing, never throws.
   const ControllerOutput& step(const ControllerInput& in);
+
+  /// Re-configure both QPs' solver settings (e.g. the iteration cap or time budget) between
+  /// cycles. Throws ConfigError naming the bad field; not for use inside a cycle.
+  void set_qp_settings(const qp::QpSettings& s);
 
   const ControllerOutput& output() const { return out_; }
   const WalkingControllerSettings& settings() const { return s_; }

@@ -39,7 +39,8 @@ inline void require_finite(std::string_view field, double v) {
 }
 
 inline void require_positive(std::string_view field, double v) {
-  if (!std::isfinite(v) || !(v > 0.0)) fail_field(field, detail::describe(v), "a finite number > 0");
+  if (!std::isfinite(v) || !(v > 0.0))
+    fail_field(field, detail::describe(v), "a finite number > 0");
 }
 
 inline void require_nonnegative(std::string_view field, double v) {

@@ -27,9 +27,9 @@ struct Quintic {
 
 /// Swing-foot state: pose, velocity and acceleration (world frame).
 struct SwingFootState {
-  Vec3 position{0, 0, 0};      ///< m (z above the ground)
-  Vec3 velocity{0, 0, 0};      ///< m/s
-  Vec3 acceleration{0, 0, 0};  ///< m/s²
+  Vec3 position{0, 0, 0};                           ///< m (z above the ground)
+  Vec3 velocity{0, 0, 0};                           ///< m/s
+  Vec3 acceleration{0, 0, 0};                       ///< m/s²
   double yaw = 0.0, yaw_rate = 0.0, yaw_acc = 0.0;  ///< rad, rad/s, rad/s²
 };
 

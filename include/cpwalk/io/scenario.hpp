@@ -23,17 +23,17 @@ struct CommandSegment {
 
 /// A push: impulse (N·s, world frame) spread over `duration` (0 = instantaneous velocity jump).
 struct Push {
-  double t = 0.0;                        ///< s
+  double t = 0.0;                          ///< s
   std::array<double, 3> impulse{0, 0, 0};  ///< N·s, world frame
-  double duration = 0.0;                 ///< s
+  double duration = 0.0;                   ///< s
   bool operator==(const Push&) const = default;
 };
 
 /// A sustained external force and torque (world frame) applied from t for `duration`.
 struct ExternalForce {
-  double t = 0.0;                        ///< s
-  double duration = 0.0;                 ///< s
-  std::string target = "com";            ///< "com", "hands", or a body name (full robot)
+  double t = 0.0;                         ///< s
+  double duration = 0.0;                  ///< s
+  std::string target = "com";             ///< "com", "hands", or a body name (full robot)
   std::array<double, 3> force{0, 0, 0};   ///< N, world frame
   std::array<double, 3> torque{0, 0, 0};  ///< N·m, world frame
   bool operator==(const ExternalForce&) const = default;
@@ -41,8 +41,8 @@ struct ExternalForce {
 
 struct Scenario {
   std::string name = "scenario";
-  double duration = 10.0;      ///< s
-  double start_stepping = 0.0; ///< s: the robot stands on both feet until then, then steps
+  double duration = 10.0;       ///< s
+  double start_stepping = 0.0;  ///< s: the robot stands on both feet until then, then steps
   std::vector<CommandSegment> commands;  ///< sorted by t; before the first: zero
   std::vector<Push> pushes;
   std::vector<ExternalForce> forces;

@@ -43,7 +43,8 @@ struct SupportRegion {
 };
 
 /// Slabs of `poly` relative to `origin`, shrunk by `margin` (m) on every edge. Returns false
-/// (and leaves `out` empty) when the margin empties the polygon or it needs more than kMax slabs.
+/// (and leaves `out` empty) when the shrunk polygon does not contain `origin` (in particular when
+/// the margin empties it) or it needs more than kMax slabs.
 /// Allocates nothing: usable inside the control cycle.
 bool make_region(const Polygon2& poly, const Vec2& origin, double margin, SupportRegion& out);
 /// As make_region, for configuration time: throws ConfigError naming the problem.

@@ -1,5 +1,6 @@
 #pragma once
-// The orientation QP, solved first each cycle (paper §II-C, §II-E.1, eqs. (5)–(7), (15), (23), (28)).
+// The orientation QP, solved first each cycle (paper §II-C, §II-E.1, eqs. (5)–(7), (15), (23),
+// (28)).
 //
 //   min  α_θ/2 ‖θ̇ − θ̇_ref‖² + β_θ/2 ‖Ē θ − θ̇_ref‖² + κ_θ/2 ‖u‖² + γ_θ/2 ‖θ − θ*‖²
 //   over u = [yaw jerk (N); θ_f,1 … θ_f,m−1]
@@ -25,10 +26,10 @@ inline constexpr int kMaxSteps = 10;
 
 struct OrientationMpcInput {
   HorizonLayout layout;
-  double yaw = 0.0;        ///< rad, trunk (CoM frame) yaw θ_k
-  double yaw_rate = 0.0;   ///< rad/s
-  double yaw_acc = 0.0;    ///< rad/s²
-  double foot_yaw0 = 0.0;  ///< rad, yaw θ_f,0 of the current footstep (world)
+  double yaw = 0.0;           ///< rad, trunk (CoM frame) yaw θ_k
+  double yaw_rate = 0.0;      ///< rad/s
+  double yaw_acc = 0.0;       ///< rad/s²
+  double foot_yaw0 = 0.0;     ///< rad, yaw θ_f,0 of the current footstep (world)
   double yaw_rate_ref = 0.0;  ///< rad/s, command
   bool step1_fixed = false;   ///< the yaw of footstep 1 is known (placed, or frozen)
   double step1_yaw = 0.0;     ///< rad (world), used when step1_fixed
@@ -37,12 +38,12 @@ struct OrientationMpcInput {
 struct OrientationMpcResult {
   qp::QpStatus status = qp::QpStatus::kInvalidInput;
   int iterations = 0;
-  double solve_time = 0.0;  ///< s
-  int samples = 0;          ///< N
+  double solve_time = 0.0;                    ///< s
+  int samples = 0;                            ///< N
   std::array<double, kMaxSteps> foot_yaws{};  ///< rad, world: [0] = θ_f,0, then the plan
-  VecX trunk_yaw;       ///< rad, samples 0..N (0 = current)
-  VecX trunk_yaw_rate;  ///< rad/s, samples 0..N
-  double yaw_acc_next = 0.0;  ///< rad/s², θ̈ at sample 1
+  VecX trunk_yaw;                             ///< rad, samples 0..N (0 = current)
+  VecX trunk_yaw_rate;                        ///< rad/s, samples 0..N
+  double yaw_acc_next = 0.0;                  ///< rad/s², θ̈ at sample 1
 };
 
 class OrientationMpc {
@@ -52,6 +53,8 @@ class OrientationMpc {
   /// values; the caller decides the fallback (see WalkingController).
   const OrientationMpcResult& solve(const OrientationMpcInput& in);
   const OrientationMpcResult& result() const { return result_; }
+  /// New solver settings (iteration cap, time budget); throws ConfigError on bad values.
+  void set_qp_settings(const qp::QpSettings& s) { solver_.set_settings(s); }
   /// The last QP (for --dump-qp and tests).
   qp::QpProblem last_problem() const;
   const qp::QpResult& last_qp_result() const { return solver_.result(); }
@@ -60,8 +63,8 @@ class OrientationMpc {
   WalkingControllerSettings s_;
   int ns_, m_, nmax_;
   YawPrediction pred_;
-  MatX EU_max_;                     // stride-average of U_θ, (N_max−2n+1)×N_max
-  std::vector<MatX> H_, Linv_;      // per phase j
+  MatX EU_max_;                 // stride-average of U_θ, (N_max−2n+1)×N_max
+  std::vector<MatX> H_, Linv_;  // per phase j
   qp::DenseQpSolver solver_;
   VecX g_, lb_, ub_, lbA_, ubA_, s_th_, s_dth_, tmp_;
   MatX A_;

@@ -31,19 +31,19 @@ namespace cpwalk {
 
 struct TranslationMpcInput {
   HorizonLayout layout;
-  long cycle = 0;        ///< absolute control-cycle counter (for warm-start bookkeeping)
-  long step_id = 0;      ///< absolute index of footstep 0
-  Vec2 com{0, 0};        ///< m, c_k (world)
-  Vec2 cp{0, 0};         ///< m, ξ_k (world)
+  long cycle = 0;           ///< absolute control-cycle counter (for warm-start bookkeeping)
+  long step_id = 0;         ///< absolute index of footstep 0
+  Vec2 com{0, 0};           ///< m, c_k (world)
+  Vec2 cp{0, 0};            ///< m, ξ_k (world)
   Vec2 previous_zmp{0, 0};  ///< m, p_{k−1} (world)
-  Vec2 f0{0, 0};         ///< m, current footstep (stance sole centre, or the double-support point)
-  std::array<double, kMaxSteps> yaws{};      ///< rad, θ_0 … θ_{m−1} (from the orientation QP)
-  std::array<Support, kMaxSteps> feet{};     ///< foot of each step; kDouble only for step 0
-  SupportRegion region0;  ///< support region of step 0, world-oriented, relative to f0
+  Vec2 f0{0, 0};  ///< m, current footstep (stance sole centre, or the double-support point)
+  std::array<double, kMaxSteps> yaws{};   ///< rad, θ_0 … θ_{m−1} (from the orientation QP)
+  std::array<Support, kMaxSteps> feet{};  ///< foot of each step; kDouble only for step 0
+  SupportRegion region0;              ///< support region of step 0, world-oriented, relative to f0
   const double* trunk_yaw = nullptr;  ///< rad, predicted trunk yaw at samples 0..N
-  Vec2 velocity_ref{0, 0};  ///< m/s, command in the robot frame (vx, vy)
-  bool step1_fixed = false;   ///< Δf_1 known (the foot is placed, or the landing is frozen)
-  Vec2 step1_value{0, 0};     ///< m, Δf_1 in the frame of step 0 when fixed
+  Vec2 velocity_ref{0, 0};            ///< m/s, command in the robot frame (vx, vy)
+  bool step1_fixed = false;     ///< Δf_1 known (the foot is placed, or the landing is frozen)
+  Vec2 step1_value{0, 0};       ///< m, Δf_1 in the frame of step 0 when fixed
   Vec2 step1_lo{-kInf, -kInf};  ///< m, extra box on Δf_1 (swing-foot reach), frame of step 0
   Vec2 step1_hi{kInf, kInf};
 };
@@ -67,6 +67,11 @@ class TranslationMpc {
   /// One solve. Allocates nothing.
   const TranslationMpcResult& solve(const TranslationMpcInput& in);
   const TranslationMpcResult& result() const { return result_; }
+  /// New solver settings (iteration cap, time budget); throws ConfigError on bad values.
+  void set_qp_settings(const qp::QpSettings& s) {
+    solver_.set_settings(s);
+    s_.qp = s;
+  }
   /// The last QP as the solver saw it (for --dump-qp and tests).
   qp::QpProblem last_problem() const;
   const qp::QpResult& last_qp_result() const { return solver_.result(); }
@@ -84,8 +89,8 @@ class TranslationMpc {
   int ns_, m_, nmax_, nw_, rows_max_;
   CpPrediction pred_;
   SupportRegion sole_region_;
-  MatX DP_max_, EG_max_;           // D P_ξ and E G_c for N_max
-  std::vector<MatX> H0_, L0inv_;   // per phase j
+  MatX DP_max_, EG_max_;          // D P_ξ and E G_c for N_max
+  std::vector<MatX> H0_, L0inv_;  // per phase j
   qp::DenseQpSolver solver_;
   // workspace
   MatX Xi_f_, Fx_, Fy_, Gx_, Gy_, Yx_, Yy_, S_, L22_, L22inv_, K_, H_, Linv_, A_;

@@ -16,10 +16,10 @@ class YawPrediction {
   int max_samples() const { return n_max_; }
   const Mat3& A() const { return A_; }
   const Vec3& B() const { return B_; }
-  const MatX& S_theta() const { return S_th_; }   ///< N_max×3
-  const MatX& S_dtheta() const { return S_dth_; } ///< N_max×3
-  const MatX& U_theta() const { return U_th_; }   ///< N_max×N_max, lower-triangular Toeplitz
-  const MatX& U_dtheta() const { return U_dth_; } ///< N_max×N_max
+  const MatX& S_theta() const { return S_th_; }    ///< N_max×3
+  const MatX& S_dtheta() const { return S_dth_; }  ///< N_max×3
+  const MatX& U_theta() const { return U_th_; }    ///< N_max×N_max, lower-triangular Toeplitz
+  const MatX& U_dtheta() const { return U_dth_; }  ///< N_max×N_max
 
  private:
   int n_max_;

@@ -7,9 +7,9 @@
 namespace cpwalk {
 
 struct LipmSimSettings {
-  double time_step = 0.001;      ///< s, integration step (pushes and forces are resolved at it)
-  double mass_scale = 1.0;       ///< actual mass / the controller's mass (model mismatch)
-  double com_height_scale = 1.0; ///< actual CoM height / the controller's z_c (model mismatch)
+  double time_step = 0.001;         ///< s, integration step (pushes and forces are resolved at it)
+  double mass_scale = 1.0;          ///< actual mass / the controller's mass (model mismatch)
+  double com_height_scale = 1.0;    ///< actual CoM height / the controller's z_c (model mismatch)
   double noise_com_position = 0.0;  ///< m, std-dev of Gaussian noise on the measured CoM
   double noise_com_velocity = 0.0;  ///< m/s, std-dev on the measured CoM velocity
   double noise_zmp = 0.0;           ///< m, std-dev on the measured ZMP

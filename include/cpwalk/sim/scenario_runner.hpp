@@ -21,10 +21,10 @@ struct RunLog {
 
   // summary
   std::string scenario, sim;
-  double duration_s = 0.0;   ///< simulated time actually run
+  double duration_s = 0.0;  ///< simulated time actually run
   bool fallen = false;
-  double fall_time = -1.0;   ///< s, −1 when no fall
-  int steps = 0;             ///< footsteps placed (touch-downs)
+  double fall_time = -1.0;  ///< s, −1 when no fall
+  int steps = 0;            ///< footsteps placed (touch-downs)
   double cycle_us_median = 0, cycle_us_p99 = 0, cycle_us_max = 0;
   double real_time_factor = 0.0;  ///< simulated time / wall time of the whole loop
   int fallback_cycles = 0, saturated_cycles = 0, invalid_cycles = 0;

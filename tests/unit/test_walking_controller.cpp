@@ -1,0 +1,248 @@
+// WalkingController: construction errors, standing and gait initiation, command saturation, bad
+// input inside the cycle (statuses, never NaN), the fallback ladder, and the outputs' contract.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "cpwalk/controller/walking_controller.hpp"
+#include "cpwalk/core/check.hpp"
+#include "cpwalk/sim/lipm_simulator.hpp"
+
+using namespace cpwalk;
+
+namespace {
+
+constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+void expect_finite(const ControllerOutput& o) {
+  const double vals[] = {o.zmp_ref.x(),
+                         o.zmp_ref.y(),
+                         o.com_ref.x(),
+                         o.com_ref.y(),
+                         o.com_ref.z(),
+                         o.cp_ref.x(),
+                         o.cp_ref.y(),
+                         o.com_velocity_ref.x(),
+                         o.com_velocity_ref.y(),
+                         o.yaw_ref,
+                         o.yaw_rate_ref,
+                         o.landing.x,
+                         o.landing.y,
+                         o.landing.yaw,
+                         o.swing.position.x(),
+                         o.swing.position.y(),
+                         o.swing.position.z(),
+                         o.swing.velocity.x(),
+                         o.swing.acceleration.x(),
+                         o.phase};
+  for (double v : vals) ASSERT_TRUE(std::isfinite(v));
+}
+
+std::string error_of(const WalkingControllerSettings& s, const RobotDescription& r = {}) {
+  try {
+    WalkingController c(s, r);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(WalkingController, ConstructorNamesTheBadField) {
+  WalkingControllerSettings s;
+  s.step_duration = 0.5;  // not a multiple of T = 0.04
+  EXPECT_NE(error_of(s).find("step_duration"), std::string::npos) << error_of(s);
+  s = {};
+  s.sampling_time = -0.04;
+  EXPECT_NE(error_of(s).find("sampling_time"), std::string::npos);
+  s = {};
+  s.weights.cp_tracking = kNan;
+  EXPECT_NE(error_of(s).find("cp_tracking"), std::string::npos);
+  s = {};
+  s.step_bounds.min_width = 0.3;  // above max_width
+  EXPECT_NE(error_of(s).find("width"), std::string::npos);
+  RobotDescription r;
+  r.com_height = 0.0;
+  EXPECT_NE(error_of({}, r).find("com_height"), std::string::npos);
+  EXPECT_EQ(error_of({}), "");
+}
+
+struct Loop {
+  WalkingControllerSettings cs;
+  RobotDescription robot;
+  WalkingController ctrl{cs, robot};
+  LipmSimulator sim{robot, LipmSimSettings{}};
+  int k = 0;
+  const ControllerOutput& cycle(VelocityCommand cmd, bool walk = true) {
+    ControllerInput in = sim.measure();
+    in.time = k++ * cs.sampling_time;
+    in.command = cmd;
+    in.walk = walk;
+    const ControllerOutput& out = ctrl.step(in);
+    sim.advance(out, cs.sampling_time);
+    return out;
+  }
+};
+
+TEST(WalkingController, StandsUntilAskedThenInitiatesWithDoubleSupport) {
+  Loop L;
+  for (int i = 0; i < 20; ++i) {
+    const ControllerOutput& o = L.cycle({}, false);
+    EXPECT_EQ(o.mode, GaitMode::kStanding);
+    EXPECT_EQ(o.support, Support::kDouble);
+    expect_finite(o);
+  }
+  // Asked to step: one double-support step of T_sp, then single support alternating.
+  const int n = L.cs.samples_per_step();
+  for (int i = 0; i < n; ++i) {
+    const ControllerOutput& o = L.cycle({});
+    EXPECT_EQ(o.mode, GaitMode::kStepping);
+    EXPECT_EQ(o.support, Support::kDouble) << i;
+    EXPECT_EQ(o.status, CycleStatus::kOk);
+  }
+  Support prev = Support::kDouble;
+  for (int step = 0; step < 6; ++step) {
+    for (int i = 0; i < n; ++i) {
+      const ControllerOutput& o = L.cycle({});
+      ASSERT_NE(o.support, Support::kDouble);
+      if (i == 0) {
+        EXPECT_NE(o.support, prev);
+        prev = o.support;
+      }
+      EXPECT_EQ(o.touchdown_at_cycle_end, i == n - 1);
+      EXPECT_NEAR(o.phase, static_cast<double>(i) / n, 1e-12);
+      expect_finite(o);
+    }
+  }
+  EXPECT_FALSE(L.sim.state().fallen);
+}
+
+TEST(WalkingController, FirstSwingFootFollowsTheLateralCommand) {
+  Loop left, right;
+  const int n = left.cs.samples_per_step();
+  for (int i = 0; i <= n; ++i) {
+    left.cycle({0, 0.02, 0});
+    right.cycle({0, -0.02, 0});
+  }
+  // After the double-support step, stepping left means standing on the right foot first.
+  EXPECT_EQ(left.ctrl.output().support, Support::kRight);
+  EXPECT_EQ(right.ctrl.output().support, Support::kLeft);
+}
+
+TEST(WalkingController, SaturatesCommandsAndReportsIt) {
+  Loop L;
+  const ControllerOutput& o = L.cycle({1.0, -1.0, 2.0});
+  EXPECT_TRUE(o.command_saturated);
+  EXPECT_DOUBLE_EQ(o.command.vx, L.cs.velocity_limits.vx);
+  EXPECT_DOUBLE_EQ(o.command.vy, -L.cs.velocity_limits.vy);
+  EXPECT_DOUBLE_EQ(o.command.wz, L.cs.velocity_limits.wz);
+  const ControllerOutput& o2 = L.cycle({0.05, 0, 0});
+  EXPECT_FALSE(o2.command_saturated);
+}
+
+TEST(WalkingController, BadInputGivesStatusAndFiniteOutputs) {
+  Loop L;
+  for (int i = 0; i < 60; ++i) L.cycle({0.05, 0, 0});
+  const Vec2 last_zmp = L.ctrl.output().zmp_ref;
+  struct Case {
+    const char* what;
+    void (*spoil)(ControllerInput&);
+  };
+  const Case cases[] = {
+      {"NaN command", [](ControllerInput& in) { in.command.vx = kNan; }},
+      {"inf yaw rate command", [](ControllerInput& in) { in.command.wz = kInfinity; }},
+      {"NaN CoM", [](ControllerInput& in) { in.com.x() = kNan; }},
+      {"inf CoM velocity", [](ControllerInput& in) { in.com_velocity.y() = -kInfinity; }},
+      {"NaN yaw", [](ControllerInput& in) { in.yaw = kNan; }},
+      {"NaN foot", [](ControllerInput& in) { in.left_foot.y = kNan; }},
+      {"feet 10 m apart", [](ControllerInput& in) { in.right_foot.x += 10.0; }},
+      {"NaN time", [](ControllerInput& in) { in.time = kNan; }},
+  };
+  for (const Case& c : cases) {
+    ControllerInput in = L.sim.measure();
+    in.time = L.k * L.cs.sampling_time;
+    in.command = {0.05, 0, 0};
+    c.spoil(in);
+    const ControllerOutput& o = L.ctrl.step(in);
+    EXPECT_EQ(o.status, CycleStatus::kInvalidInput) << c.what;
+    expect_finite(o);
+    EXPECT_LT((o.zmp_ref - last_zmp).norm(), 0.2) << c.what << ": not the last safe plan";
+  }
+  // Valid input again: back to normal operation.
+  for (int i = 0; i < 3; ++i) L.cycle({0.05, 0, 0});
+  EXPECT_EQ(L.ctrl.output().status, CycleStatus::kOk);
+}
+
+TEST(WalkingController, FallbackLadderWhenTheQpFails) {
+  // Walk, then starve the QPs (one active-set change, no warm start) right after a push that
+  // activates many constraints: each cycle whose QP fails uses the previous plan shifted (at
+  // most 5 cycles in a row), then the ZMP closest to the CP; outputs stay finite; a cycle whose
+  // QPs succeed is ok; restoring the settings restores normal operation.
+  Loop L;
+  for (int i = 0; i < 56; ++i) L.cycle({0.05, 0, 0});
+  ASSERT_EQ(L.ctrl.output().status, CycleStatus::kOk);
+  qp::QpSettings starved = L.cs.qp;
+  starved.max_iterations = 1;
+  starved.warm_start = false;
+  L.ctrl.set_qp_settings(starved);
+  L.sim.add_impulse(L.k * L.cs.sampling_time, Vec2(8.0, 0.0));
+  int run = 0, previous_plan = 0, capture = 0;
+  for (int i = 0; i < 24; ++i) {
+    const ControllerOutput& o = L.cycle({0.05, 0, 0});
+    expect_finite(o);
+    const bool solved = o.translation_status == qp::QpStatus::kOptimal &&
+                        o.orientation_status == qp::QpStatus::kOptimal;
+    if (solved) {
+      EXPECT_EQ(o.status, CycleStatus::kOk);
+      run = 0;
+      continue;
+    }
+    ++run;
+    EXPECT_EQ(o.status,
+              run <= 5 ? CycleStatus::kFallbackPreviousPlan : CycleStatus::kFallbackCapture)
+        << "failure " << run << " in a row";
+    previous_plan += o.status == CycleStatus::kFallbackPreviousPlan;
+    capture += o.status == CycleStatus::kFallbackCapture;
+  }
+  EXPECT_GT(previous_plan, 0);
+  EXPECT_GT(capture, 0) << "the starved QPs never failed 6 times in a row";
+  L.ctrl.set_qp_settings(L.cs.qp);
+  L.cycle({0.05, 0, 0});
+  EXPECT_EQ(L.cycle({0.05, 0, 0}).status, CycleStatus::kOk);
+  qp::QpSettings bad = L.cs.qp;
+  bad.max_iterations = 0;
+  EXPECT_THROW(L.ctrl.set_qp_settings(bad), ConfigError);
+}
+
+TEST(WalkingController, LandingPoseAndSwingFootContract) {
+  Loop L;
+  const int n = L.cs.samples_per_step();
+  for (int i = 0; i < 3 * n; ++i) L.cycle({0.1, 0, 0});
+  // Through a single-support step: the swing foot is at the apex at mid-step and on the ground
+  // at the landing pose at touch-down; the landing is frozen in the last cycles.
+  Pose2 frozen;
+  for (int i = 0; i < n; ++i) {
+    const ControllerOutput& o = L.cycle({0.1, 0, 0});
+    ASSERT_NE(o.support, Support::kDouble);
+    if (i == n / 2) EXPECT_NEAR(o.swing.position.z(), L.cs.swing_apex, 1e-9);
+    const double left = (n - i) * L.cs.sampling_time;
+    if (left <= L.cs.landing_freeze_time + 1e-9) {
+      if (left > L.cs.landing_freeze_time - L.cs.sampling_time + 1e-9) frozen = o.landing;
+      EXPECT_NEAR(o.landing.x, frozen.x, 1e-12);
+      EXPECT_NEAR(o.landing.y, frozen.y, 1e-12);
+    }
+    if (i == n - 1) {
+      const SwingFootState end = o.swing_trajectory.evaluate(o.swing_trajectory.t_end());
+      EXPECT_NEAR(end.position.x(), o.landing.x, 1e-9);
+      EXPECT_NEAR(end.position.y(), o.landing.y, 1e-9);
+      EXPECT_NEAR(end.position.z(), 0.0, 1e-12);
+      EXPECT_NEAR(end.velocity.norm(), 0.0, 1e-9);
+    }
+  }
+}
+
+}  // namespace
