@@ -28,6 +28,13 @@ gtest_discover_tests(cpwalk_alloc_tests DISCOVERY_TIMEOUT 60)
 # Plots drawn from a synthetic run (Debian's python3 with numpy and matplotlib).
 add_test(NAME python_plot COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/python/test_plot.py)
 
+# The command-line tool: help, exit codes, outputs, QP dumps re-solved by cvxopt, bench, plot.
+if(TARGET cpwalk_cli)
+  add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:cpwalk_cli>
+                            ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_work)
+  set_tests_properties(cli PROPERTIES TIMEOUT 600)
+endif()
+
 # Oracle tests (independent solvers; may link GPL code, never the library itself).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/oracle/CMakeLists.txt)
   add_subdirectory(oracle)

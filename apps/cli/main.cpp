@@ -147,7 +147,8 @@ int main(int argc, char** argv) {
       ->required();
   run->add_option("--out", out_dir, "Output directory (default: out/<scenario name>)");
   run->add_option("--sim", sim_name, "Simulator: lipm");
-  run->add_option("--dump-qp", dump_dir, "Write every QP solved to this directory (docs/qp.md)");
+  run->add_option("--dump-qp", dump_dir,
+                  "Write every QP solved to DIR/orientation.qp and DIR/translation.qp (docs/qp.md)");
   run->add_flag("--no-plot", no_plot, "Do not draw the figures");
   run->add_option("--format", format, "Figure format: png, svg or pdf")
       ->check(CLI::IsMember({"png", "svg", "pdf"}));
@@ -187,18 +188,20 @@ int main(int argc, char** argv) {
       if (out_dir.empty()) out_dir = "out/" + sc.name;
       RunOptions opt;
       opt.sim = sim_name;
+      std::ofstream dump_orientation, dump_translation;
       if (!dump_dir.empty()) {
+        // One file per QP kind, one record per control cycle in which both QPs were solved
+        // (format: docs/qp.md; tests/oracle/check_cvxopt.py re-solves them).
         fs::create_directories(dump_dir);
-        opt.after_cycle = [&](long cycle, double, const WalkingController& c) {
+        dump_orientation.open(dump_dir + "/orientation.qp");
+        dump_translation.open(dump_dir + "/translation.qp");
+        if (!dump_orientation || !dump_translation)
+          throw std::runtime_error("cannot write QP dumps in " + dump_dir);
+        opt.after_cycle = [&](long, double, const WalkingController& c) {
           if (!c.solved_qps_last_cycle()) return;
-          char name[64];
-          std::snprintf(name, sizeof name, "/cycle_%06ld_orientation.qp", cycle);
-          std::ofstream fo(dump_dir + name);
-          qp::write_problem(fo, c.orientation_mpc().last_problem(),
+          qp::write_problem(dump_orientation, c.orientation_mpc().last_problem(),
                             c.orientation_mpc().last_qp_result());
-          std::snprintf(name, sizeof name, "/cycle_%06ld_translation.qp", cycle);
-          std::ofstream ft(dump_dir + name);
-          qp::write_problem(ft, c.translation_mpc().last_problem(),
+          qp::write_problem(dump_translation, c.translation_mpc().last_problem(),
                             c.translation_mpc().last_qp_result());
         };
       }

@@ -3,7 +3,8 @@
 #  * qp_dump_tool + check_cvxopt.py: dump random problems with our answers, re-solve with
 #    cvxopt (/usr/bin/python3, python3-cvxopt) and compare.
 
-find_package(ALGLIB QUIET PATHS /usr/lib/x86_64-linux-gnu/cmake/ALGLIB)
+# libalglib-dev is installed by scripts/install_deps.sh: a missing oracle is an error, not a skip.
+find_package(ALGLIB REQUIRED PATHS /usr/lib/x86_64-linux-gnu/cmake/ALGLIB)
 if(ALGLIB_FOUND AND ALGLIB_LIB)
   add_executable(qp_oracle_alglib test_qp_alglib.cpp)
   target_include_directories(qp_oracle_alglib PRIVATE ${ALGLIB_INCLUDE_DIRS}/..)

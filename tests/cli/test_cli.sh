@@ -1,0 +1,88 @@
+#!/usr/bin/env bash
+# Command-line tests of the cpwalk tool: help, exit codes and messages for bad input, a run's
+# outputs (log.csv columns, summary.json keys), the QP dump re-solved by cvxopt, bench --json,
+# plot. Usage: test_cli.sh CPWALK_BINARY SOURCE_DIR WORK_DIR
+set -u
+cpwalk=$1 src=$2 work=$3
+rm -rf "$work" && mkdir -p "$work"
+pass=0 fail=0
+ok() { pass=$((pass + 1)); }
+bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
+expect_rc() {  # expected_rc description command...
+  local want=$1 what=$2; shift 2
+  "$@" > "$work/out.txt" 2> "$work/err.txt"
+  local rc=$?
+  if [ "$rc" -eq "$want" ]; then ok; else bad "$what: exit $rc, expected $want"; cat "$work/err.txt"; fi
+}
+expect_err() {  # pattern description
+  if grep -q -- "$1" "$work/err.txt"; then ok; else bad "$2: stderr lacks '$1'"; cat "$work/err.txt"; fi
+}
+
+expect_rc 0 "--help" "$cpwalk" --help
+grep -q "run" "$work/out.txt" && grep -q "bench" "$work/out.txt" && ok || bad "--help lists subcommands"
+expect_rc 0 "run --help" "$cpwalk" run --help
+expect_rc 2 "no subcommand" "$cpwalk"
+expect_rc 2 "unknown option" "$cpwalk" run "$src/scenarios/table1.yaml" --frobnicate
+
+printf 'name: x\nduration: [1,\n' > "$work/malformed.yaml"
+expect_rc 2 "malformed YAML" "$cpwalk" run "$work/malformed.yaml" --no-plot --out "$work/r"
+expect_err "malformed.yaml" "malformed YAML names the file"
+printf 'name: x\nduration: 2\ncontroller:\n  weights:\n    cp_trackin: 1.0\n' > "$work/unknown.yaml"
+expect_rc 2 "unknown key" "$cpwalk" run "$work/unknown.yaml" --no-plot --out "$work/r"
+expect_err "controller.weights.cp_trackin" "unknown key is named"
+printf 'name: x\nduration: -1\n' > "$work/negative.yaml"
+expect_rc 2 "negative duration" "$cpwalk" run "$work/negative.yaml" --no-plot --out "$work/r"
+expect_err "duration" "negative duration names the field"
+printf 'name: x\nduration: 2\ncommands:\n  - {t: 0, vx: .nan, vy: 0, wz: 0}\n' > "$work/nan.yaml"
+expect_rc 2 "NaN command" "$cpwalk" run "$work/nan.yaml" --no-plot --out "$work/r"
+expect_err "vx" "NaN command names the field"
+printf 'name: x\nduration: 2\ncontroller:\n  step_duration: 0.5\n' > "$work/tsp.yaml"
+expect_rc 2 "T_sp not a multiple of T" "$cpwalk" run "$work/tsp.yaml" --no-plot --out "$work/r"
+expect_err "step_duration" "bad step duration is named"
+expect_rc 2 "missing file" "$cpwalk" run "$work/does_not_exist.yaml" --no-plot
+expect_rc 2 "unknown simulator" "$cpwalk" run "$src/tests/cli/short_push.yaml" --sim nosuch --no-plot --out "$work/r"
+expect_err "sim" "unknown simulator is named"
+expect_rc 0 "check" "$cpwalk" check "$src/scenarios/table1.yaml"
+
+# A run: outputs, columns, summary, QP dumps re-solved by cvxopt, plots.
+expect_rc 0 "run" "$cpwalk" run "$src/tests/cli/short_push.yaml" --out "$work/run" --dump-qp "$work/run/qp"
+for f in log.csv summary.json cp_com_zmp.png footprints.png; do
+  [ -s "$work/run/$f" ] && ok || bad "run wrote no $f"
+done
+/usr/bin/python3 - "$work/run" <<'PY' && ok || bad "log columns / summary keys"
+import csv, json, math, sys
+d = sys.argv[1]
+need = ("t cmd_vx cmd_vy cmd_wz com_x com_y com_z com_vx com_vy cp_x cp_y zmp_ref_x zmp_ref_y "
+        "zmp_x zmp_y yaw yaw_rate support lfoot_x lfoot_y lfoot_yaw rfoot_x rfoot_y rfoot_yaw "
+        "next_x next_y next_yaw cycle_us qp_status fallen").split()
+rows = list(csv.DictReader(open(f"{d}/log.csv")))
+missing = [c for c in need if c not in rows[0]]
+assert not missing, f"missing columns {missing}"
+assert len(rows) == 75, len(rows)
+assert all(math.isfinite(float(v)) for r in rows for v in r.values()), "non-finite value"
+s = json.load(open(f"{d}/summary.json"))
+for k in ("scenario", "sim", "duration_s", "fallen", "steps", "sole_polygon", "cycle_us"):
+    assert k in s, f"summary lacks {k}"
+for k in ("median", "p99", "max"):
+    assert s["cycle_us"][k] > 0
+assert s["fallen"] is False and s["steps"] >= 2 and len(s["sole_polygon"]) >= 3
+PY
+for kind in orientation translation; do
+  /usr/bin/python3 "$src/tests/oracle/check_cvxopt.py" "$work/run/qp/$kind.qp" > "$work/cvx.txt" 2>&1 \
+    && ok || { bad "cvxopt disagrees on the controller's $kind QPs"; cat "$work/cvx.txt"; }
+done
+expect_rc 0 "plot" "$cpwalk" plot "$work/run" --format svg
+[ -s "$work/run/footprints.svg" ] && ok || bad "plot --format svg"
+expect_rc 2 "plot of a missing dir" "$cpwalk" plot "$work/nothing_here"
+
+# bench --json prints the documented keys.
+expect_rc 0 "bench --json" "$cpwalk" bench --json
+/usr/bin/python3 -c "
+import json,sys; b=json.load(open('$work/out.txt'))
+for k in ('cycle_us','reference_cycle_us'):
+    assert all(b[k][q] > 0 for q in ('median','p99','max')), k
+assert b['ratio'] > 0 and b['fallen'] is False
+" && ok || bad "bench --json keys"
+
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]
