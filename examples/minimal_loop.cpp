@@ -7,7 +7,7 @@
 
 int main() {
   const cpwalk::WalkingControllerSettings settings;  // paper's values (docs/formulation.md)
-  const cpwalk::RobotDescription robot;               // iCub-like: 33 kg, z_c = 0.53 m
+  const cpwalk::RobotDescription robot;              // iCub-like: 33 kg, z_c = 0.53 m
   cpwalk::WalkingController controller(settings, robot);
   cpwalk::LipmSimulator robot_sim(robot, cpwalk::LipmSimSettings{});
   for (int k = 0; k < 250; ++k) {

@@ -49,6 +49,7 @@ int run_plot(const std::string& dir, const std::string& format, bool quiet) {
   }
   std::string cmd = "/usr/bin/python3 '" + script + "' '" + dir + "' --format " + format;
   if (quiet) cmd += " > /dev/null";
+  std::fflush(stdout);  // our lines first, then the plot script's
   const int rc = std::system(cmd.c_str());
   if (rc != 0) {
     std::cerr << "cpwalk: plotting failed (" << cmd << ")\n";
@@ -147,8 +148,9 @@ int main(int argc, char** argv) {
       ->required();
   run->add_option("--out", out_dir, "Output directory (default: out/<scenario name>)");
   run->add_option("--sim", sim_name, "Simulator: lipm");
-  run->add_option("--dump-qp", dump_dir,
-                  "Write every QP solved to DIR/orientation.qp and DIR/translation.qp (docs/qp.md)");
+  run->add_option(
+      "--dump-qp", dump_dir,
+      "Write every QP solved to DIR/orientation.qp and DIR/translation.qp (docs/qp.md)");
   run->add_flag("--no-plot", no_plot, "Do not draw the figures");
   run->add_option("--format", format, "Figure format: png, svg or pdf")
       ->check(CLI::IsMember({"png", "svg", "pdf"}));
@@ -159,7 +161,7 @@ int main(int argc, char** argv) {
   bool bench_json = false, bench_sweep = false;
   std::string bench_scenario;
   bench->add_flag("--json", bench_json, "Print a JSON object");
-  bench->add_flag("--horizons", bench_sweep, "Also time horizons of 2 to 8 steps");
+  bench->add_flag("--horizons", bench_sweep, "Also time horizons of 3 to 8 steps");
   bench->add_option("--scenario", bench_scenario,
                     "Scenario to loop (default: the paper's Table I)");
 
@@ -246,12 +248,18 @@ int main(int argc, char** argv) {
       const Stats c = stats(br.cycle), r = stats(br.reference);
       const Stats qs = stats(br.qp_structured), qr = stats(br.qp_reference);
       const double ratio = c.median > 0 ? r.median / c.median : 0;
-      std::vector<std::pair<int, Stats>> sweep;
+      struct SweepRow {
+        int steps;
+        Stats cycle;
+        bool fallen;
+      };
+      std::vector<SweepRow> sweep;
       if (bench_sweep) {
-        for (int m = 2; m <= 8; ++m) {
+        for (int m = 3; m <= 8; ++m) {
           Scenario s2 = sc;
           s2.controller.steps_in_horizon = m;
-          sweep.emplace_back(m, stats(bench_loop(s2, false).cycle));
+          const BenchResult b = bench_loop(s2, false);
+          sweep.push_back({m, stats(b.cycle), b.fallen});
         }
       }
       if (bench_json) {
@@ -264,8 +272,9 @@ int main(int argc, char** argv) {
         if (!sweep.empty()) {
           std::printf(",\n \"horizons\": [");
           for (std::size_t i = 0; i < sweep.size(); ++i)
-            std::printf("%s{\"steps\": %d, \"cycle_us\": %s}", i ? ", " : "", sweep[i].first,
-                        json_stats(sweep[i].second).c_str());
+            std::printf("%s{\"steps\": %d, \"cycle_us\": %s, \"fallen\": %s}", i ? ", " : "",
+                        sweep[i].steps, json_stats(sweep[i].cycle).c_str(),
+                        sweep[i].fallen ? "true" : "false");
           std::printf("]");
         }
         std::printf("\n}\n");
@@ -282,9 +291,10 @@ int main(int argc, char** argv) {
         std::printf("%-34s %10.1f %10.1f %10.1f\n", "  of which QP solves", qr.median, qr.p99,
                     qr.max);
         std::printf("ratio reference/controller (median): %.2f\n", ratio);
-        for (const auto& [m, s] : sweep)
-          std::printf("horizon %d steps (%3d samples): median %8.1f  p99 %8.1f  max %8.1f us\n", m,
-                      m * sc.controller.samples_per_step(), s.median, s.p99, s.max);
+        for (const SweepRow& r : sweep)
+          std::printf("horizon %d steps (%3d samples): median %8.1f  p99 %8.1f  max %8.1f us%s\n",
+                      r.steps, r.steps * sc.controller.samples_per_step(), r.cycle.median,
+                      r.cycle.p99, r.cycle.max, r.fallen ? "  (FELL)" : "");
       }
       return 0;
     }

@@ -68,7 +68,10 @@ void WalkingControllerSettings::validate() const {
       fail_field("step_duration", num(step_duration),
                  "a whole multiple of sampling_time (" + num(sampling_time) + ")");
   }
-  require_int_range("steps_in_horizon", steps_in_horizon, 2, 10);
+  // With 2 steps the stride-averaged velocity rows (eq. 4, 2·T_sp long) vanish for most of the step
+  // and nothing anchors the free end-of-horizon CP: the ideal robot falls (cpwalk bench
+  // --horizons).
+  require_int_range("steps_in_horizon", steps_in_horizon, 3, 10);
 
   positive("weights.cp_tracking", weights.cp_tracking);
   positive("weights.com_velocity", weights.com_velocity);

@@ -198,8 +198,14 @@ void TranslationMpc::build(const TranslationMpcInput& in) {
   // Schur complement: L = [L0 0 0; 0 L0 0; Yxᵀ Yyᵀ L22], Y_h = L0⁻¹ C_h, C_h = H_{ξ_h w}.
   auto Yx = Yx_.topLeftCorner(N, nw);
   auto Yy = Yy_.topLeftCorner(N, nw);
-  Yx.noalias() = L0inv.triangularView<Eigen::Lower>() * H.block(0, 2 * N, N, nw);
-  Yy.noalias() = L0inv.triangularView<Eigen::Lower>() * H.block(N, 2 * N, N, nw);
+  // Products with the triangular L0⁻¹ written as column updates: Eigen's blocked triangular
+  // products take heap memory beyond its stack limit (long horizons), these never do.
+  Yx.setZero();
+  Yy.setZero();
+  for (int c = 0; c < N; ++c) {
+    Yx.bottomRows(N - c).noalias() += L0inv.col(c).tail(N - c) * H.row(c).segment(2 * N, nw);
+    Yy.bottomRows(N - c).noalias() += L0inv.col(c).tail(N - c) * H.row(N + c).segment(2 * N, nw);
+  }
   S_ = Hw;
   S_.noalias() -= Yx.transpose() * Yx;
   S_.noalias() -= Yy.transpose() * Yy;
@@ -215,9 +221,11 @@ void TranslationMpc::build(const TranslationMpcInput& in) {
   Linv.block(N, N, N, N) = L0inv;
   Linv.block(2 * N, 2 * N, nw, nw) = L22inv_;
   auto K = K_.topLeftCorner(nw, N);
-  K.noalias() = Yx.transpose() * L0inv.triangularView<Eigen::Lower>();
+  for (int c = 0; c < N; ++c)  // K = Y_xᵀ L0⁻¹, column c uses rows c..N−1 of L0⁻¹
+    K.col(c).noalias() = Yx.bottomRows(N - c).transpose() * L0inv.col(c).tail(N - c);
   Linv.block(2 * N, 0, nw, N).noalias() = -L22inv_ * K;
-  K.noalias() = Yy.transpose() * L0inv.triangularView<Eigen::Lower>();
+  for (int c = 0; c < N; ++c)
+    K.col(c).noalias() = Yy.bottomRows(N - c).transpose() * L0inv.col(c).tail(N - c);
   Linv.block(2 * N, N, nw, N).noalias() = -L22inv_ * K;
   if (!pd) Linv(0, 0) = kNaN;  // reported by the solver as invalid input
 

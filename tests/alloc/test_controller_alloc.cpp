@@ -115,7 +115,7 @@ TEST(ControllerAllocation, NoHeapOnInvalidInputAndFallbacks) {
 }
 
 TEST(ControllerAllocation, OtherHorizons) {
-  for (int m : {2, 3, 6}) {
+  for (int m : {3, 5, 8}) {
     WalkingControllerSettings cs;
     cs.steps_in_horizon = m;
     const LoopStats st = closed_loop(cs, 200, false);
