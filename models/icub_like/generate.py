@@ -27,25 +27,25 @@ M = dict(pelvis=5.1,
 # Leg ranges: the iCub 2.5 "simulation description" (notes §4) with the signs of this model
 # (which are iCub's: hip flexion +, hip abduction +, knee flexion -). Knee bends one way only.
 LEG = [  # name, axis (left leg; the right leg mirrors roll and yaw axes), range, torque, kp
-    ("hip_pitch",   (0, -1, 0), (D(-45), D(134)), 55.5, 300),
-    ("hip_roll",    (1, 0, 0),  (D(-20), D(120)), 37.0, 300),
-    ("hip_yaw",     (0, 0, 1),  (D(-80), D(80)),  37.0, 200),
-    ("knee",        (0, -1, 0), (D(-124), D(0)),  37.0, 300),
-    ("ankle_pitch", (0, -1, 0), (D(-35), D(35)),  37.0, 300),
-    ("ankle_roll",  (1, 0, 0),  (D(-25), D(25)),  37.0, 300),
+    ("hip_pitch",   (0, -1, 0), (D(-45), D(134)), 55.5, 500),
+    ("hip_roll",    (1, 0, 0),  (D(-20), D(120)), 37.0, 500),
+    ("hip_yaw",     (0, 0, 1),  (D(-80), D(80)),  37.0, 300),
+    ("knee",        (0, -1, 0), (D(-124), D(0)),  37.0, 500),
+    ("ankle_pitch", (0, -1, 0), (D(-35), D(35)),  37.0, 500),
+    ("ankle_roll",  (1, 0, 0),  (D(-25), D(25)),  37.0, 500),
 ]
 TORSO = [
-    ("torso_pitch", (0, 1, 0), (D(-20), D(40)), 40.0, 300),
-    ("torso_roll",  (1, 0, 0), (D(-25), D(25)), 40.0, 300),
-    ("torso_yaw",   (0, 0, 1), (D(-40), D(40)), 25.0, 200),
+    ("torso_pitch", (0, 1, 0), (D(-20), D(40)), 40.0, 400),
+    ("torso_roll",  (1, 0, 0), (D(-25), D(25)), 40.0, 400),
+    ("torso_yaw",   (0, 0, 1), (D(-40), D(40)), 25.0, 300),
 ]
 ARM = [  # left arm; the right arm mirrors roll and yaw
-    ("shoulder_pitch", (0, 1, 0),  (D(-95), D(10)),  20.0, 50),
-    ("shoulder_roll",  (1, 0, 0),  (D(0), D(160)),   20.0, 50),
+    ("shoulder_pitch", (0, 1, 0),  (D(-95), D(10)),  20.0, 60),
+    ("shoulder_roll",  (1, 0, 0),  (D(0), D(160)),   20.0, 60),
     ("shoulder_yaw",   (0, 0, 1),  (D(-37), D(80)),  10.0, 30),
     ("elbow",          (0, -1, 0), (D(15), D(106)),  10.0, 30),
 ]
-DAMPING = dict(leg=2.0, torso=2.0, arm=1.0)
+DAMPING = dict(leg=3.0, torso=3.0, arm=1.0)
 ARMATURE = dict(leg=0.03, torso=0.03, arm=0.01)
 
 # ---------------------------------------------------------------- keyframe (solved, see README)
