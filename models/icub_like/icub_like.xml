@@ -34,7 +34,7 @@
     <geom name="floor" type="plane" size="0 0 0.05" material="grid" contype="1" conaffinity="3"
           friction="0.9 0.005 0.0001" solref="0.005 1" solimp="0.95 0.99 0.001"/>
 
-    <body name="pelvis" pos="-0.012205684 0 0.569758596">
+    <body name="pelvis" pos="0 0 0.6195">
       <freejoint name="root"/>
       <inertial pos="0 0 -0.065" mass="5.1" diaginertia="0.02312 0.0133025 0.0241825"/>
       <geom type="box" size="0.06 0.09 0.055" pos="0 0 -0.04" class="link" rgba="0.3 0.32 0.38 1"/>

@@ -230,6 +230,9 @@ TEST_F(ModelTest, LegSegmentLengthsInStraightConfiguration) {
     EXPECT_NEAR(std::abs(sole[1]) - std::abs(ankle[1]), 0.005, 1e-6) << side;
   }
   EXPECT_NEAR(anchor("l_hip_pitch")[1] - anchor("r_hip_pitch")[1], 0.140, 1e-6);
+  // qpos0 stands on the floor with straight legs.
+  EXPECT_NEAR(site_pos(sole_site_[0])[2], 0.0, 1e-9);
+  EXPECT_NEAR(site_pos(sole_site_[1])[2], 0.0, 1e-9);
   EXPECT_NEAR(site_pos(sole_site_[0])[1] - site_pos(sole_site_[1])[1], desc.foot_separation, 1e-6);
 }
 
