@@ -50,8 +50,8 @@ ARMATURE = dict(leg=0.03, torso=0.03, arm=0.01)
 
 # ---------------------------------------------------------------- keyframe (solved, see README)
 KEY = dict(
-    pelvis=(-0.012205684, 0.0, 0.569758596), hip_pitch=0.405118479, knee=-0.966381189,
-    ankle_pitch=0.561262710,
+    pelvis=(-0.012243586, 0.0, 0.571673340), hip_pitch=0.396736640, knee=-0.947151431,
+    ankle_pitch=0.550414792,
     shoulder_pitch=D(-10), shoulder_roll=D(12), shoulder_yaw=0.0, elbow=D(25))
 
 
@@ -175,10 +175,10 @@ def torso():
           <geom type="box" size="0.065 0.075 0.05" pos="0 0 0.06" class="link"/>
           <geom type="box" size="0.075 0.1 0.075" pos="-0.01 0 0.19" class="link" rgba="0.85 0.85 0.88 1"/>
           <body name="head" pos="0 0 0.255">
-            {inertial(M["head"], (0, 0, 0.09), (0.008, 0.008, 0.006))}
-            <geom type="capsule" size="0.025" fromto="0 0 0 0 0 0.05" class="link"/>
-            <geom type="sphere" size="0.075" pos="0.01 0 0.115" class="link" rgba="0.95 0.95 0.95 1"/>
-            <geom type="box" size="0.01 0.05 0.015" pos="0.08 0 0.12" class="link" rgba="0.1 0.1 0.1 1"/>
+            {inertial(M["head"], (0.005, 0, 0.06), (0.006, 0.006, 0.005))}
+            <geom type="capsule" size="0.025" fromto="0 0 0 0 0 0.03" class="link"/>
+            <geom type="sphere" size="0.065" pos="0.01 0 0.06" class="link" rgba="0.95 0.95 0.95 1"/>
+            <geom type="box" size="0.008 0.045 0.012" pos="0.07 0 0.07" class="link" rgba="0.1 0.1 0.1 1"/>
           </body>
           {arm("l")}
           {arm("r")}
