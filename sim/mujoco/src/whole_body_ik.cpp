@@ -1,0 +1,427 @@
+// Whole-body IK: two-level differential IK on MuJoCo's Jacobians (docs/ik.md).
+
+#include "cpwalk/mujoco/whole_body_ik.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "cpwalk/core/check.hpp"
+
+namespace cpwalk::mujoco {
+
+namespace {
+
+// Rows of the level-1 task stack.
+constexpr int kRowCom = 0;                 // CoM position (3)
+constexpr int kRowLeftPosition = 3;        // left sole position (3)
+constexpr int kRowLeftOrientation = 6;     // left sole orientation (3)
+constexpr int kRowRightPosition = 9;       // right sole position (3)
+constexpr int kRowRightOrientation = 12;   // right sole orientation (3)
+constexpr int kRowPelvisOrientation = 15;  // pelvis orientation (3)
+constexpr int kRows = 18;
+
+// Regularisation of A Aᵀ in the null-space projector P = I − Aᵀ (A Aᵀ + εI)⁻¹ A.
+constexpr double kProjectorEpsilon = 1e-10;
+// Passes of "solve, lock the joints pushed out of their limits, solve again" per iteration.
+constexpr int kLockPasses = 6;
+// Iterations out: unreachable when the last kProgressWindow iterations reduced the weighted error
+// by less than kProgressRatio.
+constexpr int kProgressWindow = 5;
+constexpr double kProgressRatio = 0.1;
+// A joint closer than this to its (margin) bound is on the bound.
+constexpr double kOnBound = 1e-9;
+
+Mat3 rot_z(double yaw) {
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  Mat3 r;
+  r << c, -s, 0, s, c, 0, 0, 0, 1;
+  return r;
+}
+
+// MuJoCo's row-major xmat → Eigen.
+Mat3 to_mat3(const mjtNum* xmat) {
+  return Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(xmat);
+}
+
+// Rotation vector (world frame) of R_target Rᵀ: the rotation that takes R onto R_target.
+Vec3 orientation_error(const Mat3& target, const Mat3& r) {
+  const Eigen::AngleAxisd aa(Eigen::Quaterniond(target * r.transpose()).normalized());
+  double angle = aa.angle();
+  Vec3 axis = aa.axis();
+  if (angle > M_PI) {  // shortest rotation
+    angle = 2.0 * M_PI - angle;
+    axis = -axis;
+  }
+  return angle * axis;
+}
+
+bool finite3(const Vec3& v) { return v.allFinite(); }
+
+int require_id(const mjModel* m, int type, const std::string& name, const char* what,
+               const char* field) {
+  const int id = name.empty() ? -1 : mj_name2id(m, type, name.c_str());
+  if (id < 0)
+    throw ConfigError(std::string("WholeBodyIk: the model has no ") + what + " named '" + name +
+                      "' (WholeBodyIkSettings::" + field + ")");
+  return id;
+}
+
+}  // namespace
+
+const char* to_string(IkStatus s) {
+  switch (s) {
+    case IkStatus::kConverged:
+      return "converged";
+    case IkStatus::kMaxIterations:
+      return "max_iterations";
+    case IkStatus::kUnreachable:
+      return "unreachable";
+    case IkStatus::kInvalidInput:
+      return "invalid_input";
+  }
+  return "unknown";
+}
+
+WholeBodyIk::WholeBodyIk(const mjModel* model, WholeBodyIkSettings settings)
+    : model_(model), settings_(std::move(settings)) {
+  if (model_ == nullptr) throw ConfigError("WholeBodyIk: model = null: expected an mjModel");
+  const auto& s = settings_;
+  require_positive("WholeBodyIkSettings::com_weight", s.com_weight);
+  require_positive("WholeBodyIkSettings::foot_position_weight", s.foot_position_weight);
+  require_positive("WholeBodyIkSettings::foot_orientation_weight", s.foot_orientation_weight);
+  require_positive("WholeBodyIkSettings::pelvis_orientation_weight", s.pelvis_orientation_weight);
+  require_range("WholeBodyIkSettings::posture_weight", s.posture_weight, 0.0, 1.0);
+  require_nonnegative("WholeBodyIkSettings::posture_max_step", s.posture_max_step);
+  require_positive("WholeBodyIkSettings::damping", s.damping);
+  require_nonnegative("WholeBodyIkSettings::damping_error_gain", s.damping_error_gain);
+  require_int_range("WholeBodyIkSettings::max_iterations", s.max_iterations, 0, 100000);
+  require_positive("WholeBodyIkSettings::position_tolerance", s.position_tolerance);
+  require_positive("WholeBodyIkSettings::orientation_tolerance", s.orientation_tolerance);
+  require_positive("WholeBodyIkSettings::max_step", s.max_step);
+  require_range("WholeBodyIkSettings::stall_ratio", s.stall_ratio, 0.0, 1.0);
+  require_int_range("WholeBodyIkSettings::stall_iterations", s.stall_iterations, 1, 100000);
+  require_nonnegative("WholeBodyIkSettings::joint_limit_margin", s.joint_limit_margin);
+
+  left_site_ = require_id(model_, mjOBJ_SITE, s.left_sole_site, "site", "left_sole_site");
+  right_site_ = require_id(model_, mjOBJ_SITE, s.right_sole_site, "site", "right_sole_site");
+  pelvis_ = require_id(model_, mjOBJ_BODY, s.pelvis_body, "body", "pelvis_body");
+  const int free = require_id(model_, mjOBJ_JOINT, s.free_joint, "joint", "free_joint");
+  if (model_->jnt_type[free] != mjJNT_FREE || model_->jnt_bodyid[free] != pelvis_)
+    throw ConfigError("WholeBodyIk: joint '" + s.free_joint +
+                      "' (free_joint) must be the free "
+                      "joint of body '" +
+                      s.pelvis_body + "'");
+  if (model_->body_parentid[pelvis_] != 0)
+    throw ConfigError("WholeBodyIk: body '" + s.pelvis_body +
+                      "' (pelvis_body) must be a child of the world");
+  free_qadr_ = model_->jnt_qposadr[free];
+  free_vadr_ = model_->jnt_dofadr[free];
+  require_range("WholeBodyIkSettings::upper_body_mobility", s.upper_body_mobility, 1e-3, 1.0);
+  mobility_.setConstant(model_->nv, s.upper_body_mobility);
+  mobility_.segment<6>(free_vadr_).setOnes();
+  for (const auto& name : s.leg_joints) {
+    const int j = require_id(model_, mjOBJ_JOINT, name, "joint", "leg_joints");
+    const int dofs = model_->jnt_type[j] == mjJNT_BALL   ? 3
+                     : model_->jnt_type[j] == mjJNT_FREE ? 6
+                                                         : 1;
+    mobility_.segment(model_->jnt_dofadr[j], dofs).setOnes();
+  }
+  if (!s.torso_yaw_joint.empty()) {
+    const int j = require_id(model_, mjOBJ_JOINT, s.torso_yaw_joint, "joint", "torso_yaw_joint");
+    if (model_->jnt_type[j] != mjJNT_HINGE)
+      throw ConfigError("WholeBodyIk: joint '" + s.torso_yaw_joint +
+                        "' (torso_yaw_joint) must be a hinge");
+    torso_yaw_qadr_ = model_->jnt_qposadr[j];
+  }
+
+  nq_ = model_->nq;
+  nv_ = model_->nv;
+
+  // Posture reference: settings, else keyframe, else qpos0.
+  posture_ = VecX::Map(model_->qpos0, nq_);
+  if (s.posture.size() > 0) {
+    if (s.posture.size() != nq_)
+      fail_field("WholeBodyIkSettings::posture.size()", std::to_string(s.posture.size()),
+                 "the model's nq = " + std::to_string(nq_));
+    if (!s.posture.allFinite())
+      throw ConfigError("WholeBodyIkSettings::posture: expected finite values");
+    posture_ = s.posture;
+  } else if (!s.posture_keyframe.empty()) {
+    const int key = mj_name2id(model_, mjOBJ_KEY, s.posture_keyframe.c_str());
+    if (key >= 0) posture_ = VecX::Map(model_->key_qpos + key * nq_, nq_);
+  }
+
+  // 1-DoF joints: limits (with margin) and posture.
+  for (int j = 0; j < model_->njnt; ++j) {
+    const int type = model_->jnt_type[j];
+    if (type != mjJNT_HINGE && type != mjJNT_SLIDE) continue;
+    if (!model_->jnt_limited[j]) continue;
+    double lo = model_->jnt_range[2 * j] + s.joint_limit_margin;
+    double hi = model_->jnt_range[2 * j + 1] - s.joint_limit_margin;
+    if (lo > hi) lo = hi = 0.5 * (model_->jnt_range[2 * j] + model_->jnt_range[2 * j + 1]);
+    lim_qadr_.push_back(model_->jnt_qposadr[j]);
+    lim_vadr_.push_back(model_->jnt_dofadr[j]);
+    lim_lo_.push_back(lo);
+    lim_hi_.push_back(hi);
+  }
+  clamp_to_limits(posture_.data());
+  posture_target_ = posture_;
+
+  data_.reset(mj_makeData(model_));
+  if (!data_) throw ConfigError("WholeBodyIk: mj_makeData failed");
+
+  sqrt_w_.resize(kRows);
+  sqrt_w_.segment<3>(kRowCom).setConstant(std::sqrt(s.com_weight));
+  sqrt_w_.segment<3>(kRowLeftPosition).setConstant(std::sqrt(s.foot_position_weight));
+  sqrt_w_.segment<3>(kRowLeftOrientation).setConstant(std::sqrt(s.foot_orientation_weight));
+  sqrt_w_.segment<3>(kRowRightPosition).setConstant(std::sqrt(s.foot_position_weight));
+  sqrt_w_.segment<3>(kRowRightOrientation).setConstant(std::sqrt(s.foot_orientation_weight));
+  sqrt_w_.segment<3>(kRowPelvisOrientation).setConstant(std::sqrt(s.pelvis_orientation_weight));
+
+  jp_.setZero(3, nv_);
+  jr_.setZero(3, nv_);
+  a_.setZero(kRows, nv_);
+  error_.setZero(kRows);
+  b_.setZero(kRows);
+  m_.setZero(kRows, kRows);
+  m_damped_.setZero(kRows, kRows);
+  llt_ = Eigen::LLT<MatX>(kRows);
+  y_.setZero(kRows);
+  rhs_.setZero(kRows);
+  fixed_step_.setZero(nv_);
+  dq_.setZero(nv_);
+  dq_posture_.setZero(nv_);
+  posture_err_.setZero(nv_);
+  locked_.assign(nv_, 0);
+  result_.qpos = posture_;
+}
+
+WholeBodyIk::~WholeBodyIk() = default;
+WholeBodyIk::WholeBodyIk(WholeBodyIk&&) noexcept = default;
+WholeBodyIk& WholeBodyIk::operator=(WholeBodyIk&&) noexcept = default;
+
+void WholeBodyIk::clamp_to_limits(double* qpos) const {
+  for (std::size_t i = 0; i < lim_qadr_.size(); ++i)
+    qpos[lim_qadr_[i]] = std::clamp(qpos[lim_qadr_[i]], lim_lo_[i], lim_hi_[i]);
+}
+
+IkTargets WholeBodyIk::forward(const double* qpos) {
+  mjData* d = data_.get();
+  std::copy(qpos, qpos + nq_, d->qpos);
+  mj_kinematics(model_, d);
+  mj_comPos(model_, d);
+  IkTargets t;
+  t.com = Vec3::Map(d->subtree_com + 3 * pelvis_);
+  t.left_sole.position = Vec3::Map(d->site_xpos + 3 * left_site_);
+  t.right_sole.position = Vec3::Map(d->site_xpos + 3 * right_site_);
+  const auto yaw_of = [](const mjtNum* xmat) { return std::atan2(xmat[3], xmat[0]); };
+  t.left_sole.yaw = yaw_of(d->site_xmat + 9 * left_site_);
+  t.right_sole.yaw = yaw_of(d->site_xmat + 9 * right_site_);
+  t.pelvis_yaw = yaw_of(d->xmat + 9 * pelvis_);
+  return t;
+}
+
+void WholeBodyIk::evaluate(const IkTargets& t) {
+  mjData* d = data_.get();
+  mj_kinematics(model_, d);
+  mj_comPos(model_, d);
+  // CoM (rows 0-2), sole positions (3-5, 9-11): target − current.
+  error_.segment<3>(kRowCom) = t.com - Vec3::Map(d->subtree_com + 3 * pelvis_);
+  error_.segment<3>(kRowLeftPosition) =
+      t.left_sole.position - Vec3::Map(d->site_xpos + 3 * left_site_);
+  error_.segment<3>(kRowRightPosition) =
+      t.right_sole.position - Vec3::Map(d->site_xpos + 3 * right_site_);
+  // Orientations (6-8, 12-14, 15-17): rotation vector of R_target Rᵀ, world frame.
+  error_.segment<3>(kRowLeftOrientation) =
+      orientation_error(rot_z(t.left_sole.yaw), to_mat3(d->site_xmat + 9 * left_site_));
+  error_.segment<3>(kRowRightOrientation) =
+      orientation_error(rot_z(t.right_sole.yaw), to_mat3(d->site_xmat + 9 * right_site_));
+  error_.segment<3>(kRowPelvisOrientation) =
+      orientation_error(rot_z(t.pelvis_yaw), to_mat3(d->xmat + 9 * pelvis_));
+  b_ = sqrt_w_.cwiseProduct(error_);
+
+  result_.com_error = error_.segment<3>(kRowCom).norm();
+  result_.left_foot_position_error = error_.segment<3>(kRowLeftPosition).norm();
+  result_.left_foot_orientation_error = error_.segment<3>(kRowLeftOrientation).norm();
+  result_.right_foot_position_error = error_.segment<3>(kRowRightPosition).norm();
+  result_.right_foot_orientation_error = error_.segment<3>(kRowRightOrientation).norm();
+  result_.pelvis_orientation_error = error_.segment<3>(kRowPelvisOrientation).norm();
+}
+
+bool WholeBodyIk::converged() const {
+  const double p = settings_.position_tolerance, r = settings_.orientation_tolerance;
+  return result_.com_error < p && result_.left_foot_position_error < p &&
+         result_.right_foot_position_error < p && result_.left_foot_orientation_error < r &&
+         result_.right_foot_orientation_error < r && result_.pelvis_orientation_error < r;
+}
+
+const IkResult& WholeBodyIk::solve(const IkTargets& t, const double* qpos_seed) {
+  const auto start = std::chrono::steady_clock::now();
+  const auto& s = settings_;
+  mjData* d = data_.get();
+  result_.iterations = 0;
+  result_.joints_at_limit = 0;
+
+  // ---- input check ----
+  bool valid = finite3(t.com) && finite3(t.left_sole.position) && finite3(t.right_sole.position) &&
+               std::isfinite(t.left_sole.yaw) && std::isfinite(t.right_sole.yaw) &&
+               std::isfinite(t.pelvis_yaw) && (!t.torso_yaw || std::isfinite(*t.torso_yaw));
+  const bool seed_valid =
+      qpos_seed == nullptr ||
+      std::all_of(qpos_seed, qpos_seed + nq_, [](double v) { return std::isfinite(v); });
+  if (!valid || !seed_valid) {
+    if (qpos_seed != nullptr && seed_valid)
+      std::copy(qpos_seed, qpos_seed + nq_, result_.qpos.data());
+    result_.status = IkStatus::kInvalidInput;
+    result_.com_error = result_.left_foot_position_error = result_.right_foot_position_error = kNaN;
+    result_.left_foot_orientation_error = result_.right_foot_orientation_error =
+        result_.pelvis_orientation_error = kNaN;
+    result_.solve_time =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return result_;
+  }
+
+  // ---- seed ----
+  if (qpos_seed != nullptr)
+    std::copy(qpos_seed, qpos_seed + nq_, d->qpos);
+  else
+    std::copy(result_.qpos.data(), result_.qpos.data() + nq_, d->qpos);
+  mj_normalizeQuat(model_, d->qpos);
+  clamp_to_limits(d->qpos);
+
+  // Posture target: the torso-yaw joint follows the trunk yaw relative to the pelvis.
+  if (torso_yaw_qadr_ >= 0)
+    posture_target_[torso_yaw_qadr_] =
+        t.torso_yaw ? wrap_angle(*t.torso_yaw - t.pelvis_yaw) : posture_[torso_yaw_qadr_];
+
+  IkStatus status = IkStatus::kMaxIterations;
+  double previous_cost = kInf;
+  int stalled = 0;
+  double cost_history[kProgressWindow] = {};
+  for (int it = 0;; ++it) {
+    evaluate(t);
+    const double cost = b_.squaredNorm();
+    if (converged()) {
+      status = IkStatus::kConverged;
+      break;
+    }
+    stalled = cost > (1.0 - s.stall_ratio) * previous_cost ? stalled + 1 : 0;
+    previous_cost = std::min(previous_cost, cost);
+    if (stalled >= s.stall_iterations) {
+      status = IkStatus::kUnreachable;
+      break;
+    }
+    if (it >= s.max_iterations) {
+      // Out of iterations: unreachable when the last kProgressWindow iterations reduced the
+      // weighted error by less than kProgressRatio (progress too slow to get there).
+      if (it >= kProgressWindow &&
+          cost > (1.0 - kProgressRatio) * cost_history[(it - kProgressWindow) % kProgressWindow])
+        status = IkStatus::kUnreachable;
+      break;
+    }
+    cost_history[it % kProgressWindow] = cost;
+
+    // ---- level-1 Jacobian A = √W J (18 × nv) ----
+    // CoM (rows 0-2): Jacobian of the subtree CoM of the root body.
+    mj_jacSubtreeCom(model_, d, jp_.data(), pelvis_);
+    a_.middleRows<3>(kRowCom) = jp_;
+    // Left sole position (3-5) and orientation (6-8).
+    mj_jacSite(model_, d, jp_.data(), jr_.data(), left_site_);
+    a_.middleRows<3>(kRowLeftPosition) = jp_;
+    a_.middleRows<3>(kRowLeftOrientation) = jr_;
+    // Right sole position (9-11) and orientation (12-14).
+    mj_jacSite(model_, d, jp_.data(), jr_.data(), right_site_);
+    a_.middleRows<3>(kRowRightPosition) = jp_;
+    a_.middleRows<3>(kRowRightOrientation) = jr_;
+    // Pelvis orientation (15-17): rotational Jacobian of the pelvis body.
+    mj_jacBody(model_, d, jp_.data(), jr_.data(), pelvis_);
+    a_.middleRows<3>(kRowPelvisOrientation) = jr_;
+    // Scaled: A = √W J D (rows by the task weights, columns by the joint mobility).
+    for (int r = 0; r < kRows; ++r) a_.row(r) *= sqrt_w_[r];
+    for (int v = 0; v < nv_; ++v) a_.col(v) *= mobility_[v];
+
+    // Levenberg-Marquardt damping: λ² = λ0² + k·Σ w‖e‖².
+    const double lambda2 = s.damping * s.damping + s.damping_error_gain * cost;
+
+    // Posture error of the 1-DoF joints (rad), clipped; the free joint gets none.
+    posture_err_.setZero();
+    for (int j = 0; j < model_->njnt; ++j) {
+      const int type = model_->jnt_type[j];
+      if (type != mjJNT_HINGE && type != mjJNT_SLIDE) continue;
+      const int qa = model_->jnt_qposadr[j], va = model_->jnt_dofadr[j];
+      posture_err_[va] = std::clamp(s.posture_weight * (posture_target_[qa] - d->qpos[qa]),
+                                    -s.posture_max_step, s.posture_max_step);
+    }
+
+    std::fill(locked_.begin(), locked_.end(), 0);
+    fixed_step_.setZero();
+    rhs_ = b_;
+    for (int pass = 0; pass < kLockPasses; ++pass) {
+      // Level 1: dq1 = D Aᵀ (A Aᵀ + λ²I)⁻¹ √W e.
+      m_.noalias() = a_ * a_.transpose();
+      m_damped_ = m_;
+      m_damped_.diagonal().array() += lambda2;
+      llt_.compute(m_damped_);
+      y_ = rhs_;
+      llt_.solveInPlace(y_);
+      dq_.noalias() = a_.transpose() * y_;
+      dq_.array() *= mobility_.array();
+      dq_ += fixed_step_;
+      // Level 2: posture p projected on the null space of J in the D⁻² metric:
+      //   p − D Aᵀ (A Aᵀ + εI)⁻¹ A D⁻¹ p.
+      dq_posture_ = posture_err_.cwiseQuotient(mobility_);
+      for (int v = 0; v < nv_; ++v)
+        if (locked_[v]) dq_posture_[v] = 0.0;
+      m_damped_ = m_;
+      m_damped_.diagonal().array() += kProjectorEpsilon;
+      llt_.compute(m_damped_);
+      y_.noalias() = a_ * dq_posture_;
+      llt_.solveInPlace(y_);
+      dq_posture_.noalias() -= a_.transpose() * y_;
+      dq_posture_.array() *= mobility_.array();
+      dq_ += dq_posture_;
+
+      // Joints that the step would take past a bound: fix their step to reach the bound
+      // exactly, remove them from the least squares (their motion moves to the right-hand
+      // side), and solve again.
+      bool newly_locked = false;
+      for (std::size_t i = 0; i < lim_qadr_.size(); ++i) {
+        const int v = lim_vadr_[i];
+        if (locked_[v]) continue;
+        const double q = d->qpos[lim_qadr_[i]];
+        const double step = q + dq_[v] < lim_lo_[i]   ? lim_lo_[i] - q
+                            : q + dq_[v] > lim_hi_[i] ? lim_hi_[i] - q
+                                                      : kNaN;
+        if (std::isnan(step)) continue;
+        locked_[v] = 1;
+        fixed_step_[v] = step;
+        rhs_.noalias() -= a_.col(v) * (step / mobility_[v]);
+        a_.col(v).setZero();
+        newly_locked = true;
+      }
+      if (!newly_locked) break;
+    }
+
+    // Largest step: scale the whole step (keeps its direction).
+    const double largest = dq_.cwiseAbs().maxCoeff();
+    if (largest > s.max_step) dq_ *= s.max_step / largest;
+    mj_integratePos(model_, d->qpos, dq_.data(), 1.0);
+    mj_normalizeQuat(model_, d->qpos);
+    clamp_to_limits(d->qpos);
+    result_.iterations = it + 1;
+  }
+
+  for (std::size_t i = 0; i < lim_qadr_.size(); ++i) {
+    const double q = d->qpos[lim_qadr_[i]];
+    if (q <= lim_lo_[i] + kOnBound || q >= lim_hi_[i] - kOnBound) ++result_.joints_at_limit;
+  }
+  std::copy(d->qpos, d->qpos + nq_, result_.qpos.data());
+  result_.status = status;
+  have_solution_ = true;
+  result_.solve_time =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result_;
+}
+
+}  // namespace cpwalk::mujoco
