@@ -148,7 +148,11 @@ ModelPtr load_string(const std::string& xml) {
 ModelPtr small_model() { return load_string(small_model_xml()); }
 
 const std::string kIcubPath = std::string(CPWALK_SOURCE_DIR) + "/models/icub_like/icub_like.xml";
-ModelPtr icub_model() { return load_file(kIcubPath); }
+// CPWALK_IK_MODEL overrides the path (to check another revision of the model).
+ModelPtr icub_model() {
+  const char* path = std::getenv("CPWALK_IK_MODEL");
+  return load_file(path != nullptr && *path != '\0' ? std::string(path) : kIcubPath);
+}
 
 // Independent forward kinematics (own mjData): errors of `qpos` against `t`.
 struct FkErrors {

@@ -29,6 +29,9 @@ constexpr int kLockPasses = 6;
 // by less than kProgressRatio.
 constexpr int kProgressWindow = 5;
 constexpr double kProgressRatio = 0.1;
+// The posture step is halved whenever an iteration reduces the weighted level-1 error by less
+// than this factor.
+constexpr double kPostureBackoffRatio = 0.25;
 // A joint closer than this to its (margin) bound is on the bound.
 constexpr double kOnBound = 1e-9;
 
@@ -298,6 +301,7 @@ const IkResult& WholeBodyIk::solve(const IkTargets& t, const double* qpos_seed) 
   IkStatus status = IkStatus::kMaxIterations;
   double previous_cost = kInf;
   int stalled = 0;
+  double posture_scale = 1.0;
   double cost_history[kProgressWindow] = {};
   for (int it = 0;; ++it) {
     evaluate(t);
@@ -307,6 +311,9 @@ const IkResult& WholeBodyIk::solve(const IkTargets& t, const double* qpos_seed) 
       break;
     }
     stalled = cost > (1.0 - s.stall_ratio) * previous_cost ? stalled + 1 : 0;
+    // The posture backs off while level 1 converges slowly (its step, exact in the null space
+    // of the current Jacobian, disturbs level 1 at second order and when limits switch).
+    if (cost > kPostureBackoffRatio * previous_cost) posture_scale *= 0.5;
     previous_cost = std::min(previous_cost, cost);
     if (stalled >= s.stall_iterations) {
       status = IkStatus::kUnreachable;
@@ -350,8 +357,9 @@ const IkResult& WholeBodyIk::solve(const IkTargets& t, const double* qpos_seed) 
       const int type = model_->jnt_type[j];
       if (type != mjJNT_HINGE && type != mjJNT_SLIDE) continue;
       const int qa = model_->jnt_qposadr[j], va = model_->jnt_dofadr[j];
-      posture_err_[va] = std::clamp(s.posture_weight * (posture_target_[qa] - d->qpos[qa]),
-                                    -s.posture_max_step, s.posture_max_step);
+      posture_err_[va] =
+          posture_scale * std::clamp(s.posture_weight * (posture_target_[qa] - d->qpos[qa]),
+                                     -s.posture_max_step, s.posture_max_step);
     }
 
     std::fill(locked_.begin(), locked_.end(), 0);

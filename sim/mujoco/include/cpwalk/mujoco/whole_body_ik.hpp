@@ -70,7 +70,7 @@ struct WholeBodyIkSettings {
   /// Stall: the weighted error decreases by less than this fraction for `stall_iterations`
   /// iterations in a row → unreachable.
   double stall_ratio = 1e-3;
-  int stall_iterations = 3;
+  int stall_iterations = 5;
 
   // ---- joint limits ----
   double joint_limit_margin = 0.01;  ///< rad: the IK keeps limited joints this far inside
