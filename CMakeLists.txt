@@ -12,6 +12,7 @@ option(CPWALK_BUILD_TESTS "Build the tests" ON)
 option(CPWALK_BUILD_BENCH "Build the benchmarks" ON)
 option(CPWALK_BUILD_APPS "Build the cpwalk command-line tool" ON)
 option(CPWALK_NATIVE "Optimise for this machine (-march=native)" OFF)
+option(CPWALK_WITH_MUJOCO "Build the MuJoCo adapter (full robot, IK, rendering)" ON)
 
 include(GNUInstallDirs)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -34,6 +35,9 @@ target_compile_definitions(cpwalk PRIVATE
   CPWALK_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/cpwalk"
   CPWALK_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
+if(CPWALK_WITH_MUJOCO)
+  add_subdirectory(sim/mujoco)
+endif()
 if(CPWALK_BUILD_APPS)
   add_subdirectory(apps/cli)
 endif()

@@ -35,6 +35,10 @@ if(TARGET cpwalk_cli)
   set_tests_properties(cli PROPERTIES TIMEOUT 600)
 endif()
 
+if(TARGET cpwalk_mujoco)
+  add_subdirectory(mujoco)
+endif()
+
 # Oracle tests (independent solvers; may link GPL code, never the library itself).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/oracle/CMakeLists.txt)
   add_subdirectory(oracle)

@@ -7,3 +7,7 @@ install(TARGETS cpwalk_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 target_compile_definitions(cpwalk_cli PRIVATE
   CPWALK_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/cpwalk"
   CPWALK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(TARGET cpwalk_mujoco)
+  target_link_libraries(cpwalk_cli PRIVATE cpwalk::mujoco)
+  target_compile_definitions(cpwalk_cli PRIVATE CPWALK_HAVE_MUJOCO=1)
+endif()

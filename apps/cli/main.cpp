@@ -18,6 +18,9 @@
 #include "cpwalk/qp/qp_io.hpp"
 #include "cpwalk/sim/lipm_simulator.hpp"
 #include "cpwalk/sim/scenario_runner.hpp"
+#ifdef CPWALK_HAVE_MUJOCO
+#include "cpwalk/mujoco/mujoco_runner.hpp"
+#endif
 
 #ifndef CPWALK_SOURCE_DIR
 #define CPWALK_SOURCE_DIR ""
@@ -147,7 +150,11 @@ int main(int argc, char** argv) {
   run->add_option("scenario", scenario_path, "Scenario YAML file (see docs/scenarios.md)")
       ->required();
   run->add_option("--out", out_dir, "Output directory (default: out/<scenario name>)");
-  run->add_option("--sim", sim_name, "Simulator: lipm");
+  std::string video_path, model_path;
+  run->add_option("--sim", sim_name, "Simulator: lipm (ideal robot) or mujoco (full robot)")
+      ->check(CLI::IsMember({"lipm", "mujoco"}));
+  run->add_option("--video", video_path, "With --sim mujoco: render an MP4 (and a contact sheet)");
+  run->add_option("--model", model_path, "With --sim mujoco: MJCF model (default: icub_like)");
   run->add_option(
       "--dump-qp", dump_dir,
       "Write every QP solved to DIR/orientation.qp and DIR/translation.qp (docs/qp.md)");
@@ -207,7 +214,21 @@ int main(int argc, char** argv) {
                             c.translation_mpc().last_qp_result());
         };
       }
-      const RunLog log = run_scenario(sc, opt);
+      if (sim_name != "mujoco" && (!video_path.empty() || !model_path.empty()))
+        fail_field("--video/--model", video_path + model_path, "used with --sim mujoco only");
+      RunLog log;
+      if (sim_name == "mujoco") {
+#ifdef CPWALK_HAVE_MUJOCO
+        mujoco::MujocoRunOptions mo;
+        mo.video_path = video_path;
+        if (!model_path.empty()) sc.mujoco.model = model_path;
+        log = mujoco::run_scenario_mujoco(sc, mo, opt);
+#else
+        fail_field("--sim", "mujoco", "a simulator built into this cpwalk (lipm)");
+#endif
+      } else {
+        log = run_scenario(sc, opt);
+      }
       write_run(log, out_dir);
       if (!quiet) {
         std::printf("scenario %s (%s): %.2f s simulated, %s, %d steps\n", log.scenario.c_str(),
@@ -218,6 +239,7 @@ int main(int argc, char** argv) {
           std::printf("fallback cycles: %d, invalid-input cycles: %d\n", log.fallback_cycles,
                       log.invalid_cycles);
         std::printf("outputs: %s/log.csv, %s/summary.json\n", out_dir.c_str(), out_dir.c_str());
+        if (!video_path.empty()) std::printf("video: %s\n", video_path.c_str());
       } else {
         std::printf("%s\n", out_dir.c_str());
       }

@@ -32,7 +32,7 @@
     <light name="sun" pos="1 -1 3" dir="-0.3 0.3 -1" directional="true" diffuse="0.7 0.7 0.7"
            castshadow="true"/>
     <geom name="floor" type="plane" size="0 0 0.05" material="grid" contype="1" conaffinity="3"
-          friction="0.9 0.005 0.0001" solref="0.005 1" solimp="0.95 0.99 0.001"/>
+          friction="0.9 0.005 0.0001" solref="0.02 1" solimp="0.95 0.99 0.001"/>
 
     <body name="pelvis" pos="0 0 0.6195">
       <freejoint name="root"/>
@@ -43,25 +43,25 @@
               xyaxes="0.7071 0.7071 0 -0.0746 0.0746 0.9944"/>
 
     <body name="l_hip_pitch_link" pos="0 0.07 -0.12">
-      <joint name="l_hip_pitch" axis="0 -1 0" range="-0.7853981634 2.338741198" damping="3" armature="0.03"/>
+      <joint name="l_hip_pitch" axis="0 -1 0" range="-0.7853981634 2.338741198" damping="5" armature="0.03"/>
       <inertial pos="0 0 0" mass="0.4" diaginertia="0.0006 0.0006 0.0006"/>
       <geom type="sphere" size="0.045" class="link"/>
       <body name="l_hip_roll_link">
-        <joint name="l_hip_roll" axis="1 0 0" range="-0.3490658504 2.094395102" damping="3" armature="0.03"/>
+        <joint name="l_hip_roll" axis="1 0 0" range="-0.3490658504 2.094395102" damping="5" armature="0.03"/>
         <inertial pos="0 0 -0.02" mass="0.5" diaginertia="0.0008 0.0008 0.0008"/>
         <body name="l_thigh">
-          <joint name="l_hip_yaw" axis="0 0 1" range="-1.396263402 1.396263402" damping="3" armature="0.03"/>
+          <joint name="l_hip_yaw" axis="0 0 1" range="-1.396263402 1.396263402" damping="5" armature="0.03"/>
           <inertial pos="0 0 -0.1" mass="2.6" diaginertia="0.01353955417 0.01353955417 0.00325"/>
           <geom type="capsule" size="0.048" fromto="0 0 -0.04 0 0 -0.2045" class="link"/>
           <body name="l_shank" pos="0 0 -0.2345">
-            <joint name="l_knee" axis="0 -1 0" range="-2.164208272 0" damping="3" armature="0.03"/>
+            <joint name="l_knee" axis="0 -1 0" range="-2.164208272 0" damping="5" armature="0.03"/>
             <inertial pos="0 0 -0.08" mass="1.7" diaginertia="0.006375035417 0.006375035417 0.00136"/>
             <geom type="capsule" size="0.04" fromto="0 0 -0.01 0 0 -0.1705" class="link"/>
             <body name="l_ankle_link" pos="0 0 -0.2005">
-              <joint name="l_ankle_pitch" axis="0 -1 0" range="-0.6108652382 0.6108652382" damping="3" armature="0.03"/>
+              <joint name="l_ankle_pitch" axis="0 -1 0" range="-0.6108652382 0.6108652382" damping="5" armature="0.03"/>
               <inertial pos="0 0 0" mass="0.2" diaginertia="0.0001 0.0001 0.0001"/>
               <body name="l_foot">
-                <joint name="l_ankle_roll" axis="1 0 0" range="-0.436332313 0.436332313" damping="3" armature="0.03"/>
+                <joint name="l_ankle_roll" axis="1 0 0" range="-0.436332313 0.436332313" damping="5" armature="0.03"/>
                 <inertial pos="0.02 0.004 -0.045" mass="0.7" diaginertia="0.0003791666667 0.001586666667 0.001779166667"/>
                 <geom name="l_sole_geom" class="sole" type="box" size="0.08 0.036 0.01" pos="0.0265 0.005 -0.0545"/>
             <geom name="l_ankle_geom" type="box" size="0.035 0.03 0.02" pos="0 0 -0.0245"/>
@@ -74,25 +74,25 @@
     </body>
 
     <body name="r_hip_pitch_link" pos="0 -0.07 -0.12">
-      <joint name="r_hip_pitch" axis="0 -1 0" range="-0.7853981634 2.338741198" damping="3" armature="0.03"/>
+      <joint name="r_hip_pitch" axis="0 -1 0" range="-0.7853981634 2.338741198" damping="5" armature="0.03"/>
       <inertial pos="0 0 0" mass="0.4" diaginertia="0.0006 0.0006 0.0006"/>
       <geom type="sphere" size="0.045" class="link"/>
       <body name="r_hip_roll_link">
-        <joint name="r_hip_roll" axis="-1 0 0" range="-0.3490658504 2.094395102" damping="3" armature="0.03"/>
+        <joint name="r_hip_roll" axis="-1 0 0" range="-0.3490658504 2.094395102" damping="5" armature="0.03"/>
         <inertial pos="0 0 -0.02" mass="0.5" diaginertia="0.0008 0.0008 0.0008"/>
         <body name="r_thigh">
-          <joint name="r_hip_yaw" axis="0 0 -1" range="-1.396263402 1.396263402" damping="3" armature="0.03"/>
+          <joint name="r_hip_yaw" axis="0 0 -1" range="-1.396263402 1.396263402" damping="5" armature="0.03"/>
           <inertial pos="0 0 -0.1" mass="2.6" diaginertia="0.01353955417 0.01353955417 0.00325"/>
           <geom type="capsule" size="0.048" fromto="0 0 -0.04 0 0 -0.2045" class="link"/>
           <body name="r_shank" pos="0 0 -0.2345">
-            <joint name="r_knee" axis="0 -1 0" range="-2.164208272 0" damping="3" armature="0.03"/>
+            <joint name="r_knee" axis="0 -1 0" range="-2.164208272 0" damping="5" armature="0.03"/>
             <inertial pos="0 0 -0.08" mass="1.7" diaginertia="0.006375035417 0.006375035417 0.00136"/>
             <geom type="capsule" size="0.04" fromto="0 0 -0.01 0 0 -0.1705" class="link"/>
             <body name="r_ankle_link" pos="0 0 -0.2005">
-              <joint name="r_ankle_pitch" axis="0 -1 0" range="-0.6108652382 0.6108652382" damping="3" armature="0.03"/>
+              <joint name="r_ankle_pitch" axis="0 -1 0" range="-0.6108652382 0.6108652382" damping="5" armature="0.03"/>
               <inertial pos="0 0 0" mass="0.2" diaginertia="0.0001 0.0001 0.0001"/>
               <body name="r_foot">
-                <joint name="r_ankle_roll" axis="-1 0 0" range="-0.436332313 0.436332313" damping="3" armature="0.03"/>
+                <joint name="r_ankle_roll" axis="-1 0 0" range="-0.436332313 0.436332313" damping="5" armature="0.03"/>
                 <inertial pos="0.02 -0.004 -0.045" mass="0.7" diaginertia="0.0003791666667 0.001586666667 0.001779166667"/>
                 <geom name="r_sole_geom" class="sole" type="box" size="0.08 0.036 0.01" pos="0.0265 -0.005 -0.0545"/>
             <geom name="r_ankle_geom" type="box" size="0.035 0.03 0.02" pos="0 0 -0.0245"/>
@@ -178,18 +178,18 @@
   </worldbody>
 
   <actuator>
-    <position name="l_hip_pitch" joint="l_hip_pitch" kp="500" ctrllimited="true" ctrlrange="-0.7853981634 2.338741198" forcelimited="true" forcerange="-55.5 55.5"/>
-    <position name="l_hip_roll" joint="l_hip_roll" kp="500" ctrllimited="true" ctrlrange="-0.3490658504 2.094395102" forcelimited="true" forcerange="-37 37"/>
-    <position name="l_hip_yaw" joint="l_hip_yaw" kp="300" ctrllimited="true" ctrlrange="-1.396263402 1.396263402" forcelimited="true" forcerange="-37 37"/>
-    <position name="l_knee" joint="l_knee" kp="500" ctrllimited="true" ctrlrange="-2.164208272 0" forcelimited="true" forcerange="-37 37"/>
-    <position name="l_ankle_pitch" joint="l_ankle_pitch" kp="500" ctrllimited="true" ctrlrange="-0.6108652382 0.6108652382" forcelimited="true" forcerange="-37 37"/>
-    <position name="l_ankle_roll" joint="l_ankle_roll" kp="500" ctrllimited="true" ctrlrange="-0.436332313 0.436332313" forcelimited="true" forcerange="-37 37"/>
-    <position name="r_hip_pitch" joint="r_hip_pitch" kp="500" ctrllimited="true" ctrlrange="-0.7853981634 2.338741198" forcelimited="true" forcerange="-55.5 55.5"/>
-    <position name="r_hip_roll" joint="r_hip_roll" kp="500" ctrllimited="true" ctrlrange="-0.3490658504 2.094395102" forcelimited="true" forcerange="-37 37"/>
-    <position name="r_hip_yaw" joint="r_hip_yaw" kp="300" ctrllimited="true" ctrlrange="-1.396263402 1.396263402" forcelimited="true" forcerange="-37 37"/>
-    <position name="r_knee" joint="r_knee" kp="500" ctrllimited="true" ctrlrange="-2.164208272 0" forcelimited="true" forcerange="-37 37"/>
-    <position name="r_ankle_pitch" joint="r_ankle_pitch" kp="500" ctrllimited="true" ctrlrange="-0.6108652382 0.6108652382" forcelimited="true" forcerange="-37 37"/>
-    <position name="r_ankle_roll" joint="r_ankle_roll" kp="500" ctrllimited="true" ctrlrange="-0.436332313 0.436332313" forcelimited="true" forcerange="-37 37"/>
+    <position name="l_hip_pitch" joint="l_hip_pitch" kp="3000" ctrllimited="true" ctrlrange="-0.7853981634 2.338741198" forcelimited="true" forcerange="-55.5 55.5"/>
+    <position name="l_hip_roll" joint="l_hip_roll" kp="3000" ctrllimited="true" ctrlrange="-0.3490658504 2.094395102" forcelimited="true" forcerange="-37 37"/>
+    <position name="l_hip_yaw" joint="l_hip_yaw" kp="3000" ctrllimited="true" ctrlrange="-1.396263402 1.396263402" forcelimited="true" forcerange="-37 37"/>
+    <position name="l_knee" joint="l_knee" kp="3000" ctrllimited="true" ctrlrange="-2.164208272 0" forcelimited="true" forcerange="-37 37"/>
+    <position name="l_ankle_pitch" joint="l_ankle_pitch" kp="3000" ctrllimited="true" ctrlrange="-0.6108652382 0.6108652382" forcelimited="true" forcerange="-37 37"/>
+    <position name="l_ankle_roll" joint="l_ankle_roll" kp="3000" ctrllimited="true" ctrlrange="-0.436332313 0.436332313" forcelimited="true" forcerange="-37 37"/>
+    <position name="r_hip_pitch" joint="r_hip_pitch" kp="3000" ctrllimited="true" ctrlrange="-0.7853981634 2.338741198" forcelimited="true" forcerange="-55.5 55.5"/>
+    <position name="r_hip_roll" joint="r_hip_roll" kp="3000" ctrllimited="true" ctrlrange="-0.3490658504 2.094395102" forcelimited="true" forcerange="-37 37"/>
+    <position name="r_hip_yaw" joint="r_hip_yaw" kp="3000" ctrllimited="true" ctrlrange="-1.396263402 1.396263402" forcelimited="true" forcerange="-37 37"/>
+    <position name="r_knee" joint="r_knee" kp="3000" ctrllimited="true" ctrlrange="-2.164208272 0" forcelimited="true" forcerange="-37 37"/>
+    <position name="r_ankle_pitch" joint="r_ankle_pitch" kp="3000" ctrllimited="true" ctrlrange="-0.6108652382 0.6108652382" forcelimited="true" forcerange="-37 37"/>
+    <position name="r_ankle_roll" joint="r_ankle_roll" kp="3000" ctrllimited="true" ctrlrange="-0.436332313 0.436332313" forcelimited="true" forcerange="-37 37"/>
     <position name="torso_pitch" joint="torso_pitch" kp="400" ctrllimited="true" ctrlrange="-0.3490658504 0.6981317008" forcelimited="true" forcerange="-40 40"/>
     <position name="torso_roll" joint="torso_roll" kp="400" ctrllimited="true" ctrlrange="-0.436332313 0.436332313" forcelimited="true" forcerange="-40 40"/>
     <position name="torso_yaw" joint="torso_yaw" kp="300" ctrllimited="true" ctrlrange="-0.6981317008 0.6981317008" forcelimited="true" forcerange="-25 25"/>
@@ -219,7 +219,7 @@
 
   <keyframe>
     <key name="walk_ready"
-         qpos="-0.012243586 0 0.57167334 1 0 0 0 0.39673664 0 0 -0.947151431 0.550414792 0 0.39673664 0 0 -0.947151431 0.550414792 0 0 0 0 -0.1745329252 0.2094395102 0 0.436332313 -0.1745329252 0.2094395102 0 0.436332313"
-         ctrl="0.39673664 0 0 -0.947151431 0.550414792 0 0.39673664 0 0 -0.947151431 0.550414792 0 0 0 0 -0.1745329252 0.2094395102 0 0.436332313 -0.1745329252 0.2094395102 0 0.436332313"/>
+         qpos="-0.004683531 0 0.607017133 1 0 0 0 0.165044225 0 0 -0.470750665 0.30570644 0 0.165044225 0 0 -0.470750665 0.30570644 0 0 0 0 -0.1745329252 0.2094395102 0 0.436332313 -0.1745329252 0.2094395102 0 0.436332313"
+         ctrl="0.165044225 0 0 -0.470750665 0.30570644 0 0.165044225 0 0 -0.470750665 0.30570644 0 0 0 0 -0.1745329252 0.2094395102 0 0.436332313 -0.1745329252 0.2094395102 0 0.436332313"/>
   </keyframe>
 </mujoco>

@@ -72,6 +72,8 @@ std::string summary_json(const RunLog& log) {
   o << "  \"invalid_input_cycles\": " << log.invalid_cycles << ",\n";
   o << "  \"saturated_cycles\": " << log.saturated_cycles << ",\n";
   o << "  \"zmp_ref_max_outside_m\": " << num(log.zmp_ref_max_outside) << ",\n";
+  for (const auto& [key, value] : log.extra)
+    o << "  " << quoted(key) << ": " << num(value) << ",\n";
   o << "  \"pushes\": [";
   for (std::size_t i = 0; i < log.pushes.size(); ++i) {
     const Push& p = log.pushes[i];

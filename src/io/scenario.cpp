@@ -93,6 +93,7 @@ void Scenario::validate() const {
   validate_nested(controller, "controller.");
   validate_nested(robot, "robot.");
   validate_nested(lipm, "lipm.");
+  validate_nested(mujoco, "mujoco.");
 
   // The simulator integrates a whole number of its steps per control period.
   const double ratio = controller.sampling_time / lipm.time_step;

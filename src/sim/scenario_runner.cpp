@@ -62,6 +62,17 @@ double percentile(std::vector<double> v, double q) {
 
 }  // namespace
 
+const std::vector<std::string>& run_log_columns() {
+  static const std::vector<std::string> cols(std::begin(kColumns), std::end(kColumns));
+  return cols;
+}
+
+void summarize_cycle_times(const std::vector<double>& cyc, RunLog& log) {
+  log.cycle_us_median = percentile(cyc, 0.5);
+  log.cycle_us_p99 = percentile(cyc, 0.99);
+  log.cycle_us_max = cyc.empty() ? 0.0 : *std::max_element(cyc.begin(), cyc.end());
+}
+
 RunLog run_scenario(const Scenario& sc, const RunOptions& opt) {
   sc.validate();
   if (opt.sim != "lipm")
@@ -74,7 +85,7 @@ RunLog run_scenario(const Scenario& sc, const RunOptions& opt) {
     if (p.duration == 0.0) sim.add_impulse(p.t, Vec2(p.impulse[0], p.impulse[1]));
 
   RunLog log;
-  for (const char* c : kColumns) log.columns.emplace_back(c);
+  log.columns = run_log_columns();
   const std::size_t nc = log.columns.size();
   const double T = sc.controller.sampling_time;
   const long cycles = static_cast<long>(std::floor(sc.duration / T + 1e-9));
@@ -182,9 +193,7 @@ RunLog run_scenario(const Scenario& sc, const RunOptions& opt) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   log.scenario = sc.name;
   log.sim = opt.sim;
-  log.cycle_us_median = percentile(cyc, 0.5);
-  log.cycle_us_p99 = percentile(cyc, 0.99);
-  log.cycle_us_max = cyc.empty() ? 0.0 : *std::max_element(cyc.begin(), cyc.end());
+  summarize_cycle_times(cyc, log);
   log.real_time_factor = wall > 0 ? log.duration_s / wall : 0.0;
   log.sole_polygon = sc.robot.sole_polygon;
   log.step_duration = sc.controller.step_duration;

@@ -28,7 +28,7 @@ struct DataDeleter {
 using ModelPtr = std::unique_ptr<mjModel, ModelDeleter>;
 using DataPtr = std::unique_ptr<mjData, DataDeleter>;
 
-const char* const kLegJoints[] = {"hip_pitch", "hip_roll", "hip_yaw",
+const char* const kLegJoints[] = {"hip_pitch", "hip_roll",    "hip_yaw",
                                   "knee",      "ankle_pitch", "ankle_roll"};
 const char* const kTorsoJoints[] = {"torso_pitch", "torso_roll", "torso_yaw"};
 const char* const kArmJoints[] = {"shoulder_pitch", "shoulder_roll", "shoulder_yaw", "elbow"};
@@ -67,9 +67,7 @@ class ModelTest : public ::testing::Test {
     key_ = id(mjOBJ_KEY, "walk_ready");
   }
 
-  int id(mjtObj type, const std::string& name) const {
-    return mj_name2id(m, type, name.c_str());
-  }
+  int id(mjtObj type, const std::string& name) const { return mj_name2id(m, type, name.c_str()); }
 
   void reset_to_walk_ready() {
     ASSERT_GE(key_, 0);
@@ -290,11 +288,11 @@ TEST_F(ModelTest, NamesAndTypes) {
     const char* site;
   };
   const Sensor sensors[] = {
-      {"l_wrist_force", mjSENS_FORCE, "l_hand"},  {"l_wrist_torque", mjSENS_TORQUE, "l_hand"},
-      {"r_wrist_force", mjSENS_FORCE, "r_hand"},  {"r_wrist_torque", mjSENS_TORQUE, "r_hand"},
-      {"l_foot_force", mjSENS_FORCE, "l_sole"},   {"l_foot_torque", mjSENS_TORQUE, "l_sole"},
-      {"r_foot_force", mjSENS_FORCE, "r_sole"},   {"r_foot_torque", mjSENS_TORQUE, "r_sole"},
-      {"imu_gyro", mjSENS_GYRO, "imu"},           {"imu_acc", mjSENS_ACCELEROMETER, "imu"},
+      {"l_wrist_force", mjSENS_FORCE, "l_hand"}, {"l_wrist_torque", mjSENS_TORQUE, "l_hand"},
+      {"r_wrist_force", mjSENS_FORCE, "r_hand"}, {"r_wrist_torque", mjSENS_TORQUE, "r_hand"},
+      {"l_foot_force", mjSENS_FORCE, "l_sole"},  {"l_foot_torque", mjSENS_TORQUE, "l_sole"},
+      {"r_foot_force", mjSENS_FORCE, "r_sole"},  {"r_foot_torque", mjSENS_TORQUE, "r_sole"},
+      {"imu_gyro", mjSENS_GYRO, "imu"},          {"imu_acc", mjSENS_ACCELEROMETER, "imu"},
       {"imu_quat", mjSENS_FRAMEQUAT, "imu"},
   };
   for (const auto& s : sensors) {
@@ -354,7 +352,9 @@ TEST_F(ModelTest, WalkReadyCoMAboveSolesAtRobotYamlHeight) {
     EXPECT_GE(q, m->jnt_range[2 * j]) << mj_id2name(m, mjOBJ_JOINT, j);
     EXPECT_LE(q, m->jnt_range[2 * j + 1]) << mj_id2name(m, mjOBJ_JOINT, j);
   }
-  EXPECT_LT(d->qpos[m->jnt_qposadr[id(mjOBJ_JOINT, "l_knee")]], -0.5);
+  // Bent by at least 20° (the knee's 37 N·m limit favours a straight knee in single support: at
+  // 54° it saturated while stepping; 27° at z_c = 0.56 m leaves it under 80% of the limit).
+  EXPECT_LT(d->qpos[m->jnt_qposadr[id(mjOBJ_JOINT, "l_knee")]], -0.35);
   // ctrl holds the pose.
   for (int a = 0; a < m->nu; ++a)
     EXPECT_DOUBLE_EQ(d->ctrl[a], d->qpos[m->jnt_qposadr[m->actuator_trnid[2 * a]]]);
@@ -407,8 +407,8 @@ TEST_F(ModelTest, HoldsWalkReadyForThreeSeconds) {
     EXPECT_LT(std::abs(d->sensordata[gyro + i]), 0.15);
   }
   // The ankle force sensors carry the weight above the feet.
-  const double feet = m->body_subtreemass[id(mjOBJ_BODY, "l_foot")] +
-                      m->body_subtreemass[id(mjOBJ_BODY, "r_foot")];
+  const double feet =
+      m->body_subtreemass[id(mjOBJ_BODY, "l_foot")] + m->body_subtreemass[id(mjOBJ_BODY, "r_foot")];
   double fz = 0;
   for (const char* s : {"l_foot_force", "r_foot_force"})
     fz += d->sensordata[m->sensor_adr[id(mjOBJ_SENSOR, s)] + 2];  // site z is vertical

@@ -9,6 +9,7 @@
 #include "cpwalk/controller/settings.hpp"
 #include "cpwalk/model/robot_description.hpp"
 #include "cpwalk/sim/lipm_simulator_settings.hpp"
+#include "cpwalk/sim/mujoco_sim_settings.hpp"
 
 namespace cpwalk {
 
@@ -49,6 +50,7 @@ struct Scenario {
   WalkingControllerSettings controller;
   RobotDescription robot;
   LipmSimSettings lipm;
+  MujocoSimSettings mujoco;  ///< the full robot (--sim mujoco)
   bool operator==(const Scenario&) const = default;
 
   /// Command in force at time t (zero before the first segment).
@@ -93,6 +95,7 @@ void visit_fields(V& v, Scenario& s) {
   v("controller", s.controller, "controller settings overrides");
   v("robot", s.robot, "robot description overrides");
   v("lipm", s.lipm, "ideal-robot simulator overrides");
+  v("mujoco", s.mujoco, "full-robot simulator overrides");
 }
 
 }  // namespace cpwalk

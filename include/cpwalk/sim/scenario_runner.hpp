@@ -32,6 +32,8 @@ struct RunLog {
   std::vector<Vec2> sole_polygon;
   double step_duration = 0.0, sampling_time = 0.0;
   std::vector<Push> pushes;
+  /// Simulator-specific summary numbers (e.g. the full robot's IK residuals), written as is.
+  std::vector<std::pair<std::string, double>> extra;
 };
 
 struct RunOptions {
@@ -39,6 +41,11 @@ struct RunOptions {
   /// Called after each controller cycle (e.g. to dump its QPs); may be empty.
   std::function<void(long cycle, double t, const WalkingController&)> after_cycle;
 };
+
+/// The columns of log.csv common to every simulator (docs/log_columns.md), in order.
+const std::vector<std::string>& run_log_columns();
+/// Median, 99th percentile and maximum of `v` into the summary fields of `log`.
+void summarize_cycle_times(const std::vector<double>& v, RunLog& log);
 
 /// Runs `scenario` (validated; throws ConfigError on bad settings or an unknown sim name).
 RunLog run_scenario(const Scenario& scenario, const RunOptions& options = {});

@@ -1,0 +1,38 @@
+#pragma once
+// Settings of the full-robot simulation (the MuJoCo adapter, sim/mujoco). Plain values only: the
+// core library knows them so that scenario files can set them, but nothing here needs MuJoCo.
+
+#include <string>
+
+namespace cpwalk {
+
+struct MujocoSimSettings {
+  std::string model;  ///< MJCF path; empty: the shipped models/icub_like/icub_like.xml
+  std::string robot;  ///< robot description YAML; empty: robot.yaml next to the model
+  std::string keyframe = "walk_ready";  ///< initial state
+  double ik_period = 0.005;             ///< s, IK and joint setpoint update period
+  /// L in x̂ = x_ref + L (x_measured − x_ref): how much of the estimated CoM and CP
+  /// the controller sees beyond its own reference (1: all of it; docs/mujoco.md).
+  double state_feedback_gain = 0.1;
+  double yaw_feedback_gain = 0.1;    ///< the same for the trunk yaw and yaw rate
+  double contact_threshold = 20.0;   ///< N, a foot is in contact above this normal force
+  double fall_pelvis_height = 0.35;  ///< m, a fall below this pelvis height
+  std::string push_body = "chest";   ///< body that receives pushes and `com` forces
+  bool operator==(const MujocoSimSettings&) const = default;
+  void validate() const;
+};
+
+template <class V>
+void visit_fields(V& v, MujocoSimSettings& s) {
+  v("model", s.model, "MJCF model path, empty = the shipped iCub-like model");
+  v("robot", s.robot, "robot description YAML, empty = robot.yaml next to the model");
+  v("keyframe", s.keyframe, "initial keyframe of the model");
+  v("ik_period", s.ik_period, "s, IK and joint setpoint period");
+  v("state_feedback_gain", s.state_feedback_gain, "share of the measured state fed back, 0-1");
+  v("yaw_feedback_gain", s.yaw_feedback_gain, "share of the measured yaw fed back, 0-1");
+  v("contact_threshold", s.contact_threshold, "N, foot contact normal-force threshold");
+  v("fall_pelvis_height", s.fall_pelvis_height, "m, pelvis height below which the robot fell");
+  v("push_body", s.push_body, "body receiving pushes and com forces");
+}
+
+}  // namespace cpwalk

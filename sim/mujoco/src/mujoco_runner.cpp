@@ -1,0 +1,406 @@
+#include "cpwalk/mujoco/mujoco_runner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <memory>
+
+#include "cpwalk/controller/walking_controller.hpp"
+#include "cpwalk/core/check.hpp"
+#include "cpwalk/io/yaml_io.hpp"
+#include "cpwalk/model/lipm.hpp"
+
+#ifndef CPWALK_SOURCE_DIR
+#define CPWALK_SOURCE_DIR ""
+#endif
+#ifndef CPWALK_DATA_DIR
+#define CPWALK_DATA_DIR ""
+#endif
+
+namespace cpwalk::mujoco {
+
+namespace fs = std::filesystem;
+
+std::string default_model_path() {
+  for (const std::string base : {std::string(CPWALK_SOURCE_DIR), std::string(CPWALK_DATA_DIR)}) {
+    if (base.empty()) continue;
+    const fs::path p = fs::path(base) / "models" / "icub_like" / "icub_like.xml";
+    if (fs::exists(p)) return p.string();
+  }
+  return "models/icub_like/icub_like.xml";
+}
+
+namespace {
+
+struct ModelDeleter {
+  void operator()(mjModel* m) const { mj_deleteModel(m); }
+};
+struct DataDeleter {
+  void operator()(mjData* d) const { mj_deleteData(d); }
+};
+
+std::unique_ptr<mjModel, ModelDeleter> load_model(const std::string& path) {
+  if (!fs::exists(path)) fail_field("model", "\"" + path + "\"", "an existing MJCF file");
+  char err[1000] = "";
+  mjModel* m = mj_loadXML(path.c_str(), nullptr, err, sizeof err);
+  if (!m) fail_field("model", "\"" + path + "\"", std::string("a valid MJCF model (") + err + ")");
+  return std::unique_ptr<mjModel, ModelDeleter>(m);
+}
+
+int require(const mjModel* m, int type, const std::string& name, const char* what) {
+  const int id = mj_name2id(m, type, name.c_str());
+  if (id < 0) fail_field(what, "\"" + name + "\"", "a name that exists in the robot model");
+  return id;
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * (v.size() - 1) + 0.5))];
+}
+
+}  // namespace
+
+RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const RunOptions& opt) {
+  sc.validate();
+  const MujocoSimSettings& rs = sc.mujoco;
+  const std::string model_path = rs.model.empty() ? default_model_path() : rs.model;
+  const std::string robot_path =
+      rs.robot.empty() ? (fs::path(model_path).parent_path() / "robot.yaml").string() : rs.robot;
+  StateEstimatorSettings est_settings = mo.estimator;
+  est_settings.contact_threshold = rs.contact_threshold;
+  auto model = load_model(model_path);
+  mjModel* m = model.get();
+  const RobotDescription robot = load_robot_description_file(robot_path);
+  std::unique_ptr<mjData, DataDeleter> data(mj_makeData(m));
+  mjData* d = data.get();
+  const int key = require(m, mjOBJ_KEY, rs.keyframe, "keyframe");
+  mj_resetDataKeyframe(m, d, key);
+  mj_forward(m, d);
+
+  const double T = sc.controller.sampling_time, dt = m->opt.timestep;
+  const int steps_per_cycle = static_cast<int>(std::lround(T / dt));
+  if (std::abs(steps_per_cycle * dt - T) > 1e-9)
+    fail_field("controller.sampling_time", std::to_string(T),
+               "a whole multiple of the model's time step (" + std::to_string(dt) + ")");
+  const int ik_every = std::max(1, static_cast<int>(std::lround(rs.ik_period / dt)));
+  const int push_body = require(m, mjOBJ_BODY, rs.push_body, "push_body");
+  const int root = require(m, mjOBJ_BODY, est_settings.root_body, "root_body");
+  const int lgeom = require(m, mjOBJ_GEOM, est_settings.left_sole_geom, "left_sole_geom");
+  const int rgeom = require(m, mjOBJ_GEOM, est_settings.right_sole_geom, "right_sole_geom");
+  const int floor = require(m, mjOBJ_GEOM, est_settings.floor_geom, "floor_geom");
+  const int lsite = require(m, mjOBJ_SITE, est_settings.left_sole_site, "left_sole_site");
+  const int rsite = require(m, mjOBJ_SITE, est_settings.right_sole_site, "right_sole_site");
+
+  WalkingController ctrl(sc.controller, robot);
+  StateEstimator est(m, est_settings);
+  WholeBodyIk ik(m, mo.ik);
+  auto site_pose = [&](int s) {
+    return Pose2{d->site_xpos[3 * s], d->site_xpos[3 * s + 1],
+                 std::atan2(d->site_xmat[9 * s + 3], d->site_xmat[9 * s])};
+  };
+  est.set_anchor(true, site_pose(lsite));
+  // Actuator → qpos address of its joint.
+  std::vector<int> act_qadr(m->nu);
+  for (int a = 0; a < m->nu; ++a) act_qadr[a] = m->jnt_qposadr[m->actuator_trnid[2 * a]];
+  std::vector<double> qseed(d->qpos, d->qpos + m->nq);
+
+  std::unique_ptr<VideoRenderer> video;
+  Markers markers;
+  if (!mo.video_path.empty()) {
+    video = std::make_unique<VideoRenderer>(m, mo.video);
+    video->open(mo.video_path);
+  }
+  const int frame_every = std::max(1, static_cast<int>(std::lround(1.0 / (mo.video.fps * dt))));
+
+  RunLog log;
+  log.columns = run_log_columns();
+  for (const char* c :
+       {"pelvis_z", "ik_com_error", "ik_foot_error", "ik_us", "planned_support", "com_est_x",
+        "com_est_y", "lfoot_fz", "rfoot_fz", "torque_ratio", "torque_worst"})
+    log.columns.emplace_back(c);
+  const std::size_t nc = log.columns.size();
+  auto col = [&](const char* name) { return log.column_index(name); };
+  const long cycles = static_cast<long>(std::floor(sc.duration / T + 1e-9));
+  log.data.reserve(cycles * nc);
+  std::vector<double> row(nc), cycle_us, ik_us;
+  double ik_com_worst = 0.0, ik_foot_worst = 0.0;
+  int ik_failures = 0;
+  Pose2 lground = site_pose(lsite), rground = site_pose(rsite);
+  Support prev_support = Support::kDouble;
+  Vec3 com_prev(d->subtree_com[3 * root], d->subtree_com[3 * root + 1],
+                d->subtree_com[3 * root + 2]);
+  const auto wall0 = std::chrono::steady_clock::now();
+  bool fallen = false;
+  const double omega = robot.omega();
+  Vec2 c_ref = Vec2::Zero(), xi_ref = Vec2::Zero();
+  double yaw_ref = 0.0, yaw_rate_ref = 0.0;
+
+  for (long k = 0; k < cycles && !fallen; ++k) {
+    const double t = k * T;
+    const EstimatedState& es = est.update(d);
+    // Blend the estimate with the controller's own reference for this instant.
+    const Vec2 c_meas = es.com.head<2>();
+    const Vec2 xi_meas = c_meas + es.com_velocity.head<2>() / omega;
+    if (k == 0) {
+      c_ref = c_meas;
+      xi_ref = xi_meas;
+    }
+    const double L = rs.state_feedback_gain;
+    const Vec2 c_hat = c_ref + L * (c_meas - c_ref), xi_hat = xi_ref + L * (xi_meas - xi_ref);
+    ControllerInput in;
+    in.time = t;
+    in.com = Vec3(c_hat.x(), c_hat.y(), es.com.z());
+    in.com_velocity = omega * (xi_hat - c_hat);
+    if (k == 0) {
+      yaw_ref = es.yaw;
+      yaw_rate_ref = es.yaw_rate;
+    }
+    const double Ly = rs.yaw_feedback_gain;
+    in.yaw = yaw_ref + Ly * wrap_angle(es.yaw - yaw_ref);
+    in.yaw_rate = yaw_rate_ref + Ly * (es.yaw_rate - yaw_rate_ref);
+    in.left_foot = es.left_foot;
+    in.right_foot = es.right_foot;
+    const CommandSegment cmd = sc.command_at(t);
+    in.command = VelocityCommand{cmd.vx, cmd.vy, cmd.wz};
+    in.walk = t >= sc.start_stepping - 1e-12;
+    const ControllerOutput& out = ctrl.step(in);
+    if (opt.after_cycle) opt.after_cycle(k, t, ctrl);
+    if (out.support != prev_support && out.support != Support::kDouble)
+      est.reanchor(out.support == Support::kLeft);
+    prev_support = out.support;
+
+    // Reference state at the start of the cycle (what the controller planned from); the
+    // reference for the next cycle is its prediction.
+    const Vec2 c0 = c_hat, xi0 = xi_hat;
+    c_ref = out.com_ref.head<2>();
+    xi_ref = out.cp_ref;
+    yaw_ref = out.yaw_ref;
+    yaw_rate_ref = out.yaw_rate_ref;
+    const Pose2 lfoot0 = in.left_foot, rfoot0 = in.right_foot;
+    double ik_com_cycle = 0.0, ik_foot_cycle = 0.0, ik_us_cycle = 0.0;
+    Vec2 zmp_sum = Vec2::Zero();
+    double zmp_n = 0.0, lfz = 0.0, rfz = 0.0, torque_ratio = 0.0;
+    int torque_worst = 0;
+    for (int s = 0; s < steps_per_cycle; ++s) {
+      const double tau = s * dt;
+      if (s % ik_every == 0) {
+        const double ta = std::min(tau + ik_every * dt, T);  // the setpoint's target time
+        IkTargets tg;
+        for (int h = 0; h < 2; ++h)
+          tg.com(h) = lipm_propagate(omega, Vec2(c0(h), xi0(h)), out.zmp_ref(h), ta)(0);
+        tg.com.z() = robot.com_height;
+        const SwingFootState sw = out.swing_trajectory.evaluate(t + ta);
+        const bool single = out.mode == GaitMode::kStepping && out.support != Support::kDouble;
+        auto ground = [](const Pose2& p) { return SolePose{Vec3(p.x, p.y, 0.0), p.yaw}; };
+        SolePose swing{sw.position, sw.yaw};
+        tg.left_sole = single && out.support == Support::kRight ? swing : ground(lfoot0);
+        tg.right_sole = single && out.support == Support::kLeft ? swing : ground(rfoot0);
+        tg.pelvis_yaw = in.yaw + wrap_angle(out.yaw_ref - in.yaw) * (ta / T);
+        const IkResult& ir = ik.solve(tg, qseed.data());
+        if (ir.status == IkStatus::kInvalidInput || !ir.qpos.allFinite()) {
+          ++ik_failures;
+        } else {
+          std::copy(ir.qpos.data(), ir.qpos.data() + m->nq, qseed.begin());
+          for (int a = 0; a < m->nu; ++a) d->ctrl[a] = ir.qpos(act_qadr[a]);
+          if (ir.status != IkStatus::kConverged) ++ik_failures;
+        }
+        ik_com_cycle = std::max(ik_com_cycle, ir.com_error);
+        ik_foot_cycle =
+            std::max({ik_foot_cycle, ir.left_foot_position_error, ir.right_foot_position_error});
+        ik_us_cycle += 1e6 * ir.solve_time;
+        ik_us.push_back(1e6 * ir.solve_time);
+      }
+      // External pushes and forces on the push body (world frame).
+      mju_zero(d->xfrc_applied + 6 * push_body, 6);
+      const double tn = t + tau;
+      for (const Push& p : sc.pushes) {
+        const double dur = p.duration > 0 ? p.duration : dt;
+        if (tn >= p.t - 1e-12 && tn < p.t + dur - 1e-12)
+          for (int a = 0; a < 3; ++a) d->xfrc_applied[6 * push_body + a] += p.impulse[a] / dur;
+      }
+      for (const ExternalForce& f : sc.forces)
+        if (tn >= f.t && tn < f.t + f.duration)
+          for (int a = 0; a < 3; ++a) {
+            d->xfrc_applied[6 * push_body + a] += f.force[a];
+            d->xfrc_applied[6 * push_body + 3 + a] += f.torque[a];
+          }
+      mj_step(m, d);
+      for (int a = 0; a < m->nu; ++a)
+        if (m->actuator_forcelimited[a] && m->actuator_forcerange[2 * a + 1] > 0) {
+          const double r = std::abs(d->actuator_force[a]) / m->actuator_forcerange[2 * a + 1];
+          if (r > torque_ratio) {
+            torque_ratio = r;
+            torque_worst = a;
+          }
+        }
+      // Measured ZMP over the cycle, from the sole contact forces; falls.
+      double fz_l = 0, fz_r = 0;
+      Vec2 mom = Vec2::Zero();
+      mjtNum f6[6];
+      for (int i = 0; i < d->ncon; ++i) {
+        const mjContact& c = d->contact[i];
+        const int other = c.geom1 == floor ? c.geom2 : c.geom2 == floor ? c.geom1 : -1;
+        if (other < 0) continue;
+        if (other != lgeom && other != rgeom) {
+          fallen = true;  // a body other than the soles touches the floor
+          continue;
+        }
+        mj_contactForce(m, d, i, f6);
+        const double fz = std::abs(f6[0] * c.frame[2]);
+        (other == lgeom ? fz_l : fz_r) += fz;
+        mom += fz * Vec2(c.pos[0], c.pos[1]);
+      }
+      if (fz_l + fz_r > est_settings.contact_threshold) {
+        zmp_sum += mom / (fz_l + fz_r);
+        zmp_n += 1.0;
+      }
+      lfz = fz_l;
+      rfz = fz_r;
+      if (fz_l > est_settings.contact_threshold) lground = site_pose(lsite);
+      if (fz_r > est_settings.contact_threshold) rground = site_pose(rsite);
+      if (d->xpos[3 * root + 2] < rs.fall_pelvis_height) fallen = true;
+      if (video && ((k * steps_per_cycle + s) % frame_every == 0)) {
+        markers.com = Vec2(d->subtree_com[3 * root], d->subtree_com[3 * root + 1]);
+        markers.zmp_ref = out.zmp_ref;
+        if (zmp_n > 0) markers.zmp = zmp_sum / zmp_n;
+        markers.capture_point = xi0;
+        markers.next_footstep = FootstepMarker{out.landing, out.support == Support::kRight};
+        video->add_frame(d, markers);
+      }
+      if (fallen) break;
+    }
+    if (out.touchdown_at_cycle_end) {
+      ++log.steps;
+      const bool left_landed = out.support == Support::kRight;
+      markers.footsteps.push_back(FootstepMarker{left_landed ? lground : rground, left_landed});
+    }
+    // Log row: the true state of the simulated robot (privileged, for evaluation), the
+    // estimate the controller used, the controller's outputs and the measured ZMP.
+    const Vec3 com(d->subtree_com[3 * root], d->subtree_com[3 * root + 1],
+                   d->subtree_com[3 * root + 2]);
+    const Vec3 vel = (com - com_prev) / (steps_per_cycle * dt);
+    com_prev = com;
+    const double wt = omega;
+    std::fill(row.begin(), row.end(), 0.0);
+    auto set = [&](const char* name, double v) { row[col(name)] = v; };
+    set("t", t);
+    set("cmd_vx", cmd.vx);
+    set("cmd_vy", cmd.vy);
+    set("cmd_wz", cmd.wz);
+    set("com_x", com.x());
+    set("com_y", com.y());
+    set("com_z", com.z());
+    set("com_vx", vel.x());
+    set("com_vy", vel.y());
+    set("cp_x", com.x() + vel.x() / wt);
+    set("cp_y", com.y() + vel.y() / wt);
+    set("zmp_ref_x", out.zmp_ref.x());
+    set("zmp_ref_y", out.zmp_ref.y());
+    const Vec2 zmp = zmp_n > 0 ? Vec2(zmp_sum / zmp_n) : Vec2(es.zmp);
+    set("zmp_x", zmp.x());
+    set("zmp_y", zmp.y());
+    set("yaw", es.yaw);
+    set("yaw_rate", es.yaw_rate);
+    const bool lc = lfz > est_settings.contact_threshold, rc = rfz > est_settings.contact_threshold;
+    set("support", lc && rc ? 2.0
+                   : lc     ? 0.0
+                   : rc     ? 1.0
+                            : static_cast<double>(static_cast<int>(out.support)));
+    set("lfoot_x", lground.x);
+    set("lfoot_y", lground.y);
+    set("lfoot_yaw", lground.yaw);
+    set("rfoot_x", rground.x);
+    set("rfoot_y", rground.y);
+    set("rfoot_yaw", rground.yaw);
+    set("next_x", out.landing.x);
+    set("next_y", out.landing.y);
+    set("next_yaw", out.landing.yaw);
+    set("cycle_us", out.total_us);
+    set("qp_status", std::max(static_cast<int>(out.orientation_status),
+                              static_cast<int>(out.translation_status)));
+    set("fallen", fallen ? 1.0 : 0.0);
+    set("status", static_cast<int>(out.status));
+    set("mode", static_cast<int>(out.mode));
+    set("phase", out.phase);
+    set("step", static_cast<double>(out.step_index));
+    set("sat_vx", out.command.vx);
+    set("sat_vy", out.command.vy);
+    set("sat_wz", out.command.wz);
+    set("saturated", out.command_saturated ? 1.0 : 0.0);
+    set("com_ref_x", out.com_ref.x());
+    set("com_ref_y", out.com_ref.y());
+    set("cp_ref_x", out.cp_ref.x());
+    set("cp_ref_y", out.cp_ref.y());
+    set("yaw_ref", out.yaw_ref);
+    set("swing_x", out.swing.position.x());
+    set("swing_y", out.swing.position.y());
+    set("swing_z", out.swing.position.z());
+    set("swing_yaw", out.swing.yaw);
+    set("orientation_us", out.orientation_us);
+    set("translation_us", out.translation_us);
+    set("qp_iterations", out.translation_iterations);
+    set("active_constraints", out.active_constraints);
+    set("ext_fx", d->xfrc_applied[6 * push_body]);
+    set("ext_fy", d->xfrc_applied[6 * push_body + 1]);
+    set("pelvis_z", d->xpos[3 * root + 2]);
+    set("ik_com_error", ik_com_cycle);
+    set("ik_foot_error", ik_foot_cycle);
+    set("ik_us", ik_us_cycle);
+    set("planned_support", static_cast<int>(out.support));
+    set("com_est_x", es.com.x());
+    set("com_est_y", es.com.y());
+    set("lfoot_fz", lfz);
+    set("rfoot_fz", rfz);
+    set("torque_ratio", torque_ratio);
+    set("torque_worst", torque_worst);
+    for (double& v : row)
+      if (!std::isfinite(v)) v = 0.0;  // never NaN in the log; a non-finite state is a fall
+    log.data.insert(log.data.end(), row.begin(), row.end());
+    cycle_us.push_back(out.total_us);
+    ik_com_worst = std::max(ik_com_worst, ik_com_cycle);
+    ik_foot_worst = std::max(ik_foot_worst, ik_foot_cycle);
+    if (out.command_saturated) ++log.saturated_cycles;
+    if (out.status == CycleStatus::kFallbackPreviousPlan ||
+        out.status == CycleStatus::kFallbackCapture)
+      ++log.fallback_cycles;
+    if (out.status == CycleStatus::kInvalidInput) ++log.invalid_cycles;
+    log.duration_s = t + T;
+    if (!com.allFinite()) fallen = true;
+    if (fallen) {
+      log.fallen = true;
+      log.fall_time = t + T;
+      row[col("fallen")] = 1.0;
+      std::copy(row.begin(), row.end(), log.data.end() - nc);
+    }
+  }
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  if (video) {
+    video->close();
+    const std::string sheet = mo.contact_sheet_path.empty()
+                                  ? (fs::path(mo.video_path).replace_extension(".png")).string()
+                                  : mo.contact_sheet_path;
+    video->write_contact_sheet(sheet);
+  }
+  log.scenario = sc.name;
+  log.sim = "mujoco";
+  summarize_cycle_times(cycle_us, log);
+  log.real_time_factor = wall > 0 ? log.duration_s / wall : 0.0;
+  log.sole_polygon = robot.sole_polygon;
+  log.step_duration = sc.controller.step_duration;
+  log.sampling_time = T;
+  log.pushes = sc.pushes;
+  log.extra = {{"ik_com_error_max_m", ik_com_worst},
+               {"ik_foot_error_max_m", ik_foot_worst},
+               {"ik_not_converged_calls", static_cast<double>(ik_failures)},
+               {"ik_us_median", percentile(ik_us, 0.5)},
+               {"ik_us_p99", percentile(ik_us, 0.99)},
+               {"physics_time_step", dt},
+               {"ik_period", ik_every * dt}};
+  return log;
+}
+
+}  // namespace cpwalk::mujoco
