@@ -221,6 +221,8 @@ int main(int argc, char** argv) {
 #ifdef CPWALK_HAVE_MUJOCO
         mujoco::MujocoRunOptions mo;
         mo.video_path = video_path;
+        if (!video_path.empty() && fs::path(video_path).has_parent_path())
+          fs::create_directories(fs::path(video_path).parent_path());
         if (!model_path.empty()) sc.mujoco.model = model_path;
         log = mujoco::run_scenario_mujoco(sc, mo, opt);
 #else

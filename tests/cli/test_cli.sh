@@ -75,6 +75,21 @@ expect_rc 0 "plot" "$cpwalk" plot "$work/run" --format svg
 [ -s "$work/run/footprints.svg" ] && ok || bad "plot --format svg"
 expect_rc 2 "plot of a missing dir" "$cpwalk" plot "$work/nothing_here"
 
+# The full robot (MuJoCo): a short run with a rendered video and contact sheet.
+printf 'name: mj\nduration: 1.0\n' > "$work/mj.yaml"
+expect_rc 0 "run --sim mujoco --video" "$cpwalk" run "$work/mj.yaml" --sim mujoco --no-plot \
+  --out "$work/mj" --video "$work/mj/video.mp4"
+[ -s "$work/mj/video.mp4" ] && [ -s "$work/mj/video.png" ] && ok || bad "mujoco video or contact sheet"
+grep -q '"sim": "mujoco"' "$work/mj/summary.json" && grep -q real_time_factor "$work/mj/summary.json" \
+  && ok || bad "mujoco summary"
+head -1 "$work/mj/log.csv" | grep -q pelvis_z && ok || bad "mujoco log has pelvis_z"
+expect_rc 2 "--video without --sim mujoco" "$cpwalk" run "$work/mj.yaml" --no-plot --out "$work/r" --video "$work/x.mp4"
+expect_rc 2 "missing model" "$cpwalk" run "$work/mj.yaml" --sim mujoco --no-plot --out "$work/r" --model "$work/none.xml"
+expect_err "none.xml" "missing model is named"
+printf '<mujoco><worldbody><body name="a">' > "$work/broken.xml"
+expect_rc 2 "malformed model" "$cpwalk" run "$work/mj.yaml" --sim mujoco --no-plot --out "$work/r" --model "$work/broken.xml"
+expect_err "broken.xml" "malformed model is named"
+
 # bench --json prints the documented keys.
 expect_rc 0 "bench --json" "$cpwalk" bench --json
 /usr/bin/python3 -c "
