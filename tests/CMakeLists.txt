@@ -4,7 +4,7 @@ include(GoogleTest)
 # Unit and scenario tests: every tests/unit/test_*.cpp and tests/scenario/test_*.cpp is a test
 # source, compiled into one GoogleTest executable per folder.
 file(GLOB CPWALK_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.cpp)
-add_executable(cpwalk_unit_tests ${CPWALK_UNIT_TESTS})
+add_executable(cpwalk_unit_tests ${CPWALK_UNIT_TESTS} common/counting_allocator.cpp)
 target_link_libraries(cpwalk_unit_tests PRIVATE cpwalk::cpwalk GTest::gtest_main)
 target_compile_definitions(cpwalk_unit_tests PRIVATE
   CPWALK_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CPWALK_BINARY_DIR="${PROJECT_BINARY_DIR}")
@@ -21,7 +21,7 @@ endif()
 
 # The control cycle allocates no heap memory: its own executable, since it replaces malloc and
 # operator new with counting versions.
-add_executable(cpwalk_alloc_tests alloc/test_controller_alloc.cpp)
+add_executable(cpwalk_alloc_tests alloc/test_controller_alloc.cpp common/counting_allocator.cpp)
 target_link_libraries(cpwalk_alloc_tests PRIVATE cpwalk::cpwalk GTest::gtest_main)
 gtest_discover_tests(cpwalk_alloc_tests DISCOVERY_TIMEOUT 60)
 

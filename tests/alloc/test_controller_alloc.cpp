@@ -1,7 +1,7 @@
 // The control cycle allocates no heap memory (issue 2 §7, style practice 2). malloc and operator
-// new are replaced by counting versions in this executable; the counters must not move across
-// WalkingController::step() once it has run its first cycle, through standing, gait initiation,
-// walking and turning, a push, invalid input and QP failures (fallback paths).
+// new are replaced by counting versions (tests/common/counting_allocator.cpp); the counters must
+// not move across WalkingController::step() once it has run its first cycle, through standing, gait
+// initiation, walking and turning, a push, invalid input and QP failures (fallback paths).
 
 #include <gtest/gtest.h>
 
@@ -13,39 +13,7 @@
 #include "cpwalk/controller/walking_controller.hpp"
 #include "cpwalk/sim/lipm_simulator.hpp"
 
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-extern "C" {
-void* __libc_malloc(size_t);
-void* __libc_calloc(size_t, size_t);
-void* __libc_realloc(void*, size_t);
-void __libc_free(void*);
-void* malloc(size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
-void* calloc(size_t count, size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(count, size);
-}
-void* realloc(void* p, size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(p, size);
-}
-}
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = __libc_malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void operator delete(void* p) noexcept { __libc_free(p); }
-void operator delete[](void* p) noexcept { __libc_free(p); }
-void operator delete(void* p, std::size_t) noexcept { __libc_free(p); }
-void operator delete[](void* p, std::size_t) noexcept { __libc_free(p); }
+#include "../common/allocation_counter.hpp"
 
 using namespace cpwalk;
 
@@ -73,9 +41,9 @@ LoopStats closed_loop(const WalkingControllerSettings& cs, int cycles, bool host
                           : VelocityCommand{0.5, 0.0, 0.05};  // saturated
     if (hostile && k % 97 == 50) in.com_velocity.x() = std::numeric_limits<double>::quiet_NaN();
     if (hostile && k % 131 == 70) in.command.wz = std::numeric_limits<double>::infinity();
-    const long before = g_allocations.load();
+    const long before = allocation_count();
     const ControllerOutput& out = ctrl.step(in);
-    const long after = g_allocations.load();
+    const long after = allocation_count();
     if (k > 0) st.allocations += after - before;  // the first cycle may touch lazy statics
     if (out.status == CycleStatus::kFallbackPreviousPlan ||
         out.status == CycleStatus::kFallbackCapture)
@@ -89,10 +57,10 @@ LoopStats closed_loop(const WalkingControllerSettings& cs, int cycles, bool host
 }
 
 TEST(ControllerAllocation, CounterWorks) {
-  const long before = g_allocations.load();
+  const long before = allocation_count();
   VecX v(1000);
   v.setZero();
-  EXPECT_GT(g_allocations.load(), before);
+  EXPECT_GT(allocation_count(), before);
 }
 
 TEST(ControllerAllocation, NoHeapInTheCycle) {

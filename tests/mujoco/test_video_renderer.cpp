@@ -2,6 +2,7 @@
 // ffprobe; the contact sheet's PNG header; pixel variance; failure messages.
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
+#include <unistd.h>
 
 #include <array>
 #include <cmath>
@@ -58,8 +59,10 @@ struct DataDeleter {
   void operator()(mjData* d) const { mj_deleteData(d); }
 };
 
+// One directory per process: ctest runs the tests of this file in parallel processes.
 fs::path work_dir() {
-  const fs::path dir = fs::path(CPWALK_BINARY_DIR) / "test_video_renderer";
+  const fs::path dir = fs::path(CPWALK_BINARY_DIR) / "test_video_renderer" /
+                       std::to_string(static_cast<long>(getpid()));
   fs::create_directories(dir);
   return dir;
 }

@@ -2,11 +2,7 @@
 // 6-DoF legs, a 2-DoF torso) and on models/icub_like/icub_like.xml: forward-kinematics round
 // trips, a walking-like sequence with warm seeds, joint limits, unreachable and invalid targets,
 // model mismatches, and no heap allocation in solve().
-//
-// This file replaces malloc/calloc/realloc/operator new with counting versions — the only
-// replacement in the cpwalk_mujoco_tests executable. Other tests of that executable can read the
-// counter through `extern "C" long cpwalk_test_allocation_count()` (as tests/unit does), and must
-// not replace malloc themselves.
+// The allocation counter is tests/common/counting_allocator.cpp's (linked into this executable).
 
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
@@ -29,41 +25,7 @@
 #include "cpwalk/core/check.hpp"
 #include "cpwalk/mujoco/whole_body_ik.hpp"
 
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-extern "C" long cpwalk_test_allocation_count() { return g_allocations.load(); }
-
-extern "C" {
-void* __libc_malloc(size_t);
-void* __libc_calloc(size_t, size_t);
-void* __libc_realloc(void*, size_t);
-void __libc_free(void*);
-void* malloc(size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
-void* calloc(size_t count, size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(count, size);
-}
-void* realloc(void* p, size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(p, size);
-}
-}
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = __libc_malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void operator delete(void* p) noexcept { __libc_free(p); }
-void operator delete[](void* p) noexcept { __libc_free(p); }
-void operator delete(void* p, std::size_t) noexcept { __libc_free(p); }
-void operator delete[](void* p, std::size_t) noexcept { __libc_free(p); }
+#include "../common/allocation_counter.hpp"
 
 namespace {
 
@@ -417,7 +379,7 @@ void no_allocation(const mjModel* m) {
   far.right_sole.position.x() += 1.0;
   IkTargets nan = t;
   nan.com.y() = cpwalk::kNaN;
-  const long before = g_allocations.load();
+  const long before = allocation_count();
   for (int k = 0; k < 50; ++k) {
     t.com.x() += 0.0002;
     t.right_sole.position.z() += 0.0005;
@@ -426,16 +388,16 @@ void no_allocation(const mjModel* m) {
   ik.solve(far, nullptr);
   ik.solve(nan, nullptr);
   ik.solve(t, ik.posture().data());
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(allocation_count() - before, 0);
 }
 
 // ================================ small model ================================
 
 TEST(WholeBodyIkAlloc, CounterWorks) {
-  const long before = g_allocations.load();
+  const long before = allocation_count();
   VecX v(1000);
   auto* p = new int(3);
-  EXPECT_GE(g_allocations.load() - before, 2);
+  EXPECT_GE(allocation_count() - before, 2);
   delete p;
   v.setZero();
 }

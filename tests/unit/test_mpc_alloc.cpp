@@ -1,12 +1,11 @@
 // OrientationMpc::solve and TranslationMpc::solve allocate no heap memory after the first call.
-// The counter is the one of tests/unit/test_qp_alloc.cpp (which replaces malloc/calloc/realloc
-// and operator new), read through alloc_counter.hpp.
+// The counter is tests/common/counting_allocator.cpp's (allocation_counter.hpp).
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "alloc_counter.hpp"
+#include "../common/allocation_counter.hpp"
 #include "cpwalk/model/robot_description.hpp"
 #include "cpwalk/model/support_polygon.hpp"
 #include "cpwalk/mpc/orientation_mpc.hpp"
@@ -15,9 +14,6 @@
 using namespace cpwalk;
 
 TEST(mpc_alloc, CounterIsAvailable) {
-  ASSERT_TRUE(allocation_counter_available())
-      << "tests/unit/test_qp_alloc.cpp must export its counter as "
-         "extern \"C\" long cpwalk_test_allocation_count() (see alloc_counter.hpp)";
   const long before = allocation_count();
   VecX v(1000);
   v.setZero();
@@ -25,7 +21,6 @@ TEST(mpc_alloc, CounterIsAvailable) {
 }
 
 TEST(mpc_alloc, SolvesDoNotAllocate) {
-  ASSERT_TRUE(allocation_counter_available());
   const WalkingControllerSettings s;
   const RobotDescription rb;
   OrientationMpc om(s);

@@ -1,6 +1,6 @@
 // DenseQpSolver::solve must not touch the heap. Global operator new/delete are replaced by
-// counting versions, and so are malloc/calloc/realloc (Eigen allocates with std::malloc, not
-// with operator new); the counters must not move across a solve.
+// counting versions, and so are malloc/calloc/realloc (tests/common/counting_allocator.cpp;
+// Eigen allocates with std::malloc); the counters must not move across a solve.
 
 #include <gtest/gtest.h>
 
@@ -12,43 +12,7 @@
 #include "../oracle/qp_random.hpp"
 #include "cpwalk/qp/dense_qp.hpp"
 
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-// The replacements below are the only ones in the cpwalk_unit_tests executable; other tests read
-// the counter through tests/unit/alloc_counter.hpp.
-extern "C" long cpwalk_test_allocation_count() { return g_allocations.load(); }
-
-extern "C" {
-void* __libc_malloc(size_t);
-void* __libc_calloc(size_t, size_t);
-void* __libc_realloc(void*, size_t);
-void __libc_free(void*);
-void* malloc(size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
-void* calloc(size_t count, size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(count, size);
-}
-void* realloc(void* p, size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(p, size);
-}
-}
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = __libc_malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void operator delete(void* p) noexcept { __libc_free(p); }
-void operator delete[](void* p) noexcept { __libc_free(p); }
-void operator delete(void* p, std::size_t) noexcept { __libc_free(p); }
-void operator delete[](void* p, std::size_t) noexcept { __libc_free(p); }
+#include "../common/allocation_counter.hpp"
 
 namespace {
 
@@ -60,10 +24,10 @@ using cpwalk::qp::testing::RandomQp;
 using cpwalk::qp::testing::RandomQpOptions;
 
 TEST(qp_alloc, CounterWorks) {
-  const long before = g_allocations.load();
+  const long before = allocation_count();
   VecX v(1000);  // Eigen heap allocation through malloc
   auto* p = new int(3);
-  EXPECT_GE(g_allocations.load() - before, 2);
+  EXPECT_GE(allocation_count() - before, 2);
   delete p;
   v.setZero();
 }
@@ -85,22 +49,22 @@ TEST(qp_alloc, SolveDoesNotAllocate) {
     const QpProblem prob = q.problem();
     std::vector<ActiveConstraint> guess = {{0, false}, {o.n, true}, {-1, false}, {9999, true}};
 
-    long before = g_allocations.load();
+    long before = allocation_count();
     const QpResult& r1 = s.solve(prob);  // cold (or warm from the previous problem)
-    EXPECT_EQ(g_allocations.load(), before) << "solve, problem " << k;
+    EXPECT_EQ(allocation_count(), before) << "solve, problem " << k;
     ASSERT_EQ(r1.status, QpStatus::kOptimal);
     ++solves;
 
     s.set_working_set_guess(r1.active_set.data(), r1.active_count);  // may allocate: not timed
-    before = g_allocations.load();
+    before = allocation_count();
     const QpResult& r2 = s.solve_with_inverse_factor(prob, Linv);  // warm, inverse factor
-    EXPECT_EQ(g_allocations.load(), before) << "solve_with_inverse_factor, problem " << k;
+    EXPECT_EQ(allocation_count(), before) << "solve_with_inverse_factor, problem " << k;
     ASSERT_EQ(r2.status, QpStatus::kOptimal);
 
     s.set_working_set_guess(guess.data(), static_cast<int>(guess.size()));
-    before = g_allocations.load();
+    before = allocation_count();
     s.solve(prob);  // nonsense guess
-    EXPECT_EQ(g_allocations.load(), before) << "bad guess, problem " << k;
+    EXPECT_EQ(allocation_count(), before) << "bad guess, problem " << k;
     solves += 2;
   }
   // Infeasible and invalid problems do not allocate either.
@@ -113,14 +77,14 @@ TEST(qp_alloc, SolveDoesNotAllocate) {
   ubA << cpwalk::kInf, 0.0;
   VecX lb = VecX::Constant(3, -cpwalk::kInf), ub = VecX::Constant(3, cpwalk::kInf);
   const QpProblem infeasible{H, g, A, lbA, ubA, lb, ub};
-  long before = g_allocations.load();
+  long before = allocation_count();
   EXPECT_EQ(s.solve(infeasible).status, QpStatus::kInfeasible);
-  EXPECT_EQ(g_allocations.load(), before);
+  EXPECT_EQ(allocation_count(), before);
   lb[1] = cpwalk::kNaN;
   const QpProblem invalid{H, g, A, lbA, ubA, lb, ub};
-  before = g_allocations.load();
+  before = allocation_count();
   EXPECT_EQ(s.solve(invalid).status, QpStatus::kInvalidInput);
-  EXPECT_EQ(g_allocations.load(), before);
+  EXPECT_EQ(allocation_count(), before);
   EXPECT_GT(solves, 100);
 }
 

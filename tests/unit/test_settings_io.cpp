@@ -2,6 +2,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdint>
@@ -257,7 +258,8 @@ TEST(SettingsYamlRoundTrip, Qp) {
 }
 
 TEST(SettingsYamlRoundTrip, ThroughFiles) {
-  const auto dir = std::filesystem::temp_directory_path() / "cpwalk_test_settings_io";
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("cpwalk_test_settings_io_" + std::to_string(static_cast<long>(::getpid())));
   std::filesystem::create_directories(dir);
   const std::string path = (dir / "scenario.yaml").string();
   const Scenario s = perturbed<Scenario>();
