@@ -771,7 +771,7 @@ TEST(ScenarioFiles, EveryRepositoryScenarioLoads) {
       }
     }
   }
-  if (count == 0) GTEST_SKIP() << "no scenarios/*.yaml yet";
+  EXPECT_GE(count, 9) << "the shipped scenarios/*.yaml";
 }
 
 TEST(SettingsReference, TableListsEveryKeyPath) {
