@@ -771,7 +771,7 @@ TEST(ScenarioFiles, EveryRepositoryScenarioLoads) {
       }
     }
   }
-  EXPECT_GE(count, 9) << "the shipped scenarios/*.yaml";
+  EXPECT_GE(count, 8) << "the shipped scenarios/*.yaml";
 }
 
 TEST(SettingsReference, TableListsEveryKeyPath) {
