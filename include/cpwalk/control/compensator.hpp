@@ -1,0 +1,107 @@
+#pragma once
+// Interaction stage (paper Fig. 2, Sec. III-B): turning what the robot feels into velocity
+// commands. Two components, each settings + state + one call per control cycle:
+//
+//  Compensator  — ZMP error and vertical-moment error → feedback velocity (vx, vy, yaw rate).
+//    An external horizontal force F on the CoM of a robot that tracks its plan moves the ZMP by
+//    F/(mω²) (model/lipm.hpp), so the force felt is F̂ = m ω² (p_measured − p_ref) (robot frame).
+//    Per axis a first-order lag  v̇ = −a v + b F̂  (DC gain b/a), then a dead-zone, then the
+//    velocity limits. Yaw: ω̇ = −a_θ ω + b_θ (M_measured − M_ref). Defaults: the authors' code
+//    (notes §2): a = 20 1/s, b = 1 → 0.05 (m/s)/N; a_θ = 10 1/s, b_θ = 1 → 0.1 (rad/s)/(N·m).
+//  Admittance   — wrist forces/torques (both hands summed, robot frame) → velocity command:
+//    M v̇ + D v + K x = F per axis and for yaw (x = ∫v), dead-zone, saturation.
+//
+// Dead-zone: an output below the threshold is zero and the threshold is subtracted above it, so
+// the command is continuous. All updates are exact for the linear parts (no heap, no throw).
+
+#include "cpwalk/controller/settings.hpp"
+#include "cpwalk/controller/walking_controller.hpp"
+
+namespace cpwalk {
+
+struct CompensatorSettings {
+  double rate = 20.0;           ///< 1/s, a of v̇ = −a v + b F̂ (x and y)
+  double gain = 1.0;            ///< (m/s²)/N, b; DC gain b/a (m/s)/N
+  double yaw_rate = 10.0;       ///< 1/s, a_θ
+  double yaw_gain = 1.0;        ///< (rad/s²)/(N·m), b_θ
+  double dead_zone = 0.02;      ///< m/s, on vx and vy
+  double yaw_dead_zone = 0.02;  ///< rad/s
+  double enable_time = 4.0;     ///< s, the loop is closed from this time on (the paper: after 4 s)
+  bool operator==(const CompensatorSettings&) const = default;
+  void validate() const;  ///< throws ConfigError naming the field
+};
+
+template <class V>
+void visit_fields(V& v, CompensatorSettings& s) {
+  v("rate", s.rate, "1/s, first-order lag rate on vx, vy");
+  v("gain", s.gain, "(m/s^2)/N, input gain; DC gain = gain/rate");
+  v("yaw_rate", s.yaw_rate, "1/s, first-order lag rate on the yaw rate");
+  v("yaw_gain", s.yaw_gain, "(rad/s^2)/(N*m), yaw input gain");
+  v("dead_zone", s.dead_zone, "m/s, dead-zone on vx, vy");
+  v("yaw_dead_zone", s.yaw_dead_zone, "rad/s, dead-zone on the yaw rate");
+  v("enable_time", s.enable_time, "s, the feedback loop is closed from this time on");
+}
+
+/// Dead-zone with the threshold subtracted (continuous): 0 for |x| ≤ w, x − w·sign(x) above.
+double dead_zone(double x, double width);
+
+class Compensator {
+ public:
+  Compensator(const CompensatorSettings& settings, const VelocityLimits& limits, double mass,
+              double omega, double period);
+  /// One cycle at time t: ZMP error (measured − reference, robot frame, m) and vertical-moment
+  /// error (N·m). Returns the feedback velocity (zero before enable_time). Non-finite inputs
+  /// hold the previous state.
+  VelocityCommand update(double t, const Vec2& zmp_error, double moment_error);
+  void reset();
+  /// The filtered velocities before the dead-zone and saturation.
+  const Vec3& filtered() const { return state_; }
+
+ private:
+  CompensatorSettings s_;
+  VelocityLimits limits_;
+  double force_per_zmp_;      // m ω²
+  double ax_, bx_, ay_, by_;  // exact discretisation of the lags
+  Vec3 state_{0, 0, 0};
+};
+
+struct AdmittanceSettings {
+  double mass = 0.5;            ///< kg (virtual), M
+  double damping = 3.0;         ///< N·s/m, D
+  double stiffness = 0.0;       ///< N/m, K (0: the robot goes where it is pulled and stays)
+  double inertia = 0.5;         ///< kg·m², yaw
+  double yaw_damping = 3.0;     ///< N·m·s/rad
+  double yaw_stiffness = 0.0;   ///< N·m/rad
+  double dead_zone = 0.02;      ///< m/s
+  double yaw_dead_zone = 0.02;  ///< rad/s
+  bool operator==(const AdmittanceSettings&) const = default;
+  void validate() const;
+};
+
+template <class V>
+void visit_fields(V& v, AdmittanceSettings& s) {
+  v("mass", s.mass, "kg, virtual mass M");
+  v("damping", s.damping, "N*s/m, D");
+  v("stiffness", s.stiffness, "N/m, K (0 = none)");
+  v("inertia", s.inertia, "kg*m^2, yaw inertia");
+  v("yaw_damping", s.yaw_damping, "N*m*s/rad");
+  v("yaw_stiffness", s.yaw_stiffness, "N*m/rad");
+  v("dead_zone", s.dead_zone, "m/s");
+  v("yaw_dead_zone", s.yaw_dead_zone, "rad/s");
+}
+
+class Admittance {
+ public:
+  Admittance(const AdmittanceSettings& settings, const VelocityLimits& limits, double period);
+  /// One cycle: force (fx, fy, N) and vertical torque (N·m) in the robot frame → velocity.
+  VelocityCommand update(const Vec2& force, double torque);
+  void reset();
+
+ private:
+  AdmittanceSettings s_;
+  VelocityLimits limits_;
+  double T_;
+  Vec3 v_{0, 0, 0}, x_{0, 0, 0};
+};
+
+}  // namespace cpwalk
