@@ -61,22 +61,12 @@ int run_plot(const std::string& dir, const std::string& format, bool quiet) {
   return 0;
 }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-double pct(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * (v.size() - 1) + 0.5))];
-}
-
 struct Stats {
   double median, p99, max;
 };
 Stats stats(const std::vector<double>& v) {
-  return {median(v), pct(v, 0.99), v.empty() ? 0 : *std::max_element(v.begin(), v.end())};
+  return {percentile(v, 0.5), percentile(v, 0.99),
+          v.empty() ? 0 : *std::max_element(v.begin(), v.end())};
 }
 
 // The Table I closed loop; for each cycle, also solves the cycle's two QPs with the reference

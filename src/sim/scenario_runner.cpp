@@ -51,6 +51,8 @@ Vec2 scenario_force(double t, const void* user) {
   return f;
 }
 
+}  // namespace
+
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
@@ -59,8 +61,6 @@ double percentile(std::vector<double> v, double q) {
   const double f = pos - i;
   return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
 }
-
-}  // namespace
 
 const std::vector<std::string>& run_log_columns() {
   static const std::vector<std::string> cols(std::begin(kColumns), std::end(kColumns));

@@ -44,6 +44,8 @@ struct RunOptions {
 
 /// The columns of log.csv common to every simulator (docs/log_columns.md), in order.
 const std::vector<std::string>& run_log_columns();
+/// The q-quantile (0 ≤ q ≤ 1) of `v`, interpolated between order statistics; 0 when empty.
+double percentile(std::vector<double> v, double q);
 /// Median, 99th percentile and maximum of `v` into the summary fields of `log`.
 void summarize_cycle_times(const std::vector<double>& v, RunLog& log);
 

@@ -55,12 +55,6 @@ int require(const mjModel* m, int type, const std::string& name, const char* wha
   return id;
 }
 
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * (v.size() - 1) + 0.5))];
-}
-
 }  // namespace
 
 RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const RunOptions& opt) {
