@@ -99,6 +99,9 @@ void WalkingControllerSettings::validate() const {
   nonnegative("velocity_limits.vx", l.vx);
   nonnegative("velocity_limits.vy", l.vy);
   nonnegative("velocity_limits.wz", l.wz);
+  nonnegative("velocity_limits.ax", l.ax);
+  nonnegative("velocity_limits.ay", l.ay);
+  nonnegative("velocity_limits.awz", l.awz);
   at_most("velocity_limits.vx", l.vx, "vx * step_duration", l.vx * step_duration,
           "step_bounds.max_forward", b.max_forward);
   at_most("velocity_limits.vx", l.vx, "vx * step_duration", l.vx * step_duration,

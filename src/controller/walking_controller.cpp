@@ -80,11 +80,18 @@ bool WalkingController::input_valid(const ControllerInput& in) const {
   return true;
 }
 
-VelocityCommand WalkingController::saturate(const VelocityCommand& c, bool& sat) const {
+VelocityCommand WalkingController::saturate(const VelocityCommand& c, bool& sat) {
   const VelocityLimits& l = s_.velocity_limits;
-  VelocityCommand o{std::clamp(c.vx, -l.vx, l.vx), std::clamp(c.vy, -l.vy, l.vy),
-                    std::clamp(c.wz, -l.wz, l.wz)};
+  const double T = s_.sampling_time;
+  auto limit = [T](double want, double prev, double max, double rate) {
+    const double v = std::clamp(want, -max, max);
+    return rate > 0.0 ? std::clamp(v, prev - rate * T, prev + rate * T) : v;
+  };
+  const VelocityCommand& p = applied_command_;
+  VelocityCommand o{limit(c.vx, p.vx, l.vx, l.ax), limit(c.vy, p.vy, l.vy, l.ay),
+                    limit(c.wz, p.wz, l.wz, l.awz)};
   sat = !(o == c);
+  applied_command_ = o;
   return o;
 }
 
@@ -197,6 +204,7 @@ void WalkingController::stepping_cycle(const ControllerInput& in) {
     stance = step0_ == Support::kLeft ? in.left_foot : in.right_foot;
     region0 = rotated(sole_region_, stance.yaw);
   }
+
   const Vec2 f0 = stance.position();
   const double time_left = (ns_ - j_) * T;
   const Mat2 R0t = rotation2(stance.yaw).transpose();

@@ -72,6 +72,12 @@ TEST(WalkingController, ConstructorNamesTheBadField) {
 }
 
 struct Loop {
+  explicit Loop(bool rate_limits = true) : cs(settings(rate_limits)) {}
+  static WalkingControllerSettings settings(bool rate_limits) {
+    WalkingControllerSettings s;
+    if (!rate_limits) s.velocity_limits.ax = s.velocity_limits.ay = s.velocity_limits.awz = 0.0;
+    return s;
+  }
   WalkingControllerSettings cs;
   RobotDescription robot;
   WalkingController ctrl{cs, robot};
@@ -133,8 +139,26 @@ TEST(WalkingController, FirstSwingFootFollowsTheLateralCommand) {
   EXPECT_EQ(right.ctrl.output().support, Support::kLeft);
 }
 
-TEST(WalkingController, SaturatesCommandsAndReportsIt) {
+TEST(WalkingController, RateLimitsTheCommandAndReportsIt) {
   Loop L;
+  const VelocityLimits& l = L.cs.velocity_limits;
+  const double T = L.cs.sampling_time;
+  ASSERT_GT(l.ax, 0.0);
+  double prev = 0.0;
+  for (int i = 0; i < 100; ++i) {
+    const ControllerOutput& o = L.cycle({0.2, 0, 0});
+    EXPECT_LE(o.command.vx - prev, l.ax * T + 1e-12);
+    EXPECT_EQ(o.command_saturated, o.command.vx != 0.2);
+    prev = o.command.vx;
+  }
+  EXPECT_DOUBLE_EQ(prev, 0.2);  // reached after 0.2 / ax seconds
+  for (int i = 0; i < 3; ++i) L.cycle({0.0, 0, -0.3});
+  EXPECT_NEAR(L.ctrl.output().command.vx, 0.2 - 3 * l.ax * T, 1e-12);
+  EXPECT_NEAR(L.ctrl.output().command.wz, -3 * l.awz * T, 1e-12);
+}
+
+TEST(WalkingController, SaturatesCommandsAndReportsIt) {
+  Loop L(/*rate_limits=*/false);
   const ControllerOutput& o = L.cycle({1.0, -1.0, 2.0});
   EXPECT_TRUE(o.command_saturated);
   EXPECT_DOUBLE_EQ(o.command.vx, L.cs.velocity_limits.vx);

@@ -33,6 +33,12 @@ struct VelocityLimits {
   double vx = 0.22;   ///< m/s, |vx| ≤ vx (step bound: 0.15 m per 0.64 s step = 0.234 m/s)
   double vy = 0.035;  ///< m/s, |vy| ≤ vy ((max_width − min_width) per stride = 0.035 m/s)
   double wz = 0.3;    ///< rad/s, |wz| ≤ wz
+  /// Rate limits: the applied command moves towards the requested one by at most these per
+  /// second (0: no limit). They keep a step change of the command from asking for a first step
+  /// the robot cannot make.
+  double ax = 0.25;   ///< m/s², on vx
+  double ay = 0.1;    ///< m/s², on vy
+  double awz = 0.25;  ///< rad/s², on wz
   bool operator==(const VelocityLimits&) const = default;
 };
 
@@ -89,6 +95,9 @@ void visit_fields(V& v, VelocityLimits& s) {
   v("vx", s.vx, "m/s");
   v("vy", s.vy, "m/s");
   v("wz", s.wz, "rad/s");
+  v("ax", s.ax, "m/s^2, rate limit on vx, 0 = none");
+  v("ay", s.ay, "m/s^2, rate limit on vy, 0 = none");
+  v("awz", s.awz, "rad/s^2, rate limit on wz, 0 = none");
 }
 
 template <class V>

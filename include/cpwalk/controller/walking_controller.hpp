@@ -55,8 +55,8 @@ enum class GaitMode : int { kStanding = 0, kStepping = 1 };
 struct ControllerOutput {
   CycleStatus status = CycleStatus::kOk;
   GaitMode mode = GaitMode::kStanding;
-  bool command_saturated = false;
-  VelocityCommand command;  ///< the command after saturation
+  bool command_saturated = false;  ///< clipped by the velocity limits or their rate limits
+  VelocityCommand command;         ///< the command after saturation and rate limiting
   Support support = Support::kDouble;
   long step_index = 0;                  ///< steps started since the controller was created
   double phase = 0.0;                   ///< elapsed fraction of the current step, [0, 1)
@@ -99,7 +99,7 @@ class WalkingController {
 
  private:
   bool input_valid(const ControllerInput& in) const;
-  VelocityCommand saturate(const VelocityCommand& c, bool& saturated) const;
+  VelocityCommand saturate(const VelocityCommand& c, bool& saturated);
   void standing_cycle(const ControllerInput& in);
   void stepping_cycle(const ControllerInput& in);
   void fallback(const ControllerInput& in, CycleStatus why);
@@ -121,6 +121,7 @@ class WalkingController {
   int j_ = 0;
   long cycle_ = 0, step_id_ = 0;
   bool have_landing_ = false;
+  VelocityCommand applied_command_{0, 0, 0};  // last command after rate limiting
   Pose2 landing_;
   SwingFootTrajectory swing_;
   Vec2 last_zmp_{0, 0};
