@@ -8,6 +8,7 @@ void MujocoSimSettings::validate() const {
   require_positive("ik_period", ik_period);
   require_range("state_feedback_gain", state_feedback_gain, 0.0, 1.0);
   require_range("yaw_feedback_gain", yaw_feedback_gain, 0.0, 1.0);
+  require_nonnegative("yaw_bias_time_constant", yaw_bias_time_constant);
   require_nonnegative("contact_threshold", contact_threshold);
   require_positive("fall_pelvis_height", fall_pelvis_height);
   if (keyframe.empty()) fail_field("keyframe", "\"\"", "a keyframe name of the model");

@@ -88,45 +88,75 @@ TEST(MujocoClosedLoop, StandsAndStepsInPlace) {
   EXPECT_GT(step.real_time_factor, 1.0);
 }
 
-TEST(MujocoClosedLoop, TurnsInPlace) {
-  const RunLog log =
-      mujoco::run_scenario_mujoco(scenario("duration: 12\ncommands:\n  - {t: 0, wz: 0.1}\n"));
-  EXPECT_FALSE(log.fallen) << "fell at " << log.fall_time;
-  const SegmentError e = tracking_error(log, 0.0, 12.0, 0, 0, 0.1);
-  EXPECT_LT(std::abs(e.wz), 0.02);
-  EXPECT_EQ(overlapping_cycles(log), 0);
-  expect_measured_zmp_inside(log, 1e-3, 0.95);
-}
-
 Scenario shipped(const std::string& name) {
   return load_scenario_file(std::string(CPWALK_SOURCE_DIR) + "/scenarios/" + name + ".yaml");
 }
 
-TEST(MujocoClosedLoop, TableIWithoutFalling) {
+TEST(MujocoClosedLoop, TurnsInPlaceFor20s) {
+  const Scenario sc = shipped("turn_in_place");
+  ASSERT_GE(sc.duration, 20.0);
+  const RunLog log = mujoco::run_scenario_mujoco(sc);
+  ASSERT_FALSE(log.fallen) << "fell at " << log.fall_time;
+  const SegmentError e = tracking_error(log, 0.0, sc.duration, 0, 0, sc.commands[0].wz);
+  EXPECT_LT(std::abs(e.wz), 0.02);
+  EXPECT_EQ(overlapping_cycles(log), 0);
+  expect_measured_zmp_inside(log, 1e-3, 0.95);
+  expect_measured_zmp_inside(log, 0.01, 1.0);
+}
+
+TEST(MujocoClosedLoop, StopAndGoWithoutFalling) {
+  const RunLog log = mujoco::run_scenario_mujoco(shipped("stop_and_go"));
+  ASSERT_FALSE(log.fallen) << "fell at " << log.fall_time;
+  EXPECT_EQ(overlapping_cycles(log), 0);
+  expect_measured_zmp_inside(log, 1e-3, 0.95);
+}
+
+TEST(MujocoClosedLoop, TableITrackedWithoutFalling) {
   const Scenario sc = shipped("table1");
   const RunLog log = mujoco::run_scenario_mujoco(sc);
   ASSERT_FALSE(log.fallen) << "fell at " << log.fall_time;
   EXPECT_EQ(overlapping_cycles(log), 0);
   expect_measured_zmp_inside(log, 1e-3, 0.95);
   expect_measured_zmp_inside(log, 0.01, 1.0);
-  // Translation tracked within the issue's 0.02 m/s; the yaw rate of the last segment is not
-  // yet (docs/mujoco.md), so only the first two segments' yaw rates are asserted.
+  // Stride-averaged velocity and yaw rate within the issue's 0.02 per segment after its first 2 s.
   for (std::size_t s = 0; s < sc.commands.size(); ++s) {
     const CommandSegment& c = sc.commands[s];
     const double t1 = s + 1 < sc.commands.size() ? sc.commands[s + 1].t : sc.duration;
     const SegmentError e = tracking_error(log, c.t, t1, c.vx, c.vy, c.wz);
     EXPECT_LT(std::abs(e.vx), 0.02) << "segment " << s;
     EXPECT_LT(std::abs(e.vy), 0.02) << "segment " << s;
-    if (s < 2) EXPECT_LT(std::abs(e.wz), 0.02) << "segment " << s;
+    EXPECT_LT(std::abs(e.wz), 0.02) << "segment " << s;
   }
 }
 
-TEST(MujocoClosedLoop, PushesWhileSteppingInPlace) {
+TEST(MujocoClosedLoop, PushesWhileSteppingInPlaceWithStepAdjustment) {
+  // The issue asks for 5 N·s forward and backward and 3 N·s sideways; the shipped files push
+  // harder forward (8 N·s) and backward (6 N·s).
+  Scenario calm = shipped("push_forward");
+  calm.pushes.clear();
+  const RunLog ref = mujoco::run_scenario_mujoco(calm);
+  ASSERT_FALSE(ref.fallen);
   for (const char* name : {"push_forward", "push_backward", "push_left", "push_right"}) {
-    const RunLog log = mujoco::run_scenario_mujoco(shipped(name));
+    const Scenario sc = shipped(name);
+    ASSERT_EQ(sc.pushes.size(), 1u);
+    const Vec2 j(sc.pushes[0].impulse[0], sc.pushes[0].impulse[1]);
+    EXPECT_GE(j.norm(), std::abs(j.x()) > 0 ? 5.0 : 3.0) << name;
+    const RunLog log = mujoco::run_scenario_mujoco(sc);
     EXPECT_FALSE(log.fallen) << name << " fell at " << log.fall_time;
     const SegmentError end = tracking_error(log, log.duration_s - 3.0, log.duration_s, 0, 0, 0, 0);
     EXPECT_LT(std::hypot(end.vx, end.vy), 0.03) << name << ": not back to stepping in place";
+    // Step adjustment: within the two steps after the push a planned landing moves toward it,
+    // compared with the same run without the push.
+    const std::size_t kp =
+        static_cast<std::size_t>(std::lround(sc.pushes[0].t / log.sampling_time));
+    const std::size_t n =
+        static_cast<std::size_t>(std::lround(log.step_duration / log.sampling_time));
+    double shift = 0.0;
+    for (std::size_t k = kp; k < kp + 2 * n && k < log.rows() && k < ref.rows(); ++k)
+      shift = std::max(shift,
+                       j.normalized().dot(Vec2(value(log, k, "next_x") - value(ref, k, "next_x"),
+                                               value(log, k, "next_y") - value(ref, k, "next_y"))));
+    EXPECT_GT(shift, 0.01) << name << ": no footstep moved toward the push";
   }
 }
 

@@ -14,7 +14,10 @@ struct MujocoSimSettings {
   /// L in x̂ = x_ref + L (x_measured − x_ref): how much of the estimated CoM and CP
   /// the controller sees beyond its own reference (1: all of it; docs/mujoco.md).
   double state_feedback_gain = 0.1;
-  double yaw_feedback_gain = 0.1;    ///< the same for the trunk yaw and yaw rate
+  double yaw_feedback_gain = 0.1;  ///< the same for the trunk yaw and yaw rate
+  /// s, time constant of the filter that estimates the slowly varying part of the measured yaw
+  /// and yaw rate minus their references, which is not fed back (0: none; docs/mujoco.md)
+  double yaw_bias_time_constant = 1.28;
   double contact_threshold = 20.0;   ///< N, a foot is in contact above this normal force
   double fall_pelvis_height = 0.35;  ///< m, a fall below this pelvis height
   std::string push_body = "chest";   ///< body that receives pushes and `com` forces
@@ -30,6 +33,8 @@ void visit_fields(V& v, MujocoSimSettings& s) {
   v("ik_period", s.ik_period, "s, IK and joint setpoint period");
   v("state_feedback_gain", s.state_feedback_gain, "share of the measured state fed back, 0-1");
   v("yaw_feedback_gain", s.yaw_feedback_gain, "share of the measured yaw fed back, 0-1");
+  v("yaw_bias_time_constant", s.yaw_bias_time_constant,
+    "s, slow measured-minus-reference yaw offset not fed back, 0 = off");
   v("contact_threshold", s.contact_threshold, "N, foot contact normal-force threshold");
   v("fall_pelvis_height", s.fall_pelvis_height, "m, pelvis height below which the robot fell");
   v("push_body", s.push_body, "body receiving pushes and com forces");

@@ -111,9 +111,9 @@ RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const
 
   RunLog log;
   log.columns = run_log_columns();
-  for (const char* c :
-       {"pelvis_z", "ik_com_error", "ik_foot_error", "ik_us", "planned_support", "com_est_x",
-        "com_est_y", "lfoot_fz", "rfoot_fz", "torque_ratio", "torque_worst"})
+  for (const char* c : {"pelvis_z", "ik_com_error", "ik_foot_error", "ik_us", "planned_support",
+                        "com_est_x", "com_est_y", "lfoot_fz", "rfoot_fz", "torque_ratio",
+                        "torque_worst", "zmp_avg_x", "zmp_avg_y"})
     log.columns.emplace_back(c);
   const std::size_t nc = log.columns.size();
   auto col = [&](const char* name) { return log.column_index(name); };
@@ -131,6 +131,7 @@ RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const
   const double omega = robot.omega();
   Vec2 c_ref = Vec2::Zero(), xi_ref = Vec2::Zero();
   double yaw_ref = 0.0, yaw_rate_ref = 0.0;
+  double bias_yaw = 0.0, bias_yaw_rate = 0.0;
 
   for (long k = 0; k < cycles && !fallen; ++k) {
     const double t = k * T;
@@ -153,8 +154,15 @@ RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const
       yaw_rate_ref = es.yaw_rate;
     }
     const double Ly = rs.yaw_feedback_gain;
-    in.yaw = yaw_ref + Ly * wrap_angle(es.yaw - yaw_ref);
-    in.yaw_rate = yaw_rate_ref + Ly * (es.yaw_rate - yaw_rate_ref);
+    // The slowly varying part of the yaw error (a foot that slipped in yaw, compliance) is
+    // estimated by a first-order filter and not fed back: the blend would otherwise turn a
+    // constant offset into a yaw-rate drift of the plan (docs/mujoco.md).
+    const double kb =
+        rs.yaw_bias_time_constant > 0 ? std::min(1.0, T / rs.yaw_bias_time_constant) : 0.0;
+    bias_yaw += kb * (wrap_angle(es.yaw - yaw_ref) - bias_yaw);
+    bias_yaw_rate += kb * (es.yaw_rate - yaw_rate_ref - bias_yaw_rate);
+    in.yaw = yaw_ref + Ly * (wrap_angle(es.yaw - yaw_ref) - bias_yaw);
+    in.yaw_rate = yaw_rate_ref + Ly * (es.yaw_rate - yaw_rate_ref - bias_yaw_rate);
     in.left_foot = es.left_foot;
     in.right_foot = es.right_foot;
     const CommandSegment cmd = sc.command_at(t);
@@ -177,6 +185,8 @@ RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const
     double ik_com_cycle = 0.0, ik_foot_cycle = 0.0, ik_us_cycle = 0.0;
     Vec2 zmp_sum = Vec2::Zero();
     double zmp_n = 0.0, lfz = 0.0, rfz = 0.0, torque_ratio = 0.0;
+    Vec2 zmp_last = es.zmp;  // at the last physics step of the cycle
+    bool zmp_last_valid = false;
     int torque_worst = 0;
     for (int s = 0; s < steps_per_cycle; ++s) {
       const double tau = s * dt;
@@ -250,7 +260,9 @@ RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const
       if (fz_l + fz_r > est_settings.contact_threshold) {
         zmp_sum += mom / (fz_l + fz_r);
         zmp_n += 1.0;
+        zmp_last = mom / (fz_l + fz_r);
       }
+      zmp_last_valid = fz_l + fz_r > est_settings.contact_threshold;
       lfz = fz_l;
       rfz = fz_r;
       if (fz_l > est_settings.contact_threshold) lground = site_pose(lsite);
@@ -293,9 +305,14 @@ RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const
     set("cp_y", com.y() + vel.y() / wt);
     set("zmp_ref_x", out.zmp_ref.x());
     set("zmp_ref_y", out.zmp_ref.y());
-    const Vec2 zmp = zmp_n > 0 ? Vec2(zmp_sum / zmp_n) : Vec2(es.zmp);
+    // zmp_x/y: the measured ZMP at the end of the cycle, the same instant as the contact state
+    // (`support`) and the foot poses of the row; zmp_avg_x/y: its mean over the cycle.
+    const Vec2 zmp_avg = zmp_n > 0 ? Vec2(zmp_sum / zmp_n) : Vec2(es.zmp);
+    const Vec2 zmp = zmp_last_valid ? zmp_last : zmp_avg;
     set("zmp_x", zmp.x());
     set("zmp_y", zmp.y());
+    set("zmp_avg_x", zmp_avg.x());
+    set("zmp_avg_y", zmp_avg.y());
     set("yaw", es.yaw);
     set("yaw_rate", es.yaw_rate);
     const bool lc = lfz > est_settings.contact_threshold, rc = rfz > est_settings.contact_threshold;
