@@ -94,6 +94,8 @@ void Scenario::validate() const {
   validate_nested(robot, "robot.");
   validate_nested(lipm, "lipm.");
   validate_nested(mujoco, "mujoco.");
+  validate_nested(compensator, "compensator.");
+  validate_nested(admittance, "admittance.");
 
   // The simulator integrates a whole number of its steps per control period.
   const double ratio = controller.sampling_time / lipm.time_step;

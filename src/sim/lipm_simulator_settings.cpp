@@ -37,6 +37,7 @@ void LipmSimSettings::validate() const {
   nonnegative("noise_zmp", noise_zmp);
   require_int_range("delay_cycles", delay_cycles, 0, 1000);
   positive("fall_com_distance", fall_com_distance);
+  positive("hand_height", hand_height);
 }
 
 }  // namespace cpwalk

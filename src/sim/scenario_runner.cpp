@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "cpwalk/control/compensator.hpp"
 #include "cpwalk/core/check.hpp"
 #include "cpwalk/sim/lipm_simulator.hpp"
 
@@ -34,20 +35,46 @@ const char* const kColumns[] = {
     // beyond the required set
     "status", "mode", "phase", "step", "sat_vx", "sat_vy", "sat_wz", "saturated", "com_ref_x",
     "com_ref_y", "cp_ref_x", "cp_ref_y", "yaw_ref", "swing_x", "swing_y", "swing_z", "swing_yaw",
-    "orientation_us", "translation_us", "qp_iterations", "active_constraints", "ext_fx", "ext_fy"};
+    "orientation_us", "translation_us", "qp_iterations", "active_constraints", "ext_fx", "ext_fy",
+    // interaction (robot frame): feedback velocity (compensator + admittance), command + feedback
+    "fb_vx", "fb_vy", "fb_wz", "cmd_sum_vx", "cmd_sum_vy", "cmd_sum_wz"};
 
 struct ForceSchedule {
   const Scenario* sc;
 };
 
+// The force on the ideal robot's CoM equivalent to the scenario's pushes and forces at time t:
+// a horizontal force at the hands (height h) moves the effective ZMP like h/z_c times that force
+// at the CoM (lipm_simulator_settings.hpp); any other target acts at the CoM.
 Vec2 scenario_force(double t, const void* user) {
   const Scenario& sc = *static_cast<const ForceSchedule*>(user)->sc;
   Vec2 f = Vec2::Zero();
   for (const Push& p : sc.pushes)
     if (p.duration > 0 && t >= p.t && t < p.t + p.duration)
       f += Vec2(p.impulse[0], p.impulse[1]) / p.duration;
+  const double zc = sc.robot.com_height * sc.lipm.com_height_scale;
   for (const ExternalForce& e : sc.forces)
-    if (t >= e.t && t < e.t + e.duration) f += Vec2(e.force[0], e.force[1]);
+    if (t >= e.t && t < e.t + e.duration)
+      f += Vec2(e.force[0], e.force[1]) * (e.target == "hands" ? sc.lipm.hand_height / zc : 1.0);
+  return f;
+}
+
+// Forces and vertical torque at time t on the hands only (what wrist sensors measure), and the
+// vertical torque of every force (what the feet react).
+struct Felt {
+  Vec2 hand_force{0, 0};
+  double hand_torque = 0.0, torque = 0.0;
+};
+Felt felt_at(const Scenario& sc, double t) {
+  Felt f;
+  for (const ExternalForce& e : sc.forces)
+    if (t >= e.t && t < e.t + e.duration) {
+      f.torque += e.torque[2];
+      if (e.target == "hands") {
+        f.hand_force += Vec2(e.force[0], e.force[1]);
+        f.hand_torque += e.torque[2];
+      }
+    }
   return f;
 }
 
@@ -93,13 +120,43 @@ RunLog run_scenario(const Scenario& sc, const RunOptions& opt) {
   std::vector<double> cyc;
   cyc.reserve(cycles);
   std::vector<double> row(nc);
+  // Interaction (paper Fig. 2): feedback velocities added to the feedforward command.
+  const double omega_model = sc.robot.omega();
+  Compensator compensator(sc.compensator, sc.controller.velocity_limits, sc.robot.mass, omega_model,
+                          T);
+  Admittance admittance(sc.admittance, sc.controller.velocity_limits, T);
+  Vec2 felt_zmp_error = Vec2::Zero();  // world frame, from the previous cycle
+  ControllerInput prev_in;
+  Vec2 prev_cop = Vec2::Zero();
+  bool have_prev = false;
   const auto wall0 = std::chrono::steady_clock::now();
   for (long k = 0; k < cycles; ++k) {
     const double t = k * T;
     ControllerInput in = sim.measure();
     in.time = t;
     const CommandSegment cmd = sc.command_at(t);
-    in.command = VelocityCommand{cmd.vx, cmd.vy, cmd.wz};
+    // The ZMP error a position-controlled robot feels: its CoP (the simulator's ZMP) minus the
+    // effective ZMP that explains the measured CP motion over the last cycle,
+    //   ξ_k = e^{ωT} (ξ_{k−1} − p_eff) + p_eff  ⇒  p_eff = (ξ_k − e^{ωT} ξ_{k−1}) / (1 − e^{ωT}).
+    // An external force F on the CoM gives p_cop − p_eff = F/(m ω²), as on the full robot.
+    if (have_prev) {
+      const double e = std::exp(omega_model * T);
+      const Vec2 xi0 = Vec2(prev_in.com.x(), prev_in.com.y()) + prev_in.com_velocity / omega_model;
+      const Vec2 xi1 = Vec2(in.com.x(), in.com.y()) + in.com_velocity / omega_model;
+      felt_zmp_error = prev_cop - (xi1 - e * xi0) / (1.0 - e);
+    }
+    const Mat2 Rt = rotation2(in.yaw).transpose();
+    const Felt felt = felt_at(sc, t);
+    VelocityCommand fb{0, 0, 0};
+    if (sc.compensator.enabled) {
+      const VelocityCommand c = compensator.update(t, Rt * felt_zmp_error, felt.torque);
+      fb = VelocityCommand{fb.vx + c.vx, fb.vy + c.vy, fb.wz + c.wz};
+    }
+    if (sc.admittance.enabled) {
+      const VelocityCommand a = admittance.update(Rt * felt.hand_force, felt.hand_torque);
+      fb = VelocityCommand{fb.vx + a.vx, fb.vy + a.vy, fb.wz + a.wz};
+    }
+    in.command = VelocityCommand{cmd.vx + fb.vx, cmd.vy + fb.vy, cmd.wz + fb.wz};
     in.walk = t >= sc.start_stepping - 1e-12;
     const LipmState before = sim.state();
     const ControllerOutput& out = ctrl.step(in);
@@ -175,6 +232,15 @@ RunLog run_scenario(const Scenario& sc, const RunOptions& opt) {
     put(out.active_constraints);
     put(fext.x());
     put(fext.y());
+    put(fb.vx);
+    put(fb.vy);
+    put(fb.wz);
+    put(in.command.vx);
+    put(in.command.vy);
+    put(in.command.wz);
+    prev_in = in;
+    prev_cop = st.zmp;
+    have_prev = true;
     log.data.insert(log.data.end(), row.begin(), row.end());
     cyc.push_back(out.total_us);
     if (out.command_saturated) ++log.saturated_cycles;

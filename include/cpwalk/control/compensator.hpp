@@ -20,6 +20,7 @@
 namespace cpwalk {
 
 struct CompensatorSettings {
+  bool enabled = false;         ///< in a scenario: add the feedback velocity to the command
   double rate = 20.0;           ///< 1/s, a of v̇ = −a v + b F̂ (x and y)
   double gain = 1.0;            ///< (m/s²)/N, b; DC gain b/a (m/s)/N
   double yaw_rate = 10.0;       ///< 1/s, a_θ
@@ -33,6 +34,7 @@ struct CompensatorSettings {
 
 template <class V>
 void visit_fields(V& v, CompensatorSettings& s) {
+  v("enabled", s.enabled, "add the compensator's feedback velocity to the command");
   v("rate", s.rate, "1/s, first-order lag rate on vx, vy");
   v("gain", s.gain, "(m/s^2)/N, input gain; DC gain = gain/rate");
   v("yaw_rate", s.yaw_rate, "1/s, first-order lag rate on the yaw rate");
@@ -66,6 +68,7 @@ class Compensator {
 };
 
 struct AdmittanceSettings {
+  bool enabled = false;         ///< in a scenario: add the admittance velocity to the command
   double mass = 0.5;            ///< kg (virtual), M
   double damping = 3.0;         ///< N·s/m, D
   double stiffness = 0.0;       ///< N/m, K (0: the robot goes where it is pulled and stays)
@@ -80,6 +83,7 @@ struct AdmittanceSettings {
 
 template <class V>
 void visit_fields(V& v, AdmittanceSettings& s) {
+  v("enabled", s.enabled, "add the hand-force admittance velocity to the command");
   v("mass", s.mass, "kg, virtual mass M");
   v("damping", s.damping, "N*s/m, D");
   v("stiffness", s.stiffness, "N/m, K (0 = none)");

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "cpwalk/control/compensator.hpp"
 #include "cpwalk/controller/settings.hpp"
 #include "cpwalk/model/robot_description.hpp"
 #include "cpwalk/sim/lipm_simulator_settings.hpp"
@@ -51,6 +52,9 @@ struct Scenario {
   RobotDescription robot;
   LipmSimSettings lipm;
   MujocoSimSettings mujoco;  ///< the full robot (--sim mujoco)
+  /// Interaction (paper Fig. 2, Sec. III-B): feedback velocities added to the command.
+  CompensatorSettings compensator;
+  AdmittanceSettings admittance;
   bool operator==(const Scenario&) const = default;
 
   /// Command in force at time t (zero before the first segment).
@@ -96,6 +100,8 @@ void visit_fields(V& v, Scenario& s) {
   v("robot", s.robot, "robot description overrides");
   v("lipm", s.lipm, "ideal-robot simulator overrides");
   v("mujoco", s.mujoco, "full-robot simulator overrides");
+  v("compensator", s.compensator, "ZMP/moment-error compensator (feedback velocity)");
+  v("admittance", s.admittance, "hand-force admittance (velocity command)");
 }
 
 }  // namespace cpwalk

@@ -18,6 +18,10 @@ struct LipmSimSettings {
   /// A fall is declared when the CoM is this far (horizontally) from the support polygon: the
   /// LIPM no longer describes a robot whose leg cannot reach under its CoM (≈ z_c·tan 25°).
   double fall_com_distance = 0.25;  ///< m
+  /// m, height above the soles at which `hands` forces act: a horizontal force F there moves
+  /// the effective ZMP by F·h/(m g) (at the CoM height, h = z_c: F/(m ω²)). 0.70 m is the hand
+  /// sites' height of the iCub-like model with the forearms forward.
+  double hand_height = 0.70;
   bool operator==(const LipmSimSettings&) const = default;
   void validate() const;
 };
@@ -30,6 +34,7 @@ void visit_fields(V& v, LipmSimSettings& s) {
   v("noise_com_position", s.noise_com_position, "m, measurement noise std-dev");
   v("noise_com_velocity", s.noise_com_velocity, "m/s, measurement noise std-dev");
   v("noise_zmp", s.noise_zmp, "m, measurement noise std-dev");
+  v("hand_height", s.hand_height, "m, height at which hands forces act");
   v("delay_cycles", s.delay_cycles, "control cycles of measurement delay");
   v("seed", s.seed, "noise seed");
   v("fall_com_distance", s.fall_com_distance, "m, CoM distance from support that is a fall");

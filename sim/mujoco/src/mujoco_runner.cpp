@@ -59,6 +59,12 @@ int require(const mjModel* m, int type, const std::string& name, const char* wha
 
 RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const RunOptions& opt) {
   sc.validate();
+  if (sc.compensator.enabled)
+    fail_field("compensator.enabled", "true",
+               "false with --sim mujoco: the interaction loop runs on the ideal robot only so far");
+  if (sc.admittance.enabled)
+    fail_field("admittance.enabled", "true",
+               "false with --sim mujoco: the interaction loop runs on the ideal robot only so far");
   const MujocoSimSettings& rs = sc.mujoco;
   const std::string model_path = rs.model.empty() ? default_model_path() : rs.model;
   const std::string robot_path =
@@ -367,6 +373,9 @@ RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const
     set("rfoot_fz", rfz);
     set("torque_ratio", torque_ratio);
     set("torque_worst", torque_worst);
+    set("cmd_sum_vx", cmd.vx);
+    set("cmd_sum_vy", cmd.vy);
+    set("cmd_sum_wz", cmd.wz);
     for (double& v : row)
       if (!std::isfinite(v)) v = 0.0;  // never NaN in the log; a non-finite state is a fall
     log.data.insert(log.data.end(), row.begin(), row.end());
