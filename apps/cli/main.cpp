@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>  // isatty
+
 #include "cpwalk/core/check.hpp"
 #include "cpwalk/io/run_output.hpp"
 #include "cpwalk/io/yaml_io.hpp"
@@ -196,14 +198,26 @@ int main(int argc, char** argv) {
         dump_translation.open(dump_dir + "/translation.qp");
         if (!dump_orientation || !dump_translation)
           throw std::runtime_error("cannot write QP dumps in " + dump_dir);
-        opt.after_cycle = [&](long, double, const WalkingController& c) {
-          if (!c.solved_qps_last_cycle()) return;
+      }
+      // Progress on the terminal only (a line rewritten in place, about twice per second of wall
+      // time); nothing when stderr is not a terminal (CI logs, pipes) or with --quiet.
+      const bool progress = !quiet && isatty(STDERR_FILENO);
+      auto last_progress = std::chrono::steady_clock::now();
+      opt.after_cycle = [&](long, double t, const WalkingController& c) {
+        if (dump_orientation.is_open() && c.solved_qps_last_cycle()) {
           qp::write_problem(dump_orientation, c.orientation_mpc().last_problem(),
                             c.orientation_mpc().last_qp_result());
           qp::write_problem(dump_translation, c.translation_mpc().last_problem(),
                             c.translation_mpc().last_qp_result());
-        };
-      }
+        }
+        if (!progress) return;
+        const auto now = std::chrono::steady_clock::now();
+        if (now - last_progress < std::chrono::milliseconds(500)) return;
+        last_progress = now;
+        std::fprintf(stderr, "\r%s (%s): %5.1f / %.1f s simulated", sc.name.c_str(),
+                     sim_name.c_str(), t, sc.duration);
+        std::fflush(stderr);
+      };
       if (sim_name != "mujoco" && (!video_path.empty() || !model_path.empty()))
         fail_field("--video/--model", video_path + model_path, "used with --sim mujoco only");
       RunLog log;
@@ -221,6 +235,7 @@ int main(int argc, char** argv) {
       } else {
         log = run_scenario(sc, opt);
       }
+      if (progress) std::fprintf(stderr, "\r\033[K");  // clear the progress line
       write_run(log, out_dir);
       if (!quiet) {
         std::printf("scenario %s (%s): %.2f s simulated, %s, %d steps\n", log.scenario.c_str(),
