@@ -20,6 +20,7 @@ void CompensatorSettings::validate() const {
   require_nonnegative("dead_zone", dead_zone);
   require_nonnegative("yaw_dead_zone", yaw_dead_zone);
   require_finite("enable_time", enable_time);
+  require_range("average_time", average_time, 0.0, 60.0);
 }
 
 void AdmittanceSettings::validate() const {
@@ -57,20 +58,40 @@ Compensator::Compensator(const CompensatorSettings& s, const VelocityLimits& lim
   bx_ = (1.0 - ax_) * s.gain / s.rate;
   ay_ = std::exp(-s.yaw_rate * period);
   by_ = (1.0 - ay_) * s.yaw_gain / s.yaw_rate;
+  const int n = std::max(1, static_cast<int>(std::lround(s.average_time / period)));
+  window_.assign(n, Vec3::Zero());
 }
 
-void Compensator::reset() { state_.setZero(); }
+void Compensator::reset() {
+  state_.setZero();
+  std::fill(window_.begin(), window_.end(), Vec3::Zero());
+  window_sum_.setZero();
+  window_head_ = window_count_ = 0;
+}
 
 VelocityCommand Compensator::update(double t, const Vec2& zmp_error, double moment_error) {
+  const bool finite =
+      std::isfinite(zmp_error.x()) && std::isfinite(zmp_error.y()) && std::isfinite(moment_error);
+  // The moving average runs before the loop is closed too, so that it is full when it closes.
+  Vec3 u = window_count_ > 0 ? Vec3(window_sum_ / window_count_) : Vec3::Zero();
+  if (finite) {
+    const Vec3 in(force_per_zmp_ * zmp_error.x(), force_per_zmp_ * zmp_error.y(), moment_error);
+    const int n = static_cast<int>(window_.size());
+    if (window_count_ == n) window_sum_ -= window_[window_head_];
+    window_[window_head_] = in;
+    window_sum_ += in;
+    window_head_ = (window_head_ + 1) % n;
+    window_count_ = std::min(window_count_ + 1, n);
+    u = window_sum_ / window_count_;
+  }
   if (!(t >= s_.enable_time)) {
     state_.setZero();
     return {};
   }
-  if (std::isfinite(zmp_error.x()) && std::isfinite(zmp_error.y()) && std::isfinite(moment_error)) {
-    const Vec2 force = force_per_zmp_ * zmp_error;
-    state_.x() = ax_ * state_.x() + bx_ * force.x();
-    state_.y() = ax_ * state_.y() + bx_ * force.y();
-    state_.z() = ay_ * state_.z() + by_ * moment_error;
+  if (finite) {
+    state_.x() = ax_ * state_.x() + bx_ * u.x();
+    state_.y() = ax_ * state_.y() + bx_ * u.y();
+    state_.z() = ay_ * state_.z() + by_ * u.z();
   }
   const Vec3 dz(dead_zone(state_.x(), s_.dead_zone), dead_zone(state_.y(), s_.dead_zone),
                 dead_zone(state_.z(), s_.yaw_dead_zone));

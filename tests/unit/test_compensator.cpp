@@ -133,3 +133,28 @@ TEST(Interaction, BadSettingsNameTheField) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Compensator, MovingAverageCancelsTheStepOscillationAndKeepsTheDcGain) {
+  CompensatorSettings s;
+  s.dead_zone = s.yaw_dead_zone = 0.0;
+  s.enable_time = 0.0;
+  s.average_time = 1.28;  // a stride of 2 × 0.64 s
+  const double m = 33.1, w = 4.3, T = 0.04;
+  VelocityLimits lim;
+  lim.vx = lim.vy = lim.wz = 1e9;
+  Compensator osc(s, lim, m, w, T), dc(s, lim, m, w, T);
+  // ZMP error alternating ±5 cm with the steps (period 1.28 s) on x; a constant 1 mm on y.
+  VelocityCommand a{}, b{};
+  for (int k = 0; k < 400; ++k) {
+    const double e = (k / 16) % 2 == 0 ? 0.05 : -0.05;
+    a = osc.update(k * T, Vec2(e, 0.0), e * 10.0);
+    b = dc.update(k * T, Vec2(0.0, 0.001), 0.0);
+  }
+  EXPECT_LT(std::abs(a.vx), 1e-9);  // the oscillation averages out exactly over the window
+  EXPECT_LT(std::abs(a.wz), 1e-9);
+  EXPECT_NEAR(b.vy, s.gain / s.rate * m * w * w * 0.001, 1e-9);  // DC gain unchanged
+}
+
+}  // namespace

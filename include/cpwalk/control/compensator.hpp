@@ -14,6 +14,8 @@
 // Dead-zone: an output below the threshold is zero and the threshold is subtracted above it, so
 // the command is continuous. All updates are exact for the linear parts (no heap, no throw).
 
+#include <vector>
+
 #include "cpwalk/controller/settings.hpp"
 #include "cpwalk/controller/walking_controller.hpp"
 
@@ -28,6 +30,10 @@ struct CompensatorSettings {
   double dead_zone = 0.02;      ///< m/s, on vx and vy
   double yaw_dead_zone = 0.02;  ///< rad/s
   double enable_time = 4.0;     ///< s, the loop is closed from this time on (the paper: after 4 s)
+  /// s, moving average of the felt force and moment before the lags (0: none). A walking robot's
+  /// ZMP error oscillates with its steps (up to 10 cm at each switch on the full robot); over a
+  /// stride (2 T_sp) the oscillation cancels and a sustained force remains.
+  double average_time = 0.0;
   bool operator==(const CompensatorSettings&) const = default;
   void validate() const;  ///< throws ConfigError naming the field
 };
@@ -42,6 +48,7 @@ void visit_fields(V& v, CompensatorSettings& s) {
   v("dead_zone", s.dead_zone, "m/s, dead-zone on vx, vy");
   v("yaw_dead_zone", s.yaw_dead_zone, "rad/s, dead-zone on the yaw rate");
   v("enable_time", s.enable_time, "s, the feedback loop is closed from this time on");
+  v("average_time", s.average_time, "s, moving average of the felt force before the lags, 0 = none");
 }
 
 /// Dead-zone with the threshold subtracted (continuous): 0 for |x| ≤ w, x − w·sign(x) above.
@@ -65,6 +72,9 @@ class Compensator {
   double force_per_zmp_;      // m ω²
   double ax_, bx_, ay_, by_;  // exact discretisation of the lags
   Vec3 state_{0, 0, 0};
+  std::vector<Vec3> window_;  // moving average (allocated once): ring of the last inputs
+  Vec3 window_sum_{0, 0, 0};
+  int window_head_ = 0, window_count_ = 0;
 };
 
 struct AdmittanceSettings {
