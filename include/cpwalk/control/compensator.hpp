@@ -48,7 +48,8 @@ void visit_fields(V& v, CompensatorSettings& s) {
   v("dead_zone", s.dead_zone, "m/s, dead-zone on vx, vy");
   v("yaw_dead_zone", s.yaw_dead_zone, "rad/s, dead-zone on the yaw rate");
   v("enable_time", s.enable_time, "s, the feedback loop is closed from this time on");
-  v("average_time", s.average_time, "s, moving average of the felt force before the lags, 0 = none");
+  v("average_time", s.average_time,
+    "s, moving average of the felt force before the lags, 0 = none");
 }
 
 /// Dead-zone with the threshold subtracted (continuous): 0 for |x| ≤ w, x − w·sign(x) above.
