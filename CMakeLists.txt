@@ -13,6 +13,7 @@ option(CPWALK_BUILD_BENCH "Build the benchmarks" ON)
 option(CPWALK_BUILD_APPS "Build the cpwalk command-line tool" ON)
 option(CPWALK_NATIVE "Optimise for this machine (-march=native)" OFF)
 option(CPWALK_WITH_MUJOCO "Build the MuJoCo adapter (full robot, IK, rendering)" ON)
+option(CPWALK_WITH_PYTHON "Build the Python bindings (pybind11, /usr/bin/python3)" ON)
 
 include(GNUInstallDirs)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -37,6 +38,9 @@ target_compile_definitions(cpwalk PRIVATE
 
 if(CPWALK_WITH_MUJOCO)
   add_subdirectory(sim/mujoco)
+endif()
+if(CPWALK_WITH_PYTHON)
+  add_subdirectory(python)
 endif()
 if(CPWALK_BUILD_APPS)
   add_subdirectory(apps/cli)

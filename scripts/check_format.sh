@@ -6,7 +6,7 @@ set -uo pipefail
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$ROOT"
 CLANG_FORMAT=${CLANG_FORMAT:-clang-format}
-DIRS=(include src apps tests bench examples)
+DIRS=(include src apps tests bench examples python sim fuzz)
 
 if ! command -v "$CLANG_FORMAT" >/dev/null 2>&1; then
   echo "check_format: $CLANG_FORMAT not found (bash scripts/install_deps.sh installs it)" >&2

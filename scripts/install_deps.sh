@@ -14,6 +14,8 @@ PACKAGES=(
   clang-format
   # tests, plots and the test-side oracle
   python3-numpy python3-matplotlib python3-cvxopt libalglib-dev
+  # Python bindings (built against /usr/bin/python3) and their tests
+  pybind11-dev python3-dev python3-pytest
   # the full robot: MuJoCo 2.2.2 (its CMake target needs qhull's headers), headless rendering
   # (EGL on Mesa's llvmpipe) and video encoding
   libmujoco-dev libqhull-dev libegl-dev libopengl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri ffmpeg

@@ -28,6 +28,20 @@ gtest_discover_tests(cpwalk_alloc_tests DISCOVERY_TIMEOUT 60)
 # Plots drawn from a synthetic run (Debian's python3 with numpy and matplotlib).
 add_test(NAME python_plot COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/python/test_plot.py)
 
+# Python bindings (python/): pytest files run by the python3 the bindings were built for, on the
+# package assembled in the build tree. python_install installs the component "python" into a
+# temporary prefix and imports it from there.
+if(TARGET cpwalk_python)
+  foreach(name bindings qp closed_loop install)
+    add_test(NAME python_${name}
+      COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+              ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${name}.py
+      WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(python_${name} PROPERTIES TIMEOUT 600 ENVIRONMENT
+      "${CPWALK_PYTHON_TEST_ENV};CPWALK_BUILD_DIR=${PROJECT_BINARY_DIR};CMAKE_COMMAND=${CMAKE_COMMAND};CPWALK_PYTHON_INSTALL_DIR=${CPWALK_PYTHON_INSTALL_DIR};CPWALK_INSTALL_PREFIX=${CMAKE_INSTALL_PREFIX}")
+  endforeach()
+endif()
+
 # The command-line tool: help, exit codes, outputs, QP dumps re-solved by cvxopt, bench, plot.
 if(TARGET cpwalk_cli)
   add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:cpwalk_cli>

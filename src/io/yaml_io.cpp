@@ -289,7 +289,7 @@ void read_struct(const Context& cx, const YAML::Node& n, const YAML::Node& key,
               "a map with keys among: " + join_names(known.names));
   std::set<std::string> seen;
   for (auto it = n.begin(); it != n.end(); ++it) {
-    const YAML::Node& k = it->first;
+    const YAML::Node k = it->first;  // a copy: it->first is a temporary
     if (!k.IsScalar())
       throw ConfigError(location(cx, k.Mark()) + ": " + (path.empty() ? "(top level)" : path) +
                         ": a key must be a name, not " + kind_of(k));

@@ -1,0 +1,170 @@
+// cpwalk.qp.solve: the dense Goldfarb–Idnani solver of cpwalk/qp/dense_qp.hpp on numpy data.
+
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "arrays.hpp"
+#include "bindings.hpp"
+#include "cpwalk/qp/dense_qp.hpp"
+
+namespace cpwalk::python {
+
+namespace {
+
+constexpr const char* kSolveDoc =
+    R"(Solves a strictly convex QP with cpwalk's dense dual active-set solver.
+
+    minimise    1/2 x'Hx + g'x
+    subject to  lb  <= x  <= ub      (bounds; -inf/+inf for none, lb[i] == ub[i] fixes x[i])
+                lbA <= A x <= ubA    (rows; -inf/+inf for one-sided, lbA[j] == ubA[j]: equality)
+
+Arguments (numpy arrays or anything numpy converts):
+    H (n, n): symmetric positive definite (checked for symmetry and finiteness here; positive
+        definiteness by the solver: status "invalid_input" when it is not).
+    g (n,): finite.
+    A (m, n), lbA (m,), ubA (m,): optional general rows (A finite; a missing side is -inf/+inf).
+    lb (n,), ub (n,): optional bounds (missing: -inf/+inf).
+    x0 (n,): optional. The solver is a dual method and has no primal starting point: the
+        constraints active at x0 (within 1e-9 relative) become its initial working-set guess.
+        A poor x0 costs time, never correctness.
+    working_set: optional list of (index, upper) pairs, e.g. info["active_set"] of an earlier
+        solve, added to the guess (index as in info["active_set"]).
+    settings: a cpwalk.QpSettings (iteration cap, time limit, tolerances, warm_start).
+
+Returns (x, info): x (n,) is meaningful when info["status"] == "optimal" (NaN for
+"invalid_input" and "numerical_failure", the last iterate otherwise). info is a dict:
+    status: "optimal", "infeasible", "max_iterations", "time_limit", "numerical_failure" or
+        "invalid_input" (e.g. H not positive definite, lb > ub, lbA > ubA); a status that is
+        not "optimal" is reported here, never raised;
+    iterations: active-set changes; objective: 1/2 x'Hx + g'x; solve_time: s;
+    active_set: the final working set as a list of (index, upper) pairs; index 0..n-1 is the
+        bound of x[index], n..n+m-1 the row index-n of A; upper tells which side is active
+        (False for equalities);
+    y_bounds (n,), y_rows (m,): multipliers, one signed value per constraint: y > 0 means the
+        upper side is active, y < 0 the lower side, so that H x + g + y_bounds + A' y_rows = 0;
+    stationarity_residual, primal_residual, dual_residual, complementarity_residual: the
+        solver's relative KKT residuals at x (docs/qp.md, "Tolerances").
+
+Raises ValueError naming the argument for wrong shapes, NaN (anywhere), inf in H, g, A or x0,
+an asymmetric H, an empty problem (n = 0), lbA/ubA without A, or a working-set index out of
+range; cpwalk.ConfigError (a ValueError) for unusable settings.)";
+
+bool near(double v, double b) {
+  return std::isfinite(b) && std::abs(v - b) <= 1e-9 * std::max(1.0, std::abs(b));
+}
+
+py::tuple solve(py::handle H_obj, py::handle g_obj, py::handle A_obj, py::handle lbA_obj,
+                py::handle ubA_obj, py::handle lb_obj, py::handle ub_obj, py::handle x0_obj,
+                py::handle working_set, const qp::QpSettings& settings) {
+  const MatX H = to_matrix(H_obj, "H", -1, -1, Finite::kRequired);
+  const Eigen::Index n = H.rows();
+  if (H.cols() != n)
+    throw py::value_error("H: expected a square matrix, got shape (" + std::to_string(H.rows()) +
+                          ", " + std::to_string(H.cols()) + ")");
+  if (n < 1) throw py::value_error("H: expected at least one variable, got shape (0, 0)");
+  const double scale = std::max(1.0, H.cwiseAbs().maxCoeff());
+  const double asym = (H - H.transpose()).cwiseAbs().maxCoeff();
+  if (asym > 1e-10 * scale)
+    throw py::value_error("H: expected a symmetric matrix, max |H - H'| = " + format_number(asym));
+  const VecX g = to_vector(g_obj, "g", n, Finite::kRequired);
+
+  MatX A(0, n);
+  if (!A_obj.is_none())
+    A = to_matrix(A_obj, "A", -1, n, Finite::kRequired);
+  else if (!lbA_obj.is_none() || !ubA_obj.is_none())
+    throw py::value_error("lbA/ubA: given without A");
+  const Eigen::Index m = A.rows();
+  const VecX lbA =
+      lbA_obj.is_none() ? VecX::Constant(m, -kInf) : to_vector(lbA_obj, "lbA", m, Finite::kNoNaN);
+  const VecX ubA =
+      ubA_obj.is_none() ? VecX::Constant(m, kInf) : to_vector(ubA_obj, "ubA", m, Finite::kNoNaN);
+  const VecX lb =
+      lb_obj.is_none() ? VecX::Constant(n, -kInf) : to_vector(lb_obj, "lb", n, Finite::kNoNaN);
+  const VecX ub =
+      ub_obj.is_none() ? VecX::Constant(n, kInf) : to_vector(ub_obj, "ub", n, Finite::kNoNaN);
+
+  std::vector<qp::ActiveConstraint> guess;
+  if (!x0_obj.is_none()) {
+    const VecX x0 = to_vector(x0_obj, "x0", n, Finite::kRequired);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      if (lb(i) == ub(i)) continue;  // equalities are always in the working set
+      if (near(x0(i), lb(i)))
+        guess.push_back({static_cast<int>(i), false});
+      else if (near(x0(i), ub(i)))
+        guess.push_back({static_cast<int>(i), true});
+    }
+    const VecX ax = A * x0;
+    for (Eigen::Index j = 0; j < m; ++j) {
+      if (lbA(j) == ubA(j)) continue;
+      const int index = static_cast<int>(n + j);
+      if (near(ax(j), lbA(j)))
+        guess.push_back({index, false});
+      else if (near(ax(j), ubA(j)))
+        guess.push_back({index, true});
+    }
+  }
+  if (!working_set.is_none()) {
+    std::size_t k = 0;
+    for (py::handle e : py::reinterpret_borrow<py::iterable>(working_set)) {
+      const std::string name = "working_set[" + std::to_string(k++) + "]";
+      std::pair<long, bool> entry;
+      try {
+        entry = e.cast<std::pair<long, bool>>();
+      } catch (const py::cast_error&) {
+        throw py::value_error(name + " = " + py::repr(e).cast<std::string>() +
+                              ": expected an (index, upper) pair");
+      }
+      if (entry.first < 0 || entry.first >= n + m)
+        throw py::value_error(name + ": index " + std::to_string(entry.first) +
+                              " out of range [0, " + std::to_string(n + m) + ")");
+      guess.push_back({static_cast<int>(entry.first), entry.second});
+    }
+  }
+
+  qp::DenseQpSolver solver(static_cast<int>(n), static_cast<int>(std::max<Eigen::Index>(m, 1)),
+                           settings);
+  solver.set_working_set_guess(guess.data(), static_cast<int>(guess.size()));
+  const qp::QpProblem problem{H, g, A, lbA, ubA, lb, ub};
+  const qp::QpResult* res = nullptr;
+  {
+    py::gil_scoped_release release;
+    res = &solver.solve(problem);
+  }
+
+  py::dict info;
+  info["status"] = std::string(qp::to_string(res->status));
+  info["iterations"] = res->iterations;
+  info["objective"] = res->objective;
+  info["solve_time"] = res->solve_time;
+  py::list active;
+  for (int k = 0; k < res->active_count; ++k)
+    active.append(py::make_tuple(res->active_set[k].index, res->active_set[k].upper));
+  info["active_set"] = active;
+  info["y_bounds"] = to_numpy(res->y_bounds.head(n));
+  info["y_rows"] = to_numpy(res->y_rows.head(m));
+  info["stationarity_residual"] = res->stationarity_residual;
+  info["primal_residual"] = res->primal_residual;
+  info["dual_residual"] = res->dual_residual;
+  info["complementarity_residual"] = res->complementarity_residual;
+  return py::make_tuple(to_numpy(res->x.head(n)), info);
+}
+
+}  // namespace
+
+void bind_qp(py::module_& m) {
+  py::module_ q = m.def_submodule(
+      "qp",
+      "cpwalk's dense strictly convex QP solver (Goldfarb-Idnani dual active set, docs/qp.md).");
+  q.def("solve", &solve, py::arg("H"), py::arg("g"), py::arg("A") = py::none(),
+        py::arg("lbA") = py::none(), py::arg("ubA") = py::none(), py::arg("lb") = py::none(),
+        py::arg("ub") = py::none(), py::arg("x0") = py::none(), py::kw_only(),
+        py::arg("working_set") = py::none(), py::arg("settings") = qp::QpSettings{}, kSolveDoc);
+  q.attr("QpSettings") = m.attr("QpSettings");
+}
+
+}  // namespace cpwalk::python

@@ -1,0 +1,166 @@
+// run_scenario(): a scenario (file, dict or Scenario) in closed loop on the ideal robot or, when
+// the MuJoCo adapter is built, the full robot; the log comes back as a dict of numpy arrays (one
+// per log.csv column) plus "summary" (the keys of summary.json, docs/log_columns.md).
+
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <string>
+
+#include "arrays.hpp"
+#include "bindings.hpp"
+#include "cpwalk/core/check.hpp"
+#include "cpwalk/io/run_output.hpp"
+#include "cpwalk/io/yaml_io.hpp"
+#include "cpwalk/sim/scenario_runner.hpp"
+#include "settings_binder.hpp"
+#ifdef CPWALK_HAVE_MUJOCO
+#include "cpwalk/mujoco/mujoco_runner.hpp"
+#endif
+
+namespace cpwalk::python {
+
+namespace {
+
+#ifdef CPWALK_HAVE_MUJOCO
+constexpr bool kHaveMujoco = true;
+#else
+constexpr bool kHaveMujoco = false;
+#endif
+
+/// A Scenario from a Scenario, a dict (keys as in a scenario file) or a path (str / PathLike).
+Scenario scenario_from(py::handle obj) {
+  if (py::isinstance<Scenario>(obj)) return obj.cast<Scenario>();
+  if (PyDict_Check(obj.ptr())) {
+    Scenario sc;
+    try {
+      apply_dict(sc, obj, "", Errors::kConfig);
+      sc.validate();
+    } catch (const ConfigError& e) {
+      throw ConfigError(std::string("<dict>: ") + e.what());
+    }
+    return sc;
+  }
+  if (PyUnicode_Check(obj.ptr()) || py::hasattr(obj, "__fspath__")) {
+    const std::string path = py::module_::import("os").attr("fspath")(obj).cast<std::string>();
+    return load_scenario_file(path);
+  }
+  throw py::type_error(
+      "scenario: expected a path (str or os.PathLike), a dict or a "
+      "cpwalk.Scenario, got " +
+      py::str(py::type::handle_of(obj).attr("__name__")).cast<std::string>());
+}
+
+py::dict summary_dict(const RunLog& log) {
+  py::dict s;
+  s["scenario"] = log.scenario;
+  s["sim"] = log.sim;
+  s["duration_s"] = log.duration_s;
+  s["fallen"] = log.fallen;
+  s["fall_time"] = log.fallen ? py::object(py::float_(log.fall_time)) : py::object(py::none());
+  s["steps"] = log.steps;
+  py::list sole;
+  for (const Vec2& p : log.sole_polygon) {
+    py::list pt;
+    pt.append(p.x());
+    pt.append(p.y());
+    sole.append(pt);
+  }
+  s["sole_polygon"] = sole;
+  py::dict cyc;
+  cyc["median"] = log.cycle_us_median;
+  cyc["p99"] = log.cycle_us_p99;
+  cyc["max"] = log.cycle_us_max;
+  s["cycle_us"] = cyc;
+  s["real_time_factor"] = log.real_time_factor;
+  s["step_duration"] = log.step_duration;
+  s["sampling_time"] = log.sampling_time;
+  s["fallback_cycles"] = log.fallback_cycles;
+  s["invalid_input_cycles"] = log.invalid_cycles;
+  s["saturated_cycles"] = log.saturated_cycles;
+  s["zmp_ref_max_outside_m"] = log.zmp_ref_max_outside;
+  for (const auto& [key, value] : log.extra) s[py::str(key)] = value;
+  py::list pushes;
+  for (const Push& p : log.pushes) {
+    py::dict d;
+    d["t"] = p.t;
+    d["impulse"] = std::vector<double>(p.impulse.begin(), p.impulse.end());
+    d["duration"] = p.duration;
+    pushes.append(d);
+  }
+  s["pushes"] = pushes;
+  return s;
+}
+
+py::dict log_dict(const RunLog& log) {
+  py::dict d;
+  const std::size_t nc = log.columns.size();
+  const auto rows = static_cast<py::ssize_t>(log.rows());
+  for (std::size_t c = 0; c < nc; ++c) {
+    py::array_t<double> a(rows);
+    auto w = a.mutable_unchecked<1>();
+    for (py::ssize_t r = 0; r < rows; ++r) w(r) = log.data[static_cast<std::size_t>(r) * nc + c];
+    d[py::str(log.columns[c])] = a;
+  }
+  d["summary"] = summary_dict(log);
+  return d;
+}
+
+py::dict run(py::handle scenario, const std::string& sim, py::object out, py::object video) {
+  Scenario sc = scenario_from(scenario);
+  if (sim != "lipm" && sim != "mujoco")
+    fail_field("sim", "\"" + sim + "\"", "\"lipm\" or \"mujoco\"");
+  if (!video.is_none() && sim != "mujoco")
+    fail_field("video", py::str(video).cast<std::string>(), "used with sim=\"mujoco\" only");
+  RunLog log;
+  if (sim == "mujoco") {
+#ifdef CPWALK_HAVE_MUJOCO
+    mujoco::MujocoRunOptions mo;
+    if (!video.is_none())
+      mo.video_path = py::module_::import("os").attr("fspath")(video).cast<std::string>();
+    RunOptions opt;
+    opt.sim = "mujoco";
+    py::gil_scoped_release release;
+    log = mujoco::run_scenario_mujoco(sc, mo, opt);
+#else
+    throw std::runtime_error(
+        "run_scenario(sim=\"mujoco\"): this cpwalk was built without the MuJoCo adapter "
+        "(CMake target cpwalk_mujoco: CPWALK_WITH_MUJOCO=ON and libmujoco-dev); "
+        "cpwalk.HAVE_MUJOCO is False. Use sim=\"lipm\".");
+#endif
+  } else {
+    py::gil_scoped_release release;
+    log = run_scenario(sc);
+  }
+  if (!out.is_none())
+    write_run(log, py::module_::import("os").attr("fspath")(out).cast<std::string>());
+  return log_dict(log);
+}
+
+}  // namespace
+
+void bind_run(py::module_& m) {
+  m.attr("HAVE_MUJOCO") = kHaveMujoco;
+  m.def("run_scenario", &run, py::arg("scenario"), py::arg("sim") = "lipm", py::kw_only(),
+        py::arg("out") = py::none(), py::arg("video") = py::none(),
+        R"(Runs a scenario in closed loop and returns its log.
+
+scenario: a scenario file path (str or os.PathLike), a dict with the keys of a scenario file
+    (missing keys keep their defaults; nested dicts for sections) or a cpwalk.Scenario.
+sim: "lipm" (the ideal robot) or "mujoco" (the full robot; RuntimeError when this cpwalk was
+    built without the MuJoCo adapter, see cpwalk.HAVE_MUJOCO).
+out: a directory to also write log.csv and summary.json into (as `cpwalk run`, without figures;
+    draw them with `python3 -m cpwalk.plot DIR`).
+video: sim="mujoco" only: an MP4 path to render.
+
+Returns a dict: one float64 numpy array per log.csv column (docs/log_columns.md), one entry per
+control cycle, and "summary": a dict with the keys of summary.json. A fall is a result (in
+the summary), not an error. Bad settings raise cpwalk.ConfigError naming the file or "<dict>"
+and the key path.)");
+  m.def("load_scenario", &load_scenario_file, py::arg("path"),
+        "Scenario.load(path): reads, completes with defaults and validates a scenario file.");
+  m.def("log_columns", &run_log_columns,
+        "The log columns common to every simulator, in log.csv order.");
+}
+
+}  // namespace cpwalk::python
