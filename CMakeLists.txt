@@ -14,6 +14,15 @@ option(CPWALK_BUILD_APPS "Build the cpwalk command-line tool" ON)
 option(CPWALK_NATIVE "Optimise for this machine (-march=native)" OFF)
 option(CPWALK_WITH_MUJOCO "Build the MuJoCo adapter (full robot, IK, rendering)" ON)
 option(CPWALK_WITH_PYTHON "Build the Python bindings (pybind11, /usr/bin/python3)" ON)
+option(CPWALK_SANITIZE "Build every target with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+# ---- sanitizers (the second pass of scripts/test.sh; docs/robustness.md) ----
+# Any undefined behaviour aborts the program (no recovery), so that a test fails on it.
+if(CPWALK_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 include(GNUInstallDirs)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

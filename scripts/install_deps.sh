@@ -16,6 +16,9 @@ PACKAGES=(
   python3-numpy python3-matplotlib python3-cvxopt libalglib-dev
   # Python bindings (built against /usr/bin/python3) and their tests
   pybind11-dev python3-dev python3-pytest
+  # hostile input (docs/robustness.md): libFuzzer and the sanitizer runtimes for clang, and
+  # llvm-symbolizer for readable sanitizer stack traces (GCC's ASan/UBSan come with g++)
+  clang libclang-rt-14-dev llvm-14
   # the full robot: MuJoCo 2.2.2 (its CMake target needs qhull's headers), headless rendering
   # (EGL on Mesa's llvmpipe) and video encoding
   libmujoco-dev libqhull-dev libegl-dev libopengl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri ffmpeg

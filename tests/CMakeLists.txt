@@ -60,3 +60,5 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/packaging/CMakeLists.txt)
   add_subdirectory(packaging)
 endif()
+# Sanitizer build: allocation counting through the sanitizer allocator (tests/sanitize/).
+add_subdirectory(sanitize)

@@ -66,11 +66,16 @@ void WalkingController::set_qp_settings(const qp::QpSettings& q) {
   s_.qp = q;
 }
 
+// Times beyond this (s, about 30 years) are not a robot's clock: the swing-foot polynomials would
+// overflow (found by fuzzing, docs/robustness.md F8).
+constexpr double kMaxTime = 1e9;
+
 bool WalkingController::input_valid(const ControllerInput& in) const {
-  if (!std::isfinite(in.time) || !std::isfinite(in.com.x()) || !std::isfinite(in.com.y()) ||
-      !finite2(in.com_velocity) || !std::isfinite(in.yaw) || !std::isfinite(in.yaw_rate) ||
-      !finite_pose(in.left_foot) || !finite_pose(in.right_foot) || !std::isfinite(in.command.vx) ||
-      !std::isfinite(in.command.vy) || !std::isfinite(in.command.wz))
+  if (!std::isfinite(in.time) || std::abs(in.time) > kMaxTime || !std::isfinite(in.com.x()) ||
+      !std::isfinite(in.com.y()) || !finite2(in.com_velocity) || !std::isfinite(in.yaw) ||
+      !std::isfinite(in.yaw_rate) || !finite_pose(in.left_foot) || !finite_pose(in.right_foot) ||
+      !std::isfinite(in.command.vx) || !std::isfinite(in.command.vy) ||
+      !std::isfinite(in.command.wz))
     return false;
   // Feet farther apart than any step allows, or the CoM absurdly far: not a state to plan from.
   const double reach = 2.0 * (s_.step_bounds.max_width + s_.step_bounds.max_forward) + 1.0;
@@ -349,7 +354,8 @@ void WalkingController::fallback(const ControllerInput& in, CycleStatus why) {
     out_.phase = static_cast<double>(std::min(j_, ns_ - 1)) / ns_;
     out_.touchdown_at_cycle_end = step0_ != Support::kDouble && j_ == ns_ - 1;
     if (step0_ != Support::kDouble) {
-      out_.swing = swing_.evaluate(std::isfinite(in.time) ? in.time : swing_.t_start());
+      const bool time_ok = std::isfinite(in.time) && std::abs(in.time) <= kMaxTime;
+      out_.swing = swing_.evaluate(time_ok ? in.time : swing_.t_start());
       out_.landing = swing_.landing();
     }
     out_.swing_trajectory = swing_;

@@ -1,0 +1,2 @@
+? [complex, key]
+: 1

@@ -1,0 +1,3 @@
+name: dup
+name: dup
+duration: 1

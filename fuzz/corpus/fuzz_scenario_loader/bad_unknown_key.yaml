@@ -1,0 +1,4 @@
+name: typo
+controller:
+  weights:
+    cp_trackin: 1.0

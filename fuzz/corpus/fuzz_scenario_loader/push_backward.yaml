@@ -1,0 +1,9 @@
+# Stepping in place; a backward push of 6 N·s (world frame) in the
+# middle of a single-support phase (single support starts at 0.64 s + k·0.64 s; 4.16 s is the
+# middle of the 7th step), spread over 0.05 s.
+name: push_backward
+duration: 10.0
+commands:
+  - {t: 0.0, vx: 0.0, vy: 0.0, wz: 0.0}
+pushes:
+  - {t: 4.135, impulse: [-6, 0, 0.0], duration: 0.05}

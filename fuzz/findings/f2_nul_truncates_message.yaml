@@ -1,0 +1,2 @@
+name: nul
+duration: "\u0000"

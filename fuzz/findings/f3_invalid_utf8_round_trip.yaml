@@ -1,0 +1,2 @@
+name: turn_in_p√(lace
+duration: 2.0

@@ -1,0 +1,3 @@
+name: f4
+controller:
+  cop_margin: 0.05

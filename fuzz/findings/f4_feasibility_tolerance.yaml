@@ -1,0 +1,3 @@
+name: f4
+controller:
+  qp: {feasibility_tolerance: 1000}

@@ -1,0 +1,3 @@
+name: f4
+controller:
+  weights: {yaw_rate_stride: 1e308}

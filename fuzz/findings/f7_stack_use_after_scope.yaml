@@ -1,0 +1,1 @@
+name: any map at all

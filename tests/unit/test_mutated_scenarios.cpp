@@ -1,0 +1,778 @@
+// Hostile input (issue 6 §4): 10^4 mutated scenario files, generated with a fixed seed from the
+// shipped scenarios/*.yaml and from their complete form (to_yaml: every key, nested settings
+// included). Mutations: delete, duplicate or swap lines, replace a value (NaN, inf, huge, tiny,
+// negative, zero, strings, empty, null, lists, maps, overflowing integers), change a key (typo,
+// another known key, garbage), re-indent, truncate, inject bytes, add tags or aliases.
+//
+// Each file must either
+//   * be rejected with a cpwalk::ConfigError whose message starts with the file's path and names
+//     a key path of the format (with the value: "key = value: expected ...", "key: unknown key",
+//     "key: duplicate key") or is one of the document-level errors (malformed YAML with its
+//     line:column, empty document, several documents, top level not a map); or
+//   * load, read back identically through to_yaml(), and run in closed loop on the ideal robot
+//     (cpwalk::run_scenario, duration clamped to kRunSeconds) without any other exception, with
+//     every number of the log and of the summary finite, and within kHangSeconds (a watchdog
+//     aborts the process naming the file otherwise).
+// Any other outcome fails the test; the offending file is kept in
+// CPWALK_BINARY_DIR/mutated_scenarios/ to replay it (`cpwalk check FILE`, `cpwalk run FILE`).
+//
+// Known library bugs (F1-F6 below, docs/robustness.md "Findings") are counted and printed at the
+// end of each shard instead of failing, so that they cannot pass unnoticed. Remove an entry once
+// the library is fixed.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <random>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <typeinfo>
+#include <vector>
+
+#include "cpwalk/core/check.hpp"
+#include "cpwalk/io/yaml_io.hpp"
+#include "cpwalk/sim/scenario_runner.hpp"
+
+namespace fs = std::filesystem;
+using namespace cpwalk;
+
+namespace {
+
+constexpr int kMutants = 10000;
+constexpr int kShards = 4;
+constexpr std::uint64_t kSeed = 20240606;
+constexpr double kRunSeconds = 1.5;  // simulated seconds per loaded scenario
+constexpr double kHangSeconds = 60;  // wall seconds for one file before the watchdog aborts
+// Under AddressSanitizer (the second pass of scripts/test.sh) a controller cycle is tens of times
+// slower: every file is still generated, loaded and checked, but only every kRunEvery-th loaded
+// file is run, to keep that pass within its time budget. The normal build runs them all.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr int kRunEvery = 4;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr int kRunEvery = 4;
+#else
+constexpr int kRunEvery = 1;
+#endif
+#else
+constexpr int kRunEvery = 1;
+#endif
+
+// ---------------------------------------------------------------- the base documents
+
+struct Base {
+  std::string name;
+  std::string text;
+};
+
+const std::vector<Base>& bases() {
+  static const std::vector<Base> b = [] {
+    std::vector<fs::path> files;
+    for (const auto& e : fs::directory_iterator(fs::path(CPWALK_SOURCE_DIR) / "scenarios"))
+      if (e.path().extension() == ".yaml") files.push_back(e.path());
+    std::sort(files.begin(), files.end());
+    std::vector<Base> out;
+    for (const fs::path& p : files) {
+      std::ifstream f(p, std::ios::binary);
+      std::stringstream ss;
+      ss << f.rdbuf();
+      out.push_back({p.stem().string(), ss.str()});
+      out.push_back({p.stem().string() + "_full", to_yaml(load_scenario_file(p.string()))});
+    }
+    return out;
+  }();
+  return b;
+}
+
+/// Every key path of the format, lists as `commands[]` (from the generated reference table).
+const std::set<std::string>& known_paths() {
+  static const std::set<std::string> paths = [] {
+    std::set<std::string> s;
+    std::istringstream md(settings_reference_markdown());
+    std::string line;
+    while (std::getline(md, line)) {
+      const auto a = line.find("| `");
+      if (a != 0) continue;
+      const auto b = line.find('`', a + 3);
+      s.insert(line.substr(a + 3, b - a - 3));
+    }
+    return s;
+  }();
+  return paths;
+}
+
+std::vector<std::string> key_names() {
+  std::set<std::string> names;
+  for (const std::string& p : known_paths()) {
+    const auto dot = p.find_last_of('.');
+    std::string n = dot == std::string::npos ? p : p.substr(dot + 1);
+    if (n.size() > 2 && n.compare(n.size() - 2, 2, "[]") == 0) n.resize(n.size() - 2);
+    names.insert(n);
+  }
+  return {names.begin(), names.end()};
+}
+
+// ---------------------------------------------------------------- mutations
+
+const char* const kValues[] = {
+    ".nan",
+    ".NaN",
+    ".inf",
+    "-.inf",
+    "+.inf",
+    "nan",
+    "inf",
+    "NaN",
+    "1e308",
+    "-1e308",
+    "1.7976931348623157e308",
+    "1e309",
+    "1e300",
+    "-1e300",
+    "1e-300",
+    "5e-324",
+    "4.9e-324",
+    "2.2250738585072014e-308",
+    "1e-9",
+    "1e-6",
+    "0.001",
+    "0",
+    "-0",
+    "0.0",
+    "-0.0",
+    "-1",
+    "-5",
+    "-1e9",
+    "1",
+    "3",
+    "10",
+    "1000",
+    "100000",
+    "1e9",
+    "2147483647",
+    "2147483648",
+    "-2147483649",
+    "18446744073709551615",
+    "18446744073709551616",
+    "-18446744073709551616",
+    "0x10",
+    "0o17",
+    "1_000",
+    "1e",
+    ".",
+    "-",
+    "+",
+    "+-1",
+    "+.5",
+    ".5",
+    "5.",
+    "1,5",
+    "1 2",
+    "abc",
+    "\"0.04\"",
+    "'1'",
+    "!!str 1",
+    "!!int 1",
+    "!!float 1",
+    "!custom 1",
+    "\"\"",
+    "''",
+    "",
+    "~",
+    "null",
+    "Null",
+    "true",
+    "false",
+    "yes",
+    "on",
+    "[]",
+    "{}",
+    "[1, 2]",
+    "[1, 2, 3]",
+    "[.nan, 0, 0]",
+    "[1e308, 1e308, 1e308]",
+    "[[1, 2], [3, 4]]",
+    "{a: 1}",
+    "{t: 1}",
+    "[a, b, c]",
+    "*alias",
+    "&anchor 1",
+    "|\n  multi",
+    ">\n  folded",
+    "\"\\u0000\"",
+    "\"\\xff\"",
+    "?",
+    ": :",
+    "- -",
+    "999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999"
+    "99999999999999999999999999999999999999999999999999999999999999999999999999999999999999999",
+};
+
+const char* const kInjected[] = {
+    "\0", "\t", "\r",          "\r\n",     "\x7f", "\xff",     "\xfe\xff", "\xef\xbb\xbf",
+    ":",  ": ", "{",           "}",        "[",    "]",        ",",        "&",
+    "*",  "!",  "%",           "|",        ">",    "'",        "\"",       "#",
+    "- ", "? ", "---\n",       "...\n",    "\n",   "\n  ",     "  ",       "@",
+    "`",  "\\", "%YAML 1.2\n", "<<: *a\n", "&a ",  "\xc3\x28", "\xe2\x82",
+};
+
+std::vector<std::string> split_lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::string cur;
+  for (char c : text) {
+    if (c == '\n') {
+      lines.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  if (!cur.empty()) lines.push_back(cur);
+  return lines;
+}
+
+std::string join_lines(const std::vector<std::string>& lines) {
+  std::string s;
+  for (const auto& l : lines) s += l + "\n";
+  return s;
+}
+
+struct Token {
+  std::size_t begin, end;
+  bool key;
+};
+
+/// Scalar tokens of a line (outside comments): keys (followed by ':') and values.
+std::vector<Token> tokens(const std::string& line) {
+  std::vector<Token> out;
+  const std::string delim = " ,[]{}:";
+  std::size_t i = 0;
+  bool in_quote = false;
+  const std::size_t end = [&] {
+    bool q = false;
+    for (std::size_t k = 0; k < line.size(); ++k) {
+      if (line[k] == '"') q = !q;
+      if (line[k] == '#' && !q && (k == 0 || line[k - 1] == ' ')) return k;
+    }
+    return line.size();
+  }();
+  while (i < end) {
+    if (delim.find(line[i]) != std::string::npos && !in_quote) {
+      ++i;
+      continue;
+    }
+    const std::size_t b = i;
+    while (i < end && (in_quote || delim.find(line[i]) == std::string::npos)) {
+      if (line[i] == '"') in_quote = !in_quote;
+      ++i;
+    }
+    std::size_t j = i;
+    while (j < end && line[j] == ' ') ++j;
+    const bool key = j < end && line[j] == ':';
+    if (!(i - b == 1 && line[b] == '-')) out.push_back({b, i, key});
+  }
+  return out;
+}
+
+class Mutator {
+ public:
+  explicit Mutator(std::uint64_t seed) : rng_(seed) {}
+
+  std::string mutate(const std::string& text, std::string& what) {
+    std::string s = text;
+    const int n = pick(10) < 7 ? 1 : 2 + pick(2);  // 70 % one mutation, else 2 or 3
+    for (int i = 0; i < n; ++i) {
+      if (i) what += "; ";
+      s = once(s, what);
+    }
+    return s;
+  }
+
+ private:
+  std::mt19937_64 rng_;
+  std::vector<std::string> keys_ = key_names();
+
+  std::size_t pick(std::size_t n) { return n == 0 ? 0 : rng_() % n; }
+
+  /// Index of a random line that is not empty or a comment (any line if there is none).
+  std::size_t content_line(const std::vector<std::string>& lines) {
+    std::vector<std::size_t> idx;
+    for (std::size_t i = 0; i < lines.size(); ++i) {
+      const auto p = lines[i].find_first_not_of(' ');
+      if (p != std::string::npos && lines[i][p] != '#') idx.push_back(i);
+    }
+    if (idx.empty()) return pick(lines.size());
+    return idx[pick(idx.size())];
+  }
+
+  std::string once(const std::string& text, std::string& what) {
+    std::vector<std::string> lines = split_lines(text);
+    if (lines.empty()) {
+      what += "inject into empty";
+      return std::string(kInjected[pick(std::size(kInjected))]);
+    }
+    const std::size_t li = content_line(lines);
+    std::string& line = lines[li];
+    const std::string at = " line " + std::to_string(li + 1);
+    switch (pick(20)) {
+      case 0:
+      case 1:
+        what += "delete" + at;
+        lines.erase(lines.begin() + static_cast<long>(li));
+        break;
+      case 2:
+      case 3:
+        what += "duplicate" + at;
+        lines.insert(lines.begin() + static_cast<long>(li), line);
+        break;
+      case 4: {
+        const std::size_t other = content_line(lines);
+        what += "swap" + at + " and " + std::to_string(other + 1);
+        std::swap(lines[li], lines[other]);
+        break;
+      }
+      case 5:
+      case 6:
+      case 7:
+      case 8:
+      case 9: {  // replace a value
+        std::vector<Token> v;
+        for (const Token& t : tokens(line))
+          if (!t.key) v.push_back(t);
+        if (v.empty()) return once(text, what);
+        const Token t = v[pick(v.size())];
+        const std::string nv = kValues[pick(std::size(kValues))];
+        what += "value" + at + " '" + line.substr(t.begin, t.end - t.begin) + "' -> '" + nv + "'";
+        line.replace(t.begin, t.end - t.begin, nv);
+        break;
+      }
+      case 10:
+      case 11: {  // change a key
+        std::vector<Token> k;
+        for (const Token& t : tokens(line))
+          if (t.key) k.push_back(t);
+        if (k.empty()) return once(text, what);
+        const Token t = k[pick(k.size())];
+        std::string key = line.substr(t.begin, t.end - t.begin);
+        const std::string old = key;
+        switch (pick(4)) {
+          case 0:
+            key = keys_[pick(keys_.size())];
+            break;
+          case 1:
+            key.erase(pick(key.size()), 1);
+            break;
+          case 2:
+            key[pick(key.size())] = static_cast<char>('A' + pick(26));
+            break;
+          default:
+            key = pick(2) ? "[" + key + "]" : "{" + key + ": 1}";
+        }
+        what += "key" + at + " '" + old + "' -> '" + key + "'";
+        line.replace(t.begin, t.end - t.begin, key);
+        break;
+      }
+      case 12: {  // a whole value turned into another YAML type (section or list emptied)
+        const auto colon = line.find(':');
+        if (colon == std::string::npos) return once(text, what);
+        static const char* const kTypes[] = {" 5", " abc",  " []",     " {}",       " [1]",
+                                             " ~", " \"\"", " {x: 1}", " [[1, 2]]", " true"};
+        const std::string nv = kTypes[pick(std::size(kTypes))];
+        what += "type" + at + " -> '" + nv + "'";
+        line = line.substr(0, colon + 1) + nv;
+        break;
+      }
+      case 13: {  // re-indent
+        const int d = static_cast<int>(pick(5)) - 2;
+        what += "indent" + at + " by " + std::to_string(d);
+        if (d > 0) line.insert(0, static_cast<std::size_t>(d), ' ');
+        if (d < 0) {
+          const auto lead = line.find_first_not_of(' ');
+          line.erase(0, std::min<std::size_t>(static_cast<std::size_t>(-d), lead));
+        }
+        break;
+      }
+      case 14:
+      case 15: {  // truncate
+        const std::size_t cut = pick(text.size() + 1);
+        what += "truncate at byte " + std::to_string(cut);
+        return text.substr(0, cut);
+      }
+      case 16:
+      case 17: {  // inject bytes
+        const std::size_t pos = pick(text.size() + 1);
+        const char* const inj = kInjected[pick(std::size(kInjected))];
+        const std::string bytes = inj[0] == '\0' ? std::string(1, '\0') : std::string(inj);
+        std::string s = text;
+        s.insert(pos, bytes);
+        what += "inject " + std::to_string(bytes.size()) + " bytes at " + std::to_string(pos);
+        return s;
+      }
+      case 18: {  // random bytes
+        const std::size_t pos = pick(text.size() + 1);
+        std::string bytes(1 + pick(8), '\0');
+        for (char& c : bytes) c = static_cast<char>(rng_() & 0xff);
+        std::string s = text;
+        s.insert(pos, bytes);
+        what += "random bytes at " + std::to_string(pos);
+        return s;
+      }
+      default: {  // a new key/value line at some indentation
+        const std::string key = keys_[pick(keys_.size())];
+        const std::string nl =
+            std::string(2 * pick(3), ' ') + key + ": " + kValues[pick(std::size(kValues))];
+        what += "add" + at + " '" + nl + "'";
+        lines.insert(lines.begin() + static_cast<long>(li), nl);
+        break;
+      }
+    }
+    return join_lines(lines);
+  }
+};
+
+// ---------------------------------------------------------------- checks
+
+/// Whether `path` (from a message: "controller.qp.time_limit", "commands[2].vx",
+/// "pushes[0].impulse[1]") is a key path of the format: list indices become [], trailing indices
+/// of leaf values are dropped.
+bool names_known_key(const std::string& path) {
+  std::string norm;
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    if (path[i] == '[') {
+      const auto close = path.find(']', i);
+      if (close == std::string::npos) return false;
+      norm += "[]";
+      i = close;
+    } else {
+      norm += path[i];
+    }
+  }
+  if (norm == "(top level)") return true;
+  const auto& known = known_paths();
+  while (true) {
+    if (known.count(norm) != 0) return true;
+    if (norm.size() < 2 || norm.compare(norm.size() - 2, 2, "[]") != 0) return false;
+    norm.resize(norm.size() - 2);
+  }
+}
+
+/// Empty when `msg` is a good rejection of `file`, else why not.
+std::string check_message(const std::string& msg, const std::string& file) {
+  if (msg.rfind(file, 0) != 0) return "does not start with the file path";
+  std::string rest = msg.substr(file.size());
+  // optional :line:column
+  if (rest.size() > 1 && rest[0] == ':' && std::isdigit(static_cast<unsigned char>(rest[1]))) {
+    std::size_t i = 1;
+    while (i < rest.size() && (std::isdigit(static_cast<unsigned char>(rest[i])) || rest[i] == ':'))
+      ++i;
+    rest = rest.substr(i - 1);
+  }
+  if (rest.rfind(": ", 0) != 0) return "no ': ' after the file (and line:column)";
+  rest = rest.substr(2);
+  for (const char* doc : {"malformed YAML: ", "empty document", "expected a map of settings"})
+    if (rest.rfind(doc, 0) == 0) return {};
+  if (rest.find(" YAML documents (expected a single one)") != std::string::npos) return {};
+  const auto eq = rest.find(" = ");
+  const auto colon = rest.find(": ");
+  if (eq != std::string::npos && (colon == std::string::npos || eq < colon)) {
+    if (!names_known_key(rest.substr(0, eq))) return "names no known key";
+    if (rest.find(": expected ", eq + 3) == std::string::npos) return "no ': expected' after value";
+    if (eq + 3 >= rest.size() || rest.compare(eq + 3, 11, ": expected ") == 0)
+      return "names no value";
+    return {};
+  }
+  // An unknown key is named as written (it may contain '.', ': ' or any byte): the message
+  // must close with the list of the keys expected there.
+  if (rest.find(": unknown key (expected one of: ") != std::string::npos) return {};
+  if (colon != std::string::npos) {
+    const std::string what = rest.substr(colon + 2);
+    if (what == "duplicate key" || what.rfind("a key must be a name", 0) == 0)
+      return names_known_key(rest.substr(0, colon)) ? std::string()
+                                                    : std::string("names no known key");
+  }
+  return "not a recognised message form";
+}
+
+bool finite_summary(const RunLog& log) {
+  for (double v : {log.duration_s, log.fall_time, log.cycle_us_median, log.cycle_us_p99,
+                   log.cycle_us_max, log.real_time_factor, log.zmp_ref_max_outside})
+    if (!std::isfinite(v)) return false;
+  return true;
+}
+
+// ---------------------------------------------------------------- known library bugs
+// Reported in docs/robustness.md ("Findings"); counted and printed, not failed. Remove an entry
+// once the library is fixed: the test then checks those files like any other.
+//   F1  yaml-cpp 0.7's YAML::LoadAll (used by the loader) never returns, allocating without
+//       bound, when a ',' stands where a document's root node or the next document is expected
+//       (e.g. a line starting with ','). Upstream jbeder/yaml-cpp#1040, fixed after 0.8.0.
+//   F2  a value containing a NUL byte (raw or as an escape) truncates the ConfigError message at
+//       that byte: the file and key are named, the rest of the message is lost.
+//   F3  to_yaml() does not read back a string that is not valid UTF-8 (yaml-cpp's emitter writes
+//       U+FFFD for the bad bytes), against yaml_io.hpp's parse(to_yaml(s)) == s.
+//   F4  settings that load (Scenario::validate passes) but that the controller rejects when the
+//       run starts, with a ConfigError naming neither the file nor the key (huge weights,
+//       cop_margin that empties the sole, qp.feasibility_tolerance > 1, omega = inf, horizon
+//       longer than the QP's limit).
+//   F5  the controller returns NaN references (com_ref, cp_ref) from its first cycle when
+//       omega * sampling_time is large (robot.com_height <= 1e-8 m or robot.gravity >= 1e10).
+//   F6  the cost of a run is unbounded by validation: lipm.time_step sets the substeps per cycle
+//       (1e-9 s: 4e7 per cycle, about 40 s of wall time per simulated second), and
+//       sampling_time / step_duration set the horizon (4 steps of 0.64 s at 0.002 s: 1280
+//       samples, minutes and gigabytes per cycle). Files beyond the limits below are not run.
+
+/// A line whose first token (after `---`, `...`, anchors and tags) is ',': may trigger F1.
+bool may_hang_yaml_cpp(const std::string& text) {
+  for (const std::string& line : split_lines(text)) {
+    std::size_t i = 0;
+    if (line.compare(0, 3, "\xef\xbb\xbf") == 0) i = 3;
+    while (true) {
+      while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
+      if (i >= line.size()) break;
+      if (line[i] == ',') return true;
+      const bool marker = line.compare(i, 3, "---") == 0 || line.compare(i, 3, "...") == 0;
+      if (!marker && line[i] != '&' && line[i] != '!') break;
+      while (i < line.size() && line[i] != ' ' && line[i] != '\t') ++i;
+    }
+  }
+  return false;
+}
+
+/// Loads `file` in a child process with a time limit: true when it does not return (F1).
+bool load_hangs(const std::string& file) {
+  std::fflush(nullptr);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    alarm(1);
+    try {
+      (void)load_scenario_file(file);
+    } catch (...) {
+    }
+    _exit(0);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFSIGNALED(status) && WTERMSIG(status) == SIGALRM;
+}
+
+/// F5: exp(omega * T) overflows in the discretised LIPM.
+bool lipm_overflows(const Scenario& sc) {
+  return sc.robot.omega() * sc.controller.sampling_time > 700.0;
+}
+
+/// F6: more than 10^5 simulator substeps per cycle or a horizon of more than 256 samples.
+bool too_costly(const Scenario& sc) {
+  return sc.controller.sampling_time / sc.lipm.time_step > 1e5 ||
+         sc.controller.horizon_samples() > 256;
+}
+
+bool has_nul(const std::string& text) {
+  if (text.find('\0') != std::string::npos) return true;
+  for (const char* esc : {"\\0", "\\x00", "\\u0000", "\\U00000000"})
+    if (text.find(esc) != std::string::npos) return true;
+  return false;
+}
+
+bool valid_utf8(const std::string& s) {
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    const int n = c < 0x80 ? 0 : (c >> 5) == 6 ? 1 : (c >> 4) == 14 ? 2 : (c >> 3) == 30 ? 3 : -1;
+    if (n < 0 || i + static_cast<std::size_t>(n) >= s.size()) return false;
+    for (int k = 1; k <= n; ++k)
+      if ((static_cast<unsigned char>(s[i + static_cast<std::size_t>(k)]) >> 6) != 2) return false;
+    i += static_cast<std::size_t>(n) + 1;
+  }
+  return true;
+}
+
+bool strings_valid_utf8(const Scenario& sc) {
+  std::vector<std::string> s{sc.name,         sc.robot.name,      sc.mujoco.model,
+                             sc.mujoco.robot, sc.mujoco.keyframe, sc.mujoco.push_body};
+  for (const ExternalForce& f : sc.forces) s.push_back(f.target);
+  return std::all_of(s.begin(), s.end(), valid_utf8);
+}
+
+// ---------------------------------------------------------------- watchdog
+
+/// Aborts the process when one file takes longer than kHangSeconds, naming it.
+class Watchdog {
+ public:
+  Watchdog()
+      : thread_([this] {
+          while (!stop_.load()) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(200));
+            const long start = start_ms_.load();
+            if (start >= 0 && now_ms() - start > static_cast<long>(kHangSeconds * 1000)) {
+              std::fprintf(stderr, "mutated scenarios: HANG: %s took more than %.0f s: %s\n", file_,
+                           kHangSeconds, what_);
+              std::fflush(stderr);
+              std::abort();
+            }
+          }
+        }) {}
+  ~Watchdog() {
+    stop_ = true;
+    thread_.join();
+  }
+  void begin(const std::string& file, const std::string& what) {
+    std::snprintf(file_, sizeof file_, "%s", file.c_str());
+    std::snprintf(what_, sizeof what_, "%s", what.c_str());
+    start_ms_ = now_ms();
+  }
+  void end() { start_ms_ = -1; }
+
+ private:
+  static long now_ms() {
+    return std::chrono::duration_cast<std::chrono::milliseconds>(
+               std::chrono::steady_clock::now().time_since_epoch())
+        .count();
+  }
+  std::atomic<bool> stop_{false};
+  std::atomic<long> start_ms_{-1};
+  char file_[512] = {};
+  char what_[1024] = {};
+  std::thread thread_;
+};
+
+class MutatedScenarios : public ::testing::TestWithParam<int> {};
+
+TEST_P(MutatedScenarios, RejectedWithFileAndKeyOrRunWithoutNaN) {
+  const int shard = GetParam();
+  const fs::path dir =
+      fs::path(CPWALK_BINARY_DIR) / "mutated_scenarios" / ("shard" + std::to_string(shard));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const auto& b = bases();
+  ASSERT_GE(b.size(), 16u) << "the shipped scenarios are missing";
+
+  std::map<std::string, int> known;
+  std::set<std::string> f4_messages;
+  double slowest = 0.0;
+  std::string slowest_file;
+  int rejected = 0, ran = 0, fell = 0, failures = 0, loaded_count = 0, not_run = 0;
+  Watchdog watchdog;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = shard; i < kMutants; i += kShards) {
+    const Base& base = b[static_cast<std::size_t>(i) % b.size()];
+    Mutator mut(kSeed * 1000003u + static_cast<std::uint64_t>(i));
+    std::string what;
+    const std::string text = mut.mutate(base.text, what);
+    char name[64];
+    std::snprintf(name, sizeof name, "m%05d_", i);
+    const std::string file = (dir / (name + base.name + ".yaml")).string();
+    {
+      std::ofstream f(file, std::ios::binary);
+      f << text;
+    }
+    bool keep = false;
+    auto fail = [&](const std::string& why) {
+      ++failures;
+      keep = true;
+      ADD_FAILURE() << file << " (" << what << "): " << why;
+    };
+    if (may_hang_yaml_cpp(text) && load_hangs(file)) {
+      ++known["F1"];
+      fs::remove(file);
+      continue;
+    }
+    watchdog.begin(file, what);
+    const auto file_t0 = std::chrono::steady_clock::now();
+    try {
+      Scenario sc;
+      bool loaded = false;
+      try {
+        sc = load_scenario_file(file);
+        loaded = true;
+      } catch (const ConfigError& e) {
+        ++rejected;
+        const std::string why = check_message(e.what(), file);
+        if (!why.empty()) {
+          if (has_nul(text))
+            ++known["F2"];
+          else
+            fail("rejection message " + why + ": " + e.what());
+        }
+      }
+      if (loaded) {
+        if (!(parse_scenario(to_yaml(sc), "to_yaml") == sc)) {
+          if (!strings_valid_utf8(sc))
+            ++known["F3"];
+          else
+            fail("to_yaml() does not read back");
+        }
+        if (too_costly(sc)) {
+          ++known["F6"];
+        } else if (loaded_count++ % kRunEvery != 0) {
+          ++not_run;
+        } else {
+          sc.duration = std::min(sc.duration, kRunSeconds);
+          const RunLog log = run_scenario(sc);
+          ++ran;
+          if (log.fallen) ++fell;
+          const auto bad = std::find_if(log.data.begin(), log.data.end(),
+                                        [](double v) { return !std::isfinite(v); });
+          if (bad != log.data.end() && lipm_overflows(sc)) {
+            ++known["F5"];
+          } else if (bad != log.data.end()) {
+            const std::size_t k = static_cast<std::size_t>(bad - log.data.begin());
+            const std::size_t nc = log.columns.size();
+            fail("non-finite value in the log: column " + log.columns[k % nc] + ", row " +
+                 std::to_string(k / nc));
+          } else if (!finite_summary(log)) {
+            fail("non-finite value in the summary");
+          }
+        }
+      }
+    } catch (const ConfigError& e) {
+      // Loaded and validated, then rejected by the controller or the runner: F4.
+      ++known["F4"];
+      const std::string m = e.what();
+      f4_messages.insert(m.substr(0, m.find(" = ")));
+    } catch (const std::exception& e) {
+      fail(std::string("exception other than ConfigError: ") + typeid(e).name() + ": " + e.what());
+    }
+    watchdog.end();
+    const double took =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - file_t0).count();
+    if (took > slowest) {
+      slowest = took;
+      slowest_file = base.name + " (" + what + ")";
+    }
+    if (!keep) fs::remove(file);
+    if (failures > 50) {
+      ADD_FAILURE() << "more than 50 failures: stopping this shard";
+      break;
+    }
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::string known_text;
+  for (const auto& [id, n] : known) known_text += " " + id + ":" + std::to_string(n);
+  for (const std::string& m : f4_messages) known_text += "\n  F4: " + m;
+  std::printf(
+      "mutated scenarios, shard %d/%d: %d files, %d rejected, %d ran (%d fell), %d loaded but not "
+      "run (sanitizer build), known issues:%s\n  %d failures, %.1f s, slowest file %.2f s: %s\n",
+      shard, kShards, (kMutants - shard + kShards - 1) / kShards, rejected, ran, fell, not_run,
+      known_text.empty() ? " none" : known_text.c_str(), failures, wall, slowest,
+      slowest_file.c_str());
+  if (failures == 0) fs::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(Shards, MutatedScenarios, ::testing::Range(0, kShards));
+
+}  // namespace
