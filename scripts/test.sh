@@ -3,12 +3,12 @@
 # scenario, oracle and python tests, the clang-format check and the install/find_package test.
 # Then, hostile input (docs/robustness.md): a second build (BUILD_DIR-asan/, -O1 -g1 with
 # assertions, ASan + UBSan: CPWALK_SANITIZE=ON) of the unit, scenario and allocation tests and the
-# example, run with ctest; and, with CPWALK_FUZZ=1, each libFuzzer target (scripts/fuzz.sh,
-# BUILD_DIR-fuzz/) briefly. Fuzzing is not on by default yet: the loader target finds yaml-cpp
-# 0.7's LoadAll hang (docs/robustness.md F1, upstream) within seconds, until it is worked around.
+# example, run with ctest; then each libFuzzer target (scripts/fuzz.sh: clang, BUILD_DIR-fuzz/)
+# for CPWALK_FUZZ_SECONDS from the kept corpus (the two targets in parallel; a crash, sanitizer
+# report, wrong exception, NaN or hang fails the command).
 #   bash scripts/test.sh [BUILD_DIR]
 #   CPWALK_SKIP_SANITIZERS=1  skip the sanitizer build and the fuzzing (quicker local iteration)
-#   CPWALK_FUZZ=1             also run the fuzz targets (see above)
+#   CPWALK_FUZZ=0             skip the fuzzing only
 #   CPWALK_FUZZ_SECONDS=S     seconds per fuzz target (default 20)
 # Exits non-zero if anything fails. The build logs are printed only on failure; ctest prints the
 # output of every failing test and closes with its summary line.
@@ -79,7 +79,8 @@ if [[ "${CPWALK_SKIP_SANITIZERS:-0}" != 1 ]]; then
   echo "test: sanitizer pass $((SECONDS - san_start)) s"
 
   # ---- fuzzing: each libFuzzer target briefly, from the corpus in fuzz/corpus/
-  if [[ "${CPWALK_FUZZ:-0}" == 1 ]]; then
+  if [[ "${CPWALK_FUZZ:-1}" != 0 ]]; then
+    fuzz_start=$SECONDS
     fuzz_rc=0
     FUZZ_BUILD_DIR="${BUILD_DIR%/}-fuzz" bash scripts/fuzz.sh "${CPWALK_FUZZ_SECONDS:-20}" ||
       fuzz_rc=$?
@@ -87,6 +88,7 @@ if [[ "${CPWALK_SKIP_SANITIZERS:-0}" != 1 ]]; then
       echo "test: fuzzing FAILED (exit code $fuzz_rc)" >&2
       ((rc != 0)) || rc=$fuzz_rc
     fi
+    echo "test: fuzzing $((SECONDS - fuzz_start)) s"
   fi
 fi
 

@@ -8,6 +8,8 @@
 #include <string_view>
 
 #include "cpwalk/core/check.hpp"
+#include "cpwalk/model/robot_description.hpp"
+#include "cpwalk/model/support_polygon.hpp"
 
 namespace cpwalk {
 namespace {
@@ -30,6 +32,24 @@ void nonnegative(std::string_view field, double v) {
   if (!std::isfinite(v) || !(v >= 0.0)) fail_field(field, num(v), "a finite number >= 0");
 }
 
+/// A cost weight in [kMinWeight, kMaxWeight] (or 0 when `zero_ok`).
+void weight(std::string_view field, double v, bool zero_ok = false) {
+  if (zero_ok && v == 0.0) return;
+  if (!std::isfinite(v) || !(v >= kMinWeight) || !(v <= kMaxWeight))
+    fail_field(field, num(v),
+               std::string(zero_ok ? "0 or " : "") + "a number in [" + num(kMinWeight) + ", " +
+                   num(kMaxWeight) + "]");
+}
+
+template <class F>
+void prefixed(const char* prefix, F&& check) {
+  try {
+    check();
+  } catch (const ConfigError& e) {
+    throw ConfigError(std::string(prefix) + e.what());
+  }
+}
+
 void at_most(std::string_view field, double v, std::string_view product, double lhs,
              std::string_view bound_name, double bound) {
   if (!(lhs <= bound * (1.0 + kSlack) + kSlack))
@@ -40,14 +60,20 @@ void at_most(std::string_view field, double v, std::string_view product, double 
 
 }  // namespace
 
+// The same bounds as qp::DenseQpSolver's own check (src/qp/dense_qp.cpp), so that settings that
+// validate always construct the solvers (docs/robustness.md F4).
 void validate_qp_settings(const qp::QpSettings& s) {
-  if (s.max_iterations < 1)
-    fail_field("max_iterations", std::to_string(s.max_iterations), "an integer >= 1");
+  if (s.max_iterations < 1 || s.max_iterations > 100000000)
+    fail_field("max_iterations", std::to_string(s.max_iterations),
+               "an integer >= 1 and <= 100000000");
   nonnegative("time_limit", s.time_limit);
-  positive("feasibility_tolerance", s.feasibility_tolerance);
+  if (!std::isfinite(s.feasibility_tolerance) || !(s.feasibility_tolerance > 0.0) ||
+      !(s.feasibility_tolerance <= 1.0))
+    fail_field("feasibility_tolerance", num(s.feasibility_tolerance), "a number in (0, 1]");
   if (!std::isfinite(s.dependency_tolerance) || !(s.dependency_tolerance > 0.0) ||
-      !(s.dependency_tolerance < 1.0))
-    fail_field("dependency_tolerance", num(s.dependency_tolerance), "a number in (0, 1)");
+      !(s.dependency_tolerance <= 1e-2))
+    fail_field("dependency_tolerance", num(s.dependency_tolerance),
+               "a number in (0, 1) and <= 0.01");
 }
 
 int WalkingControllerSettings::samples_per_step() const {
@@ -59,30 +85,48 @@ int WalkingControllerSettings::horizon_samples() const {
 }
 
 void WalkingControllerSettings::validate() const {
-  positive("sampling_time", sampling_time);
+  // The cost of a cycle (docs/robustness.md F6): at most 1/kMinSamplingTime cycles per second,
+  // each with dense QPs of at most kMaxHorizonSamples samples.
+  if (!std::isfinite(sampling_time) || !(sampling_time >= kMinSamplingTime) ||
+      !(sampling_time <= kMaxSamplingTime))
+    fail_field("sampling_time", num(sampling_time),
+               "a number in [" + num(kMinSamplingTime) + ", " + num(kMaxSamplingTime) + "] s");
   positive("step_duration", step_duration);
-  {
-    const double ratio = step_duration / sampling_time;
-    const double whole = std::round(ratio);
-    if (whole < 1.0 || std::abs(ratio - whole) > 1e-9 * ratio)
-      fail_field("step_duration", num(step_duration),
-                 "a whole multiple of sampling_time (" + num(sampling_time) + ")");
-  }
   // With 2 steps the stride-averaged velocity rows (eq. 4, 2·T_sp long) vanish for most of the step
   // and nothing anchors the free end-of-horizon CP: the ideal robot falls (cpwalk bench
   // --horizons).
   require_int_range("steps_in_horizon", steps_in_horizon, 3, 10);
+  {
+    const double ratio = step_duration / sampling_time;  // finite: both are
+    const double whole = std::round(ratio);
+    if (whole < 1.0 || std::abs(ratio - whole) > 1e-9 * ratio)
+      fail_field("step_duration", num(step_duration),
+                 "a whole multiple of sampling_time (" + num(sampling_time) + ")");
+    // Before samples_per_step() casts the ratio to int.
+    if (whole * steps_in_horizon > kMaxHorizonSamples)
+      fail_field("step_duration", num(step_duration),
+                 "a horizon of at most " + std::to_string(kMaxHorizonSamples) +
+                     " samples: steps_in_horizon (" + std::to_string(steps_in_horizon) +
+                     ") * step_duration / sampling_time (" + num(sampling_time) + ") is " +
+                     num(whole * steps_in_horizon));
+    const double horizon = steps_in_horizon * step_duration;
+    if (!(horizon <= kMaxHorizonDuration * (1.0 + kSlack)))
+      fail_field("step_duration", num(step_duration),
+                 "a horizon of at most " + num(kMaxHorizonDuration) + " s: steps_in_horizon (" +
+                     std::to_string(steps_in_horizon) + ") * step_duration is " + num(horizon) +
+                     " s");
+  }
 
-  positive("weights.cp_tracking", weights.cp_tracking);
-  positive("weights.com_velocity", weights.com_velocity);
-  positive("weights.zmp_variation", weights.zmp_variation);
-  positive("weights.yaw_rate", weights.yaw_rate);
-  nonnegative("weights.yaw_rate_stride", weights.yaw_rate_stride);
+  // Weights within kMaxWeight / kMinWeight of each other keep both QP Hessians positive definite
+  // in floating point (docs/robustness.md F4).
+  weight("weights.cp_tracking", weights.cp_tracking);
+  weight("weights.com_velocity", weights.com_velocity);
+  weight("weights.zmp_variation", weights.zmp_variation);
+  weight("weights.yaw_rate", weights.yaw_rate);
+  weight("weights.yaw_rate_stride", weights.yaw_rate_stride, true);
   // κ_θ is the only term on the yaw jerks: without it the yaw QP is not strictly convex.
-  if (!std::isfinite(weights.yaw_jerk) || !(weights.yaw_jerk > 0.0))
-    fail_field("weights.yaw_jerk", num(weights.yaw_jerk),
-               "a finite number > 0 (the yaw QP is strictly convex only with a yaw-jerk cost)");
-  positive("weights.foot_yaw", weights.foot_yaw);
+  weight("weights.yaw_jerk", weights.yaw_jerk);
+  weight("weights.foot_yaw", weights.foot_yaw);
 
   const StepBounds& b = step_bounds;
   positive("step_bounds.max_forward", b.max_forward);
@@ -120,10 +164,45 @@ void WalkingControllerSettings::validate() const {
   positive("swing_max_speed", swing_max_speed);
   positive("standing_cp_gain", standing_cp_gain);
 
+  prefixed("qp.", [&] { validate_qp_settings(qp); });
+}
+
+void validate_controller_setup(const WalkingControllerSettings& s, const RobotDescription& robot) {
+  prefixed("controller.", [&] { s.validate(); });
+  prefixed("robot.", [&] { robot.validate(); });
+
+  // ω·T and ω·T·N (docs/robustness.md F5): the discretised LIPM (eq. 3) and the CP prediction
+  // over the horizon (eq. 2) stay finite and well conditioned. The robot's values are named: the
+  // sampling time has its own bounds.
+  const double omega = robot.omega();
+  const double wT = omega * s.sampling_time;
+  const double wTN = wT * s.horizon_samples();
+  if (!std::isfinite(wT) || !(wT >= kMinOmegaSamplingTime) || !(wT <= kMaxOmegaSamplingTime) ||
+      !(wTN <= kMaxOmegaHorizon))
+    fail_field("robot.com_height", num(robot.com_height),
+               "omega * controller.sampling_time in [" + num(kMinOmegaSamplingTime) + ", " +
+                   num(kMaxOmegaSamplingTime) + "] and omega * the horizon's duration <= " +
+                   num(kMaxOmegaHorizon) + ", omega = sqrt(robot.gravity (" + num(robot.gravity) +
+                   ") / robot.com_height): omega * T is " + num(wT) + ", omega * T * N " +
+                   num(wTN));
+
+  // The ZMP region of the sole (TranslationMpc): the polygon must make one, and the margin must
+  // leave it non-empty.
+  const Polygon2 sole = place_polygon(robot.sole_polygon, Pose2{});
   try {
-    validate_qp_settings(qp);
-  } catch (const ConfigError& e) {
-    throw ConfigError(std::string("qp.") + e.what());
+    (void)region_of(sole, Vec2::Zero(), 0.0);
+  } catch (const ConfigError&) {
+    fail_field("robot.sole_polygon", std::to_string(robot.sole_polygon.size()) + " vertices",
+               "a polygon that gives a support region of at most " +
+                   std::to_string(SupportRegion::kMax) +
+                   " slabs (pairs of parallel edges count once)");
+  }
+  try {
+    (void)region_of(sole, Vec2::Zero(), s.cop_margin);
+  } catch (const ConfigError&) {
+    fail_field(
+        "controller.cop_margin", num(s.cop_margin),
+        "a margin that leaves the sole centre inside the sole shrunk by it (robot.sole_polygon)");
   }
 }
 

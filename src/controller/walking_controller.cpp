@@ -37,8 +37,7 @@ std::string_view to_string(CycleStatus s) {
 namespace {
 const WalkingControllerSettings& validated(const WalkingControllerSettings& s,
                                            const RobotDescription& r) {
-  s.validate();
-  r.validate();
+  validate_controller_setup(s, r);  // the checks of Scenario::validate() too
   return s;
 }
 }  // namespace

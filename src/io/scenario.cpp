@@ -90,16 +90,18 @@ void Scenario::validate() const {
     finite3(item("forces", i, "torque"), f.torque);
   }
 
-  validate_nested(controller, "controller.");
-  validate_nested(robot, "robot.");
+  // The controller's settings and robot, with every check of the controller's constructor.
+  validate_controller_setup(controller, robot);
   validate_nested(lipm, "lipm.");
   validate_nested(mujoco, "mujoco.");
   validate_nested(compensator, "compensator.");
   validate_nested(admittance, "admittance.");
 
-  // The simulator integrates a whole number of its steps per control period.
+  // The simulator integrates a whole number of its steps per control period (at most
+  // kMaxSamplingTime / kMinLipmTimeStep = 10^5 of them: both are bounded, the ratio is finite).
   const double ratio = controller.sampling_time / lipm.time_step;
-  if (std::round(ratio) < 1.0 || std::abs(ratio - std::round(ratio)) > 1e-9 * ratio)
+  if (!std::isfinite(ratio) || std::round(ratio) < 1.0 ||
+      std::abs(ratio - std::round(ratio)) > 1e-9 * ratio)
     fail_field("lipm.time_step", num(lipm.time_step),
                "a divisor of controller.sampling_time (" + num(controller.sampling_time) + ")");
 }

@@ -3,6 +3,8 @@
 
 #include "cpwalk/io/yaml_io.hpp"
 
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -146,18 +148,71 @@ bool is_plain(const YAML::Node& n) {
   return n.IsScalar() && n.Tag() != "!" && n.Tag() != "tag:yaml.org,2002:str";
 }
 
-std::string quote_text(std::string_view s) {
-  std::string q = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') q += '\\';
+/// Length of the valid UTF-8 sequence (RFC 3629: no overlong forms, no surrogates, at most
+/// U+10FFFF) that starts at s[i], or 0 when the byte there does not start one.
+std::size_t utf8_sequence(std::string_view s, std::size_t i) {
+  const auto at = [&](std::size_t k) { return static_cast<unsigned char>(s[k]); };
+  const unsigned char c = at(i);
+  if (c < 0x80) return 1;
+  std::size_t n = 0;
+  unsigned char lo = 0x80, hi = 0xbf;  // range of the second byte
+  if (c >= 0xc2 && c <= 0xdf) {
+    n = 2;
+  } else if (c >= 0xe0 && c <= 0xef) {
+    n = 3;
+    if (c == 0xe0) lo = 0xa0;
+    if (c == 0xed) hi = 0x9f;
+  } else if (c >= 0xf0 && c <= 0xf4) {
+    n = 4;
+    if (c == 0xf0) lo = 0x90;
+    if (c == 0xf4) hi = 0x8f;
+  } else {
+    return 0;
+  }
+  if (i + n > s.size() || at(i + 1) < lo || at(i + 1) > hi) return 0;
+  for (std::size_t k = 2; k < n; ++k)
+    if (at(i + k) < 0x80 || at(i + k) > 0xbf) return 0;
+  return n;
+}
+
+bool valid_utf8(std::string_view s) {
+  for (std::size_t i = 0; i < s.size();) {
+    const std::size_t n = utf8_sequence(s, i);
+    if (n == 0) return false;
+    i += n;
+  }
+  return true;
+}
+
+/// `s` for a message: control bytes (below 0x20, and 0x7f) and bytes that are not part of valid
+/// UTF-8 become \xNN (a newline \n), so that a message is printable text whatever the file holds
+/// (a NUL would end ConfigError::what(), docs/robustness.md F2). With `quoted`, '"' and '\\' are
+/// escaped too.
+std::string escaped(std::string_view s, bool quoted) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string q;
+  q.reserve(s.size());
+  for (std::size_t i = 0; i < s.size();) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    const std::size_t n = utf8_sequence(s, i);
     if (c == '\n') {
       q += "\\n";
+    } else if (n == 0 || c < 0x20 || c == 0x7f) {
+      q += "\\x";
+      q += kHex[c >> 4];
+      q += kHex[c & 0xf];
+    } else {
+      if (quoted && (c == '"' || c == '\\')) q += '\\';
+      q.append(s.substr(i, n));
+      i += n;
       continue;
     }
-    q += c;
+    ++i;
   }
-  return q + "\"";
+  return q;
 }
+
+std::string quote_text(std::string_view s) { return "\"" + escaped(s, true) + "\""; }
 
 /// The value as shown in a message: numbers as written, other scalars quoted, collections in
 /// flow style (shortened).
@@ -169,7 +224,7 @@ std::string show(const YAML::Node& n) {
   }
   YAML::Emitter e;
   e << YAML::Flow << n;
-  std::string s = e.good() ? e.c_str() : kind_of(n);
+  std::string s = e.good() ? escaped(e.c_str(), false) : kind_of(n);
   if (s.size() > 60) s = s.substr(0, 57) + "...";
   return s;
 }
@@ -232,6 +287,10 @@ void read_value(const Context& cx, const YAML::Node& n, const YAML::Node& key,
     out = *v;
   } else if constexpr (std::is_same_v<T, std::string>) {
     if (!n.IsScalar()) fail_type(cx, n, key, path, "a string");
+    // to_yaml() could not write it back (yaml-cpp's emitter replaces invalid bytes by U+FFFD):
+    // parse(to_yaml(s)) == s holds only for valid UTF-8 (docs/robustness.md F3).
+    if (!valid_utf8(n.Scalar()))
+      fail_type(cx, n, key, path, "a string of valid UTF-8 (the bytes shown as \\xNN are not)");
     out = n.Scalar();
   } else if constexpr (std::is_same_v<T, std::array<double, 3>>) {
     if (!n.IsSequence() || n.size() != 3)
@@ -293,7 +352,7 @@ void read_struct(const Context& cx, const YAML::Node& n, const YAML::Node& key,
     if (!k.IsScalar())
       throw ConfigError(location(cx, k.Mark()) + ": " + (path.empty() ? "(top level)" : path) +
                         ": a key must be a name, not " + kind_of(k));
-    const std::string kp = join_path(path, k.Scalar());
+    const std::string kp = join_path(path, escaped(k.Scalar(), false));
     if (std::find(known.names.begin(), known.names.end(), k.Scalar()) == known.names.end())
       throw ConfigError(location(cx, k.Mark()) + ": " + kp +
                         ": unknown key (expected one of: " + join_names(known.names) + ")");
@@ -304,25 +363,68 @@ void read_struct(const Context& cx, const YAML::Node& n, const YAML::Node& key,
   visit_fields(reader, s);
 }
 
+/// Counts documents without building nodes; records where each starts.
+class DocumentCounter : public YAML::EventHandler {
+ public:
+  std::vector<YAML::Mark> starts;
+  void OnDocumentStart(const YAML::Mark& m) override { starts.push_back(m); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+bool same_place(const YAML::Mark& a, const YAML::Mark& b) {
+  return a.pos == b.pos && a.line == b.line && a.column == b.column;
+}
+
 YAML::Node load_document(std::string_view text, const Context& cx) {
-  std::vector<YAML::Node> docs;
+  // Not YAML::LoadAll: yaml-cpp 0.7 loops forever, allocating, when a ',' stands where a
+  // document's root node is expected (",", "--- ,", "[a]\n,"; upstream jbeder/yaml-cpp#1040,
+  // docs/robustness.md F1): the parser then reports document after document at the same place
+  // without consuming the ','. The documents are counted first with a parser that builds
+  // nothing, for at most 3 documents, and a document that starts where the previous one did is
+  // that error; a single document is then loaded.
+  constexpr int kMaxCounted = 3;
+  YAML::Node root;
   try {
-    docs = YAML::LoadAll(std::string(text));
+    std::istringstream in{std::string(text)};
+    YAML::Parser parser(in);
+    DocumentCounter counter;
+    int docs = 0;
+    while (docs < kMaxCounted && parser.HandleNextDocument(counter)) {
+      ++docs;
+      const auto& st = counter.starts;
+      if (st.size() >= 2 && same_place(st[st.size() - 1], st[st.size() - 2]))
+        throw ConfigError(location(cx, st.back()) +
+                          ": malformed YAML: unexpected ',' (a node or a document was expected)");
+    }
+    if (docs == 0)
+      throw ConfigError(cx.source +
+                        ": empty document (expected a map of settings at the top level)");
+    if (docs > 1)
+      throw ConfigError(cx.source + ": " + (docs >= kMaxCounted ? "3 or more" : "2") +
+                        " YAML documents (expected a single one)");
+    root = YAML::Load(std::string(text));
   } catch (const YAML::ParserException& e) {
-    throw ConfigError(location(cx, e.mark) + ": malformed YAML: " + e.msg);
+    throw ConfigError(location(cx, e.mark) + ": malformed YAML: " + escaped(e.msg, false));
   } catch (const YAML::Exception& e) {
-    throw ConfigError(cx.source + ": malformed YAML: " + e.what());
+    throw ConfigError(cx.source + ": malformed YAML: " + escaped(e.what(), false));
   }
-  if (docs.empty() || docs.front().IsNull())
+  if (root.IsNull())
     throw ConfigError(cx.source + ": empty document (expected a map of settings at the top level)");
-  if (docs.size() > 1)
-    throw ConfigError(cx.source + ": " + std::to_string(docs.size()) +
-                      " YAML documents (expected a single one)");
-  if (!docs.front().IsMap())
-    throw ConfigError(location(cx, docs.front().Mark()) +
-                      ": expected a map of settings at the top level, got " +
-                      kind_of(docs.front()) + " (" + show(docs.front()) + ")");
-  return docs.front();
+  if (!root.IsMap())
+    throw ConfigError(location(cx, root.Mark()) +
+                      ": expected a map of settings at the top level, got " + kind_of(root) + " (" +
+                      show(root) + ")");
+  return root;
 }
 
 template <class T, class Validate>

@@ -41,6 +41,8 @@ void RobotDescription::validate() const {
   const std::vector<Vec2>& p = sole_polygon;
   const auto n = p.size();
   if (n < 3) fail_field("sole_polygon", std::to_string(n) + " vertices", "at least 3 vertices");
+  // The controller's polygons hold at most Polygon2::kMaxVertices (16) vertices.
+  if (n > 16) fail_field("sole_polygon", std::to_string(n) + " vertices", "at most 16 vertices");
   for (std::size_t i = 0; i < n; ++i)
     if (!p[i].allFinite())
       fail_field("sole_polygon[" + std::to_string(i) + "]", point(p[i]), "finite coordinates");

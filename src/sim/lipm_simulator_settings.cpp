@@ -22,6 +22,11 @@ void positive(std::string_view field, double v) {
   if (!std::isfinite(v) || !(v > 0.0)) fail_field(field, num(v), "a finite number > 0");
 }
 
+void range(std::string_view field, double v, double lo, double hi) {
+  if (!std::isfinite(v) || !(v >= lo) || !(v <= hi))
+    fail_field(field, num(v), "a number in [" + num(lo) + ", " + num(hi) + "]");
+}
+
 void nonnegative(std::string_view field, double v) {
   if (!std::isfinite(v) || !(v >= 0.0)) fail_field(field, num(v), "a finite number >= 0");
 }
@@ -29,9 +34,13 @@ void nonnegative(std::string_view field, double v) {
 }  // namespace
 
 void LipmSimSettings::validate() const {
-  positive("time_step", time_step);
-  positive("mass_scale", mass_scale);
-  positive("com_height_scale", com_height_scale);
+  // The substeps of a run (docs/robustness.md F6): at most 1/kMinLipmTimeStep per simulated
+  // second.
+  if (!std::isfinite(time_step) || !(time_step >= kMinLipmTimeStep))
+    fail_field("time_step", num(time_step), "a finite number >= " + num(kMinLipmTimeStep) + " s");
+  // Model mismatch, not another robot: a tiny scale would overflow the simulated pendulum.
+  range("mass_scale", mass_scale, kMinModelScale, kMaxModelScale);
+  range("com_height_scale", com_height_scale, kMinModelScale, kMaxModelScale);
   nonnegative("noise_com_position", noise_com_position);
   nonnegative("noise_com_velocity", noise_com_velocity);
   nonnegative("noise_zmp", noise_zmp);

@@ -177,7 +177,7 @@ def test_yaml_round_trip(cls, tmp_path):
         cpwalk.WalkingControllerSettings: dict(
             steps_in_horizon=5,
             cop_margin=0.0041,
-            weights={"cp_tracking": 2.25, "yaw_jerk": 3e-7},
+            weights={"cp_tracking": 2.25, "yaw_jerk": 3e-6},
             step_bounds={"max_forward": 0.145},
             qp={"max_iterations": 123, "warm_start": False},
         ),

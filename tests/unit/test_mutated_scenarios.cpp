@@ -16,26 +16,21 @@
 // Any other outcome fails the test; the offending file is kept in
 // CPWALK_BINARY_DIR/mutated_scenarios/ to replay it (`cpwalk check FILE`, `cpwalk run FILE`).
 //
-// Known library bugs (F1-F6 below, docs/robustness.md "Findings") are counted and printed at the
-// end of each shard instead of failing, so that they cannot pass unnoticed. Remove an entry once
-// the library is fixed.
+// The library bugs this test found (F1-F6, docs/robustness.md "Findings") are fixed: a file that
+// shows one of them now fails the test like any other.
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <filesystem>
 #include <fstream>
-#include <map>
 #include <random>
 #include <set>
 #include <sstream>
@@ -515,99 +510,6 @@ bool finite_summary(const RunLog& log) {
   return true;
 }
 
-// ---------------------------------------------------------------- known library bugs
-// Reported in docs/robustness.md ("Findings"); counted and printed, not failed. Remove an entry
-// once the library is fixed: the test then checks those files like any other.
-//   F1  yaml-cpp 0.7's YAML::LoadAll (used by the loader) never returns, allocating without
-//       bound, when a ',' stands where a document's root node or the next document is expected
-//       (e.g. a line starting with ','). Upstream jbeder/yaml-cpp#1040, fixed after 0.8.0.
-//   F2  a value containing a NUL byte (raw or as an escape) truncates the ConfigError message at
-//       that byte: the file and key are named, the rest of the message is lost.
-//   F3  to_yaml() does not read back a string that is not valid UTF-8 (yaml-cpp's emitter writes
-//       U+FFFD for the bad bytes), against yaml_io.hpp's parse(to_yaml(s)) == s.
-//   F4  settings that load (Scenario::validate passes) but that the controller rejects when the
-//       run starts, with a ConfigError naming neither the file nor the key (huge weights,
-//       cop_margin that empties the sole, qp.feasibility_tolerance > 1, omega = inf, horizon
-//       longer than the QP's limit).
-//   F5  the controller returns NaN references (com_ref, cp_ref) from its first cycle when
-//       omega * sampling_time is large (robot.com_height <= 1e-8 m or robot.gravity >= 1e10).
-//   F6  the cost of a run is unbounded by validation: lipm.time_step sets the substeps per cycle
-//       (1e-9 s: 4e7 per cycle, about 40 s of wall time per simulated second), and
-//       sampling_time / step_duration set the horizon (4 steps of 0.64 s at 0.002 s: 1280
-//       samples, minutes and gigabytes per cycle). Files beyond the limits below are not run.
-
-/// A line whose first token (after `---`, `...`, anchors and tags) is ',': may trigger F1.
-bool may_hang_yaml_cpp(const std::string& text) {
-  for (const std::string& line : split_lines(text)) {
-    std::size_t i = 0;
-    if (line.compare(0, 3, "\xef\xbb\xbf") == 0) i = 3;
-    while (true) {
-      while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
-      if (i >= line.size()) break;
-      if (line[i] == ',') return true;
-      const bool marker = line.compare(i, 3, "---") == 0 || line.compare(i, 3, "...") == 0;
-      if (!marker && line[i] != '&' && line[i] != '!') break;
-      while (i < line.size() && line[i] != ' ' && line[i] != '\t') ++i;
-    }
-  }
-  return false;
-}
-
-/// Loads `file` in a child process with a time limit: true when it does not return (F1).
-bool load_hangs(const std::string& file) {
-  std::fflush(nullptr);
-  const pid_t pid = fork();
-  if (pid == 0) {
-    alarm(1);
-    try {
-      (void)load_scenario_file(file);
-    } catch (...) {
-    }
-    _exit(0);
-  }
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFSIGNALED(status) && WTERMSIG(status) == SIGALRM;
-}
-
-/// F5: exp(omega * T) overflows in the discretised LIPM.
-bool lipm_overflows(const Scenario& sc) {
-  return sc.robot.omega() * sc.controller.sampling_time > 700.0;
-}
-
-/// F6: more than 10^5 simulator substeps per cycle or a horizon of more than 256 samples.
-bool too_costly(const Scenario& sc) {
-  return sc.controller.sampling_time / sc.lipm.time_step > 1e5 ||
-         sc.controller.horizon_samples() > 256;
-}
-
-bool has_nul(const std::string& text) {
-  if (text.find('\0') != std::string::npos) return true;
-  for (const char* esc : {"\\0", "\\x00", "\\u0000", "\\U00000000"})
-    if (text.find(esc) != std::string::npos) return true;
-  return false;
-}
-
-bool valid_utf8(const std::string& s) {
-  std::size_t i = 0;
-  while (i < s.size()) {
-    const auto c = static_cast<unsigned char>(s[i]);
-    const int n = c < 0x80 ? 0 : (c >> 5) == 6 ? 1 : (c >> 4) == 14 ? 2 : (c >> 3) == 30 ? 3 : -1;
-    if (n < 0 || i + static_cast<std::size_t>(n) >= s.size()) return false;
-    for (int k = 1; k <= n; ++k)
-      if ((static_cast<unsigned char>(s[i + static_cast<std::size_t>(k)]) >> 6) != 2) return false;
-    i += static_cast<std::size_t>(n) + 1;
-  }
-  return true;
-}
-
-bool strings_valid_utf8(const Scenario& sc) {
-  std::vector<std::string> s{sc.name,         sc.robot.name,      sc.mujoco.model,
-                             sc.mujoco.robot, sc.mujoco.keyframe, sc.mujoco.push_body};
-  for (const ExternalForce& f : sc.forces) s.push_back(f.target);
-  return std::all_of(s.begin(), s.end(), valid_utf8);
-}
-
 // ---------------------------------------------------------------- watchdog
 
 /// Aborts the process when one file takes longer than kHangSeconds, naming it.
@@ -661,8 +563,6 @@ TEST_P(MutatedScenarios, RejectedWithFileAndKeyOrRunWithoutNaN) {
   const auto& b = bases();
   ASSERT_GE(b.size(), 16u) << "the shipped scenarios are missing";
 
-  std::map<std::string, int> known;
-  std::set<std::string> f4_messages;
   double slowest = 0.0;
   std::string slowest_file;
   int rejected = 0, ran = 0, fell = 0, failures = 0, loaded_count = 0, not_run = 0;
@@ -686,11 +586,6 @@ TEST_P(MutatedScenarios, RejectedWithFileAndKeyOrRunWithoutNaN) {
       keep = true;
       ADD_FAILURE() << file << " (" << what << "): " << why;
     };
-    if (may_hang_yaml_cpp(text) && load_hangs(file)) {
-      ++known["F1"];
-      fs::remove(file);
-      continue;
-    }
     watchdog.begin(file, what);
     const auto file_t0 = std::chrono::steady_clock::now();
     try {
@@ -702,23 +597,11 @@ TEST_P(MutatedScenarios, RejectedWithFileAndKeyOrRunWithoutNaN) {
       } catch (const ConfigError& e) {
         ++rejected;
         const std::string why = check_message(e.what(), file);
-        if (!why.empty()) {
-          if (has_nul(text))
-            ++known["F2"];
-          else
-            fail("rejection message " + why + ": " + e.what());
-        }
+        if (!why.empty()) fail("rejection message " + why + ": " + e.what());
       }
       if (loaded) {
-        if (!(parse_scenario(to_yaml(sc), "to_yaml") == sc)) {
-          if (!strings_valid_utf8(sc))
-            ++known["F3"];
-          else
-            fail("to_yaml() does not read back");
-        }
-        if (too_costly(sc)) {
-          ++known["F6"];
-        } else if (loaded_count++ % kRunEvery != 0) {
+        if (!(parse_scenario(to_yaml(sc), "to_yaml") == sc)) fail("to_yaml() does not read back");
+        if (loaded_count++ % kRunEvery != 0) {
           ++not_run;
         } else {
           sc.duration = std::min(sc.duration, kRunSeconds);
@@ -727,9 +610,7 @@ TEST_P(MutatedScenarios, RejectedWithFileAndKeyOrRunWithoutNaN) {
           if (log.fallen) ++fell;
           const auto bad = std::find_if(log.data.begin(), log.data.end(),
                                         [](double v) { return !std::isfinite(v); });
-          if (bad != log.data.end() && lipm_overflows(sc)) {
-            ++known["F5"];
-          } else if (bad != log.data.end()) {
+          if (bad != log.data.end()) {
             const std::size_t k = static_cast<std::size_t>(bad - log.data.begin());
             const std::size_t nc = log.columns.size();
             fail("non-finite value in the log: column " + log.columns[k % nc] + ", row " +
@@ -740,10 +621,8 @@ TEST_P(MutatedScenarios, RejectedWithFileAndKeyOrRunWithoutNaN) {
         }
       }
     } catch (const ConfigError& e) {
-      // Loaded and validated, then rejected by the controller or the runner: F4.
-      ++known["F4"];
-      const std::string m = e.what();
-      f4_messages.insert(m.substr(0, m.find(" = ")));
+      // Loaded and validated, then rejected by the controller or the runner (F4, fixed).
+      fail(std::string("loaded, then rejected when run: ") + e.what());
     } catch (const std::exception& e) {
       fail(std::string("exception other than ConfigError: ") + typeid(e).name() + ": " + e.what());
     }
@@ -761,15 +640,11 @@ TEST_P(MutatedScenarios, RejectedWithFileAndKeyOrRunWithoutNaN) {
     }
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::string known_text;
-  for (const auto& [id, n] : known) known_text += " " + id + ":" + std::to_string(n);
-  for (const std::string& m : f4_messages) known_text += "\n  F4: " + m;
   std::printf(
       "mutated scenarios, shard %d/%d: %d files, %d rejected, %d ran (%d fell), %d loaded but not "
-      "run (sanitizer build), known issues:%s\n  %d failures, %.1f s, slowest file %.2f s: %s\n",
+      "run (sanitizer build)\n  %d failures, %.1f s, slowest file %.2f s: %s\n",
       shard, kShards, (kMutants - shard + kShards - 1) / kShards, rejected, ran, fell, not_run,
-      known_text.empty() ? " none" : known_text.c_str(), failures, wall, slowest,
-      slowest_file.c_str());
+      failures, wall, slowest, slowest_file.c_str());
   if (failures == 0) fs::remove_all(dir);
 }
 

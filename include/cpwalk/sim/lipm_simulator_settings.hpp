@@ -1,11 +1,21 @@
 #pragma once
-// Settings of the ideal robot: a linear inverted pendulum integrated exactly (eq. 1) with the
-// controller's ZMP clamped to the real support polygon.
+/// @file
+/// @brief Settings of the ideal robot: a linear inverted pendulum integrated exactly (eq. 1) with
+/// the controller's ZMP clamped to the real support polygon.
 
 #include <cstdint>
 
 namespace cpwalk {
 
+/// @brief Smallest integration step of the ideal robot, s (bounds the work of a run: at most
+/// 10^5 substeps per simulated second; docs/robustness.md F6).
+inline constexpr double kMinLipmTimeStep = 1e-5;
+/// @brief Smallest mass_scale and com_height_scale (model mismatch, not another robot).
+inline constexpr double kMinModelScale = 0.01;
+/// @brief Largest mass_scale and com_height_scale.
+inline constexpr double kMaxModelScale = 100.0;
+
+/// @brief Settings of LipmSimulator (a scenario's `lipm:` section).
 struct LipmSimSettings {
   double time_step = 0.001;         ///< s, integration step (pushes and forces are resolved at it)
   double mass_scale = 1.0;          ///< actual mass / the controller's mass (model mismatch)
@@ -15,22 +25,24 @@ struct LipmSimSettings {
   double noise_zmp = 0.0;           ///< m, std-dev on the measured ZMP
   int delay_cycles = 0;             ///< control cycles of measurement delay
   std::uint64_t seed = 1;           ///< noise seed (runs are deterministic)
-  /// A fall is declared when the CoM is this far (horizontally) from the support polygon: the
-  /// LIPM no longer describes a robot whose leg cannot reach under its CoM (≈ z_c·tan 25°).
+  /** @brief A fall is declared when the CoM is this far (horizontally) from the support polygon:
+   * the LIPM no longer describes a robot whose leg cannot reach under its CoM (≈ z_c·tan 25°). */
   double fall_com_distance = 0.25;  ///< m
-  /// m, height above the soles at which `hands` forces act: a horizontal force F there moves
-  /// the effective ZMP by F·h/(m g) (at the CoM height, h = z_c: F/(m ω²)). 0.70 m is the hand
-  /// sites' height of the iCub-like model with the forearms forward.
+  /** @brief m, height above the soles at which `hands` forces act: a horizontal force F there moves
+   *  the effective ZMP by F·h/(m g) (at the CoM height, h = z_c: F/(m ω²)). 0.70 m is the hand
+   *  sites' height of the iCub-like model with the forearms forward. */
   double hand_height = 0.70;
+  /** @brief Field-wise equality. */
   bool operator==(const LipmSimSettings&) const = default;
-  void validate() const;
+  void validate() const;  ///< throws ConfigError naming the field
 };
 
+/// @brief Calls `v(key, field, description)` for every field of `s` (YAML I/O, bindings, docs).
 template <class V>
 void visit_fields(V& v, LipmSimSettings& s) {
-  v("time_step", s.time_step, "s, integration step");
-  v("mass_scale", s.mass_scale, "actual/model mass");
-  v("com_height_scale", s.com_height_scale, "actual/model CoM height");
+  v("time_step", s.time_step, "s, integration step, >= 1e-5");
+  v("mass_scale", s.mass_scale, "actual/model mass, in [0.01, 100]");
+  v("com_height_scale", s.com_height_scale, "actual/model CoM height, in [0.01, 100]");
   v("noise_com_position", s.noise_com_position, "m, measurement noise std-dev");
   v("noise_com_velocity", s.noise_com_velocity, "m/s, measurement noise std-dev");
   v("noise_zmp", s.noise_zmp, "m, measurement noise std-dev");
