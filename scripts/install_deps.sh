@@ -16,6 +16,8 @@ PACKAGES=(
   python3-numpy python3-matplotlib python3-cvxopt libalglib-dev
   # Python bindings (built against /usr/bin/python3) and their tests
   pybind11-dev python3-dev python3-pytest
+  # the API reference (docs/api.md) and its warning-free test api_docs
+  doxygen
   # hostile input (docs/robustness.md): libFuzzer and the sanitizer runtimes for clang, and
   # llvm-symbolizer for readable sanitizer stack traces (GCC's ASan/UBSan come with g++)
   clang libclang-rt-14-dev llvm-14

@@ -1,18 +1,22 @@
 #pragma once
-// Interaction stage (paper Fig. 2, Sec. III-B): turning what the robot feels into velocity
-// commands. Two components, each settings + state + one call per control cycle:
-//
-//  Compensator  — ZMP error and vertical-moment error → feedback velocity (vx, vy, yaw rate).
-//    An external horizontal force F on the CoM of a robot that tracks its plan moves the ZMP by
-//    F/(mω²) (model/lipm.hpp), so the force felt is F̂ = m ω² (p_measured − p_ref) (robot frame).
-//    Per axis a first-order lag  v̇ = −a v + b F̂  (DC gain b/a), then a dead-zone, then the
-//    velocity limits. Yaw: ω̇ = −a_θ ω + b_θ (M_measured − M_ref). Defaults: the authors' code
-//    (notes §2): a = 20 1/s, b = 1 → 0.05 (m/s)/N; a_θ = 10 1/s, b_θ = 1 → 0.1 (rad/s)/(N·m).
-//  Admittance   — wrist forces/torques (both hands summed, robot frame) → velocity command:
-//    M v̇ + D v + K x = F per axis and for yaw (x = ∫v), dead-zone, saturation.
-//
-// Dead-zone: an output below the threshold is zero and the threshold is subtracted above it, so
-// the command is continuous. All updates are exact for the linear parts (no heap, no throw).
+/// @file
+/// @brief Interaction stage (paper Fig. 2, Sec. III-B): turning what the robot feels into
+/// velocity commands.
+///
+/// Two components, each settings + state + one call per control cycle:
+///
+/// - Compensator — ZMP error and vertical-moment error → feedback velocity (vx, vy, yaw rate).
+///   An external horizontal force F on the CoM of a robot that tracks its plan moves the ZMP by
+///   F/(mω²) (model/lipm.hpp), so the force felt is F̂ = m ω² (p_measured − p_ref) (robot
+///   frame). Per axis a first-order lag v̇ = −a v + b F̂ (DC gain b/a), then a dead-zone, then
+///   the velocity limits. Yaw: ω̇ = −a_θ ω + b_θ (M_measured − M_ref). Defaults: the authors'
+///   code (notes §2): a = 20 1/s, b = 1 → 0.05 (m/s)/N; a_θ = 10 1/s, b_θ = 1 → 0.1
+///   (rad/s)/(N·m).
+/// - Admittance — wrist forces/torques (both hands summed, robot frame) → velocity command:
+///   M v̇ + D v + K x = F per axis and for yaw (x = ∫v), dead-zone, saturation.
+///
+/// Dead-zone: an output below the threshold is zero and the threshold is subtracted above it, so
+/// the command is continuous. All updates are exact for the linear parts (no heap, no throw).
 
 #include <vector>
 
@@ -21,6 +25,7 @@
 
 namespace cpwalk {
 
+/// @brief Settings of the Compensator (a scenario's `compensator:` section).
 struct CompensatorSettings {
   bool enabled = false;         ///< in a scenario: add the feedback velocity to the command
   double rate = 20.0;           ///< 1/s, a of v̇ = −a v + b F̂ (x and y)
@@ -30,14 +35,16 @@ struct CompensatorSettings {
   double dead_zone = 0.02;      ///< m/s, on vx and vy
   double yaw_dead_zone = 0.02;  ///< rad/s
   double enable_time = 4.0;     ///< s, the loop is closed from this time on (the paper: after 4 s)
-  /// s, moving average of the felt force and moment before the lags (0: none). A walking robot's
-  /// ZMP error oscillates with its steps (up to 10 cm at each switch on the full robot); over a
-  /// stride (2 T_sp) the oscillation cancels and a sustained force remains.
+  /** @brief s, moving average of the felt force and moment before the lags (0: none). A walking
+   * robot's ZMP error oscillates with its steps (up to 10 cm at each switch on the full robot);
+   * over a stride (2 T_sp) the oscillation cancels and a sustained force remains. */
   double average_time = 0.0;
+  /** @brief Field-wise equality. */
   bool operator==(const CompensatorSettings&) const = default;
   void validate() const;  ///< throws ConfigError naming the field
 };
 
+/// @brief Calls `v(key, field, description)` for every field of `s` (YAML I/O, bindings, docs).
 template <class V>
 void visit_fields(V& v, CompensatorSettings& s) {
   v("enabled", s.enabled, "add the compensator's feedback velocity to the command");
@@ -52,19 +59,23 @@ void visit_fields(V& v, CompensatorSettings& s) {
     "s, moving average of the felt force before the lags, 0 = none");
 }
 
-/// Dead-zone with the threshold subtracted (continuous): 0 for |x| ≤ w, x − w·sign(x) above.
+/// @brief Dead-zone with the threshold subtracted (continuous): 0 for |x| ≤ w, x − w·sign(x) above.
 double dead_zone(double x, double width);
 
+/// @brief ZMP error and vertical-moment error → feedback velocity (see the file comment).
 class Compensator {
  public:
+  /// @brief For a robot of `mass` (kg) and LIPM `omega` (1/s), updated every `period` (s); the
+  /// output is saturated to `limits`.
   Compensator(const CompensatorSettings& settings, const VelocityLimits& limits, double mass,
               double omega, double period);
-  /// One cycle at time t: ZMP error (measured − reference, robot frame, m) and vertical-moment
-  /// error (N·m). Returns the feedback velocity (zero before enable_time). Non-finite inputs
-  /// hold the previous state.
+  /// @brief One cycle at time t: ZMP error (measured − reference, robot frame, m) and
+  /// vertical-moment error (N·m). Returns the feedback velocity (zero before enable_time).
+  /// Non-finite inputs hold the previous state.
   VelocityCommand update(double t, const Vec2& zmp_error, double moment_error);
+  /// @brief Back to rest: zero filter state and an empty moving-average window.
   void reset();
-  /// The filtered velocities before the dead-zone and saturation.
+  /// @brief The filtered velocities before the dead-zone and saturation.
   const Vec3& filtered() const { return state_; }
 
  private:
@@ -78,6 +89,7 @@ class Compensator {
   int window_head_ = 0, window_count_ = 0;
 };
 
+/// @brief Settings of the Admittance (a scenario's `admittance:` section).
 struct AdmittanceSettings {
   bool enabled = false;         ///< in a scenario: add the admittance velocity to the command
   double mass = 0.5;            ///< kg (virtual), M
@@ -88,10 +100,12 @@ struct AdmittanceSettings {
   double yaw_stiffness = 0.0;   ///< N·m/rad
   double dead_zone = 0.02;      ///< m/s
   double yaw_dead_zone = 0.02;  ///< rad/s
+  /** @brief Field-wise equality. */
   bool operator==(const AdmittanceSettings&) const = default;
-  void validate() const;
+  void validate() const;  ///< throws ConfigError naming the field
 };
 
+/// @brief Calls `v(key, field, description)` for every field of `s` (YAML I/O, bindings, docs).
 template <class V>
 void visit_fields(V& v, AdmittanceSettings& s) {
   v("enabled", s.enabled, "add the hand-force admittance velocity to the command");
@@ -105,11 +119,15 @@ void visit_fields(V& v, AdmittanceSettings& s) {
   v("yaw_dead_zone", s.yaw_dead_zone, "rad/s");
 }
 
+/// @brief Hand forces → velocity command through a virtual mass-damper-spring (see the file
+/// comment).
 class Admittance {
  public:
+  /// @brief Updated every `period` (s); the output is saturated to `limits`.
   Admittance(const AdmittanceSettings& settings, const VelocityLimits& limits, double period);
-  /// One cycle: force (fx, fy, N) and vertical torque (N·m) in the robot frame → velocity.
+  /// @brief One cycle: force (fx, fy, N) and vertical torque (N·m) in the robot frame → velocity.
   VelocityCommand update(const Vec2& force, double torque);
+  /// @brief Back to rest (zero velocity and displacement).
   void reset();
 
  private:

@@ -1,16 +1,19 @@
 #pragma once
-// The walking controller: one call per control cycle (Fig. 2 of the paper without the
-// compensator). Given the estimated state and a velocity command it solves the orientation QP,
-// substitutes its footstep yaws into the translation QP, and returns the CoM/CP/ZMP references,
-// the support foot, the re-planned landing pose and the swing-foot trajectory.
-//
-// Gait: the robot starts standing on both feet (a CP balance law keeps the ZMP in the hull of the
-// soles). When stepping is requested, one double-support step (T_sp, CoP free in the hull of
-// both soles) shifts the weight, then single-support steps of T_sp alternate. Support switches
-// at step boundaries (fixed step timing, as in the paper).
-//
-// Errors: the constructor throws ConfigError on bad settings; step() never throws and never
-// returns NaN: bad input or a failed QP gives a status and the last safe plan.
+/// @file
+/// @brief The walking controller: one call per control cycle (Fig. 2 of the paper without the
+/// compensator).
+///
+/// Given the estimated state and a velocity command it solves the orientation QP, substitutes
+/// its footstep yaws into the translation QP, and returns the CoM/CP/ZMP references, the support
+/// foot, the re-planned landing pose and the swing-foot trajectory.
+///
+/// Gait: the robot starts standing on both feet (a CP balance law keeps the ZMP in the hull of
+/// the soles). When stepping is requested, one double-support step (T_sp, CoP free in the hull
+/// of both soles) shifts the weight, then single-support steps of T_sp alternate. Support
+/// switches at step boundaries (fixed step timing, as in the paper).
+///
+/// Errors: the constructor throws ConfigError on bad settings; step() never throws and never
+/// returns NaN: bad input or a failed QP gives a status and the last safe plan.
 
 #include <array>
 
@@ -23,78 +26,101 @@
 
 namespace cpwalk {
 
-/// Velocity command in the robot (CoM) frame.
+/// @brief Velocity command in the robot (CoM) frame.
 struct VelocityCommand {
   double vx = 0.0;  ///< m/s, forward
   double vy = 0.0;  ///< m/s, left
   double wz = 0.0;  ///< rad/s, yaw rate
+  /** @brief Field-wise equality. */
   bool operator==(const VelocityCommand&) const = default;
 };
 
-/// The estimated state and the command for one cycle (world frame).
+/// @brief The estimated state and the command for one cycle (world frame).
 struct ControllerInput {
-  double time = 0.0;            ///< s
-  Vec3 com{0, 0, 0};            ///< m (z is informative; the LIPM uses z_c)
-  Vec2 com_velocity{0, 0};      ///< m/s
-  double yaw = 0.0;             ///< rad, trunk (CoM frame) yaw
-  double yaw_rate = 0.0;        ///< rad/s
+  double time = 0.0;        ///< s
+  Vec3 com{0, 0, 0};        ///< m (z is informative; the LIPM uses z_c)
+  Vec2 com_velocity{0, 0};  ///< m/s
+  double yaw = 0.0;         ///< rad, trunk (CoM frame) yaw
+  double yaw_rate = 0.0;    ///< rad/s
+  /**@{*/
   Pose2 left_foot, right_foot;  ///< sole-centre poses on the ground (or as last placed)
-  VelocityCommand command;      ///< robot frame
-  bool walk = true;             ///< request stepping (latched: once stepping, the robot steps)
+  /**@}*/
+  VelocityCommand command;  ///< robot frame
+  bool walk = true;         ///< request stepping (latched: once stepping, the robot steps)
 };
 
+/// @brief Outcome of a control cycle (log.csv writes the integer value).
 enum class CycleStatus : int {
-  kOk = 0,
+  kOk = 0,                    ///< both QPs solved: the new plan
   kFallbackPreviousPlan = 1,  ///< a QP failed: the previous plan, shifted by one cycle
   kFallbackCapture = 2,       ///< no usable plan: ZMP at the point of the support closest to ξ
   kInvalidInput = 3,          ///< NaN/inf or inconsistent input: last safe plan kept
 };
 
-enum class GaitMode : int { kStanding = 0, kStepping = 1 };
+/// @brief Standing on both feet (CP balance law) or stepping (the MPC).
+enum class GaitMode : int {
+  kStanding = 0,  ///< standing on both feet, ZMP from the CP balance law
+  kStepping = 1   ///< stepping, references from the two MPC QPs
+};
 
+/// @brief The references and diagnostics of one cycle (world frame).
 struct ControllerOutput {
-  CycleStatus status = CycleStatus::kOk;
-  GaitMode mode = GaitMode::kStanding;
-  bool command_saturated = false;  ///< clipped by the velocity limits or their rate limits
-  VelocityCommand command;         ///< the command after saturation and rate limiting
-  Support support = Support::kDouble;
-  long step_index = 0;                  ///< steps started since the controller was created
-  double phase = 0.0;                   ///< elapsed fraction of the current step, [0, 1)
-  bool touchdown_at_cycle_end = false;  ///< the swing foot lands at the end of this cycle
+  CycleStatus status = CycleStatus::kOk;  ///< outcome of the cycle
+  GaitMode mode = GaitMode::kStanding;    ///< gait mode during the cycle
+  bool command_saturated = false;         ///< clipped by the velocity limits or their rate limits
+  VelocityCommand command;                ///< the command after saturation and rate limiting
+  Support support = Support::kDouble;     ///< support during the cycle
+  long step_index = 0;                    ///< steps started since the controller was created
+  double phase = 0.0;                     ///< elapsed fraction of the current step, [0, 1)
+  bool touchdown_at_cycle_end = false;    ///< the swing foot lands at the end of this cycle
   // References: ZMP over [t, t+T]; CoM, CP and yaw at t+T.
-  Vec2 zmp_ref{0, 0};
-  Vec3 com_ref{0, 0, 0};
-  Vec2 com_velocity_ref{0, 0};
-  Vec2 cp_ref{0, 0};
-  double yaw_ref = 0.0, yaw_rate_ref = 0.0;
+  Vec2 zmp_ref{0, 0};           ///< m, ZMP reference over [t, t+T]
+  Vec3 com_ref{0, 0, 0};        ///< m, CoM reference at t+T (z = z_c)
+  Vec2 com_velocity_ref{0, 0};  ///< m/s, CoM velocity reference at t+T
+  Vec2 cp_ref{0, 0};            ///< m, CP reference at t+T
+  /**@{*/
+  double yaw_ref = 0.0, yaw_rate_ref = 0.0;  ///< rad, rad/s: trunk yaw references at t+T
+  /**@}*/
   Pose2 stance_foot;                     ///< current footstep (in double support: the mid pose)
   Pose2 landing;                         ///< planned landing pose of the swing foot (next footstep)
   SwingFootState swing;                  ///< at time t (in double support: the next lifting foot)
   SwingFootTrajectory swing_trajectory;  ///< evaluate at any t in [t, t+T] for the IK
-  qp::QpStatus orientation_status = qp::QpStatus::kOptimal;
-  qp::QpStatus translation_status = qp::QpStatus::kOptimal;
+  qp::QpStatus orientation_status = qp::QpStatus::kOptimal;  ///< status of the orientation QP
+  qp::QpStatus translation_status = qp::QpStatus::kOptimal;  ///< status of the translation QP
+  /**@{*/
+  /// @brief QP iterations of both QPs, and active constraints of the translation QP at its optimum.
   int orientation_iterations = 0, translation_iterations = 0, active_constraints = 0;
+  /**@}*/
+  /**@{*/
   double orientation_us = 0.0, translation_us = 0.0, total_us = 0.0;  ///< wall time, µs
+  /**@}*/
 };
 
+/// @brief The walking controller (see the file comment): construct once, call step() every T.
 class WalkingController {
  public:
-  /// Validates settings and robot (throws ConfigError naming the field), allocates everything.
+  /// @brief Validates settings and robot (throws ConfigError naming the field), allocates
+  /// everything.
   WalkingController(const WalkingControllerSettings& settings, const RobotDescription& robot);
 
-  /// One control cycle. Allocates nothing, never throws.
+  /// @brief One control cycle. Allocates nothing, never throws.
   const ControllerOutput& step(const ControllerInput& in);
 
-  /// Re-configure both QPs' solver settings (e.g. the iteration cap or time budget) between
+  /// @brief Re-configure both QPs' solver settings (e.g. the iteration cap or time budget) between
   /// cycles. Throws ConfigError naming the bad field; not for use inside a cycle.
   void set_qp_settings(const qp::QpSettings& s);
 
+  /// @brief The output of the last cycle.
   const ControllerOutput& output() const { return out_; }
+  /// @brief The settings in use.
   const WalkingControllerSettings& settings() const { return s_; }
+  /// @brief The robot description in use.
   const RobotDescription& robot() const { return robot_; }
+  /// @brief The orientation QP (its last problem and result).
   const OrientationMpc& orientation_mpc() const { return orientation_; }
+  /// @brief The translation QP (its last problem and result).
   const TranslationMpc& translation_mpc() const { return translation_; }
-  /// True when the last cycle solved both QPs (so their last_problem() is this cycle's).
+  /// @brief True when the last cycle solved both QPs (so their last_problem() is this cycle's).
   bool solved_qps_last_cycle() const { return solved_last_; }
 
  private:
@@ -134,6 +160,7 @@ class WalkingController {
   static constexpr int kMaxPlanAge = 5;
 };
 
+/// @brief Name of a cycle status, e.g. "fallback_capture" (for logs and messages).
 std::string_view to_string(CycleStatus s);
 
 }  // namespace cpwalk

@@ -1,6 +1,9 @@
 #pragma once
-// Validation helpers used at construction / configuration time only. Each throws
-// std::invalid_argument with a message that names the field, the bad value and what was expected.
+/// @file
+/// @brief Validation helpers used at construction / configuration time only.
+///
+/// Each throws std::invalid_argument (as a ConfigError) with a message that names the field, the
+/// bad value and what was expected.
 
 #include <cmath>
 #include <sstream>
@@ -12,7 +15,7 @@
 
 namespace cpwalk {
 
-/// Error raised for a bad setting or input at configuration time.
+/// @brief Error raised for a bad setting or input at configuration time.
 class ConfigError : public std::invalid_argument {
  public:
   using std::invalid_argument::invalid_argument;
@@ -27,6 +30,7 @@ inline std::string describe(double v) {
 }
 }  // namespace detail
 
+/// @brief Throws ConfigError with the message "FIELD = VALUE: expected EXPECTED".
 [[noreturn]] inline void fail_field(std::string_view field, std::string_view value,
                                     std::string_view expected) {
   std::string msg;
@@ -34,26 +38,31 @@ inline std::string describe(double v) {
   throw ConfigError(msg);
 }
 
+/// @brief Throws ConfigError naming `field` unless `v` is finite.
 inline void require_finite(std::string_view field, double v) {
   if (!std::isfinite(v)) fail_field(field, detail::describe(v), "a finite number");
 }
 
+/// @brief Throws ConfigError naming `field` unless `v` is finite and > 0.
 inline void require_positive(std::string_view field, double v) {
   if (!std::isfinite(v) || !(v > 0.0))
     fail_field(field, detail::describe(v), "a finite number > 0");
 }
 
+/// @brief Throws ConfigError naming `field` unless `v` is finite and >= 0.
 inline void require_nonnegative(std::string_view field, double v) {
   if (!std::isfinite(v) || !(v >= 0.0))
     fail_field(field, detail::describe(v), "a finite number >= 0");
 }
 
+/// @brief Throws ConfigError naming `field` unless `v` is finite and in [lo, hi].
 inline void require_range(std::string_view field, double v, double lo, double hi) {
   if (!std::isfinite(v) || v < lo || v > hi)
     fail_field(field, detail::describe(v),
                "a number in [" + detail::describe(lo) + ", " + detail::describe(hi) + "]");
 }
 
+/// @brief Throws ConfigError naming `field` unless the integer `v` is in [lo, hi].
 inline void require_int_range(std::string_view field, int v, int lo, int hi) {
   if (v < lo || v > hi)
     fail_field(field, std::to_string(v),

@@ -1,6 +1,9 @@
 #pragma once
-// One Eigen convention for the whole library: aliases, fixed-size types for 2-D/3-D quantities,
-// Eigen::Ref for inputs. No `using namespace` in headers.
+/// @file
+/// @brief Basic types: one Eigen convention for the whole library, planar poses, support feet.
+///
+/// Aliases, fixed-size types for 2-D/3-D quantities, Eigen::Ref for inputs. No `using namespace`
+/// in headers.
 
 #include <Eigen/Dense>
 #include <cmath>
@@ -8,29 +11,33 @@
 
 namespace cpwalk {
 
-using Vec2 = Eigen::Vector2d;
-using Vec3 = Eigen::Vector3d;
-using Mat2 = Eigen::Matrix2d;
-using Mat3 = Eigen::Matrix3d;
-using VecX = Eigen::VectorXd;
-using MatX = Eigen::MatrixXd;
-using RefVecX = Eigen::Ref<VecX>;
-using CRefVecX = Eigen::Ref<const VecX>;
-using CRefMatX = Eigen::Ref<const MatX>;
+using Vec2 = Eigen::Vector2d;             ///< 2-D vector (horizontal plane)
+using Vec3 = Eigen::Vector3d;             ///< 3-D vector
+using Mat2 = Eigen::Matrix2d;             ///< 2×2 matrix
+using Mat3 = Eigen::Matrix3d;             ///< 3×3 matrix
+using VecX = Eigen::VectorXd;             ///< dynamic-size vector
+using MatX = Eigen::MatrixXd;             ///< dynamic-size matrix
+using RefVecX = Eigen::Ref<VecX>;         ///< writable view of a vector (output argument)
+using CRefVecX = Eigen::Ref<const VecX>;  ///< read-only view of a vector (input argument)
+using CRefMatX = Eigen::Ref<const MatX>;  ///< read-only view of a matrix (input argument)
 
+/// @brief +∞ (an absent upper bound; −kInf an absent lower bound).
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
+/// @brief Quiet NaN (a value not computed).
 inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-/// Planar pose on the ground: position (m) and yaw (rad), world frame unless stated.
+/// @brief Planar pose on the ground: position (m) and yaw (rad), world frame unless stated.
 struct Pose2 {
   double x = 0.0;    ///< m
   double y = 0.0;    ///< m
   double yaw = 0.0;  ///< rad
+  /** @brief The position (x, y), m. */
   Vec2 position() const { return {x, y}; }
+  /** @brief Field-wise equality. */
   bool operator==(const Pose2&) const = default;
 };
 
-/// Rotation of the plane by `yaw` (rad): R(θ) = [cos −sin; sin cos].
+/// @brief Rotation of the plane by `yaw` (rad): R(θ) = [cos −sin; sin cos].
 inline Mat2 rotation2(double yaw) {
   const double c = std::cos(yaw), s = std::sin(yaw);
   Mat2 r;
@@ -38,7 +45,7 @@ inline Mat2 rotation2(double yaw) {
   return r;
 }
 
-/// Angle wrapped to (−π, π].
+/// @brief Angle `a` (rad) wrapped to (−π, π].
 inline double wrap_angle(double a) {
   constexpr double kPi = 3.14159265358979323846;
   a = std::fmod(a + kPi, 2.0 * kPi);
@@ -46,9 +53,14 @@ inline double wrap_angle(double a) {
   return a - kPi;
 }
 
-/// Which foot carries the robot. The integer values are the ones written in log.csv.
-enum class Support : int { kLeft = 0, kRight = 1, kDouble = 2 };
+/// @brief Which foot carries the robot. The integer values are the ones written in log.csv.
+enum class Support : int {
+  kLeft = 0,   ///< single support on the left foot
+  kRight = 1,  ///< single support on the right foot
+  kDouble = 2  ///< double support (both feet)
+};
 
+/// @brief The other foot: kLeft ↔ kRight (kDouble gives kLeft).
 inline Support other_foot(Support s) {
   return s == Support::kLeft ? Support::kRight : Support::kLeft;
 }

@@ -1,50 +1,59 @@
 #pragma once
-// Swing-foot trajectories (paper §III: "quintic polynomial interpolation using the current and the
-// predicted footstep pose at each iteration").
-//
-// Horizontal position and yaw: a quintic from the foot's current state (position, velocity,
-// acceleration) to the newest landing pose with zero velocity and acceleration, re-planned every
-// control cycle over the time left in the step. At lift-off the state is at rest, so the
-// trajectory starts with zero velocity and acceleration. Height: a fixed profile of the step phase,
-// a quintic rise to the apex at mid-step and a quintic descent, each with zero velocity and
-// acceleration at both ends.
+/// @file
+/// @brief Swing-foot trajectories (paper §III: "quintic polynomial interpolation using the current
+/// and the predicted footstep pose at each iteration").
+///
+/// Horizontal position and yaw: a quintic from the foot's current state (position, velocity,
+/// acceleration) to the newest landing pose with zero velocity and acceleration, re-planned
+/// every control cycle over the time left in the step. At lift-off the state is at rest, so the
+/// trajectory starts with zero velocity and acceleration. Height: a fixed profile of the step
+/// phase, a quintic rise to the apex at mid-step and a quintic descent, each with zero velocity
+/// and acceleration at both ends.
 
 #include "cpwalk/core/types.hpp"
 
 namespace cpwalk {
 
-/// p(t) = Σ c_i t^i on [0, duration].
+/// @brief Quintic polynomial p(t) = Σ c_i t^i on [0, duration].
 struct Quintic {
-  double c[6] = {0, 0, 0, 0, 0, 0};
-  double duration = 0.0;
-  /// Position, velocity, acceleration at t (clamped to [0, duration]).
+  double c[6] = {0, 0, 0, 0, 0, 0};  ///< coefficients c_0 … c_5
+  double duration = 0.0;             ///< s
+  /** @brief Position, velocity, acceleration at t (clamped to [0, duration]). */
   Vec3 evaluate(double t) const;
-  /// Quintic from (p0, v0, a0) to (p1, v1, a1) in `duration` > 0 s. A non-positive duration gives
-  /// the constant p1.
+  /// @brief Quintic from (p0, v0, a0) to (p1, v1, a1) in `duration` > 0 s. A non-positive duration
+  /// gives the constant p1.
   static Quintic between(double p0, double v0, double a0, double p1, double v1, double a1,
                          double duration);
 };
 
-/// Swing-foot state: pose, velocity and acceleration (world frame).
+/// @brief Swing-foot state: pose, velocity and acceleration (world frame).
 struct SwingFootState {
-  Vec3 position{0, 0, 0};                           ///< m (z above the ground)
-  Vec3 velocity{0, 0, 0};                           ///< m/s
-  Vec3 acceleration{0, 0, 0};                       ///< m/s²
+  Vec3 position{0, 0, 0};      ///< m (z above the ground)
+  Vec3 velocity{0, 0, 0};      ///< m/s
+  Vec3 acceleration{0, 0, 0};  ///< m/s²
+  /**@{*/
   double yaw = 0.0, yaw_rate = 0.0, yaw_acc = 0.0;  ///< rad, rad/s, rad/s²
+  /**@}*/
 };
 
+/// @brief The swing foot's trajectory over one step, re-planned towards the newest landing pose.
 class SwingFootTrajectory {
  public:
-  /// Start of a swing: lift-off pose (at rest), step duration T_sp (s), apex height (m).
+  /// @brief Start of a swing at `t_start` (s): lift-off pose (at rest), step duration T_sp (s),
+  /// apex height (m).
   void start(const Pose2& lift_off, double step_duration, double apex, double t_start);
-  /// Re-plan at time t (s) towards `landing` (world), keeping the current state.
+  /// @brief Re-plan at time t (s) towards `landing` (world), keeping the current state.
   void replan(double t, const Pose2& landing);
-  /// State at time t (s); before the start the lift-off pose, after the end the landing pose.
+  /// @brief State at time t (s); before the start the lift-off pose, after the end the landing
+  /// pose.
   SwingFootState evaluate(double t) const;
+  /// @brief Start time of the swing, s.
   double t_start() const { return t_start_; }
+  /// @brief Touch-down time, s: t_start() + T_sp.
   double t_end() const { return t_start_ + step_duration_; }
+  /// @brief The landing pose planned last (world).
   const Pose2& landing() const { return landing_; }
-  /// Height profile at phase time τ ∈ [0, T_sp]: returns (z, ż, z̈).
+  /// @brief Height profile at phase time τ ∈ [0, T_sp]: returns (z, ż, z̈).
   static Vec3 height_profile(double tau, double step_duration, double apex);
 
  private:

@@ -1,5 +1,6 @@
 #pragma once
-// Writing a run's outputs: log.csv (one row per control cycle) and summary.json.
+/// @file
+/// @brief Writing a run's outputs: log.csv (one row per control cycle) and summary.json.
 
 #include <string>
 
@@ -7,11 +8,13 @@
 
 namespace cpwalk {
 
-/// Writes DIR/log.csv and DIR/summary.json (creating DIR). Throws std::runtime_error naming the
-/// path when a file cannot be written. Numbers are written with 9 significant digits; a
+/// @brief Writes DIR/log.csv and DIR/summary.json (creating DIR). Throws std::runtime_error naming
+/// the path when a file cannot be written. Numbers are written with 9 significant digits; a
 /// non-finite value (never expected) is written as "nan" so that it cannot pass unnoticed.
 void write_run(const RunLog& log, const std::string& dir);
+/// @brief The summary of `log` as the JSON text of summary.json.
 std::string summary_json(const RunLog& log);
+/// @brief Writes the log's columns and rows to the CSV file `path` (as in write_run()).
 void write_log_csv(const RunLog& log, const std::string& path);
 
 }  // namespace cpwalk

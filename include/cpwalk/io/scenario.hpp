@@ -1,6 +1,9 @@
 #pragma once
-// A scenario: what to run (duration, velocity commands, pushes, forces) and overrides of the
-// controller, robot and simulator settings. Loaded from YAML (docs/scenarios.md).
+/// @file
+/// @brief A scenario: what to run (duration, velocity commands, pushes, forces) and overrides of
+/// the controller, robot and simulator settings.
+///
+/// Loaded from YAML (docs/scenarios.md).
 
 #include <array>
 #include <string>
@@ -14,56 +17,65 @@
 
 namespace cpwalk {
 
-/// Piecewise-constant velocity command from time t on (robot frame).
+/// @brief Piecewise-constant velocity command from time t on (robot frame).
 struct CommandSegment {
   double t = 0.0;   ///< s
   double vx = 0.0;  ///< m/s
   double vy = 0.0;  ///< m/s
   double wz = 0.0;  ///< rad/s
+  /** @brief Field-wise equality. */
   bool operator==(const CommandSegment&) const = default;
 };
 
-/// A push: impulse (N·s, world frame) spread over `duration` (0 = instantaneous velocity jump).
+/// @brief A push: impulse (N·s, world frame) spread over `duration` (0 = instantaneous velocity
+/// jump).
 struct Push {
   double t = 0.0;                          ///< s
   std::array<double, 3> impulse{0, 0, 0};  ///< N·s, world frame
   double duration = 0.0;                   ///< s
+  /** @brief Field-wise equality. */
   bool operator==(const Push&) const = default;
 };
 
-/// A sustained external force and torque (world frame) applied from t for `duration`.
+/// @brief A sustained external force and torque (world frame) applied from t for `duration`.
 struct ExternalForce {
   double t = 0.0;                         ///< s
   double duration = 0.0;                  ///< s
   std::string target = "com";             ///< "com", "hands", or a body name (full robot)
   std::array<double, 3> force{0, 0, 0};   ///< N, world frame
   std::array<double, 3> torque{0, 0, 0};  ///< N·m, world frame
+  /** @brief Field-wise equality. */
   bool operator==(const ExternalForce&) const = default;
 };
 
+/// @brief What to run and the settings to run it with (a scenario YAML file, docs/scenarios.md).
 struct Scenario {
-  std::string name = "scenario";
-  double duration = 10.0;       ///< s
-  double start_stepping = 0.0;  ///< s: the robot stands on both feet until then, then steps
+  std::string name = "scenario";  ///< scenario name (in the summary)
+  double duration = 10.0;         ///< s
+  double start_stepping = 0.0;    ///< s: the robot stands on both feet until then, then steps
   std::vector<CommandSegment> commands;  ///< sorted by t; before the first: zero
-  std::vector<Push> pushes;
-  std::vector<ExternalForce> forces;
-  WalkingControllerSettings controller;
-  RobotDescription robot;
-  LipmSimSettings lipm;
-  MujocoSimSettings mujoco;  ///< the full robot (--sim mujoco)
-  /// Interaction (paper Fig. 2, Sec. III-B): feedback velocities added to the command.
+  std::vector<Push> pushes;              ///< impulsive pushes
+  std::vector<ExternalForce> forces;     ///< sustained external forces
+  WalkingControllerSettings controller;  ///< controller settings
+  RobotDescription robot;                ///< the robot as the controller models it
+  LipmSimSettings lipm;                  ///< the ideal robot (--sim lipm)
+  MujocoSimSettings mujoco;              ///< the full robot (--sim mujoco)
+  /** @brief Interaction (paper Fig. 2, Sec. III-B), feedback velocities added to the command: the
+   *  ZMP/moment-error compensator. */
   CompensatorSettings compensator;
-  AdmittanceSettings admittance;
+  AdmittanceSettings admittance;  ///< interaction: the hand-force admittance
+  /** @brief Field-wise equality. */
   bool operator==(const Scenario&) const = default;
 
-  /// Command in force at time t (zero before the first segment).
+  /// @brief Command in force at time t (zero before the first segment).
   CommandSegment command_at(double t) const;
-  /// Throws ConfigError naming the field: non-positive duration, unsorted commands, NaN values,
-  /// negative push durations, unknown force target kinds, and the nested settings' validate().
+  /// @brief Throws ConfigError naming the field: non-positive duration, unsorted commands, NaN
+  /// values, negative push durations, unknown force target kinds, and the nested settings'
+  /// validate().
   void validate() const;
 };
 
+/// @brief Calls `v(key, field, description)` for every field of `s` (YAML I/O, bindings, docs).
 template <class V>
 void visit_fields(V& v, CommandSegment& s) {
   v("t", s.t, "s");
@@ -72,6 +84,7 @@ void visit_fields(V& v, CommandSegment& s) {
   v("wz", s.wz, "rad/s");
 }
 
+/// @brief Calls `v(key, field, description)` for every field of `s` (YAML I/O, bindings, docs).
 template <class V>
 void visit_fields(V& v, Push& s) {
   v("t", s.t, "s");
@@ -79,6 +92,7 @@ void visit_fields(V& v, Push& s) {
   v("duration", s.duration, "s, 0 = instantaneous");
 }
 
+/// @brief Calls `v(key, field, description)` for every field of `s` (YAML I/O, bindings, docs).
 template <class V>
 void visit_fields(V& v, ExternalForce& s) {
   v("t", s.t, "s");
@@ -88,6 +102,8 @@ void visit_fields(V& v, ExternalForce& s) {
   v("torque", s.torque, "N*m, world frame");
 }
 
+/// @brief Calls `v(key, field, description)` for every field of `s`, nested settings as one
+/// field each (YAML I/O, bindings, docs).
 template <class V>
 void visit_fields(V& v, Scenario& s) {
   v("name", s.name, "scenario name");

@@ -1,6 +1,9 @@
 #pragma once
-// Convex support polygons (sole, or hull of both soles in double support) and their description
-// as slabs lo ≤ nᵀ(p − o) ≤ hi, the form in which eq. (29) enters the QP. Fixed capacity, no heap.
+/// @file
+/// @brief Convex support polygons (sole, or hull of both soles in double support) and their
+/// description as slabs lo ≤ nᵀ(p − o) ≤ hi, the form in which eq. (29) enters the QP.
+///
+/// Fixed capacity, no heap.
 
 #include <array>
 #include <vector>
@@ -9,49 +12,51 @@
 
 namespace cpwalk {
 
-/// Convex polygon, counter-clockwise, at most kMaxVertices vertices (world or sole frame).
+/// @brief Convex polygon, counter-clockwise, at most kMaxVertices vertices (world or sole frame).
 struct Polygon2 {
-  static constexpr int kMaxVertices = 16;
-  int count = 0;
-  std::array<Vec2, kMaxVertices> v{};
+  static constexpr int kMaxVertices = 16;  ///< capacity
+  int count = 0;                           ///< vertices in use
+  std::array<Vec2, kMaxVertices> v{};      ///< m, vertices 0..count−1, counter-clockwise
 };
 
-/// The sole polygon (sole frame) placed at `pose` (world).
+/// @brief The sole polygon (sole frame) placed at `pose` (world).
 Polygon2 place_polygon(const std::vector<Vec2>& sole, const Pose2& pose);
-/// Convex hull (counter-clockwise) of up to kMaxVertices points.
+/// @brief Convex hull (counter-clockwise) of up to kMaxVertices points.
 Polygon2 convex_hull(const Vec2* points, int n);
-/// Hull of two placed polygons (double support).
+/// @brief Hull of two placed polygons (double support).
 Polygon2 hull_of(const Polygon2& a, const Polygon2& b);
-/// Largest signed distance of p beyond the polygon's edge lines: ≤ 0 inside (−depth), > 0 outside
-/// (a lower bound of the Euclidean distance, exact for the nearest edge region).
+/// @brief Largest signed distance of p beyond the polygon's edge lines: ≤ 0 inside (−depth), > 0
+/// outside (a lower bound of the Euclidean distance, exact for the nearest edge region).
 double edge_distance(const Polygon2& poly, const Vec2& p);
-/// Euclidean distance from p to the polygon (0 inside).
+/// @brief Euclidean distance from p to the polygon (0 inside).
 double distance_to(const Polygon2& poly, const Vec2& p);
-/// Closest point of the polygon to p (p itself when inside).
+/// @brief Closest point of the polygon to p (p itself when inside).
 Vec2 closest_point(const Polygon2& poly, const Vec2& p);
+/// @brief Mean of the polygon's vertices (the origin for an empty polygon).
 Vec2 centroid(const Polygon2& poly);
 
-/// A convex region as up to kMax slabs lo_d ≤ n_dᵀ(p − origin) ≤ hi_d (lo may be −inf when the
-/// polygon has no edge parallel and opposite). Offsets are relative to the region's origin, so a
-/// region of a sole rotates with the foot by rotating its normals only.
+/// @brief A convex region as up to kMax slabs lo_d ≤ n_dᵀ(p − origin) ≤ hi_d.
+///
+/// lo may be −inf when the polygon has no edge parallel and opposite. Offsets are relative to the
+/// region's origin, so a region of a sole rotates with the foot by rotating its normals only.
 struct SupportRegion {
-  static constexpr int kMax = 8;
-  int count = 0;
-  std::array<Vec2, kMax> normal{};
-  std::array<double, kMax> lo{};
-  std::array<double, kMax> hi{};
+  static constexpr int kMax = 8;    ///< capacity (slabs)
+  int count = 0;                    ///< slabs in use
+  std::array<Vec2, kMax> normal{};  ///< unit normals n_d
+  std::array<double, kMax> lo{};    ///< m, lower offsets lo_d (may be −inf)
+  std::array<double, kMax> hi{};    ///< m, upper offsets hi_d
 };
 
-/// Slabs of `poly` relative to `origin`, shrunk by `margin` (m) on every edge. Returns false
+/// @brief Slabs of `poly` relative to `origin`, shrunk by `margin` (m) on every edge. Returns false
 /// (and leaves `out` empty) when the shrunk polygon does not contain `origin` (in particular when
 /// the margin empties it) or it needs more than kMax slabs.
 /// Allocates nothing: usable inside the control cycle.
 bool make_region(const Polygon2& poly, const Vec2& origin, double margin, SupportRegion& out);
-/// As make_region, for configuration time: throws ConfigError naming the problem.
+/// @brief As make_region, for configuration time: throws ConfigError naming the problem.
 SupportRegion region_of(const Polygon2& poly, const Vec2& origin, double margin);
-/// The same region with its normals rotated by yaw (about its origin).
+/// @brief The same region with its normals rotated by yaw (about its origin).
 SupportRegion rotated(const SupportRegion& r, double yaw);
-/// True when lo − tol ≤ nᵀ(p − origin) ≤ hi + tol for every slab.
+/// @brief True when lo − tol ≤ nᵀ(p − origin) ≤ hi + tol for every slab.
 bool region_contains(const SupportRegion& r, const Vec2& origin, const Vec2& p, double tol);
 
 }  // namespace cpwalk

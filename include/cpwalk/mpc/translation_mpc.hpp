@@ -1,20 +1,23 @@
 #pragma once
-// The translation QP (paper §II-B, D, E.2, F; eqs. (2)–(4), (7)–(14), (16)–(27), (29)), solved
-// after the orientation QP with its footstep yaws substituted.
-//
-//   min  Σ_h β/2 ‖E c_h − ċ_h^ref‖² + κ/2 ‖Δp_h‖² + γ/2 ‖ξ_h − ξ*_h‖²                  (24)
-//   over z = [ξ_x (N); ξ_y (N); Δf_1 … Δf_{m−1} (2(m−1)); ξ_N^rel (2)]
-//   s.t. step bounds on Δf (26)(27) — simple bounds, the lateral sign fixed by the swinging foot
-//        CoP in the rotated support polygon of the stance footstep at every sample (29)
-//
-// The predicted CP ξ replaces the ZMP p as decision variable (cp_prediction.hpp): p = P_ξ ξ + …
-// is an invertible change of variables, so the optimum is that of the paper's QP in p, but the
-// Hessian is well conditioned. Its ξ–ξ block (γI + κ(DP_ξ)ᵀDP_ξ + β(EG_c)ᵀEG_c) depends only on
-// the phase j and is the same for x and y; it is factored for every j at construction. A cycle
-// only builds the coupling to the 2m footstep/ξ_N variables (phase and yaw dependent), forms the
-// inverse Cholesky factor by a Schur complement, and hands it to the QP solver.
-//
-// Positions are relative to the current footstep f_0 inside the QP (translation invariance).
+/// @file
+/// @brief The translation QP (paper §II-B, D, E.2, F; eqs. (2)–(4), (7)–(14), (16)–(27), (29)),
+/// solved after the orientation QP with its footstep yaws substituted.
+///
+/// @code{.unparsed}
+///   min  Σ_h β/2 ‖E c_h − ċ_h^ref‖² + κ/2 ‖Δp_h‖² + γ/2 ‖ξ_h − ξ*_h‖²                  (24)
+///   over z = [ξ_x (N); ξ_y (N); Δf_1 … Δf_{m−1} (2(m−1)); ξ_N^rel (2)]
+///   s.t. step bounds on Δf (26)(27) — simple bounds, the lateral sign fixed by the swinging foot
+///        CoP in the rotated support polygon of the stance footstep at every sample (29)
+/// @endcode
+///
+/// The predicted CP ξ replaces the ZMP p as decision variable (cp_prediction.hpp): p = P_ξ ξ + …
+/// is an invertible change of variables, so the optimum is that of the paper's QP in p, but the
+/// Hessian is well conditioned. Its ξ–ξ block (γI + κ(DP_ξ)ᵀDP_ξ + β(EG_c)ᵀEG_c) depends only on
+/// the phase j and is the same for x and y; it is factored for every j at construction. A cycle
+/// only builds the coupling to the 2m footstep/ξ_N variables (phase and yaw dependent), forms the
+/// inverse Cholesky factor by a Schur complement, and hands it to the QP solver.
+///
+/// Positions are relative to the current footstep f_0 inside the QP (translation invariance).
 
 #include <array>
 #include <vector>
@@ -29,8 +32,9 @@
 
 namespace cpwalk {
 
+/// @brief Input of one translation solve (world frame unless stated).
 struct TranslationMpcInput {
-  HorizonLayout layout;
+  HorizonLayout layout;     ///< the horizon of this cycle
   long cycle = 0;           ///< absolute control-cycle counter (for warm-start bookkeeping)
   long step_id = 0;         ///< absolute index of footstep 0
   Vec2 com{0, 0};           ///< m, c_k (world)
@@ -45,38 +49,48 @@ struct TranslationMpcInput {
   bool step1_fixed = false;     ///< Δf_1 known (the foot is placed, or the landing is frozen)
   Vec2 step1_value{0, 0};       ///< m, Δf_1 in the frame of step 0 when fixed
   Vec2 step1_lo{-kInf, -kInf};  ///< m, extra box on Δf_1 (swing-foot reach), frame of step 0
-  Vec2 step1_hi{kInf, kInf};
+  Vec2 step1_hi{kInf, kInf};    ///< m, upper corner of that box
 };
 
+/// @brief Output of one translation solve: the plan of ZMP, CP, CoM and footsteps.
 struct TranslationMpcResult {
-  qp::QpStatus status = qp::QpStatus::kInvalidInput;
-  int iterations = 0;
-  double solve_time = 0.0;  ///< s, QP only
-  double build_time = 0.0;  ///< s, assembling the QP
-  int samples = 0;          ///< N
-  int active = 0;           ///< active constraints at the optimum
-  // Plan (world frame), first `samples` entries valid: p_k..p_{k+N−1}; ξ, c, ξ* at k+1..k+N.
+  qp::QpStatus status = qp::QpStatus::kInvalidInput;  ///< status of the QP
+  int iterations = 0;                                 ///< QP iterations
+  double solve_time = 0.0;                            ///< s, QP only
+  double build_time = 0.0;                            ///< s, assembling the QP
+  int samples = 0;                                    ///< N
+  int active = 0;                                     ///< active constraints at the optimum
+  /**@{*/
+  /// @brief Plan (m, world frame), first `samples` entries valid: ZMP p_k..p_{k+N−1}; CP ξ, CoM c
+  /// and CP reference ξ* at k+1..k+N.
   VecX zmp_x, zmp_y, cp_x, cp_y, com_x, com_y, cp_ref_x, cp_ref_y;
-  std::array<Vec2, kMaxSteps> footsteps{};  ///< f_0 … f_{m−1}
+  /**@}*/
+  std::array<Vec2, kMaxSteps> footsteps{};  ///< m, world, f_0 … f_{m−1}
   Vec2 cp_end{0, 0};                        ///< ξ_N (world)
 };
 
+/// @brief The translation QP: footstep positions and the CP/ZMP/CoM plan (see the file comment).
 class TranslationMpc {
  public:
+  /// @brief Builds the prediction and the per-phase factors; allocates everything. Throws
+  /// ConfigError when the sole region cannot be built (e.g. the CoP margin empties the sole).
   TranslationMpc(const WalkingControllerSettings& settings, const RobotDescription& robot);
-  /// One solve. Allocates nothing.
+  /// @brief One solve. Allocates nothing.
   const TranslationMpcResult& solve(const TranslationMpcInput& in);
+  /// @brief The result of the last solve.
   const TranslationMpcResult& result() const { return result_; }
-  /// New solver settings (iteration cap, time budget); throws ConfigError on bad values.
+  /// @brief New solver settings (iteration cap, time budget); throws ConfigError on bad values.
   void set_qp_settings(const qp::QpSettings& s) {
     solver_.set_settings(s);
     s_.qp = s;
   }
-  /// The last QP as the solver saw it (for --dump-qp and tests).
+  /// @brief The last QP as the solver saw it (for --dump-qp and tests).
   qp::QpProblem last_problem() const;
+  /// @brief The QP solver's result of the last solve.
   const qp::QpResult& last_qp_result() const { return solver_.result(); }
-  /// The region of a single-support footstep in the sole frame (with the CoP margin).
+  /// @brief The region of a single-support footstep in the sole frame (with the CoP margin).
   const SupportRegion& sole_region() const { return sole_region_; }
+  /// @brief Largest number of constraint rows of the QP (CoP constraints of eq. 29).
   int max_rows() const { return rows_max_; }
 
  private:

@@ -1,36 +1,47 @@
 #pragma once
-// Prediction of the CoM and CP over the horizon, paper eq. (2), the stride-averaged CoM velocity,
-// eq. (4), and the change of variables cpwalk uses to keep the translation QP well conditioned.
-//
-//   c = S_c x_k + U_c p,   ξ = S_ξ x_k + U_ξ p                                   (2)
-//
-// where c, ξ stack the N predicted samples k+1..k+N and p stacks p_k..p_{k+N−1}. U_ξ is lower
-// triangular with entries growing like e^{ω·t}: over the 2.56 s horizon the Hessian of a QP in p
-// has a condition number of 1e10–1e11 (notes §6). U_ξ is invertible and its inverse is
-// bidiagonal (from eq. (3): ξ_{k+1} = e^{ωT} ξ_k + (1 − e^{ωT}) p_k), so cpwalk takes the
-// predicted CP ξ as decision variable instead of p — the same problem, the same optimum:
-//
-//   p = P_ξ ξ + p₀ e₁,   P_ξ = U_ξ⁻¹  (a on the diagonal, b below),   p₀ = b ξ_k
-//   a = 1/(1 − e^{ωT}),  b = −e^{ωT}/(1 − e^{ωT})
-//   c = S_c x_k + U_c p = G_c ξ + (S_c x_k + U_c e₁ b ξ_k),   G_c = U_c P_ξ
-//
-// Stride-averaged velocity (eq. 4 as meant, notes §1.3): v_r = (c_{r+2n} − c_r)/(2 T_sp) for
-// r = 0..N−2n, n = T_sp/T samples per step, c_0 the measured CoM.
-//
-// All matrices are lower-triangular Toeplitz (or products of such), so the matrices of a horizon
-// of N ≤ N_max samples are the leading N×N blocks of the N_max ones: they are built once.
+/// @file
+/// @brief Prediction of the CoM and CP over the horizon, paper eq. (2), the stride-averaged CoM
+/// velocity, eq. (4), and the change of variables cpwalk uses to keep the translation QP well
+/// conditioned.
+///
+/// @code{.unparsed}
+///   c = S_c x_k + U_c p,   ξ = S_ξ x_k + U_ξ p                                   (2)
+/// @endcode
+///
+/// where c, ξ stack the N predicted samples k+1..k+N and p stacks p_k..p_{k+N−1}. U_ξ is lower
+/// triangular with entries growing like e^{ω·t}: over the 2.56 s horizon the Hessian of a QP in
+/// p has a condition number of 1e10–1e11 (notes §6). U_ξ is invertible and its inverse is
+/// bidiagonal (from eq. (3): ξ_{k+1} = e^{ωT} ξ_k + (1 − e^{ωT}) p_k), so cpwalk takes the
+/// predicted CP ξ as decision variable instead of p — the same problem, the same optimum:
+///
+/// @code{.unparsed}
+///   p = P_ξ ξ + p₀ e₁,   P_ξ = U_ξ⁻¹  (a on the diagonal, b below),   p₀ = b ξ_k
+///   a = 1/(1 − e^{ωT}),  b = −e^{ωT}/(1 − e^{ωT})
+///   c = S_c x_k + U_c p = G_c ξ + (S_c x_k + U_c e₁ b ξ_k),   G_c = U_c P_ξ
+/// @endcode
+///
+/// Stride-averaged velocity (eq. 4 as meant, notes §1.3): v_r = (c_{r+2n} − c_r)/(2 T_sp) for
+/// r = 0..N−2n, n = T_sp/T samples per step, c_0 the measured CoM.
+///
+/// All matrices are lower-triangular Toeplitz (or products of such), so the matrices of a
+/// horizon of N ≤ N_max samples are the leading N×N blocks of the N_max ones: they are built
+/// once.
 
 #include "cpwalk/core/types.hpp"
 #include "cpwalk/model/lipm.hpp"
 
 namespace cpwalk {
 
+/// @brief The prediction matrices of eq. (2) and of the change of variables p = P_ξ ξ + p₀ e₁,
+/// built once for the maximal horizon N_max.
 class CpPrediction {
  public:
-  /// omega (1/s), T (s), N_max samples. Throws ConfigError on non-positive values.
+  /// @brief omega (1/s), T (s), N_max samples. Throws ConfigError on non-positive values.
   CpPrediction(double omega, double T, int max_samples);
 
+  /// @brief N_max, samples of the matrices.
   int max_samples() const { return n_max_; }
+  /// @brief The discrete LIPM of eq. (3) the matrices are built from.
   const LipmDiscrete& lipm() const { return lipm_; }
 
   const MatX& S_c() const { return S_c_; }    ///< N_max×2, eq. (2)
@@ -49,7 +60,7 @@ class CpPrediction {
   MatX S_c_, S_xi_, U_c_, U_xi_, P_xi_, G_c_;
 };
 
-/// Stride-averaging matrix E of eq. (4) for a horizon of N samples and n samples per step:
+/// @brief Stride-averaging matrix E of eq. (4) for a horizon of N samples and n samples per step:
 /// (N − 2n + 1) × N acting on the predicted c (samples 1..N); row 0 also needs −c_0/(2T_sp).
 /// Returned dense for construction-time use and tests.
 MatX stride_average_matrix(int N, int samples_per_step, double step_duration);

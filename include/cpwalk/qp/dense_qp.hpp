@@ -1,14 +1,17 @@
 #pragma once
-// cpwalk::qp — a dense, strictly convex QP solver. It knows nothing about robots.
-//
-//   minimise   ½ xᵀ H x + gᵀ x
-//   subject to lb  ≤ x  ≤ ub          (bounds; ±inf for none; lb = ub fixes a variable)
-//              lbA ≤ A x ≤ ubA        (general rows; ±inf for one-sided; lbA = ubA is an equality)
-//
-// The Hessian can be given as H itself, or as the inverse of its Cholesky factor (H = L Lᵀ,
-// Linv = L⁻¹, lower triangular) when the caller can compute it more cheaply from structure.
-//
-// THIS HEADER IS THE CONTRACT used by the rest of cpwalk. See docs/qp.md for the algorithm.
+/// @file
+/// @brief cpwalk::qp — a dense, strictly convex QP solver. It knows nothing about robots.
+///
+/// @code{.unparsed}
+///   minimise   ½ xᵀ H x + gᵀ x
+///   subject to lb  ≤ x  ≤ ub          (bounds; ±inf for none; lb = ub fixes a variable)
+///              lbA ≤ A x ≤ ubA        (general rows; ±inf for one-sided; lbA = ubA is an equality)
+/// @endcode
+///
+/// The Hessian can be given as H itself, or as the inverse of its Cholesky factor (H = L Lᵀ,
+/// Linv = L⁻¹, lower triangular) when the caller can compute it more cheaply from structure.
+///
+/// THIS HEADER IS THE CONTRACT used by the rest of cpwalk. See docs/qp.md for the algorithm.
 
 #include <cstdint>
 #include <memory>
@@ -19,18 +22,20 @@
 
 namespace cpwalk::qp {
 
-/// Solver settings (plain struct, defaults).
+/// @brief Solver settings (plain struct, defaults).
 struct QpSettings {
   int max_iterations = 500;             ///< active-set changes (adds + drops) per solve
   double time_limit = 0.0;              ///< s of wall time per solve; 0 = no limit
   double feasibility_tolerance = 1e-9;  ///< constraint violation accepted as satisfied
   bool warm_start = true;               ///< use the caller's initial working set when given
-  /// A new constraint whose normal, mapped by L⁻¹, keeps less than this fraction of its norm
-  /// outside the span of the working set is treated as linearly dependent on it.
+  /** @brief A new constraint whose normal, mapped by L⁻¹, keeps less than this fraction of its norm
+   *  outside the span of the working set is treated as linearly dependent on it. */
   double dependency_tolerance = 1e-12;
+  /** @brief Field-wise equality. */
   bool operator==(const QpSettings&) const = default;
 };
 
+/// @brief Calls `v(key, field, description)` for every field of `s` (YAML I/O, bindings, docs).
 template <class V>
 void visit_fields(V& v, QpSettings& s) {
   v("max_iterations", s.max_iterations, "active-set changes per solve");
@@ -41,50 +46,53 @@ void visit_fields(V& v, QpSettings& s) {
     "relative norm below which a new constraint counts as dependent");
 }
 
+/// @brief Outcome of a solve.
 enum class QpStatus : int {
-  kOptimal = 0,
-  kInfeasible = 1,
-  kMaxIterations = 2,
-  kTimeLimit = 3,
-  kNumericalFailure = 4,
-  kInvalidInput = 5,  ///< NaN/inf in data, lb > ub, wrong sizes, Hessian not positive definite
+  kOptimal = 0,           ///< KKT point within tolerances; x is the solution (never NaN)
+  kInfeasible = 1,        ///< the constraints cannot all be satisfied; x is the last iterate
+  kMaxIterations = 2,     ///< adds + drops reached QpSettings::max_iterations
+  kTimeLimit = 3,         ///< QpSettings::time_limit exceeded
+  kNumericalFailure = 4,  ///< non-finite step or iterate; x is NaN
+  kInvalidInput = 5,      ///< NaN/inf in data, lb > ub, wrong sizes, Hessian not positive definite
 };
 
+/// @brief Name of a status, e.g. "optimal" (for logs and messages).
 std::string_view to_string(QpStatus s);
 
-/// One constraint of the working set. Index convention: 0..n-1 are the bounds of x,
+/// @brief One constraint of the working set. Index convention: 0..n-1 are the bounds of x,
 /// n..n+m-1 the rows of A. `upper` tells which side is active (for equalities: false).
 struct ActiveConstraint {
-  int index = 0;
-  bool upper = false;
+  int index = 0;       ///< constraint index (bounds first, then rows of A)
+  bool upper = false;  ///< the upper side is active (false: the lower side, or an equality)
 };
 
-/// Outcome of a solve. Vectors are sized for the maximal problem at construction; only the first
-/// n (x, bound multipliers) / m (row multipliers) entries are meaningful.
+/// @brief Outcome of a solve. Vectors are sized for the maximal problem at construction; only the
+/// first n (x, bound multipliers) / m (row multipliers) entries are meaningful.
 struct QpResult {
-  QpStatus status = QpStatus::kInvalidInput;
-  int iterations = 0;
-  double solve_time = 0.0;  ///< s
-  double objective = 0.0;   ///< ½xᵀHx + gᵀx at x
-  VecX x;                   ///< primal solution (never NaN when status is kOptimal)
-  /// Multipliers with the sign convention of the Lagrangian
-  /// ½xᵀHx + gᵀx − Σ z_i (x_i − lb_i) + Σ z'_i (x_i − ub_i)…, reported as one signed value per
-  /// constraint: y > 0 means the upper side is active, y < 0 the lower side, so that
-  /// H x + g + y_bounds + Aᵀ y_rows = 0 at the optimum.
+  QpStatus status = QpStatus::kInvalidInput;  ///< outcome
+  int iterations = 0;                         ///< active-set changes (adds + drops) taken
+  double solve_time = 0.0;                    ///< s
+  double objective = 0.0;                     ///< ½xᵀHx + gᵀx at x
+  VecX x;  ///< primal solution (never NaN when status is kOptimal)
+  /** @brief Multipliers with the sign convention of the Lagrangian
+   *  ½xᵀHx + gᵀx − Σ z_i (x_i − lb_i) + Σ z'_i (x_i − ub_i)…, reported as one signed value per
+   *  constraint: y > 0 means the upper side is active, y < 0 the lower side, so that
+   *  H x + g + y_bounds + Aᵀ y_rows = 0 at the optimum. Multipliers of the bounds of x (n). */
   VecX y_bounds;
-  VecX y_rows;
+  VecX y_rows;  ///< multipliers of the rows of A (m), same sign convention as y_bounds
   std::vector<ActiveConstraint> active_set;  ///< capacity reserved at construction
   int active_count = 0;                      ///< entries of active_set in use
-  /// KKT residuals at the returned point (computed after every solve that got past input
-  /// validation; see docs/qp.md "Tolerances" for the scaling). NaN when not computable
-  /// (e.g. solve_with_inverse_factor without H).
+  /** @brief KKT residuals at the returned point (computed after every solve that got past input
+   *  validation; see docs/qp.md "Tolerances" for the scaling). NaN when not computable
+   *  (e.g. solve_with_inverse_factor without H). */
   double stationarity_residual = kNaN;  ///< ‖Hx+g+y_b+Aᵀy_r‖∞ / (1+‖Hx‖∞+‖g‖∞+‖Aᵀy_r‖∞+‖y_b‖∞)
   double primal_residual = kNaN;  ///< max bound/row violation / (1+‖x‖∞ + max|finite bound|)
   double dual_residual = kNaN;    ///< largest wrong-signed multiplier / (1+‖y‖∞)
   double complementarity_residual = kNaN;  ///< max |y_i|·slack_i / (1+‖y‖∞)(1+‖slack‖)
 };
 
-/// Problem data for one solve, as views (no copies). n = g.size(), m = A.rows() (m may be 0).
+/// @brief Problem data for one solve, as views (no copies). n = g.size(), m = A.rows() (m may be
+/// 0).
 struct QpProblem {
   CRefMatX H;    ///< n×n symmetric positive definite (ignored when Linv is given)
   CRefVecX g;    ///< n
@@ -95,39 +103,48 @@ struct QpProblem {
   CRefVecX ub;   ///< n
 };
 
+/// @brief Dense Goldfarb–Idnani dual active-set solver for strictly convex QPs (docs/qp.md),
+/// preallocated for a maximal problem size so that solving allocates nothing.
 class DenseQpSolver {
  public:
-  /// Allocates everything for problems up to max_variables × max_rows. Throws ConfigError on
+  /// @brief Allocates everything for problems up to max_variables × max_rows. Throws ConfigError on
   /// non-positive sizes or bad settings.
   DenseQpSolver(int max_variables, int max_rows, const QpSettings& settings = {});
 
-  ~DenseQpSolver();
-  DenseQpSolver(DenseQpSolver&&) noexcept;
-  DenseQpSolver& operator=(DenseQpSolver&&) noexcept;
-  DenseQpSolver(const DenseQpSolver&) = delete;
-  DenseQpSolver& operator=(const DenseQpSolver&) = delete;
+  ~DenseQpSolver();                                         ///< Frees the workspace.
+  DenseQpSolver(DenseQpSolver&&) noexcept;                  ///< Movable.
+  DenseQpSolver& operator=(DenseQpSolver&&) noexcept;       ///< Movable.
+  DenseQpSolver(const DenseQpSolver&) = delete;             ///< Not copyable.
+  DenseQpSolver& operator=(const DenseQpSolver&) = delete;  ///< Not copyable.
 
-  /// Solve with H given (the solver factors it; only the lower triangle is read for the
+  /// @brief Solve with H given (the solver factors it; only the lower triangle is read for the
   /// factorisation). Allocates nothing.
   const QpResult& solve(const QpProblem& problem);
 
-  /// Solve with the Hessian given by Linv = L⁻¹ (lower triangular, H = L Lᵀ; only the lower
+  /// @brief Solve with the Hessian given by Linv = L⁻¹ (lower triangular, H = L Lᵀ; only the lower
   /// triangle is read); problem.H is then used only to report the objective and the stationarity
   /// residual (pass H anyway; it is not factored). problem.H may be 0×0 here: the objective is
   /// then computed from the multipliers and stationarity_residual is NaN. Allocates nothing.
   const QpResult& solve_with_inverse_factor(const QpProblem& problem, CRefMatX Linv);
 
-  /// Initial working-set guess for the next solve (used when settings.warm_start). Constraints in
-  /// the guess that are inconsistent, dependent or have wrong-signed multipliers are dropped by
-  /// the solver; a bad guess costs time, never correctness. Indices as in ActiveConstraint.
-  /// At most max_variables + max_rows entries are kept (the rest is ignored); the guess is
-  /// copied, it stays in effect for every following solve until replaced (count = 0 clears it).
+  /// @brief Initial working-set guess for the next solve (used when settings.warm_start).
+  /// Constraints in the guess that are inconsistent, dependent or have wrong-signed multipliers are
+  /// dropped by the solver; a bad guess costs time, never correctness. Indices as in
+  /// ActiveConstraint. At most max_variables + max_rows entries are kept (the rest is ignored); the
+  /// guess is copied, it stays in effect for every following solve until replaced (count = 0 clears
+  /// it).
   void set_working_set_guess(const ActiveConstraint* guess, int count);
 
+  /// @brief The current settings.
   const QpSettings& settings() const { return settings_; }
+  /// @brief Replaces the settings (takes effect at the next solve); throws ConfigError on bad
+  /// values.
   void set_settings(const QpSettings& s);
+  /// @brief The result of the last solve (the one returned by it).
   const QpResult& result() const { return result_; }
+  /// @brief Largest number of variables n (constructor argument).
   int max_variables() const { return max_n_; }
+  /// @brief Largest number of rows m of A (constructor argument).
   int max_rows() const { return max_m_; }
 
  private:

@@ -1,38 +1,42 @@
 #pragma once
-// Layout of the prediction horizon over the footsteps (a decision the paper leaves open,
-// docs/formulation.md §"Horizon layout").
-//
-// The horizon is anchored to step boundaries: it covers the rest of the current step and m−1
-// whole steps, N = m·n − j samples, where n = T_sp/T and j = samples of the current step already
-// elapsed. Every sample keeps its absolute time and its footstep when j advances, so the
-// references never jump within a step; at a step boundary one whole step is appended.
-//
-// Interval i (ZMP p_{k+i}, i = 0..N−1) and sample k+i+1 belong to step s(i) = ⌊(i + j)/n⌋, and the
-// time of sample k+i+1 since the start of its step is τ = (i + 1 + j − s·n)·T ∈ (0, T_sp].
-// This is the cyclic association of eq. (15) (matrices H^c, H^f) and of eq. (29).
+/// @file
+/// @brief Layout of the prediction horizon over the footsteps (a decision the paper leaves open,
+/// docs/formulation.md §"Horizon layout").
+///
+/// The horizon is anchored to step boundaries: it covers the rest of the current step and m−1
+/// whole steps, N = m·n − j samples, where n = T_sp/T and j = samples of the current step
+/// already elapsed. Every sample keeps its absolute time and its footstep when j advances, so
+/// the references never jump within a step; at a step boundary one whole step is appended.
+///
+/// Interval i (ZMP p_{k+i}, i = 0..N−1) and sample k+i+1 belong to step s(i) = ⌊(i + j)/n⌋, and
+/// the time of sample k+i+1 since the start of its step is τ = (i + 1 + j − s·n)·T ∈ (0, T_sp].
+/// This is the cyclic association of eq. (15) (matrices H^c, H^f) and of eq. (29).
 
 #include "cpwalk/core/types.hpp"
 
 namespace cpwalk {
 
+/// @brief Where the horizon stands in the step sequence: n, m, j and T (see the file comment).
 struct HorizonLayout {
   int samples_per_step = 16;  ///< n
   int steps = 4;              ///< m (current + m−1 future)
   int elapsed = 0;            ///< j ∈ [0, n)
   double T = 0.04;            ///< s
 
+  /// @brief N = m·n − j, samples in the horizon.
   int samples() const { return steps * samples_per_step - elapsed; }
+  /// @brief Step s(i) = ⌊(i + j)/n⌋ of interval i.
   int step_of_interval(int i) const { return (i + elapsed) / samples_per_step; }
-  /// Time since the start of its step of sample i+1 (the end of interval i), s.
+  /// @brief Time since the start of its step of sample i+1 (the end of interval i), s.
   double tau_of_interval_end(int i) const {
     const int s = step_of_interval(i);
     return (i + 1 + elapsed - s * samples_per_step) * T;
   }
-  /// Intervals of step s inside the horizon.
+  /// @brief Intervals of step s inside the horizon.
   int intervals_in_step(int s) const {
     return s == 0 ? samples_per_step - elapsed : samples_per_step;
   }
-  /// First interval of step s.
+  /// @brief First interval of step s.
   int first_interval(int s) const {
     return s == 0 ? 0 : samples_per_step - elapsed + (s - 1) * samples_per_step;
   }

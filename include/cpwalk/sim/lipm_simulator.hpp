@@ -1,12 +1,15 @@
 #pragma once
-// The ideal robot: the exact CoM–CP dynamics of eq. (1) integrated with the ZMP the controller
-// commands, clamped to the real support polygon (an infeasible command has physical
-// consequences), external pushes and forces, model mismatch, measurement noise and delay.
-//
-// External horizontal force F on the CoM: c̈ = ω²(c − p) + F/m = ω²(c − (p − F/(mω²))), so it is
-// integrated exactly as a shifted ZMP. An instantaneous push J changes ċ by J/m.
-// Yaw and feet are kinematic: the trunk follows the controller's yaw reference and the swing foot
-// is placed at the planned landing pose at touch-down.
+/// @file
+/// @brief The ideal robot: the exact CoM–CP dynamics of eq. (1) integrated with the ZMP the
+/// controller commands, clamped to the real support polygon.
+///
+/// Clamping means an infeasible command has physical consequences. Also simulated: external
+/// pushes and forces, model mismatch, measurement noise and delay.
+///
+/// External horizontal force F on the CoM: c̈ = ω²(c − p) + F/m = ω²(c − (p − F/(mω²))), so it
+/// is integrated exactly as a shifted ZMP. An instantaneous push J changes ċ by J/m. Yaw and
+/// feet are kinematic: the trunk follows the controller's yaw reference and the swing foot is
+/// placed at the planned landing pose at touch-down.
 
 #include <array>
 #include <random>
@@ -18,46 +21,57 @@
 
 namespace cpwalk {
 
-/// True (not measured) state of the ideal robot.
+/// @brief True (not measured) state of the ideal robot (world frame).
 struct LipmState {
-  double time = 0.0;
-  Vec2 com{0, 0}, cp{0, 0};  ///< m
-  Vec2 zmp{0, 0};            ///< m, the ZMP actually applied during the last cycle
-  double yaw = 0.0, yaw_rate = 0.0;
-  Pose2 left_foot, right_foot;
-  Support support = Support::kDouble;
-  bool fallen = false;
+  double time = 0.0;  ///< s
+  /**@{*/
+  Vec2 com{0, 0}, cp{0, 0};  ///< m, CoM and capture point
+  /**@}*/
+  Vec2 zmp{0, 0};  ///< m, the ZMP actually applied during the last cycle
+  /**@{*/
+  double yaw = 0.0, yaw_rate = 0.0;  ///< rad, rad/s: trunk yaw
+  /**@}*/
+  /**@{*/
+  Pose2 left_foot, right_foot;  ///< sole-centre poses on the ground
+  /**@}*/
+  Support support = Support::kDouble;  ///< current support
+  bool fallen = false;  ///< the CoM went LipmSimSettings::fall_com_distance beyond the support
 };
 
+/// @brief The ideal robot (see the file comment): a LIPM driven by the controller's output.
 class LipmSimulator {
  public:
-  /// `robot` is the controller's model; the actual robot differs by the settings' scales.
+  /// @brief `robot` is the controller's model; the actual robot differs by the settings' scales.
   LipmSimulator(const RobotDescription& robot, const LipmSimSettings& settings);
 
-  /// Standing on both feet, CoM above the midpoint of the soles, at rest.
+  /// @brief Standing on both feet, CoM above the midpoint of the soles, at rest.
   void reset(const Pose2& mid = Pose2{});
 
-  /// The estimated state a robot would have now (noise, delay), without the command.
+  /// @brief The estimated state a robot would have now (noise, delay), without the command.
   ControllerInput measure() const;
-  /// Measured ZMP of the last cycle (noisy, delayed like the rest of the measurement).
+  /// @brief Measured ZMP of the last cycle (noisy, delayed like the rest of the measurement).
   Vec2 measured_zmp() const;
 
-  /// Horizontal external force (N, world) at time t; set by the runner from the scenario.
+  /// @brief Horizontal external force (N, world) at time t; set by the runner from the scenario.
   using ForceFunction = Vec2 (*)(double t, const void* user);
+  /// @brief Sets the external force `f` (called with `user`); nullptr: none.
   void set_external_force(ForceFunction f, const void* user) {
     force_ = f;
     force_user_ = user;
   }
-  /// An instantaneous push (N·s, world, horizontal) applied at the next advance() at time t.
+  /// @brief An instantaneous push (N·s, world, horizontal) applied at the next advance() at time t.
   void add_impulse(double t, const Vec2& impulse);
 
-  /// Integrate one control period with the controller's output.
+  /// @brief Integrate one control period with the controller's output.
   void advance(const ControllerOutput& out, double period);
 
+  /// @brief The true state.
   const LipmState& state() const { return state_; }
+  /// @brief ω of the simulated robot (1/s), which differs from the controller's by the scales.
   double actual_omega() const { return omega_; }
+  /// @brief Mass of the simulated robot (kg), the controller's times mass_scale.
   double actual_mass() const { return mass_; }
-  /// The real support polygon now (stance sole, or hull of both soles).
+  /// @brief The real support polygon now (stance sole, or hull of both soles).
   Polygon2 support_polygon() const;
 
  private:

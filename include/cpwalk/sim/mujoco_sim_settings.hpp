@@ -1,30 +1,36 @@
 #pragma once
-// Settings of the full-robot simulation (the MuJoCo adapter, sim/mujoco). Plain values only: the
-// core library knows them so that scenario files can set them, but nothing here needs MuJoCo.
+/// @file
+/// @brief Settings of the full-robot simulation (the MuJoCo adapter, sim/mujoco).
+///
+/// Plain values only: the core library knows them so that scenario files can set them, but
+/// nothing here needs MuJoCo.
 
 #include <string>
 
 namespace cpwalk {
 
+/// @brief Settings of the full-robot simulation (a scenario's `mujoco:` section).
 struct MujocoSimSettings {
   std::string model;  ///< MJCF path; empty: the shipped models/icub_like/icub_like.xml
   std::string robot;  ///< robot description YAML; empty: robot.yaml next to the model
   std::string keyframe = "walk_ready";  ///< initial state
   double ik_period = 0.005;             ///< s, IK and joint setpoint update period
-  /// L in x̂ = x_ref + L (x_measured − x_ref): how much of the estimated CoM and CP
-  /// the controller sees beyond its own reference (1: all of it; docs/mujoco.md).
+  /** @brief L in x̂ = x_ref + L (x_measured − x_ref): how much of the estimated CoM and CP
+   *  the controller sees beyond its own reference (1: all of it; docs/mujoco.md). */
   double state_feedback_gain = 0.1;
   double yaw_feedback_gain = 0.1;  ///< the same for the trunk yaw and yaw rate
-  /// s, time constant of the filter that estimates the slowly varying part of the measured yaw
-  /// and yaw rate minus their references, which is not fed back (0: none; docs/mujoco.md)
+  /** @brief s, time constant of the filter that estimates the slowly varying part of the measured
+   * yaw and yaw rate minus their references, which is not fed back (0: none; docs/mujoco.md) */
   double yaw_bias_time_constant = 1.28;
   double contact_threshold = 20.0;   ///< N, a foot is in contact above this normal force
   double fall_pelvis_height = 0.35;  ///< m, a fall below this pelvis height
   std::string push_body = "chest";   ///< body that receives pushes and `com` forces
+  /** @brief Field-wise equality. */
   bool operator==(const MujocoSimSettings&) const = default;
-  void validate() const;
+  void validate() const;  ///< throws ConfigError naming the field
 };
 
+/// @brief Calls `v(key, field, description)` for every field of `s` (YAML I/O, bindings, docs).
 template <class V>
 void visit_fields(V& v, MujocoSimSettings& s) {
   v("model", s.model, "MJCF model path, empty = the shipped iCub-like model");

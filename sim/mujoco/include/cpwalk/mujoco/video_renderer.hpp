@@ -1,11 +1,13 @@
 #pragma once
-// Headless video of a MuJoCo simulation: an EGL surfaceless OpenGL context (Mesa llvmpipe on a
-// machine without display or GPU), MuJoCo's offscreen renderer, walking markers drawn on the floor
-// (footsteps, CoM projection, capture point, ZMP), frames piped as raw RGB to ffmpeg (H.264 MP4),
-// and a PNG contact sheet of frames evenly spaced over the video. See docs/video.md.
-//
-// Not part of the control loop: it allocates at construction and open(), and reuses its buffers
-// for every frame. One renderer per thread (its EGL context is made current on the calling thread).
+/// @file
+/// @brief Headless video of a MuJoCo simulation: an EGL surfaceless OpenGL context (Mesa llvmpipe
+/// on a machine without display or GPU), MuJoCo's offscreen renderer, walking markers drawn on
+/// the floor (footsteps, CoM projection, capture point, ZMP), frames piped as raw RGB to ffmpeg
+/// (H.264 MP4), and a PNG contact sheet of frames evenly spaced over the video.
+///
+/// See docs/video.md. Not part of the control loop: it allocates at construction and open(), and
+/// reuses its buffers for every frame. One renderer per thread (its EGL context is made current
+/// on the calling thread).
 
 #include <mujoco/mujoco.h>
 
@@ -19,16 +21,17 @@
 
 namespace cpwalk::mujoco {
 
+/// @brief Settings of VideoRenderer: image size, camera, encoder and rendering quality.
 struct VideoSettings {
   int width = 640;   ///< px, even (H.264 with yuv420p)
   int height = 360;  ///< px, even
   double fps = 25;   ///< frames per second of the MP4 (the caller adds frames at this rate)
-  /// Name of a camera of the model; empty: a free camera whose look-at point follows
-  /// `track_body` (or the whole model's CoM when there is no such body), at the fixed
-  /// distance / azimuth / elevation below.
+  /** @brief Name of a camera of the model; empty: a free camera whose look-at point follows
+   *  `track_body` (or the whole model's CoM when there is no such body), at the fixed
+   *  distance / azimuth / elevation below. */
   std::string camera = "";
-  std::string track_body = "pelvis";
-  double distance = 2.5;     ///< m, free camera
+  std::string track_body = "pelvis";  ///< body followed by the free camera
+  double distance = 2.5;              ///< m, free camera
   double azimuth = 90.0;     ///< deg, free camera (90: looking along +y, a side view of +x walking)
   double elevation = -20.0;  ///< deg, free camera (negative: looking down)
   std::string ffmpeg = "ffmpeg";  ///< executable (searched in PATH when it has no '/')
@@ -41,14 +44,14 @@ struct VideoSettings {
   int max_markers = 256;     ///< capacity for marker geoms (footsteps beyond it: oldest dropped)
 };
 
-/// A sole on the floor: its centre and yaw (world), which foot.
+/// @brief A sole on the floor: its centre and yaw (world), which foot.
 struct FootstepMarker {
-  Pose2 pose;
-  bool left = true;
+  Pose2 pose;        ///< sole centre (m) and yaw (rad), world
+  bool left = true;  ///< left foot (drawn blue; right: red)
 };
 
-/// What is drawn on the floor on top of the model. Colours (docs/video.md): left soles blue, right
-/// soles red, the planned next footstep yellow, CoM projection green, capture point magenta,
+/// @brief What is drawn on the floor on top of the model. Colours (docs/video.md): left soles blue,
+/// right soles red, the planned next footstep yellow, CoM projection green, capture point magenta,
 /// measured ZMP orange, ZMP reference cyan. An empty optional is not drawn.
 struct Markers {
   std::vector<FootstepMarker> footsteps;        ///< placed footsteps (oldest first)
@@ -60,6 +63,7 @@ struct Markers {
   Vec2 sole_size{0.16, 0.072};                  ///< m, length × width of a sole
   double ground_z = 0.0;                        ///< m, height of the floor
 
+  /// @brief Removes every marker (sole_size and ground_z are kept).
   void clear() {
     footsteps.clear();
     next_footstep.reset();
@@ -70,43 +74,46 @@ struct Markers {
   }
 };
 
+/// @brief Renders frames of a MuJoCo simulation with markers and encodes them (see the file
+/// comment).
 class VideoRenderer {
  public:
-  /// Creates the EGL context and MuJoCo's rendering context for `model` (kept by pointer: it must
-  /// outlive the renderer), and checks that `settings.ffmpeg` runs. Throws cpwalk::ConfigError for
-  /// bad settings, an unknown camera, no EGL context ("no EGL context could be created: <egl
+  /// @brief Creates the EGL context and MuJoCo's rendering context for `model` (kept by pointer: it
+  /// must outlive the renderer), and checks that `settings.ffmpeg` runs. Throws cpwalk::ConfigError
+  /// for bad settings, an unknown camera, no EGL context ("no EGL context could be created: <egl
   /// error>"), or an ffmpeg that cannot be started.
   VideoRenderer(const mjModel* model, const VideoSettings& settings = {});
-  ~VideoRenderer();
-  VideoRenderer(const VideoRenderer&) = delete;
-  VideoRenderer& operator=(const VideoRenderer&) = delete;
+  ~VideoRenderer();  ///< Finishes an open video and frees the rendering contexts.
+  VideoRenderer(const VideoRenderer&) = delete;             ///< Not copyable.
+  VideoRenderer& operator=(const VideoRenderer&) = delete;  ///< Not copyable.
 
-  /// Starts ffmpeg writing `mp4_path` (overwritten). Throws cpwalk::ConfigError when ffmpeg
+  /// @brief Starts ffmpeg writing `mp4_path` (overwritten). Throws cpwalk::ConfigError when ffmpeg
   /// cannot be started, std::logic_error when a video is already open. Clears the frames kept for
   /// the contact sheet.
   void open(const std::string& mp4_path);
-  /// Renders the current state of `data` with `markers` and appends the frame to the video.
+  /// @brief Renders the current state of `data` with `markers` and appends the frame to the video.
   /// Throws std::runtime_error when ffmpeg has stopped accepting frames.
   void add_frame(const mjData* data, const Markers& markers);
-  /// Finishes the video: closes the pipe, waits for ffmpeg, checks its exit status (throws
+  /// @brief Finishes the video: closes the pipe, waits for ffmpeg, checks its exit status (throws
   /// std::runtime_error with the end of ffmpeg's log on failure). No-op when nothing is open.
   void close();
-  /// PNG of `contact_sheet_frames` frames evenly spaced over the frames added since open(),
+  /// @brief PNG of `contact_sheet_frames` frames evenly spaced over the frames added since open(),
   /// tiled in rows of ceil(sqrt(n)) frames of half size each (contact_sheet_size()). Encoded by
   /// ffmpeg. Throws std::runtime_error when no frame was added or ffmpeg fails.
   void write_contact_sheet(const std::string& png_path);
 
-  /// Renders into frame() without writing to the video (add_frame = render + write).
+  /// @brief Renders into frame() without writing to the video (add_frame = render + write).
   void render(const mjData* data, const Markers& markers);
-  /// The last rendered frame: width × height × 3 bytes, RGB, rows top to bottom.
+  /// @brief The last rendered frame: width × height × 3 bytes, RGB, rows top to bottom.
   const std::vector<unsigned char>& frame() const;
-  /// Width and height (px) of the contact sheet.
+  /// @brief Width and height (px) of the contact sheet.
   std::pair<int, int> contact_sheet_size() const;
 
-  bool is_open() const;
-  int frames_written() const;  ///< since open()
-  /// Mean wall time (ms) of render() (scene update, OpenGL rendering, read-back) so far.
+  bool is_open() const;        ///< A video is open (between open() and close()).
+  int frames_written() const;  ///< Frames added since open().
+  /** @brief Mean wall time (ms) of render() (scene update, OpenGL rendering, read-back) so far. */
   double mean_render_ms() const;
+  /// @brief The settings in use.
   const VideoSettings& settings() const;
 
  private:

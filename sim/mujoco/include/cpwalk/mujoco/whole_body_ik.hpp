@@ -1,20 +1,23 @@
 #pragma once
-// Whole-body inverse kinematics of a floating-base humanoid on a MuJoCo model (docs/ik.md).
-//
-// From the walking controller's references — CoM position, the two sole poses (flat, position +
-// yaw, world frame), pelvis yaw and optionally trunk yaw — find the full configuration qpos
-// (floating base + every joint) so that the caller can send the joint part to the position
-// actuators. Differential IK on MuJoCo's Jacobians, two priority levels:
-//   level 1 (weighted, Levenberg-Marquardt damped least squares, 18 rows):
-//     CoM position (3), left sole position (3) + orientation (3), right sole position (3) +
-//     orientation (3), pelvis orientation (3: upright, yaw following the target);
-//   level 2 (in the null space of level 1): posture — every joint towards `posture`
-//     (regularises torso and arms; the torso_yaw joint follows the trunk-yaw target).
-// Joint limits (with a margin) are enforced every iteration: joints at a limit that the step
-// pushes outwards are locked for that iteration, and the configuration is clamped.
-//
-// The IK never touches the simulation: it owns a kinematic mjData of its own, and solve() does
-// not allocate heap memory (all matrices are sized at construction).
+/// @file
+/// @brief Whole-body inverse kinematics of a floating-base humanoid on a MuJoCo model
+/// (docs/ik.md).
+///
+/// From the walking controller's references — CoM position, the two sole poses (flat,
+/// position + yaw, world frame), pelvis yaw and optionally trunk yaw — find the full
+/// configuration qpos (floating base + every joint) so that the caller can send the joint part to
+/// the position actuators. Differential IK on MuJoCo's Jacobians, two priority levels:
+///   - level 1 (weighted, Levenberg-Marquardt damped least squares, 18 rows):
+///     CoM position (3), left sole position (3) + orientation (3), right sole position (3) +
+///     orientation (3), pelvis orientation (3: upright, yaw following the target);
+///   - level 2 (in the null space of level 1): posture — every joint towards `posture`
+///     (regularises torso and arms; the torso_yaw joint follows the trunk-yaw target).
+///
+/// Joint limits (with a margin) are enforced every iteration: joints at a limit that the step
+/// pushes outwards are locked for that iteration, and the configuration is clamped.
+///
+/// The IK never touches the simulation: it owns a kinematic mjData of its own, and solve() does
+/// not allocate heap memory (all matrices are sized at construction).
 
 #include <mujoco/mujoco.h>
 
@@ -27,16 +30,16 @@
 
 namespace cpwalk::mujoco {
 
-/// Settings of WholeBodyIk. Names must exist in the model (ConfigError otherwise).
+/// @brief Settings of WholeBodyIk. Names must exist in the model (ConfigError otherwise).
 struct WholeBodyIkSettings {
   // ---- model names ----
   std::string left_sole_site = "l_sole";   ///< site at the left sole centre, x forward, z up
   std::string right_sole_site = "r_sole";  ///< site at the right sole centre
   std::string pelvis_body = "pelvis";      ///< root body (its subtree CoM is the robot's CoM)
   std::string free_joint = "root";         ///< free joint of the pelvis
-  /// Joint following IkTargets::torso_yaw (relative to the pelvis yaw); "" = none.
+  /** @brief Joint following IkTargets::torso_yaw (relative to the pelvis yaw); "" = none. */
   std::string torso_yaw_joint = "torso_yaw";
-  /// Leg joints: must exist (checked at construction); they and the floating base carry the
+  /// @brief Leg joints: must exist (checked at construction); they and the floating base carry the
   /// level-1 tasks at full mobility.
   std::vector<std::string> leg_joints = {
       "l_hip_pitch", "l_hip_roll", "l_hip_yaw", "l_knee", "l_ankle_pitch", "l_ankle_roll",
@@ -47,18 +50,19 @@ struct WholeBodyIkSettings {
   double foot_position_weight = 1.0;       ///< each sole position, per m²
   double foot_orientation_weight = 0.1;    ///< each sole orientation, per rad²
   double pelvis_orientation_weight = 0.1;  ///< pelvis orientation, per rad²
-  /// Mobility of every other joint (torso, arms) in level 1, in (0, 1]: the least-squares step
-  /// minimises Σ (Δq_i / mobility_i)², so the CoM is carried by the base and legs and the upper
-  /// body only helps when they cannot (e.g. an ankle on its limit).
+  /** @brief Mobility of every other joint (torso, arms) in level 1, in (0, 1]: the least-squares
+   * step minimises Σ (Δq_i / mobility_i)², so the CoM is carried by the base and legs and the upper
+   *  body only helps when they cannot (e.g. an ankle on its limit). */
   double upper_body_mobility = 0.1;
   // ---- level 2: posture ----
-  /// Fraction of the posture error (rad) corrected per iteration, in the null space of level 1.
+  /// @brief Fraction of the posture error (rad) corrected per iteration, in the null space of
+  /// level 1.
   double posture_weight = 0.3;
-  /// Largest posture correction per iteration (rad).
+  /// @brief Largest posture correction per iteration (rad).
   double posture_max_step = 0.05;
 
   // ---- damped least squares (Levenberg-Marquardt) ----
-  /// λ² = damping² + damping_error_gain · Σ w‖e‖² (weighted squared error of level 1).
+  /// @brief λ² = damping² + damping_error_gain · Σ w‖e‖² (weighted squared error of level 1).
   double damping = 1e-3;            ///< base damping λ0 (m, rad)
   double damping_error_gain = 1.0;  ///< growth of λ² with the weighted squared error (1)
 
@@ -67,36 +71,37 @@ struct WholeBodyIkSettings {
   double position_tolerance = 1e-4;     ///< m: CoM and sole positions
   double orientation_tolerance = 1e-3;  ///< rad: sole and pelvis orientations
   double max_step = 0.2;                ///< largest |Δq| per iteration (rad; m for the base)
-  /// Stall: the weighted error decreases by less than this fraction for `stall_iterations`
-  /// iterations in a row → unreachable.
+  /** @brief Stall: the weighted error decreases by less than this fraction for `stall_iterations`
+   *  iterations in a row → unreachable. */
   double stall_ratio = 1e-3;
-  int stall_iterations = 5;
+  int stall_iterations = 5;  ///< consecutive stalled iterations that make a target unreachable
 
   // ---- joint limits ----
   double joint_limit_margin = 0.01;  ///< rad: the IK keeps limited joints this far inside
 
   // ---- posture reference ----
-  /// Full qpos (nq) of the posture; empty → the keyframe `posture_keyframe` if the model has
+  /// @brief Full qpos (nq) of the posture; empty → the keyframe `posture_keyframe` if the model has
   /// it, else the model's qpos0.
   VecX posture;
-  std::string posture_keyframe = "walk_ready";
+  std::string posture_keyframe = "walk_ready";  ///< keyframe of the posture when it is empty
 };
 
-/// Flat sole pose in the world frame (roll = pitch = 0).
+/// @brief Flat sole pose in the world frame (roll = pitch = 0).
 struct SolePose {
   Vec3 position = Vec3::Zero();  ///< m, site origin
   double yaw = 0.0;              ///< rad
 };
 
-/// References of one IK call (world frame).
+/// @brief References of one IK call (world frame).
 struct IkTargets {
-  Vec3 com = Vec3::Zero();  ///< m
-  SolePose left_sole;
-  SolePose right_sole;
+  Vec3 com = Vec3::Zero();          ///< m
+  SolePose left_sole;               ///< left sole target
+  SolePose right_sole;              ///< right sole target
   double pelvis_yaw = 0.0;          ///< rad; the pelvis is kept upright
   std::optional<double> torso_yaw;  ///< rad, world; unset → the posture's torso yaw
 };
 
+/// @brief Outcome of WholeBodyIk::solve().
 enum class IkStatus : int {
   kConverged = 0,      ///< every level-1 error within tolerance
   kMaxIterations = 1,  ///< still making progress when the iteration budget ran out
@@ -104,10 +109,12 @@ enum class IkStatus : int {
   kInvalidInput = 3,   ///< non-finite target or seed; qpos is the seed (or the last solution)
 };
 
+/// @brief Name of a status, e.g. "converged" (for logs and messages).
 const char* to_string(IkStatus s);
 
+/// @brief Result of one IK call: status, the remaining level-1 errors and the configuration.
 struct IkResult {
-  IkStatus status = IkStatus::kInvalidInput;
+  IkStatus status = IkStatus::kInvalidInput;  ///< outcome
   int iterations = 0;                         ///< steps taken in this call
   double com_error = 0.0;                     ///< m
   double left_foot_position_error = 0.0;      ///< m
@@ -120,29 +127,33 @@ struct IkResult {
   VecX qpos;                                  ///< full configuration (nq): free joint + joints
 };
 
+/// @brief Whole-body differential IK with two priority levels (see the file comment).
 class WholeBodyIk {
  public:
-  /// `model` is not owned and must outlive the IK. Throws cpwalk::ConfigError naming the
+  /// @brief `model` is not owned and must outlive the IK. Throws cpwalk::ConfigError naming the
   /// missing site/body/joint/keyframe size when the model does not match the settings.
   WholeBodyIk(const mjModel* model, WholeBodyIkSettings settings = {});
-  ~WholeBodyIk();
-  WholeBodyIk(WholeBodyIk&&) noexcept;
-  WholeBodyIk& operator=(WholeBodyIk&&) noexcept;
-  WholeBodyIk(const WholeBodyIk&) = delete;
-  WholeBodyIk& operator=(const WholeBodyIk&) = delete;
+  ~WholeBodyIk();                                       ///< Frees the kinematic mjData.
+  WholeBodyIk(WholeBodyIk&&) noexcept;                  ///< Movable.
+  WholeBodyIk& operator=(WholeBodyIk&&) noexcept;       ///< Movable.
+  WholeBodyIk(const WholeBodyIk&) = delete;             ///< Not copyable.
+  WholeBodyIk& operator=(const WholeBodyIk&) = delete;  ///< Not copyable.
 
-  /// Solve from `qpos_seed` (nq values: free joint + joints; nullptr → the previous solution,
-  /// or the posture on the first call). No heap allocation. The reference stays valid until the
-  /// next call.
+  /// @brief Solve from `qpos_seed` (nq values: free joint + joints; nullptr → the previous
+  /// solution, or the posture on the first call). No heap allocation. The reference stays valid
+  /// until the next call.
   const IkResult& solve(const IkTargets& targets, const double* qpos_seed);
 
+  /// @brief The result of the last solve().
   const IkResult& result() const { return result_; }
+  /// @brief The settings in use.
   const WholeBodyIkSettings& settings() const { return settings_; }
+  /// @brief The model (not owned).
   const mjModel* model() const { return model_; }
-  /// Posture reference actually used (nq).
+  /// @brief Posture reference actually used (nq).
   const VecX& posture() const { return posture_; }
 
-  /// Forward kinematics of `qpos` with the IK's own mjData: CoM, sole positions and yaws
+  /// @brief Forward kinematics of `qpos` with the IK's own mjData: CoM, sole positions and yaws
   /// (helper for tests and callers that need the targets of a configuration; no allocation).
   IkTargets forward(const double* qpos);
 
