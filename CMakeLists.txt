@@ -35,7 +35,7 @@ add_library(cpwalk::cpwalk ALIAS cpwalk)
 target_include_directories(cpwalk PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(cpwalk PUBLIC Eigen3::Eigen PRIVATE yaml-cpp)
+target_link_libraries(cpwalk PUBLIC Eigen3::Eigen PRIVATE yaml-cpp ${CMAKE_DL_LIBS})
 target_compile_options(cpwalk PRIVATE -Wall -Wextra -Wpedantic)
 if(CPWALK_NATIVE)
   target_compile_options(cpwalk PUBLIC -march=native)
@@ -58,6 +58,7 @@ if(CPWALK_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+add_subdirectory(docs)  # the API reference (docs/api.md): `docs` target, api_docs test
 add_subdirectory(examples)
 if(CPWALK_BUILD_BENCH)
   add_subdirectory(bench)
@@ -71,13 +72,36 @@ install(TARGETS cpwalk EXPORT cpwalkTargets
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/cpwalk DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY scenarios DESTINATION ${CMAKE_INSTALL_DATADIR}/cpwalk)
-install(FILES python/cpwalk/plot.py DESTINATION ${CMAKE_INSTALL_DATADIR}/cpwalk/python/cpwalk)
+install(FILES models/icub_like/icub_like.xml models/icub_like/robot.yaml models/icub_like/README.md
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/cpwalk/models/icub_like)
+# the plot scripts the tool runs (found with cpwalk::find_data_file)
+install(FILES python/cpwalk/plot.py python/cpwalk/sweep_plot.py
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/cpwalk/python/cpwalk)
 install(EXPORT cpwalkTargets NAMESPACE cpwalk:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cpwalk)
 configure_package_config_file(cmake/cpwalkConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/cpwalkConfig.cmake
-  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cpwalk)
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cpwalk
+  PATH_VARS CMAKE_INSTALL_DATADIR)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/cpwalkConfigVersion.cmake
   COMPATIBILITY SameMajorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/cpwalkConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/cpwalkConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cpwalk)
+
+# ---- pkg-config: cpwalk.pc for the core library (pkg-config --cflags --libs cpwalk) ----
+if(BUILD_SHARED_LIBS)
+  set(CPWALK_PC_LIBKIND "shared")
+  set(CPWALK_PC_REQUIRES "eigen3 >= 3.4")
+  set(CPWALK_PC_REQUIRES_PRIVATE "yaml-cpp")
+else()
+  # A static libcpwalk needs yaml-cpp at the consumer's link step: a plain requirement.
+  set(CPWALK_PC_LIBKIND "static")
+  set(CPWALK_PC_REQUIRES "eigen3 >= 3.4, yaml-cpp")
+  set(CPWALK_PC_REQUIRES_PRIVATE "")
+endif()
+# Relocatable: the prefix is found from the .pc file's own directory, so an install with
+# `cmake --install BUILD --prefix P` works wherever P is.
+file(RELATIVE_PATH CPWALK_PC_TO_PREFIX /prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig /prefix)
+string(REGEX REPLACE "/$" "" CPWALK_PC_TO_PREFIX "${CPWALK_PC_TO_PREFIX}")
+configure_file(cmake/cpwalk.pc.in ${CMAKE_CURRENT_BINARY_DIR}/cpwalk.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/cpwalk.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

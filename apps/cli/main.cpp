@@ -15,20 +15,15 @@
 #include <unistd.h>  // isatty
 
 #include "cpwalk/core/check.hpp"
+#include "cpwalk/io/data_paths.hpp"
 #include "cpwalk/io/run_output.hpp"
 #include "cpwalk/io/yaml_io.hpp"
 #include "cpwalk/qp/qp_io.hpp"
 #include "cpwalk/sim/lipm_simulator.hpp"
 #include "cpwalk/sim/scenario_runner.hpp"
+#include "sweep_command.hpp"
 #ifdef CPWALK_HAVE_MUJOCO
 #include "cpwalk/mujoco/mujoco_runner.hpp"
-#endif
-
-#ifndef CPWALK_SOURCE_DIR
-#define CPWALK_SOURCE_DIR ""
-#endif
-#ifndef CPWALK_DATA_DIR
-#define CPWALK_DATA_DIR ""
 #endif
 
 namespace fs = std::filesystem;
@@ -36,20 +31,14 @@ using namespace cpwalk;
 
 namespace {
 
-std::string plot_script() {
-  for (const std::string base : {std::string(CPWALK_SOURCE_DIR), std::string(CPWALK_DATA_DIR)}) {
-    if (base.empty()) continue;
-    const fs::path p = fs::path(base) / "python" / "cpwalk" / "plot.py";
-    if (fs::exists(p)) return p.string();
-  }
-  return {};
-}
+std::string plot_script() { return find_data_file("python/cpwalk/plot.py"); }
 
 int run_plot(const std::string& dir, const std::string& format, bool quiet) {
   const std::string script = plot_script();
   if (script.empty()) {
-    std::cerr << "cpwalk: plot script not found (looked in " << CPWALK_SOURCE_DIR << " and "
-              << CPWALK_DATA_DIR << ")\n";
+    std::cerr << "cpwalk: python/cpwalk/plot.py not found in the data directories:";
+    for (const std::string& d : data_search_path()) std::cerr << " " << d;
+    std::cerr << " (set CPWALK_DATA_DIR)\n";
     return 1;
   }
   std::string cmd = "/usr/bin/python3 '" + script + "' '" + dir + "' --format " + format;
@@ -131,7 +120,7 @@ std::string json_stats(const Stats& s) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"cpwalk: capture-point MPC walking controller (run, bench, plot)"};
+  CLI::App app{"cpwalk: capture-point MPC walking controller (run, sweep, bench, plot)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "cpwalk 0.1.0");
 
@@ -147,6 +136,16 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"lipm", "mujoco"}));
   run->add_option("--video", video_path, "With --sim mujoco: render an MP4 (and a contact sheet)");
   run->add_option("--model", model_path, "With --sim mujoco: MJCF model (default: icub_like)");
+  double camera_distance = 0.0, camera_azimuth = 0.0, camera_elevation = 0.0;
+  auto* cam_d = run->add_option("--camera-distance", camera_distance,
+                                "With --video: camera distance in m (default 2.5)")
+                    ->check(CLI::Range(0.3, 50.0));
+  auto* cam_a = run->add_option("--camera-azimuth", camera_azimuth,
+                                "With --video: camera azimuth in deg (default 90, a side view)")
+                    ->check(CLI::Range(-360.0, 360.0));
+  auto* cam_e = run->add_option("--camera-elevation", camera_elevation,
+                                "With --video: camera elevation in deg (default -20)")
+                    ->check(CLI::Range(-89.0, 89.0));
   run->add_option(
       "--dump-qp", dump_dir,
       "Write every QP solved to DIR/orientation.qp and DIR/translation.qp (docs/qp.md)");
@@ -175,6 +174,10 @@ int main(int argc, char** argv) {
   auto* check = app.add_subcommand("check", "Validate a scenario file and print it with defaults");
   std::string check_path;
   check->add_option("scenario", check_path, "Scenario YAML file")->required();
+
+  // --- sweep ---
+  cli::SweepCommandOptions sweep_options;
+  auto* sweep = cli::add_sweep_command(app, sweep_options);
 
   try {
     app.parse(argc, argv);
@@ -225,6 +228,11 @@ int main(int argc, char** argv) {
 #ifdef CPWALK_HAVE_MUJOCO
         mujoco::MujocoRunOptions mo;
         mo.video_path = video_path;
+        if (video_path.empty() && (*cam_d || *cam_a || *cam_e))
+          fail_field("--camera-*", "", "used with --video only");
+        if (*cam_d) mo.video.distance = camera_distance;
+        if (*cam_a) mo.video.azimuth = camera_azimuth;
+        if (*cam_e) mo.video.elevation = camera_elevation;
         if (!video_path.empty() && fs::path(video_path).has_parent_path())
           fs::create_directories(fs::path(video_path).parent_path());
         if (!model_path.empty()) sc.mujoco.model = model_path;
@@ -256,6 +264,7 @@ int main(int argc, char** argv) {
       }
       return 0;
     }
+    if (*sweep) return cli::run_sweep_command(sweep_options);
     if (*plot) return run_plot(plot_dir, format, false) == 0 ? 0 : 2;
     if (*check) {
       const Scenario sc = load_scenario_file(check_path);

@@ -10,6 +10,7 @@
 #include "arrays.hpp"
 #include "bindings.hpp"
 #include "cpwalk/core/check.hpp"
+#include "cpwalk/io/data_paths.hpp"
 #include "cpwalk/io/run_output.hpp"
 #include "cpwalk/io/yaml_io.hpp"
 #include "cpwalk/sim/scenario_runner.hpp"
@@ -161,6 +162,13 @@ and the key path.)");
         "Scenario.load(path): reads, completes with defaults and validates a scenario file.");
   m.def("log_columns", &run_log_columns,
         "The log columns common to every simulator, in log.csv order.");
+  m.def("find_data_file", &find_data_file, py::arg("relative"),
+        "The path of a data file (e.g. \"scenarios/table1.yaml\", "
+        "\"models/icub_like/icub_like.xml\") in the first directory of data_search_path() "
+        "that has it, or \"\" when none has.");
+  m.def("data_search_path", &data_search_path,
+        "The data directories searched, in order: $CPWALK_DATA_DIR, PREFIX/share/cpwalk of the "
+        "installed module, the source tree, the configured install prefix.");
 }
 
 }  // namespace cpwalk::python

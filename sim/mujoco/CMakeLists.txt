@@ -11,7 +11,13 @@ target_include_directories(cpwalk_mujoco PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(cpwalk_mujoco PUBLIC cpwalk::cpwalk mujoco::mujoco PRIVATE OpenGL::EGL OpenGL::OpenGL)
 target_compile_options(cpwalk_mujoco PRIVATE -Wall -Wextra)
-target_compile_definitions(cpwalk_mujoco PRIVATE
-  CPWALK_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/cpwalk"
-  CPWALK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-set_target_properties(cpwalk_mujoco PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set_target_properties(cpwalk_mujoco PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME mujoco)
+
+# Installed next to the core library, in its own export set (cpwalk::mujoco, loaded by
+# cpwalkConfig.cmake when present), with its headers and the robot model.
+install(TARGETS cpwalk_mujoco EXPORT cpwalkMujocoTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/cpwalk DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT cpwalkMujocoTargets NAMESPACE cpwalk::
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cpwalk)

@@ -90,6 +90,55 @@ printf '<mujoco><worldbody><body name="a">' > "$work/broken.xml"
 expect_rc 2 "malformed model" "$cpwalk" run "$work/mj.yaml" --sim mujoco --no-plot --out "$work/r" --model "$work/broken.xml"
 expect_err "broken.xml" "malformed model is named"
 
+# sweep: a tiny grid on the ideal robot writes cells.csv (documented columns, one row per cell),
+# summary.json (mean_ratio, min_ratio per simulator), a polar plot per phase and a replay
+# scenario per cell; a second run resumes (nothing left to do); bad settings exit 2 naming the key.
+expect_rc 0 "sweep" "$cpwalk" sweep --directions 2 --phases 1 --out "$work/sw" "$src/scenarios/sweep/default.yaml"
+/usr/bin/python3 -c "
+import csv, json, math, os
+rows = list(csv.DictReader(open('$work/sw/cells.csv')))
+need = 'sim direction_deg phase vx vy wz duration_s push_time push_duration survived_impulse bound_impulse ratio'.split()
+assert all(c in rows[0] for c in need), rows[0].keys()
+assert len(rows) == 2, len(rows)
+assert sorted(float(r['direction_deg']) for r in rows) == [0.0, 180.0]
+for r in rows:
+    assert r['sim'] == 'lipm' and r['status'] == 'ok', r
+    assert 0 < float(r['survived_impulse']) <= float(r['bound_impulse']) + 0.25, r
+    assert math.isfinite(float(r['ratio'])), r
+    assert float(r['push_time']) + float(r['push_duration']) < float(r['duration_s'])
+s = json.load(open('$work/sw/summary.json'))
+assert 0 < s['lipm']['min_ratio'] <= s['lipm']['mean_ratio'] <= 1.0, s
+assert os.path.isfile('$work/sw/sweep_phase0.png')
+" && ok || bad "sweep outputs"
+replay=$(ls "$work/sw/replay/"lipm_stepping_d000_p0.yaml 2>/dev/null)
+expect_rc 0 "sweep replay survives" "$cpwalk" run "$replay" --no-plot -q --out "$work/sw_replay"
+grep -q '"fallen": false' "$work/sw_replay/summary.json" && ok || bad "replayed cell does not fall"
+expect_rc 0 "sweep resume" "$cpwalk" sweep --directions 2 --phases 1 --out "$work/sw" --no-plot
+grep -q "2 done before" "$work/out.txt" && [ "$(wc -l < "$work/sw/cells.csv")" -eq 3 ] && ok || bad "sweep resumes"
+printf 'phasez: 2\n' > "$work/sw_bad.yaml"
+expect_rc 2 "sweep unknown key" "$cpwalk" sweep --out "$work/sw_bad" "$work/sw_bad.yaml"
+expect_err "phasez" "sweep unknown key is named"
+printf 'max_impulse: -1\n' > "$work/sw_bad.yaml"
+expect_rc 2 "sweep bad value" "$cpwalk" sweep --out "$work/sw_bad" "$work/sw_bad.yaml"
+expect_err "sweep.max_impulse = -1" "sweep bad value is named"
+expect_rc 2 "sweep without --out" "$cpwalk" sweep
+# Ctrl-C: the completed cells stay in cells.csv (whole lines), summary.json is written, exit 130.
+"$cpwalk" sweep --out "$work/sw_int" --no-plot > "$work/int.txt" 2>&1 &
+int_pid=$!
+for _ in $(seq 300); do  # until the first cell is in (at most 30 s), then Ctrl-C
+  [ "$(wc -l < "$work/sw_int/cells.csv" 2>/dev/null || echo 0)" -ge 2 ] && break
+  sleep 0.1
+done
+kill -INT "$int_pid"
+wait "$int_pid"
+int_rc=$?
+[ "$int_rc" -eq 130 ] && grep -q interrupted "$work/int.txt" && [ -f "$work/sw_int/summary.json" ] \
+  && /usr/bin/python3 -c "
+import csv
+rows = list(csv.DictReader(open('$work/sw_int/cells.csv')))
+assert 0 < len(rows) < 48 and all(r['wall_s'] not in (None, '') for r in rows), len(rows)
+" && ok || { bad "sweep interrupted (exit $int_rc)"; cat "$work/int.txt"; }
+
 # bench --json prints the documented keys.
 expect_rc 0 "bench --json" "$cpwalk" bench --json
 /usr/bin/python3 -c "

@@ -10,6 +10,7 @@ add_test(NAME packaging_install_consumer
     -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
     -DCONFIG=$<CONFIG>
     -DGENERATOR=${CMAKE_GENERATOR}
+    -DWITH_MUJOCO=$<IF:$<TARGET_EXISTS:cpwalk_mujoco>,ON,OFF>
     -P ${CMAKE_CURRENT_SOURCE_DIR}/packaging_test.cmake)
 set_tests_properties(packaging_install_consumer PROPERTIES TIMEOUT 900 LABELS packaging)
 

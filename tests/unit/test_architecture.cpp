@@ -34,6 +34,7 @@ const std::vector<std::pair<std::string, int>> kRanks = {
     {"sim/", 8},
     {"io/", 9},
     {"mujoco/", 10},
+    {"analysis/", 10},  // push-recovery sweep: uses controller/sim/io, never mujoco
 };
 
 int rank_of(const std::string& rel) {

@@ -1,10 +1,15 @@
 // Downstream use of the installed cpwalk: construct the walking controller with default settings,
 // feed it a standing state for a few cycles, and check the outputs are finite and ok.
+// With --data-file REL it prints cpwalk::find_data_file(REL) instead (the packaging test runs it
+// from PREFIX/bin to check that an installed program finds PREFIX/share/cpwalk first).
+// Built twice by the packaging test: with CMake (find_package) and with pkg-config.
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 
 #include "cpwalk/controller/walking_controller.hpp"
+#include "cpwalk/io/data_paths.hpp"
 
 namespace {
 
@@ -21,7 +26,12 @@ bool outputs_finite(const cpwalk::ControllerOutput& o) {
 
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
+  if (argc == 3 && std::strcmp(argv[1], "--data-file") == 0) {
+    const std::string path = cpwalk::find_data_file(argv[2]);
+    std::printf("%s\n", path.c_str());
+    return path.empty() ? 1 : 0;
+  }
   try {
     cpwalk::WalkingControllerSettings s;
     cpwalk::RobotDescription r;

@@ -1,19 +1,19 @@
 #pragma once
-// The full robot in closed loop: MuJoCo physics at the model's time step (1 kHz), the walking
-// controller every T (0.04 s) on the estimated state, the whole-body IK at `ik_period` on
-// references interpolated between controller cycles, position setpoints to the actuators.
-//
-//   CoM target: the controller's prediction from the estimated state under its ZMP reference,
-//               c(τ) from the exact solution of eq. (1) (model/lipm.hpp), at the IK's time;
-//   soles:      the stance sole at its ground pose; the swing sole on the controller's
-//               re-planned quintic (gait/swing_foot.hpp); both at their ground poses in double
-//               support;
-//   pelvis yaw: interpolated from the estimate towards the controller's yaw reference.
-//
-// A fall: the pelvis below `fall_pelvis_height`, or any contact of a geom other than the soles
-// with the floor; it ends the run with fallen = 1. Pushes and forces of the scenario are applied
-// to `push_body` through xfrc_applied (force = impulse / duration; an instantaneous push is
-// spread over one physics step).
+/// @file
+/// @brief The full robot in closed loop: MuJoCo physics at the model's time step (1 kHz), the
+/// walking controller every T (0.04 s) on the estimated state, the whole-body IK at `ik_period`
+/// on references interpolated between controller cycles, position setpoints to the actuators.
+///
+///   - CoM target: the controller's prediction from the estimated state under its ZMP
+///     reference, c(τ) from the exact solution of eq. (1) (model/lipm.hpp), at the IK's time;
+///   - soles: the stance sole at its ground pose; the swing sole on the controller's re-planned
+///     quintic (gait/swing_foot.hpp); both at their ground poses in double support;
+///   - pelvis yaw: interpolated from the estimate towards the controller's yaw reference.
+///
+/// A fall: the pelvis below `fall_pelvis_height`, or any contact of a geom other than the soles
+/// with the floor; it ends the run with fallen = 1. Pushes and forces of the scenario are
+/// applied to `push_body` through xfrc_applied (force = impulse / duration; an instantaneous
+/// push is spread over one physics step).
 
 #include <string>
 
@@ -26,20 +26,22 @@
 
 namespace cpwalk::mujoco {
 
-/// What a run needs beyond the scenario (whose `mujoco` section holds the simulation settings).
+/// @brief What a run needs beyond the scenario (whose `mujoco` section holds the simulation
+/// settings).
 struct MujocoRunOptions {
-  std::string video_path;          ///< MP4 to render; empty: no rendering
-  std::string contact_sheet_path;  ///< PNG contact sheet; empty: the video's name with .png
-  VideoSettings video;
+  std::string video_path;            ///< MP4 to render; empty: no rendering
+  std::string contact_sheet_path;    ///< PNG contact sheet; empty: the video's name with .png
+  VideoSettings video;               ///< rendering settings (with video_path)
   StateEstimatorSettings estimator;  ///< contact_threshold is taken from the scenario
-  WholeBodyIkSettings ik;
+  WholeBodyIkSettings ik;            ///< whole-body IK settings
 };
 
-/// The shipped model's path (source tree, else the installed data directory).
+/// @brief The shipped model's path, found with cpwalk::find_data_file() (an installed prefix, the
+/// source tree).
 std::string default_model_path();
 
-/// Runs the scenario on the full robot with the scenario's `mujoco` settings. The controller uses
-/// the robot description of the model (robot.yaml), not the scenario's `robot` section. Throws
+/// @brief Runs the scenario on the full robot with the scenario's `mujoco` settings. The controller
+/// uses the robot description of the model (robot.yaml), not the scenario's `robot` section. Throws
 /// ConfigError (bad model, missing names, no EGL context for --video) or std::runtime_error (I/O).
 RunLog run_scenario_mujoco(const Scenario& scenario, const MujocoRunOptions& mujoco_options = {},
                            const RunOptions& options = {});

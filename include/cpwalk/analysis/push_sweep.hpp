@@ -1,0 +1,163 @@
+#pragma once
+/// @file
+/// @brief Push-recovery sweep (issue 6 §1, docs/sweep.md): a grid of push directions × push
+/// times, the largest survived impulse per cell and its capturability bound.
+//
+// Push-recovery sweep (issue 6 §1, docs/sweep.md): a grid of push directions × push times within
+// one single-support step, while stepping in place or walking; for each cell the largest
+// survived impulse found by bisection and the LIPM N-step capturability bound of the state at
+// the push time (analysis/capturability.hpp).
+//
+// The sweep knows nothing about simulators: it takes a run function (scenario → RunLog), so the
+// same grid runs on the ideal robot (run_scenario) or the full robot (mujoco::run_scenario_mujoco,
+// supplied by the caller), and the core library does not depend on MuJoCo.
+
+#include <atomic>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "cpwalk/analysis/capturability.hpp"
+#include "cpwalk/io/scenario.hpp"
+#include "cpwalk/sim/scenario_runner.hpp"
+
+namespace cpwalk {
+
+/// What a sweep runs. Defaults: the 8 × 6 grid of issue 6 while stepping in place.
+struct PushSweepSettings {
+  std::string sim = "lipm";     ///< name written in cells.csv (lipm | mujoco); informative only
+  int directions = 8;           ///< push directions, evenly spaced CCW from 0 = world +x (forward)
+  int phases = 6;               ///< push times per step, at fractions (i + 0.5)/phases of it
+  bool walking = false;         ///< walk forward at walking_speed instead of stepping in place
+  double walking_speed = 0.1;   ///< m/s, vx of the walking grid (robot frame)
+  int push_step = 6;            ///< index of the pushed step (0 = the double-support start step)
+  double push_duration = 0.05;  ///< s, the impulse is spread evenly over it (0 = instantaneous)
+  double settle_time = 4.0;     ///< s after the end of the push that must pass without a fall
+  double tolerance = 0.25;      ///< N·s, bisection stops when the bracket is this narrow
+  double max_impulse = 64.0;    ///< N·s, upper end of the bisection bracket
+  int bound_steps = 3;          ///< N of the capturability bound (steps after the push)
+  int jobs = 2;                 ///< worker threads
+  /// Everything else of a run (controller, robot, lipm, mujoco sections, start_stepping); its
+  /// duration, commands and pushes are replaced per cell.
+  Scenario base;
+
+  /// Throws ConfigError naming the field (e.g. `sweep.phases = 0: expected an integer in ...`).
+  void validate() const;
+  /// vx of the cells' constant command: walking_speed when walking, else 0.
+  double command_vx() const { return walking ? walking_speed : 0.0; }
+};
+
+/// One cell of the grid: a push direction and a push time, with the run it is measured in.
+struct SweepCell {
+  /**@{*/
+  /// @brief Indices of the cell in the grid (direction, push time).
+  int direction_index = 0, phase_index = 0;
+  /**@}*/
+  double direction_deg = 0.0;  ///< deg, world frame, CCW from +x
+  double phase = 0.0;          ///< elapsed fraction of the pushed step at the push start
+  /**@{*/
+  /// @brief Constant command from t = 0 (robot frame; m/s, m/s, rad/s).
+  double vx = 0.0, vy = 0.0, wz = 0.0;
+  /**@}*/
+  double duration_s = 0.0;     ///< s, length of every run of the cell
+  double push_time = 0.0;      ///< s, start of the push
+  double push_duration = 0.0;  ///< s
+  Vec2 direction() const;      ///< unit vector of direction_deg
+};
+
+/// @brief How a cell's bisection ended.
+enum class CellStatus : int {
+  kOk = 0,              ///< bracket found: survived_impulse survives, fell_impulse falls
+  kBaselineFell = 1,    ///< the robot falls without a push: survived 0
+  kAboveMax = 2,        ///< even max_impulse is survived: survived = max_impulse
+  kNoSingleSupport = 3  ///< the robot is not in single support at the push time (no bound)
+};
+/// @brief The status' name as written in cells.csv.
+std::string_view to_string(CellStatus s);
+
+/// The result of one cell.
+struct CellResult {
+  SweepCell cell;  ///< the cell
+  /**@{*/
+  /// @brief Simulator name; "stepping" or "walking".
+  std::string sim, mode;
+  /**@}*/
+  CellStatus status = CellStatus::kOk;  ///< how the bisection ended
+  double survived_impulse = 0.0;        ///< N·s, largest impulse survived
+  double fell_impulse = 0.0;  ///< N·s, smallest impulse found to fall (survived + ≤ tolerance)
+  PushBound bound;            ///< the capturability bound and its parts
+  double ratio = 0.0;         ///< survived / bound.impulse (NaN when the bound is ≤ 0)
+  int runs = 0;               ///< simulations run for the cell
+  double wall_s = 0.0;        ///< s of wall time for the cell
+};
+
+/// The cells of the grid, direction-major.
+std::vector<SweepCell> sweep_grid(const PushSweepSettings& s);
+
+/// The scenario of one run of `cell`: the base scenario, the cell's constant command from t = 0,
+/// its duration and one push of `impulse` N·s along the cell's direction (none when 0).
+Scenario cell_scenario(const PushSweepSettings& s, const SweepCell& cell, double impulse);
+
+/// The state at time `t` read from a run's log: the capture point advanced from the cycle's start
+/// under the cycle's applied ZMP (exact on the LIPM), the stance foot and the time left in the
+/// step (from the `planned_support` column when the log has one, else `support`). `ok` is false
+/// when the robot is not in single support at `t`.
+struct LoggedState {
+  PushState state;  ///< the state at t
+  bool ok = false;  ///< single support at t
+};
+/// @brief The state at time `t` of a run (see LoggedState); `omega` of the simulated robot (1/s).
+LoggedState state_at(const RunLog& log, double t, double omega);
+
+/// Outcome of a bisection on a monotone predicate survives(J).
+struct BisectionResult {
+  double survived = 0.0;   ///< largest J known to survive
+  double fell = 0.0;       ///< smallest J known to fall (≥ survived)
+  int evaluations = 0;     ///< calls of the predicate
+  bool above_max = false;  ///< survives(hi) held: survived = fell = hi
+};
+/// Bisects [lo, hi] (survives(lo) is assumed) until fell − survived ≤ tolerance.
+/// Throws ConfigError for a non-positive tolerance or hi < lo.
+BisectionResult bisect_threshold(const std::function<bool(double)>& survives, double lo, double hi,
+                                 double tolerance);
+
+/// Runs a scenario on some simulator and returns its log (must be callable from several threads).
+using RunFunction = std::function<RunLog(const Scenario&)>;
+
+/// Measures one cell: the unpushed run (state and bound at the push time), then the bisection.
+/// Returns early (with runs = −1) when `stop` becomes true.
+CellResult evaluate_cell(const PushSweepSettings& s, const SweepCell& cell, const RunFunction& run,
+                         const std::atomic<bool>* stop = nullptr);
+
+/// Hooks of a sweep (each may be empty).
+struct SweepCallbacks {
+  std::function<bool(const SweepCell&)> skip;      ///< true: the cell is done already (resume)
+  std::function<void(const CellResult&)> on_cell;  ///< each finished cell, called serialised
+  const std::atomic<bool>* stop = nullptr;         ///< set (e.g. by SIGINT): finish no further cell
+};
+
+/// Runs every cell of the grid not skipped on `settings.jobs` threads; returns the finished cells
+/// in completion order (interrupted cells are dropped). Rethrows the first error of a worker.
+std::vector<CellResult> run_sweep(const PushSweepSettings& settings, const RunFunction& run,
+                                  const SweepCallbacks& callbacks = {});
+
+// ---- files (docs/sweep.md) ----
+
+/// Reads a sweep settings file (keys of PushSweepSettings, `scenario:` a scenario map);
+/// ConfigError naming the file, key and value.
+PushSweepSettings load_sweep_settings_file(const std::string& path);
+/// @brief The same from YAML text; `source_name` starts every error message.
+PushSweepSettings parse_sweep_settings(std::string_view yaml,
+                                       std::string_view source_name = "<string>");
+
+/// The columns of cells.csv, in order.
+const std::vector<std::string>& sweep_csv_columns();
+/// One line of cells.csv (no newline).
+std::string sweep_csv_row(const CellResult& r);
+/// Rows of an existing cells.csv (missing file: none); for resuming and the summary. Throws
+/// std::runtime_error when its header differs from sweep_csv_columns().
+std::vector<CellResult> read_sweep_csv(const std::string& path);
+/// summary.json: per simulator and per simulator/mode, cells, mean_ratio, min_ratio and more.
+std::string sweep_summary_json(const std::vector<CellResult>& cells);
+
+}  // namespace cpwalk

@@ -1,0 +1,98 @@
+#include "cpwalk/analysis/capturability.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "cpwalk/core/check.hpp"
+
+namespace cpwalk {
+
+double capturable_offset(const CapturabilityInput& in) {
+  require_positive("capturability.omega", in.omega);
+  require_nonnegative("capturability.time_left", in.time_left);
+  require_nonnegative("capturability.step_duration", in.step_duration);
+  require_finite("capturability.cop_reach", in.cop_reach);
+  require_finite("capturability.first_step_reach", in.first_step_reach);
+  require_finite("capturability.next_step_reach", in.next_step_reach);
+  require_int_range("capturability.steps", in.steps, 0, 1000);
+  const double r = in.cop_reach;
+  double d = r;                          // d_0: no step left, only the CoP
+  for (int k = in.steps; k >= 1; --k) {  // k = 1 is the step that ends the current stance
+    const double dt = k == 1 ? in.time_left : in.step_duration;
+    const double l = (k % 2 == 1) ? in.first_step_reach : in.next_step_reach;
+    d = r + (d - r + l) * std::exp(-in.omega * dt);
+  }
+  return d;
+}
+
+double cop_reach(const std::vector<Vec2>& sole_polygon, double yaw, const Vec2& u) {
+  const Mat2 R = rotation2(yaw);
+  double best = -std::numeric_limits<double>::infinity();
+  for (const Vec2& v : sole_polygon) best = std::max(best, u.dot(R * v));
+  return best;
+}
+
+double step_reach(const StepBounds& b, bool stance_left, double yaw, const Vec2& u) {
+  const Vec2 ul = rotation2(yaw).transpose() * u;  // u in the stance frame
+  const double ylo = stance_left ? -b.max_width : b.min_width;
+  const double yhi = stance_left ? -b.min_width : b.max_width;
+  return std::max(ul.x() * b.max_forward, -ul.x() * b.max_backward) +
+         std::max(ul.y() * ylo, ul.y() * yhi);
+}
+
+PushBound directional_bound(const WalkingControllerSettings& settings,
+                            const RobotDescription& robot, double mass, const PushState& state,
+                            const Vec2& e, double push_duration, int steps) {
+  require_positive("mass", mass);
+  require_nonnegative("push_duration", push_duration);
+  PushBound pb;
+  const double omega = robot.omega();
+  pb.cop_reach = cop_reach(robot.sole_polygon, state.stance.yaw, e);
+  pb.first_step_reach = step_reach(settings.step_bounds, state.stance_left, state.stance.yaw, e);
+  // The next stance foot is the other one; its yaw is taken as the current one's.
+  pb.next_step_reach = step_reach(settings.step_bounds, !state.stance_left, state.stance.yaw, e);
+  pb.time_left = std::max(0.0, state.time_left);
+  pb.cp_offset = e.dot(state.cp - state.stance.position());
+  CapturabilityInput in;
+  in.omega = omega;
+  in.cop_reach = pb.cop_reach;
+  in.first_step_reach = pb.first_step_reach;
+  in.next_step_reach = pb.next_step_reach;
+  in.time_left = pb.time_left;
+  in.step_duration = settings.step_duration;
+  in.steps = steps;
+  pb.capturable_offset = capturable_offset(in);
+  // With the CoP held at r from the push on, a force J/τ over [0, τ) moves ξ(τ) as much as an
+  // instantaneous impulse J (1 − e^{−ωτ})/(ωτ) at 0 would (ξ̇ = ω(ξ − r) + F/(mω)).
+  const double wt = omega * push_duration;
+  const double spread = wt > 1e-9 ? wt / (1.0 - std::exp(-wt)) : 1.0;
+  pb.impulse = mass * omega * (pb.capturable_offset - pb.cp_offset) * spread;
+  pb.projected_impulse = pb.impulse;
+  return pb;
+}
+
+PushBound push_bound(const WalkingControllerSettings& settings, const RobotDescription& robot,
+                     double mass, const PushState& state, const Vec2& u, double push_duration,
+                     int steps) {
+  require_finite("direction.x", u.x());
+  require_finite("direction.y", u.y());
+  const double projected =
+      directional_bound(settings, robot, mass, state, u, push_duration, steps).impulse;
+  const Mat2 R = rotation2(state.stance.yaw);
+  const Vec2 ul = R.transpose() * u;  // u in the stance frame
+  PushBound best;
+  bool have = false;
+  for (int a = 0; a < 2; ++a) {
+    if (std::abs(ul(a)) < 1e-9) continue;
+    const Vec2 e = R.col(a) * (ul(a) > 0 ? 1.0 : -1.0);
+    PushBound pb = directional_bound(settings, robot, mass, state, e, push_duration, steps);
+    pb.impulse /= std::abs(ul(a));
+    pb.limiting_axis = a == 0 ? 'x' : 'y';
+    if (!have || pb.impulse < best.impulse) best = pb;
+    have = true;
+  }
+  best.projected_impulse = projected;
+  return best;
+}
+
+}  // namespace cpwalk

@@ -1,0 +1,244 @@
+#include "cpwalk/analysis/push_sweep.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <mutex>
+#include <numbers>
+#include <thread>
+
+#include "cpwalk/core/check.hpp"
+
+namespace cpwalk {
+
+void PushSweepSettings::validate() const {
+  if (sim.empty()) fail_field("sweep.sim", "\"\"", "a simulator name (lipm or mujoco)");
+  require_int_range("sweep.directions", directions, 1, 360);
+  require_int_range("sweep.phases", phases, 1, 100);
+  require_range("sweep.walking_speed", walking_speed, -1.0, 1.0);
+  require_int_range("sweep.push_step", push_step, 1, 1000);
+  require_nonnegative("sweep.push_duration", push_duration);
+  require_nonnegative("sweep.settle_time", settle_time);
+  require_positive("sweep.tolerance", tolerance);
+  require_positive("sweep.max_impulse", max_impulse);
+  if (max_impulse < tolerance)
+    fail_field("sweep.max_impulse", detail::describe(max_impulse),
+               "a number >= sweep.tolerance (" + detail::describe(tolerance) + ")");
+  require_int_range("sweep.bound_steps", bound_steps, 0, 100);
+  require_int_range("sweep.jobs", jobs, 1, 256);
+  base.validate();
+  const double T = base.controller.step_duration;
+  if (push_duration >= T / phases)
+    fail_field("sweep.push_duration", detail::describe(push_duration),
+               "a duration shorter than step_duration / phases (" + detail::describe(T / phases) +
+                   " s), so that every push ends in its step");
+}
+
+Vec2 SweepCell::direction() const {
+  const double a = direction_deg * std::numbers::pi / 180.0;
+  return {std::cos(a), std::sin(a)};
+}
+
+std::string_view to_string(CellStatus s) {
+  switch (s) {
+    case CellStatus::kOk:
+      return "ok";
+    case CellStatus::kBaselineFell:
+      return "baseline_fell";
+    case CellStatus::kAboveMax:
+      return "above_max";
+    case CellStatus::kNoSingleSupport:
+      return "no_single_support";
+  }
+  return "unknown";
+}
+
+std::vector<SweepCell> sweep_grid(const PushSweepSettings& s) {
+  s.validate();
+  const double T = s.base.controller.step_duration;
+  std::vector<SweepCell> cells;
+  for (int d = 0; d < s.directions; ++d) {
+    for (int p = 0; p < s.phases; ++p) {
+      SweepCell c;
+      c.direction_index = d;
+      c.phase_index = p;
+      c.direction_deg = 360.0 * d / s.directions;
+      c.phase = (p + 0.5) / s.phases;
+      c.vx = s.command_vx();
+      // Push times land on whole milliseconds (the ideal robot integrates at 1 kHz).
+      c.push_time =
+          std::round(1000.0 * (s.base.start_stepping + (s.push_step + c.phase) * T)) / 1000.0;
+      c.push_duration = s.push_duration;
+      c.duration_s = c.push_time + s.push_duration + s.settle_time;
+      cells.push_back(c);
+    }
+  }
+  return cells;
+}
+
+Scenario cell_scenario(const PushSweepSettings& s, const SweepCell& cell, double impulse) {
+  Scenario sc = s.base;
+  char name[96];
+  std::snprintf(name, sizeof name, "sweep_%s_dir%03.0f_phase%.3f_%.2fNs",
+                s.walking ? "walking" : "stepping", cell.direction_deg, cell.phase, impulse);
+  sc.name = name;
+  sc.duration = cell.duration_s;
+  sc.commands = {CommandSegment{0.0, cell.vx, cell.vy, cell.wz}};
+  sc.pushes.clear();
+  if (impulse != 0.0) {
+    const Vec2 u = cell.direction();
+    Push p;
+    p.t = cell.push_time;
+    p.impulse = {impulse * u.x(), impulse * u.y(), 0.0};
+    p.duration = cell.push_duration;
+    sc.pushes.push_back(p);
+  }
+  return sc;
+}
+
+LoggedState state_at(const RunLog& log, double t, double omega) {
+  LoggedState out;
+  // The full robot logs the measured contact state in `support` (both feet once the swing foot
+  // touches down early) and the controller's plan in `planned_support`: the stance foot is the
+  // plan's.
+  const int iplan = log.column_index("planned_support");
+  const int it = log.column_index("t"), isup = iplan >= 0 ? iplan : log.column_index("support"),
+            iph = log.column_index("phase"), icx = log.column_index("cp_x"),
+            icy = log.column_index("cp_y"), izx = log.column_index("zmp_x"),
+            izy = log.column_index("zmp_y"), ilx = log.column_index("lfoot_x"),
+            ily = log.column_index("lfoot_y"), ilw = log.column_index("lfoot_yaw"),
+            irx = log.column_index("rfoot_x"), iry = log.column_index("rfoot_y"),
+            irw = log.column_index("rfoot_yaw");
+  for (int i : {it, isup, iph, icx, icy, izx, izy, ilx, ily, ilw, irx, iry, irw})
+    if (i < 0) return out;
+  const std::size_t nc = log.columns.size();
+  const std::size_t rows = log.rows();
+  if (rows == 0) return out;
+  std::size_t k = 0;
+  while (k + 1 < rows && log.data[(k + 1) * nc + it] <= t + 1e-12) ++k;
+  const double* row = &log.data[k * nc];
+  const double step_duration = log.step_duration;
+  const int support = static_cast<int>(std::lround(row[isup]));
+  if (support != 0 && support != 1) return out;
+  const double dt = t - row[it];
+  const Vec2 p{row[izx], row[izy]};
+  const Vec2 xi{row[icx], row[icy]};
+  out.state.cp = p + (xi - p) * std::exp(omega * dt);
+  out.state.stance_left = support == 0;
+  out.state.stance = out.state.stance_left ? Pose2{row[ilx], row[ily], row[ilw]}
+                                           : Pose2{row[irx], row[iry], row[irw]};
+  out.state.time_left = (1.0 - row[iph]) * step_duration - dt;
+  out.ok = out.state.time_left > 0.0;
+  return out;
+}
+
+BisectionResult bisect_threshold(const std::function<bool(double)>& survives, double lo, double hi,
+                                 double tolerance) {
+  require_positive("tolerance", tolerance);
+  require_finite("lo", lo);
+  require_finite("hi", hi);
+  if (hi < lo) fail_field("hi", detail::describe(hi), ">= lo (" + detail::describe(lo) + ")");
+  BisectionResult r;
+  r.survived = lo;
+  r.fell = hi;
+  ++r.evaluations;
+  if (survives(hi)) {
+    r.survived = hi;
+    r.above_max = true;
+    return r;
+  }
+  while (r.fell - r.survived > tolerance) {
+    const double mid = 0.5 * (r.survived + r.fell);
+    ++r.evaluations;
+    if (survives(mid))
+      r.survived = mid;
+    else
+      r.fell = mid;
+  }
+  return r;
+}
+
+CellResult evaluate_cell(const PushSweepSettings& s, const SweepCell& cell, const RunFunction& run,
+                         const std::atomic<bool>* stop) {
+  const auto t0 = std::chrono::steady_clock::now();
+  CellResult r;
+  r.cell = cell;
+  r.sim = s.sim;
+  r.mode = s.walking ? "walking" : "stepping";
+  auto stopped = [&] { return stop && stop->load(); };
+  const RunLog baseline = run(cell_scenario(s, cell, 0.0));
+  r.runs = 1;
+  const RobotDescription& robot = s.base.robot;
+  const double omega = robot.omega();
+  const LoggedState ls = state_at(baseline, cell.push_time, omega);
+  const double mass = robot.mass * s.base.lipm.mass_scale;
+  if (ls.ok) {
+    r.bound = push_bound(s.base.controller, robot, mass, ls.state, cell.direction(),
+                         cell.push_duration, s.bound_steps);
+  }
+  if (baseline.fallen) {
+    r.status = CellStatus::kBaselineFell;
+  } else {
+    const auto survives = [&](double j) {
+      if (stopped()) throw std::runtime_error("interrupted");
+      ++r.runs;
+      return !run(cell_scenario(s, cell, j)).fallen;
+    };
+    try {
+      const BisectionResult b = bisect_threshold(survives, 0.0, s.max_impulse, s.tolerance);
+      r.survived_impulse = b.survived;
+      r.fell_impulse = b.fell;
+      r.status = b.above_max ? CellStatus::kAboveMax : CellStatus::kOk;
+    } catch (const std::runtime_error& e) {
+      if (!stopped()) throw;
+      r.runs = -1;
+      return r;
+    }
+    if (!ls.ok) r.status = CellStatus::kNoSingleSupport;
+  }
+  r.ratio = ls.ok && r.bound.impulse > 0.0 ? r.survived_impulse / r.bound.impulse
+                                           : std::numeric_limits<double>::quiet_NaN();
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+std::vector<CellResult> run_sweep(const PushSweepSettings& settings, const RunFunction& run,
+                                  const SweepCallbacks& cb) {
+  const std::vector<SweepCell> grid = sweep_grid(settings);
+  std::vector<SweepCell> todo;
+  for (const SweepCell& c : grid)
+    if (!cb.skip || !cb.skip(c)) todo.push_back(c);
+  std::vector<CellResult> done;
+  std::mutex mutex;
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> failed{false};
+  std::exception_ptr error;
+  auto worker = [&] {
+    for (;;) {
+      if (failed.load() || (cb.stop && cb.stop->load())) return;
+      const std::size_t i = next.fetch_add(1);
+      if (i >= todo.size()) return;
+      try {
+        CellResult r = evaluate_cell(settings, todo[i], run, cb.stop);
+        if (r.runs < 0) return;  // interrupted
+        std::lock_guard<std::mutex> lock(mutex);
+        done.push_back(r);
+        if (cb.on_cell) cb.on_cell(done.back());
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!error) error = std::current_exception();
+        failed = true;
+        return;
+      }
+    }
+  };
+  const int n = std::max(1, std::min<int>(settings.jobs, static_cast<int>(todo.size())));
+  std::vector<std::thread> threads;
+  for (int k = 0; k < n; ++k) threads.emplace_back(worker);
+  for (std::thread& t : threads) t.join();
+  if (error) std::rethrow_exception(error);
+  return done;
+}
+
+}  // namespace cpwalk
