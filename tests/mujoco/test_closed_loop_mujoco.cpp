@@ -206,8 +206,8 @@ TEST(MujocoClosedLoop, BadModelIsAClearError) {
 
 namespace {
 
-TEST(MujocoClosedLoop, InteractionNotYetOnTheFullRobotIsAClearError) {
-  for (const char* key : {"compensator", "admittance"}) {
+TEST(MujocoClosedLoop, CompensatorNotYetOnTheFullRobotIsAClearError) {
+  for (const char* key : {"compensator"}) {
     const Scenario sc = scenario(std::string("duration: 1\n") + key + ":\n  enabled: true\n");
     try {
       mujoco::run_scenario_mujoco(sc);

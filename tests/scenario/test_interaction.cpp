@@ -10,7 +10,7 @@
 
 #include "cpwalk/control/compensator.hpp"
 #include "cpwalk/io/yaml_io.hpp"
-#include "run_checks.hpp"
+#include "interaction_checks.hpp"
 
 using namespace cpwalk;
 using namespace cpwalk::testing;
@@ -28,15 +28,6 @@ double predicted(const Scenario& sc, double force, bool yaw) {
   if (yaw) return dead_zone(c.yaw_gain / c.yaw_rate * force, c.yaw_dead_zone);
   const double felt = force * sc.lipm.hand_height / sc.robot.com_height;
   return dead_zone(c.gain / c.rate * felt, c.dead_zone);
-}
-
-double mean_of(const RunLog& log, const std::string& col, double t0, double t1) {
-  const auto t = log.column("t"), v = log.column(col);
-  double s = 0;
-  int n = 0;
-  for (std::size_t k = 0; k < t.size(); ++k)
-    if (t[k] >= t0 && t[k] < t1) s += v[k], ++n;
-  return n ? s / n : 0.0;
 }
 
 TEST(Interaction, GuidanceFollowsThePullsAndTorquesAtThePredictedSpeed) {
@@ -78,25 +69,20 @@ TEST(Interaction, NoForceNoDrift) {
   Scenario sc = load("guidance");
   sc.forces.clear();
   sc.duration = 24.0;
-  const RunLog log = run_scenario(sc);
-  ASSERT_FALSE(log.fallen);
-  const auto t = log.column("t"), x = log.column("com_x"), y = log.column("com_y");
-  const auto fbx = log.column("fb_vx"), fby = log.column("fb_vy"), fbw = log.column("fb_wz");
-  // The CoM averaged over a stride (2 T_sp: the lateral sway cancels) stays within 5 cm of where
-  // it was when the loop closed.
-  const int w = static_cast<int>(std::lround(2 * sc.controller.step_duration / log.sampling_time));
-  auto stride_mean = [&](std::size_t k) {
-    Vec2 m = Vec2::Zero();
-    for (std::size_t i = k - w; i < k; ++i) m += Vec2(x[i], y[i]);
-    return Vec2(m / w);
-  };
-  const std::size_t k0 = static_cast<std::size_t>(std::lround(4.0 / log.sampling_time)) + w;
-  for (std::size_t k = 0; k < t.size(); ++k) {
-    EXPECT_EQ(fbx[k], 0.0) << t[k];  // inside the dead-zone
-    EXPECT_EQ(fby[k], 0.0) << t[k];
-    EXPECT_EQ(fbw[k], 0.0) << t[k];
-    if (k >= k0) EXPECT_LT((stride_mean(k) - stride_mean(k0)).norm(), 0.05) << t[k];
-  }
+  // from 4 s on, when the compensator's loop closes
+  expect_no_drift(run_scenario(sc), sc, sc.compensator.enable_time);
+}
+
+TEST(Interaction, GuidanceByTheHandsAtThePredictedSpeed) {
+  const Scenario sc = load("guidance_hands");
+  ASSERT_TRUE(sc.admittance.enabled);
+  ASSERT_FALSE(sc.compensator.enabled);
+  expect_walks_where_the_hands_are_pulled(run_scenario(sc), sc);
+}
+
+TEST(Interaction, TransportFollowsThePartnerThroughTheTurn) {
+  const Scenario sc = load("transport");
+  expect_follows_the_partner(run_scenario(sc), sc);
 }
 
 TEST(Interaction, HandAdmittanceWalksAtForceOverDamping) {

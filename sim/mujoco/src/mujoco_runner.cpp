@@ -6,30 +6,23 @@
 #include <cstring>
 #include <filesystem>
 #include <memory>
+#include <mutex>
 
+#include "cpwalk/control/compensator.hpp"
 #include "cpwalk/controller/walking_controller.hpp"
 #include "cpwalk/core/check.hpp"
+#include "cpwalk/io/data_paths.hpp"
 #include "cpwalk/io/yaml_io.hpp"
 #include "cpwalk/model/lipm.hpp"
-
-#ifndef CPWALK_SOURCE_DIR
-#define CPWALK_SOURCE_DIR ""
-#endif
-#ifndef CPWALK_DATA_DIR
-#define CPWALK_DATA_DIR ""
-#endif
+#include "cpwalk/mujoco/hand_wrench.hpp"
 
 namespace cpwalk::mujoco {
 
 namespace fs = std::filesystem;
 
 std::string default_model_path() {
-  for (const std::string base : {std::string(CPWALK_SOURCE_DIR), std::string(CPWALK_DATA_DIR)}) {
-    if (base.empty()) continue;
-    const fs::path p = fs::path(base) / "models" / "icub_like" / "icub_like.xml";
-    if (fs::exists(p)) return p.string();
-  }
-  return "models/icub_like/icub_like.xml";
+  const std::string found = find_data_file("models/icub_like/icub_like.xml");
+  return found.empty() ? std::string("models/icub_like/icub_like.xml") : found;
 }
 
 namespace {
@@ -44,7 +37,14 @@ struct DataDeleter {
 std::unique_ptr<mjModel, ModelDeleter> load_model(const std::string& path) {
   if (!fs::exists(path)) fail_field("model", "\"" + path + "\"", "an existing MJCF file");
   char err[1000] = "";
-  mjModel* m = mj_loadXML(path.c_str(), nullptr, err, sizeof err);
+  mjModel* m = nullptr;
+  {
+    // One load at a time: MuJoCo 2.2 does not document its XML loader as thread-safe, and a
+    // sweep runs several closed loops in parallel threads.
+    static std::mutex load_mutex;
+    const std::lock_guard<std::mutex> lock(load_mutex);
+    m = mj_loadXML(path.c_str(), nullptr, err, sizeof err);
+  }
   if (!m) fail_field("model", "\"" + path + "\"", std::string("a valid MJCF model (") + err + ")");
   return std::unique_ptr<mjModel, ModelDeleter>(m);
 }
@@ -60,11 +60,10 @@ int require(const mjModel* m, int type, const std::string& name, const char* wha
 RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const RunOptions& opt) {
   sc.validate();
   if (sc.compensator.enabled)
-    fail_field("compensator.enabled", "true",
-               "false with --sim mujoco: the interaction loop runs on the ideal robot only so far");
-  if (sc.admittance.enabled)
-    fail_field("admittance.enabled", "true",
-               "false with --sim mujoco: the interaction loop runs on the ideal robot only so far");
+    fail_field(
+        "compensator.enabled", "true",
+        "false with --sim mujoco: on the full robot the walking-induced ZMP errors feed back "
+        "positively (docs/interaction.md); the admittance works on both simulators");
   const MujocoSimSettings& rs = sc.mujoco;
   const std::string model_path = rs.model.empty() ? default_model_path() : rs.model;
   const std::string robot_path =
@@ -94,6 +93,29 @@ RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const
   const int lsite = require(m, mjOBJ_SITE, est_settings.left_sole_site, "left_sole_site");
   const int rsite = require(m, mjOBJ_SITE, est_settings.right_sole_site, "right_sole_site");
 
+  // Where each sustained force acts: `hands` split over both hand bodies, `com` on the root body,
+  // any other target on the body of that name.
+  const HandWrenchSettings hand_settings;
+  const int lhand = require(m, mjOBJ_BODY, hand_settings.left_hand_body, "hand body"),
+            rhand = require(m, mjOBJ_BODY, hand_settings.right_hand_body, "hand body");
+  std::vector<int> force_body(sc.forces.size(), -1);
+  for (std::size_t i = 0; i < sc.forces.size(); ++i) {
+    const std::string& tg = sc.forces[i].target;
+    if (tg == "com")
+      force_body[i] = root;
+    else if (tg != "hands") {
+      force_body[i] = mj_name2id(m, mjOBJ_BODY, tg.c_str());
+      if (force_body[i] < 0)
+        fail_field("forces[" + std::to_string(i) + "].target", "\"" + tg + "\"",
+                   "\"hands\", \"com\" or a body name of the robot model");
+    }
+  }
+  // Interaction: the hands' external wrench from the wrist sensors drives the admittance.
+  HandWrenchEstimator hand_wrench(m, hand_settings);
+  Admittance admittance(sc.admittance, sc.controller.velocity_limits, T);
+  Vec3 hand_force_sum = Vec3::Zero(), hand_force = Vec3::Zero();  // world; cycle sum and mean
+  double hand_moment_sum = 0.0, hand_moment = 0.0;
+
   WalkingController ctrl(sc.controller, robot);
   StateEstimator est(m, est_settings);
   WholeBodyIk ik(m, mo.ik);
@@ -119,7 +141,7 @@ RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const
   log.columns = run_log_columns();
   for (const char* c : {"pelvis_z", "ik_com_error", "ik_foot_error", "ik_us", "planned_support",
                         "com_est_x", "com_est_y", "lfoot_fz", "rfoot_fz", "torque_ratio",
-                        "torque_worst", "zmp_avg_x", "zmp_avg_y"})
+                        "torque_worst", "zmp_avg_x", "zmp_avg_y", "hand_fx", "hand_fy", "hand_mz"})
     log.columns.emplace_back(c);
   const std::size_t nc = log.columns.size();
   auto col = [&](const char* name) { return log.column_index(name); };
@@ -172,7 +194,13 @@ RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const
     in.left_foot = es.left_foot;
     in.right_foot = es.right_foot;
     const CommandSegment cmd = sc.command_at(t);
-    in.command = VelocityCommand{cmd.vx, cmd.vy, cmd.wz};
+    // Admittance (paper Sec. III-B): the hands' wrench measured over the previous cycle, in the
+    // robot frame (estimated yaw), to a velocity added to the feedforward command.
+    VelocityCommand fb{0, 0, 0};
+    const Vec2 hand_force_robot = rotation2(es.yaw).transpose() * hand_force.head<2>();
+    const double hand_moment_used = hand_moment;
+    if (sc.admittance.enabled) fb = admittance.update(hand_force_robot, hand_moment_used);
+    in.command = VelocityCommand{cmd.vx + fb.vx, cmd.vy + fb.vy, cmd.wz + fb.wz};
     in.walk = t >= sc.start_stepping - 1e-12;
     const ControllerOutput& out = ctrl.step(in);
     if (opt.after_cycle) opt.after_cycle(k, t, ctrl);
@@ -191,7 +219,10 @@ RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const
     double ik_com_cycle = 0.0, ik_foot_cycle = 0.0, ik_us_cycle = 0.0;
     Vec2 zmp_sum = Vec2::Zero();
     double zmp_n = 0.0, lfz = 0.0, rfz = 0.0, torque_ratio = 0.0;
-    Vec2 zmp_last = es.zmp;  // at the last physics step of the cycle
+    Vec2 zmp_last = es.zmp;         // at the last physics step of the cycle
+    Vec2 ext_force = Vec2::Zero();  // horizontal pushes and forces at the last physics step
+    hand_force_sum.setZero();
+    hand_moment_sum = 0.0;
     bool zmp_last_valid = false;
     int torque_worst = 0;
     for (int s = 0; s < steps_per_cycle; ++s) {
@@ -223,21 +254,43 @@ RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const
         ik_us_cycle += 1e6 * ir.solve_time;
         ik_us.push_back(1e6 * ir.solve_time);
       }
-      // External pushes and forces on the push body (world frame).
-      mju_zero(d->xfrc_applied + 6 * push_body, 6);
+      // External pushes (on the push body) and sustained forces (world frame).
+      mju_zero(d->xfrc_applied, 6 * m->nbody);
       const double tn = t + tau;
       for (const Push& p : sc.pushes) {
         const double dur = p.duration > 0 ? p.duration : dt;
         if (tn >= p.t - 1e-12 && tn < p.t + dur - 1e-12)
           for (int a = 0; a < 3; ++a) d->xfrc_applied[6 * push_body + a] += p.impulse[a] / dur;
       }
-      for (const ExternalForce& f : sc.forces)
-        if (tn >= f.t && tn < f.t + f.duration)
+      ext_force = Vec2::Zero();
+      for (const Push& p : sc.pushes) {
+        const double dur = p.duration > 0 ? p.duration : dt;
+        if (tn >= p.t - 1e-12 && tn < p.t + dur - 1e-12)
+          ext_force += Vec2(p.impulse[0], p.impulse[1]) / dur;
+      }
+      for (std::size_t i = 0; i < sc.forces.size(); ++i) {
+        const ExternalForce& f = sc.forces[i];
+        if (!(tn >= f.t && tn < f.t + f.duration)) continue;
+        ext_force += Vec2(f.force[0], f.force[1]);
+        if (force_body[i] >= 0) {
           for (int a = 0; a < 3; ++a) {
-            d->xfrc_applied[6 * push_body + a] += f.force[a];
-            d->xfrc_applied[6 * push_body + 3 + a] += f.torque[a];
+            d->xfrc_applied[6 * force_body[i] + a] += f.force[a];
+            d->xfrc_applied[6 * force_body[i] + 3 + a] += f.torque[a];
           }
+        } else {  // hands: half on each
+          for (int hb : {lhand, rhand})
+            for (int a = 0; a < 3; ++a) {
+              d->xfrc_applied[6 * hb + a] += 0.5 * f.force[a];
+              d->xfrc_applied[6 * hb + 3 + a] += 0.5 * f.torque[a];
+            }
+        }
+      }
       mj_step(m, d);
+      {
+        const HandWrench hw = hand_wrench.measure(d);
+        hand_force_sum += hw.force;
+        hand_moment_sum += hw.vertical_moment;
+      }
       for (int a = 0; a < m->nu; ++a)
         if (m->actuator_forcelimited[a] && m->actuator_forcerange[2 * a + 1] > 0) {
           const double r = std::abs(d->actuator_force[a]) / m->actuator_forcerange[2 * a + 1];
@@ -284,6 +337,8 @@ RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const
       }
       if (fallen) break;
     }
+    hand_force = hand_force_sum / steps_per_cycle;
+    hand_moment = hand_moment_sum / steps_per_cycle;
     if (out.touchdown_at_cycle_end) {
       ++log.steps;
       const bool left_landed = out.support == Support::kRight;
@@ -360,8 +415,8 @@ RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const
     set("translation_us", out.translation_us);
     set("qp_iterations", out.translation_iterations);
     set("active_constraints", out.active_constraints);
-    set("ext_fx", d->xfrc_applied[6 * push_body]);
-    set("ext_fy", d->xfrc_applied[6 * push_body + 1]);
+    set("ext_fx", ext_force.x());
+    set("ext_fy", ext_force.y());
     set("pelvis_z", d->xpos[3 * root + 2]);
     set("ik_com_error", ik_com_cycle);
     set("ik_foot_error", ik_foot_cycle);
@@ -373,9 +428,15 @@ RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const
     set("rfoot_fz", rfz);
     set("torque_ratio", torque_ratio);
     set("torque_worst", torque_worst);
-    set("cmd_sum_vx", cmd.vx);
-    set("cmd_sum_vy", cmd.vy);
-    set("cmd_sum_wz", cmd.wz);
+    set("fb_vx", fb.vx);
+    set("fb_vy", fb.vy);
+    set("fb_wz", fb.wz);
+    set("cmd_sum_vx", in.command.vx);
+    set("cmd_sum_vy", in.command.vy);
+    set("cmd_sum_wz", in.command.wz);
+    set("hand_fx", hand_force_robot.x());
+    set("hand_fy", hand_force_robot.y());
+    set("hand_mz", hand_moment_used);
     for (double& v : row)
       if (!std::isfinite(v)) v = 0.0;  // never NaN in the log; a non-finite state is a fall
     log.data.insert(log.data.end(), row.begin(), row.end());
