@@ -23,7 +23,14 @@ endif()
 # operator new with counting versions.
 add_executable(cpwalk_alloc_tests alloc/test_controller_alloc.cpp common/counting_allocator.cpp)
 target_link_libraries(cpwalk_alloc_tests PRIVATE cpwalk::cpwalk GTest::gtest_main)
-gtest_discover_tests(cpwalk_alloc_tests DISCOVERY_TIMEOUT 60)
+# MillionCyclesWithoutHeap runs 10^6 cycles (1-2 min in Release); 5·10^4 under the sanitizers.
+if(CPWALK_SANITIZE)
+  set(CPWALK_ALLOC_CYCLES 50000)
+else()
+  set(CPWALK_ALLOC_CYCLES 1000000)
+endif()
+gtest_discover_tests(cpwalk_alloc_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES ENVIRONMENT "CPWALK_ALLOC_CYCLES=${CPWALK_ALLOC_CYCLES}" TIMEOUT 900)
 
 # Plots drawn from a synthetic run (Debian's python3 with numpy and matplotlib).
 add_test(NAME python_plot COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/python/test_plot.py)
@@ -32,7 +39,7 @@ add_test(NAME python_plot COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/p
 # package assembled in the build tree. python_install installs the component "python" into a
 # temporary prefix and imports it from there.
 if(TARGET cpwalk_python)
-  foreach(name bindings qp closed_loop install)
+  foreach(name bindings qp closed_loop install tuning)
     add_test(NAME python_${name}
       COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
               ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${name}.py
