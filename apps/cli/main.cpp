@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -14,6 +15,7 @@
 
 #include <unistd.h>  // isatty
 
+#include "bench_worst.hpp"
 #include "cpwalk/core/check.hpp"
 #include "cpwalk/io/data_paths.hpp"
 #include "cpwalk/io/run_output.hpp"
@@ -162,6 +164,25 @@ int main(int argc, char** argv) {
   bench->add_flag("--horizons", bench_sweep, "Also time horizons of 3 to 8 steps");
   bench->add_option("--scenario", bench_scenario,
                     "Scenario to loop (default: the paper's Table I)");
+  bool bench_worst = false;
+  long worst_cycles = 100000;
+  std::uint64_t worst_seed = 12345;
+  double worst_budget = 1000.0;
+  int worst_max_iterations = 0;
+  bench->add_flag("--worst", bench_worst,
+                  "Worst case instead: a long stress loop of varied walking with pushes "
+                  "(p99.9 and max cycle time)");
+  bench->add_option("--cycles", worst_cycles, "With --worst: control cycles (default 100000)")
+      ->check(CLI::Range(1L, 100000000L));
+  bench->add_option("--seed", worst_seed, "With --worst: random seed (default 12345)");
+  bench
+      ->add_option("--budget-us", worst_budget,
+                   "With --worst: cycle-time budget in us (default 1000: a 1 kHz loop)")
+      ->check(CLI::Range(1.0, 1e7));
+  bench
+      ->add_option("--qp-max-iterations", worst_max_iterations,
+                   "With --worst: QP iteration cap (default: the settings' 500)")
+      ->check(CLI::Range(1, 100000));
 
   // --- plot ---
   auto* plot = app.add_subcommand("plot", "Draw the standard figures of a run directory");
@@ -270,6 +291,12 @@ int main(int argc, char** argv) {
       const Scenario sc = load_scenario_file(check_path);
       std::cout << to_yaml(sc);
       return 0;
+    }
+    if (*bench && bench_worst) {
+      if (bench_sweep || !bench_scenario.empty())
+        fail_field("--worst", "", "not combined with --horizons or --scenario");
+      return cli::run_bench_worst(worst_cycles, worst_seed, worst_budget, worst_max_iterations,
+                                  bench_json);
     }
     if (*bench) {
       Scenario sc;

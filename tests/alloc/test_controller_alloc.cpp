@@ -11,11 +11,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
-#include <memory>
 #include <new>
-#include <random>
 #include <string>
 
+#include "cpwalk/analysis/stress_loop.hpp"
 #include "cpwalk/controller/walking_controller.hpp"
 #include "cpwalk/sim/lipm_simulator.hpp"
 
@@ -97,86 +96,41 @@ TEST(ControllerAllocation, OtherHorizons) {
   }
 }
 
-// 10^6 control cycles (about 11 h of simulated time, 1-2 min in Release) of walking with a
-// command that changes every 4 s (forward, backward, sideways, turning, standing still, saturated,
-// rate-limited jumps), a push of 1-4 N·s in a random direction every 5 s and an invalid input
-// every 1009 cycles. A fall restarts robot and controller (outside the measured calls); the heap
-// counter must not move inside any step() after each controller's first cycle.
+// 10^6 control cycles (about 11 h of simulated time, 1-2 min in Release) of the stress loop
+// (analysis/stress_loop.hpp: a command that changes every 4 s, forward, backward, sideways,
+// turning, standing still, saturated; a push of 1-4 N·s in a random direction every 5 s; an
+// invalid input every 1009 cycles). A fall restarts robot and controller outside the measured
+// calls; the heap counter must not move inside any step() after each controller's first cycle.
 // CPWALK_ALLOC_CYCLES overrides the count (the sanitizer build sets 5·10^4: tests/CMakeLists.txt).
 TEST(ControllerAllocation, MillionCyclesWithoutHeap) {
   long cycles = 1000000;
   if (const char* env = std::getenv("CPWALK_ALLOC_CYCLES"); env != nullptr && env[0] != '\0')
     cycles = std::stol(env);
   ASSERT_GT(cycles, 0);
-  const WalkingControllerSettings cs;
-  const RobotDescription robot;
-  std::mt19937 rng(12345);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  auto ctrl = std::make_unique<WalkingController>(cs, robot);
-  auto sim = std::make_unique<LipmSimulator>(robot, LipmSimSettings{});
-  const int per_segment = static_cast<int>(4.0 / cs.sampling_time);
-  const int push_every = static_cast<int>(5.0 / cs.sampling_time);
-  long allocations = 0, measured = 0, restarts = 0, invalid = 0;
-  long since_start = 0;
-  VelocityCommand cmd{};
-  for (long k = 0; k < cycles; ++k, ++since_start) {
-    if (k % per_segment == 0) {
-      switch ((k / per_segment) % 6) {
-        case 0:
-          cmd = {0.15 * (1 + u(rng)) / 2, 0.0, 0.0};
-          break;
-        case 1:
-          cmd = {-0.1 * (1 + u(rng)) / 2, 0.02 * u(rng), 0.0};
-          break;
-        case 2:
-          cmd = {0.0, 0.035 * u(rng), 0.2 * u(rng)};
-          break;
-        case 3:
-          cmd = {0.0, 0.0, 0.0};
-          break;
-        case 4:
-          cmd = {0.1 * u(rng), 0.0, 0.3 * u(rng)};
-          break;
-        default:
-          cmd = {0.5, 0.1, 0.5};
-          break;  // beyond the limits: saturated
-      }
-    }
-    if (k % push_every == push_every / 2) {
-      const double a = 3.14159265358979 * u(rng), j = 2.5 + 1.5 * u(rng);
-      sim->add_impulse(since_start * cs.sampling_time, Vec2(j * std::cos(a), j * std::sin(a)));
-    }
-    ControllerInput in = sim->measure();
-    in.time = since_start * cs.sampling_time;
-    in.walk = since_start >= 10;
-    in.command = cmd;
-    if (k % 1009 == 500) in.com.y() = std::numeric_limits<double>::quiet_NaN();
+  StressLoop loop(WalkingControllerSettings{}, RobotDescription{});
+  long allocations = 0, measured = 0, invalid = 0;
+  while (loop.cycles() < cycles) {
+    const ControllerInput& in = loop.prepare();
+    const bool first = loop.first_cycle();
     const long before = allocation_count();
-    const ControllerOutput& out = ctrl->step(in);
+    const ControllerOutput& out = loop.controller().step(in);
     const long after = allocation_count();
-    if (since_start > 0) {
+    if (!first) {  // the first cycle of a controller may touch lazy statics
       allocations += after - before;
       ++measured;
     }
     if (out.status == CycleStatus::kInvalidInput) ++invalid;
-    sim->advance(out, cs.sampling_time);
-    if (sim->state().fallen) {  // start again from standing (allocates, outside step())
-      ++restarts;
-      ctrl = std::make_unique<WalkingController>(cs, robot);
-      sim = std::make_unique<LipmSimulator>(robot, LipmSimSettings{});
-      since_start = -1;
-    }
+    loop.finish(out);
   }
   EXPECT_EQ(allocations, 0) << "over " << measured << " measured cycles";
-  EXPECT_GT(measured, cycles - 2 * (restarts + 1));
   EXPECT_GT(invalid, 0);
   // The loop mostly walks (a fall is not the point here, but restarting every few seconds would
   // measure standing up instead of walking): at least 25 s between falls on average.
-  EXPECT_GT(measured / (restarts + 1), 625) << restarts << " falls";
+  EXPECT_GT(measured / (loop.restarts() + 1), 625) << loop.restarts() << " falls";
   std::printf(
       "[ alloc ] %ld cycles measured, %ld allocations, %ld restarts after falls, %ld "
       "invalid inputs\n",
-      measured, allocations, restarts, invalid);
+      measured, allocations, loop.restarts(), invalid);
 }
 
 }  // namespace

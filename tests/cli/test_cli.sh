@@ -148,5 +148,18 @@ for k in ('cycle_us','reference_cycle_us'):
 assert b['ratio'] > 0 and b['fallen'] is False
 " && ok || bad "bench --json keys"
 
+# bench --worst: the stress loop's tail percentiles, properties only (timings are not asserted).
+expect_rc 0 "bench --worst --json" "$cpwalk" bench --worst --cycles 3000 --qp-max-iterations 200 --json
+/usr/bin/python3 -c "
+import json; b=json.load(open('$work/out.txt'))
+assert b['cycles'] == 3000 and b['qp_max_iterations'] == 200, b
+for k in ('all', 'after_push'):
+    s = b[k]
+    assert s['cycles'] > 0 and 0 < s['median'] <= s['p99'] <= s['p99_9'] <= s['max'], (k, s)
+assert b['invalid_input_cycles'] >= 2 and b['translation_iterations_max'] <= 200, b
+assert isinstance(b['max_within_budget'], bool)
+" && ok || bad "bench --worst keys"
+expect_rc 2 "bench --worst --horizons" "$cpwalk" bench --worst --horizons
+
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]

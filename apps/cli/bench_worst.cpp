@@ -1,0 +1,107 @@
+#include "bench_worst.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "cpwalk/analysis/stress_loop.hpp"
+#include "cpwalk/sim/scenario_runner.hpp"
+
+namespace cpwalk::cli {
+
+namespace {
+
+struct Tail {
+  double median = 0, p99 = 0, p999 = 0, max = 0;
+  long n = 0;
+};
+
+Tail tail_of(const std::vector<double>& v) {
+  Tail t;
+  t.n = static_cast<long>(v.size());
+  if (v.empty()) return t;
+  t.median = percentile(v, 0.5);
+  t.p99 = percentile(v, 0.99);
+  t.p999 = percentile(v, 0.999);
+  t.max = *std::max_element(v.begin(), v.end());
+  return t;
+}
+
+std::string tail_json(const Tail& t) {
+  char b[200];
+  std::snprintf(b, sizeof b,
+                "{\"cycles\": %ld, \"median\": %.3f, \"p99\": %.3f, \"p99_9\": %.3f, "
+                "\"max\": %.3f}",
+                t.n, t.median, t.p99, t.p999, t.max);
+  return b;
+}
+
+}  // namespace
+
+int run_bench_worst(long cycles, std::uint64_t seed, double budget_us, int max_iterations,
+                    bool json) {
+  WalkingControllerSettings cs;
+  if (max_iterations > 0) cs.qp.max_iterations = max_iterations;
+  StressLoopSettings ls;
+  ls.seed = seed;
+  StressLoop loop(cs, RobotDescription{}, ls);
+  std::vector<double> all, after_push;
+  all.reserve(static_cast<std::size_t>(cycles));
+  int max_t_iter = 0, max_o_iter = 0;
+  long capped = 0, fallback = 0, invalid = 0;
+  while (loop.cycles() < cycles) {
+    const ControllerInput& in = loop.prepare();
+    const bool first = loop.first_cycle();
+    const bool pushed = loop.cycles_since_push() < 3;
+    const ControllerOutput& out = loop.controller().step(in);
+    if (!first) {  // a controller's first cycle sets itself up
+      all.push_back(out.total_us);
+      if (pushed) after_push.push_back(out.total_us);
+    }
+    max_t_iter = std::max(max_t_iter, out.translation_iterations);
+    max_o_iter = std::max(max_o_iter, out.orientation_iterations);
+    if (out.translation_status == qp::QpStatus::kMaxIterations ||
+        out.orientation_status == qp::QpStatus::kMaxIterations)
+      ++capped;
+    if (out.status == CycleStatus::kFallbackPreviousPlan ||
+        out.status == CycleStatus::kFallbackCapture)
+      ++fallback;
+    if (out.status == CycleStatus::kInvalidInput) ++invalid;
+    loop.finish(out);
+  }
+  const Tail a = tail_of(all), p = tail_of(after_push);
+  const bool within = a.max < budget_us;
+  if (json) {
+    std::printf(
+        "{\"cycles\": %ld, \"seed\": %llu, \"qp_max_iterations\": %d, \"all\": %s, "
+        "\"after_push\": %s, \"translation_iterations_max\": %d, "
+        "\"orientation_iterations_max\": %d, \"iteration_cap_cycles\": %ld, "
+        "\"fallback_cycles\": %ld, \"invalid_input_cycles\": %ld, \"restarts\": %ld, "
+        "\"budget_us\": %.1f, \"max_within_budget\": %s}\n",
+        loop.cycles(), static_cast<unsigned long long>(seed), cs.qp.max_iterations,
+        tail_json(a).c_str(), tail_json(p).c_str(), max_t_iter, max_o_iter, capped, fallback,
+        invalid, loop.restarts(), budget_us, within ? "true" : "false");
+    return 0;
+  }
+  std::printf(
+      "cpwalk bench --worst: %ld cycles of the stress loop (seed %llu): commands changed\n"
+      "every 4 s, a 1-4 N*s push every 5 s, an invalid input every 1009 cycles; QP\n"
+      "iteration cap %d\n\n",
+      loop.cycles(), static_cast<unsigned long long>(seed), cs.qp.max_iterations);
+  std::printf("%-34s %9s %9s %9s %9s %9s\n", "controller cycle (us)", "cycles", "median", "p99",
+              "p99.9", "max");
+  std::printf("%-34s %9ld %9.1f %9.1f %9.1f %9.1f\n", "all cycles", a.n, a.median, a.p99, a.p999,
+              a.max);
+  std::printf("%-34s %9ld %9.1f %9.1f %9.1f %9.1f\n", "the 3 cycles after each push", p.n, p.median,
+              p.p99, p.p999, p.max);
+  std::printf(
+      "\nlargest QP iterations: translation %d, orientation %d; cycles at the cap: %ld; "
+      "fallback cycles: %ld; invalid inputs: %ld; falls (restarted): %ld\n",
+      max_t_iter, max_o_iter, capped, fallback, invalid, loop.restarts());
+  std::printf("budget %.0f us: max %s (%.1f us)\n", budget_us,
+              within ? "within budget" : "OVER BUDGET", a.max);
+  return 0;
+}
+
+}  // namespace cpwalk::cli
