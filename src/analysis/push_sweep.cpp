@@ -206,9 +206,9 @@ CellResult evaluate_cell(const PushSweepSettings& s, const SweepCell& cell, cons
 std::vector<CellResult> run_sweep(const PushSweepSettings& settings, const RunFunction& run,
                                   const SweepCallbacks& cb) {
   const std::vector<SweepCell> grid = sweep_grid(settings);
-  std::vector<SweepCell> todo;
+  std::vector<SweepCell> pending;
   for (const SweepCell& c : grid)
-    if (!cb.skip || !cb.skip(c)) todo.push_back(c);
+    if (!cb.skip || !cb.skip(c)) pending.push_back(c);
   std::vector<CellResult> done;
   std::mutex mutex;
   std::atomic<std::size_t> next{0};
@@ -218,9 +218,9 @@ std::vector<CellResult> run_sweep(const PushSweepSettings& settings, const RunFu
     for (;;) {
       if (failed.load() || (cb.stop && cb.stop->load())) return;
       const std::size_t i = next.fetch_add(1);
-      if (i >= todo.size()) return;
+      if (i >= pending.size()) return;
       try {
-        CellResult r = evaluate_cell(settings, todo[i], run, cb.stop);
+        CellResult r = evaluate_cell(settings, pending[i], run, cb.stop);
         if (r.runs < 0) return;  // interrupted
         std::lock_guard<std::mutex> lock(mutex);
         done.push_back(r);
@@ -233,7 +233,7 @@ std::vector<CellResult> run_sweep(const PushSweepSettings& settings, const RunFu
       }
     }
   };
-  const int n = std::max(1, std::min<int>(settings.jobs, static_cast<int>(todo.size())));
+  const int n = std::max(1, std::min<int>(settings.jobs, static_cast<int>(pending.size())));
   std::vector<std::thread> threads;
   for (int k = 0; k < n; ++k) threads.emplace_back(worker);
   for (std::thread& t : threads) t.join();

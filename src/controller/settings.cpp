@@ -163,6 +163,7 @@ void WalkingControllerSettings::validate() const {
                "a number < step_duration (" + num(step_duration) + ")");
   positive("swing_max_speed", swing_max_speed);
   positive("standing_cp_gain", standing_cp_gain);
+  require_int_range("measurement_delay_cycles", measurement_delay_cycles, 0, kMaxDelayCompensation);
 
   prefixed("qp.", [&] { validate_qp_settings(qp); });
 }

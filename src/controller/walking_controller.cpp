@@ -114,6 +114,42 @@ const ControllerOutput& WalkingController::step(const ControllerInput& in) {
     fallback(in, CycleStatus::kInvalidInput);
     if (mode_ == GaitMode::kStepping) ++j_;  // time passes: the gait clock advances
   } else {
+    const ControllerInput& x = s_.measurement_delay_cycles > 0 ? compensate_delay(in) : in;
+    step_valid(x);
+  }
+  // The ZMP reference of this cycle, for the delay compensation of the next ones.
+  zmp_head_ = (zmp_head_ + 1) % kMaxDelayCompensation;
+  zmp_history_[zmp_head_] = out_.zmp_ref;
+  zmp_count_ = std::min(zmp_count_ + 1, kMaxDelayCompensation);
+  out_.mode = mode_;
+  ++cycle_;
+  out_.total_us = us_since(t0);
+  return out_;
+}
+
+ControllerInput WalkingController::compensate_delay(const ControllerInput& in) const {
+  // The measurement describes the state d cycles ago; the ZMP references of the d cycles since
+  // then drove it (eq. 3, per axis): x ← A x + B p, oldest first.
+  ControllerInput x = in;
+  const int d = std::min(s_.measurement_delay_cycles, zmp_count_);
+  Vec2 c(in.com.x(), in.com.y()), xi = c + in.com_velocity / omega_;
+  for (int i = d - 1; i >= 0; --i) {
+    const Vec2& p = zmp_history_[(zmp_head_ - i + kMaxDelayCompensation) % kMaxDelayCompensation];
+    for (int h = 0; h < 2; ++h) {
+      const Vec2 s = lipm_.A * Vec2(c(h), xi(h)) + lipm_.B * p(h);
+      c(h) = s(0);
+      xi(h) = s(1);
+    }
+  }
+  x.com.x() = c.x();
+  x.com.y() = c.y();
+  x.com_velocity = omega_ * (xi - c);
+  x.yaw = in.yaw + d * s_.sampling_time * in.yaw_rate;
+  return x;
+}
+
+void WalkingController::step_valid(const ControllerInput& in) {
+  {
     out_.command = saturate(in.command, out_.command_saturated);
     if (mode_ == GaitMode::kStanding && in.walk) {
       // Gait initiation: a double-support step; the first swing foot is the one on the side of
@@ -132,10 +168,6 @@ const ControllerOutput& WalkingController::step(const ControllerInput& in) {
     else
       stepping_cycle(in);
   }
-  out_.mode = mode_;
-  ++cycle_;
-  out_.total_us = us_since(t0);
-  return out_;
 }
 
 void WalkingController::standing_cycle(const ControllerInput& in) {

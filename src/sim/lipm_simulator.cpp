@@ -56,6 +56,12 @@ void LipmSimulator::push_sample() {
   if (s_.noise_com_position > 0) smp.com += s_.noise_com_position * Vec2(n01(rng_), n01(rng_));
   if (s_.noise_com_velocity > 0) smp.vel += s_.noise_com_velocity * Vec2(n01(rng_), n01(rng_));
   if (s_.noise_zmp > 0) smp.zmp += s_.noise_zmp * Vec2(n01(rng_), n01(rng_));
+  // A stuck estimate: the measurements taken in [freeze_time, freeze_time + cycles·period)
+  // repeat the last one before it.
+  const Sample& newest = delay_[delay_head_];
+  const bool frozen = s_.freeze_time >= 0 && period_ > 0 && state_.time >= s_.freeze_time - 1e-9 &&
+                      state_.time < s_.freeze_time + s_.freeze_cycles * period_ - 1e-9;
+  if (frozen) smp = newest;
   delay_head_ = (delay_head_ + 1) % static_cast<int>(delay_.size());
   delay_[delay_head_] = smp;
 }
@@ -89,6 +95,10 @@ void LipmSimulator::advance(const ControllerOutput& out, double period) {
   state_.zmp = p;
   const int steps = std::max(1, static_cast<int>(std::lround(period / s_.time_step)));
   const double dt = period / steps;
+  period_ = period;
+  // Contact lost for this control period: no horizontal force on the CoM (p = c).
+  const bool no_contact = s_.contact_loss_time >= 0 && state_.time >= s_.contact_loss_time - 1e-9 &&
+                          state_.time < s_.contact_loss_time + period - 1e-9;
   for (int k = 0; k < steps; ++k) {
     const double t = state_.time + k * dt;
     for (const auto& imp : impulses_) {
@@ -97,7 +107,7 @@ void LipmSimulator::advance(const ControllerOutput& out, double period) {
         state_.cp += imp.second / (mass_ * omega_);
       }
     }
-    Vec2 peff = p;
+    Vec2 peff = no_contact ? Vec2(state_.com) : p;
     if (force_) peff -= force_(t + 0.5 * dt, force_user_) / (mass_ * omega_ * omega_);
     for (int h = 0; h < 2; ++h) {
       const Vec2 x = lipm_propagate(omega_, Vec2(state_.com(h), state_.cp(h)), peff(h), dt);

@@ -45,6 +45,9 @@ void LipmSimSettings::validate() const {
   nonnegative("noise_com_velocity", noise_com_velocity);
   nonnegative("noise_zmp", noise_zmp);
   require_int_range("delay_cycles", delay_cycles, 0, 1000);
+  require_finite("freeze_time", freeze_time);
+  require_int_range("freeze_cycles", freeze_cycles, 0, 1000);
+  require_finite("contact_loss_time", contact_loss_time);
   positive("fall_com_distance", fall_com_distance);
   positive("hand_height", hand_height);
 }

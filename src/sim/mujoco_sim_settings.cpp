@@ -13,6 +13,10 @@ void MujocoSimSettings::validate() const {
   require_positive("fall_pelvis_height", fall_pelvis_height);
   if (keyframe.empty()) fail_field("keyframe", "\"\"", "a keyframe name of the model");
   if (push_body.empty()) fail_field("push_body", "\"\"", "a body name of the model");
+  require_nonnegative("noise_com_velocity", noise_com_velocity);
+  require_int_range("delay_cycles", delay_cycles, 0, 1000);
+  require_finite("freeze_time", freeze_time);
+  require_int_range("freeze_cycles", freeze_cycles, 0, 1000);
 }
 
 }  // namespace cpwalk

@@ -154,4 +154,31 @@ INSTANTIATE_TEST_SUITE_P(Ideal, PushRecovery,
                                            PushCase{"push_right", 0.0, -3.0}),
                          [](const auto& info) { return std::string(info.param.scenario); });
 
+// A measurement delay (lipm.delay_cycles) makes the ideal robot fall within 2.5 s
+// (docs/faults.md); with controller.measurement_delay_cycles the controller predicts the state
+// forward with its own ZMP references and walks Table I and recovers from the push as without
+// delay.
+TEST(ClosedLoop, MeasurementDelayIsCompensated) {
+  for (const char* name : {"table1", "push_forward"}) {
+    for (int d : {1, 2}) {
+      Scenario sc = load(name);
+      sc.lipm.delay_cycles = d;
+      const RunLog uncompensated = run_scenario(sc);
+      EXPECT_TRUE(uncompensated.fallen) << name << " " << d << ": the fault does not bite";
+      sc.controller.measurement_delay_cycles = d;
+      const RunLog log = run_scenario(sc);
+      expect_basic(log, sc);
+      if (std::string(name) == "table1") {
+        for (std::size_t s = 0; s < sc.commands.size(); ++s) {
+          const CommandSegment& c = sc.commands[s];
+          const double t1 = s + 1 < sc.commands.size() ? sc.commands[s + 1].t : sc.duration;
+          const SegmentError e = tracking_error(log, c.t, t1, c.vx, c.vy, c.wz);
+          EXPECT_LT(std::hypot(e.vx, e.vy), 0.02) << name << " delay " << d << " segment " << s;
+          EXPECT_LT(std::abs(e.wz), 0.02) << name << " delay " << d << " segment " << s;
+        }
+      }
+    }
+  }
+}
+
 }  // namespace

@@ -10,6 +10,9 @@
 
 namespace cpwalk {
 
+/// @brief Largest WalkingControllerSettings::measurement_delay_cycles.
+inline constexpr int kMaxDelayCompensation = 8;
+
 /// @brief Cost weights of eqs. (7), (23), (24).
 struct MpcWeights {
   double cp_tracking = 1.5;      ///< γ: CP against its self-generated reference (eq. 23)
@@ -64,7 +67,11 @@ struct WalkingControllerSettings {
    *  (re-planning bound). */
   double swing_max_speed = 1.5;
   double standing_cp_gain = 2.0;  ///< standing: p = ξ + k(ξ − ξ_d), dimensionless
-  qp::QpSettings qp;              ///< both MPC QPs
+  /** @brief Control cycles by which the measured CoM state is late (0: none). The controller
+   *  predicts it forward through the LIPM (eq. 3) with its own ZMP references of those cycles
+   *  (docs/faults.md). At most kMaxDelayCompensation. */
+  int measurement_delay_cycles = 0;
+  qp::QpSettings qp;  ///< both MPC QPs
   /** @brief Field-wise equality. */
   bool operator==(const WalkingControllerSettings&) const = default;
 
@@ -168,6 +175,8 @@ void visit_fields(V& v, WalkingControllerSettings& s) {
   v("landing_freeze_time", s.landing_freeze_time, "s, landing pose frozen before touch-down");
   v("swing_max_speed", s.swing_max_speed, "m/s, re-planning reach of the swing foot");
   v("standing_cp_gain", s.standing_cp_gain, "standing balance CP gain");
+  v("measurement_delay_cycles", s.measurement_delay_cycles,
+    "cycles of measurement delay to predict forward, 0 = none");
   v("qp", s.qp, "QP solver settings");
 }
 

@@ -152,6 +152,13 @@ class WalkingController {
   SwingFootTrajectory swing_;
   Vec2 last_zmp_{0, 0};
   bool have_last_zmp_ = false;
+  // ZMP references of the last cycles (measurement delay compensation), newest at zmp_head_.
+  std::array<Vec2, kMaxDelayCompensation> zmp_history_{};
+  int zmp_head_ = 0, zmp_count_ = 0;
+  /** @brief The input with its CoM state predicted `measurement_delay_cycles` forward. */
+  ControllerInput compensate_delay(const ControllerInput& in) const;
+  /** @brief One cycle on a validated input: command saturation, gait initiation, the MPCs. */
+  void step_valid(const ControllerInput& in);
   double yaw_acc_ = 0.0;
   bool solved_last_ = false;
   // last safe plan (for fallback)

@@ -89,6 +89,7 @@ class LipmSimulator {
   };
   std::vector<Sample> delay_;
   int delay_head_ = 0;
+  double period_ = 0.0;  ///< s, the last control period advanced (for the freeze window)
   std::mt19937_64 rng_;
   void push_sample();
 };

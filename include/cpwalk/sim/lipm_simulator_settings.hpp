@@ -24,7 +24,14 @@ struct LipmSimSettings {
   double noise_com_velocity = 0.0;  ///< m/s, std-dev on the measured CoM velocity
   double noise_zmp = 0.0;           ///< m, std-dev on the measured ZMP
   int delay_cycles = 0;             ///< control cycles of measurement delay
-  std::uint64_t seed = 1;           ///< noise seed (runs are deterministic)
+  /** @brief s: from this time on the measurement is stuck at its last value for
+   *  `freeze_cycles` control cycles (a frozen state estimate; negative: never). */
+  double freeze_time = -1.0;
+  int freeze_cycles = 3;  ///< control cycles the frozen measurement lasts
+  /** @brief s: the feet lose contact for one control period from this time on: no horizontal
+   *  force, the CoM moves on at constant velocity (negative: never). */
+  double contact_loss_time = -1.0;
+  std::uint64_t seed = 1;  ///< noise seed (runs are deterministic)
   /** @brief A fall is declared when the CoM is this far (horizontally) from the support polygon:
    * the LIPM no longer describes a robot whose leg cannot reach under its CoM (≈ z_c·tan 25°). */
   double fall_com_distance = 0.25;  ///< m
@@ -48,6 +55,9 @@ void visit_fields(V& v, LipmSimSettings& s) {
   v("noise_zmp", s.noise_zmp, "m, measurement noise std-dev");
   v("hand_height", s.hand_height, "m, height at which hands forces act");
   v("delay_cycles", s.delay_cycles, "control cycles of measurement delay");
+  v("freeze_time", s.freeze_time, "s, measurement stuck from then on, negative = never");
+  v("freeze_cycles", s.freeze_cycles, "control cycles the measurement stays stuck");
+  v("contact_loss_time", s.contact_loss_time, "s, no contact for one cycle, negative = never");
   v("seed", s.seed, "noise seed");
   v("fall_com_distance", s.fall_com_distance, "m, CoM distance from support that is a fall");
 }

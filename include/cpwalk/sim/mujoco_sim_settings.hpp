@@ -5,6 +5,7 @@
 /// Plain values only: the core library knows them so that scenario files can set them, but
 /// nothing here needs MuJoCo.
 
+#include <cstdint>
 #include <string>
 
 namespace cpwalk {
@@ -25,6 +26,14 @@ struct MujocoSimSettings {
   double contact_threshold = 20.0;   ///< N, a foot is in contact above this normal force
   double fall_pelvis_height = 0.35;  ///< m, a fall below this pelvis height
   std::string push_body = "chest";   ///< body that receives pushes and `com` forces
+  // Degraded state estimate (faults, docs/faults.md): applied to what the controller is given.
+  double noise_com_velocity = 0.0;  ///< m/s, std-dev of Gaussian noise on the CoM velocity
+  int delay_cycles = 0;             ///< control cycles of delay of the state estimate
+  /** @brief s: from this time on the estimate is stuck at its last value for `freeze_cycles`
+   *  control cycles (negative: never). */
+  double freeze_time = -1.0;
+  int freeze_cycles = 3;   ///< control cycles the frozen estimate lasts
+  std::uint64_t seed = 1;  ///< noise seed (runs are deterministic)
   /** @brief Field-wise equality. */
   bool operator==(const MujocoSimSettings&) const = default;
   void validate() const;  ///< throws ConfigError naming the field
@@ -44,6 +53,11 @@ void visit_fields(V& v, MujocoSimSettings& s) {
   v("contact_threshold", s.contact_threshold, "N, foot contact normal-force threshold");
   v("fall_pelvis_height", s.fall_pelvis_height, "m, pelvis height below which the robot fell");
   v("push_body", s.push_body, "body receiving pushes and com forces");
+  v("noise_com_velocity", s.noise_com_velocity, "m/s, noise std-dev on the estimated CoM velocity");
+  v("delay_cycles", s.delay_cycles, "control cycles of delay of the state estimate");
+  v("freeze_time", s.freeze_time, "s, estimate stuck from then on, negative = never");
+  v("freeze_cycles", s.freeze_cycles, "control cycles the estimate stays stuck");
+  v("seed", s.seed, "noise seed");
 }
 
 }  // namespace cpwalk

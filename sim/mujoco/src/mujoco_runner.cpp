@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <memory>
 #include <mutex>
+#include <random>
 
 #include "cpwalk/control/compensator.hpp"
 #include "cpwalk/controller/walking_controller.hpp"
@@ -154,6 +155,10 @@ RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const
   Support prev_support = Support::kDouble;
   Vec3 com_prev(d->subtree_com[3 * root], d->subtree_com[3 * root + 1],
                 d->subtree_com[3 * root + 2]);
+  // The IK holds the CoM at the height of the initial keyframe (the robot's real one); the
+  // controller plans with its description's com_height, which a model error can make differ.
+  const double ik_com_height =
+      com_prev.z() - std::min(d->site_xpos[3 * lsite + 2], d->site_xpos[3 * rsite + 2]);
   const auto wall0 = std::chrono::steady_clock::now();
   bool fallen = false;
   const double omega = robot.omega();
@@ -161,9 +166,42 @@ RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const
   double yaw_ref = 0.0, yaw_rate_ref = 0.0;
   double bias_yaw = 0.0, bias_yaw_rate = 0.0;
 
+  // Degraded estimate (mujoco.noise_com_velocity, delay_cycles, freeze_*; docs/faults.md): a
+  // delay line of what the controller is given, allocated once.
+  struct Measured {
+    Vec3 com, com_velocity;
+    double yaw, yaw_rate;
+  };
+  std::vector<Measured> delay_line(rs.delay_cycles + 1);
+  int delay_head = 0;
+  bool delay_primed = false;
+  std::mt19937_64 noise_rng(rs.seed);
+  std::normal_distribution<double> n01(0.0, 1.0);
+
   for (long k = 0; k < cycles && !fallen; ++k) {
     const double t = k * T;
-    const EstimatedState& es = est.update(d);
+    const EstimatedState& estimate = est.update(d);  // logged as it is
+    EstimatedState es = estimate;                    // given to the controller (faults)
+    {
+      Measured now{es.com, es.com_velocity, es.yaw, es.yaw_rate};
+      if (rs.noise_com_velocity > 0)
+        now.com_velocity.head<2>() += rs.noise_com_velocity * Vec2(n01(noise_rng), n01(noise_rng));
+      const bool frozen = rs.freeze_time >= 0 && t >= rs.freeze_time - 1e-9 &&
+                          t < rs.freeze_time + rs.freeze_cycles * T - 1e-9;
+      if (!delay_primed) {
+        std::fill(delay_line.begin(), delay_line.end(), now);
+        delay_primed = true;
+      } else {
+        const Measured last = delay_line[delay_head];
+        delay_head = (delay_head + 1) % static_cast<int>(delay_line.size());
+        delay_line[delay_head] = frozen ? last : now;
+      }
+      const Measured& used = delay_line[(delay_head + 1) % delay_line.size()];
+      es.com = used.com;
+      es.com_velocity = used.com_velocity;
+      es.yaw = used.yaw;
+      es.yaw_rate = used.yaw_rate;
+    }
     // Blend the estimate with the controller's own reference for this instant.
     const Vec2 c_meas = es.com.head<2>();
     const Vec2 xi_meas = c_meas + es.com_velocity.head<2>() / omega;
@@ -232,7 +270,7 @@ RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const
         IkTargets tg;
         for (int h = 0; h < 2; ++h)
           tg.com(h) = lipm_propagate(omega, Vec2(c0(h), xi0(h)), out.zmp_ref(h), ta)(0);
-        tg.com.z() = robot.com_height;
+        tg.com.z() = ik_com_height;
         const SwingFootState sw = out.swing_trajectory.evaluate(t + ta);
         const bool single = out.mode == GaitMode::kStepping && out.support != Support::kDouble;
         auto ground = [](const Pose2& p) { return SolePose{Vec3(p.x, p.y, 0.0), p.yaw}; };
@@ -374,8 +412,8 @@ RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const
     set("zmp_y", zmp.y());
     set("zmp_avg_x", zmp_avg.x());
     set("zmp_avg_y", zmp_avg.y());
-    set("yaw", es.yaw);
-    set("yaw_rate", es.yaw_rate);
+    set("yaw", estimate.yaw);
+    set("yaw_rate", estimate.yaw_rate);
     const bool lc = lfz > est_settings.contact_threshold, rc = rfz > est_settings.contact_threshold;
     set("support", lc && rc ? 2.0
                    : lc     ? 0.0
@@ -422,8 +460,8 @@ RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const
     set("ik_foot_error", ik_foot_cycle);
     set("ik_us", ik_us_cycle);
     set("planned_support", static_cast<int>(out.support));
-    set("com_est_x", es.com.x());
-    set("com_est_y", es.com.y());
+    set("com_est_x", estimate.com.x());
+    set("com_est_y", estimate.com.y());
     set("lfoot_fz", lfz);
     set("rfoot_fz", rfz);
     set("torque_ratio", torque_ratio);
