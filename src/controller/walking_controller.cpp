@@ -114,8 +114,10 @@ const ControllerOutput& WalkingController::step(const ControllerInput& in) {
     fallback(in, CycleStatus::kInvalidInput);
     if (mode_ == GaitMode::kStepping) ++j_;  // time passes: the gait clock advances
   } else {
-    const ControllerInput& x = s_.measurement_delay_cycles > 0 ? compensate_delay(in) : in;
-    step_valid(x);
+    if (s_.measurement_delay_cycles > 0)
+      step_valid(compensate_delay(in));
+    else
+      step_valid(in);  // no copy of the input when there is nothing to compensate
   }
   // The ZMP reference of this cycle, for the delay compensation of the next ones.
   zmp_head_ = (zmp_head_ + 1) % kMaxDelayCompensation;
