@@ -47,6 +47,8 @@ ARM = [  # left arm; the right arm mirrors roll and yaw
 ]
 DAMPING = dict(leg=5.0, torso=3.0, arm=1.0)
 ARMATURE = dict(leg=0.03, torso=0.03, arm=0.01)
+# Servo velocity gains kv (N·m·s/rad) of the PD position servos (README "Actuators").
+KV = dict(leg=30.0, torso=60.0, arm=2.0)
 
 # ---------------------------------------------------------------- keyframe (solved, see README)
 KEY = dict(
@@ -188,18 +190,24 @@ def torso():
 
 
 def actuators():
+    # A PD position servo per joint: torque = kp (ctrl - q) - kv qdot, clipped to the torque
+    # limit. MuJoCo 2.2.2's <position> has no kv, hence <general> with an affine bias. A
+    # controller that commands ctrl = q_ref + (kv / kp) qdot_ref gets kp (q_ref - q) + kv
+    # (qdot_ref - qdot).
     out = []
-    def add(name, rng, tau, kp):
-        out.append(f'    <position name="{name}" joint="{name}" kp="{kp:g}" ctrllimited="true" '
+    def add(name, rng, tau, kp, group):
+        kv = KV[group]
+        out.append(f'    <general name="{name}" joint="{name}" gainprm="{kp:g}" biastype="affine" '
+                   f'biasprm="0 {-kp:g} {-kv:g}" ctrllimited="true" '
                    f'ctrlrange="{f(*rng)}" forcelimited="true" forcerange="{f(-tau, tau)}"/>')
     for side in "lr":
         for j in LEG:
-            add(f"{side}_{j[0]}", j[2], j[3], j[4])
+            add(f"{side}_{j[0]}", j[2], j[3], j[4], "leg")
     for j in TORSO:
-        add(*j[:1], j[2], j[3], j[4])
+        add(*j[:1], j[2], j[3], j[4], "torso")
     for side in "lr":
         for j in ARM:
-            add(f"{side}_{j[0]}", j[2], j[3], j[4])
+            add(f"{side}_{j[0]}", j[2], j[3], j[4], "arm")
     return "\n".join(out)
 
 

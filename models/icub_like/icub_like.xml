@@ -178,29 +178,29 @@
   </worldbody>
 
   <actuator>
-    <position name="l_hip_pitch" joint="l_hip_pitch" kp="3000" ctrllimited="true" ctrlrange="-0.7853981634 2.338741198" forcelimited="true" forcerange="-55.5 55.5"/>
-    <position name="l_hip_roll" joint="l_hip_roll" kp="3000" ctrllimited="true" ctrlrange="-0.3490658504 2.094395102" forcelimited="true" forcerange="-37 37"/>
-    <position name="l_hip_yaw" joint="l_hip_yaw" kp="3000" ctrllimited="true" ctrlrange="-1.396263402 1.396263402" forcelimited="true" forcerange="-37 37"/>
-    <position name="l_knee" joint="l_knee" kp="3000" ctrllimited="true" ctrlrange="-2.164208272 0" forcelimited="true" forcerange="-37 37"/>
-    <position name="l_ankle_pitch" joint="l_ankle_pitch" kp="3000" ctrllimited="true" ctrlrange="-0.6108652382 0.6108652382" forcelimited="true" forcerange="-37 37"/>
-    <position name="l_ankle_roll" joint="l_ankle_roll" kp="3000" ctrllimited="true" ctrlrange="-0.436332313 0.436332313" forcelimited="true" forcerange="-37 37"/>
-    <position name="r_hip_pitch" joint="r_hip_pitch" kp="3000" ctrllimited="true" ctrlrange="-0.7853981634 2.338741198" forcelimited="true" forcerange="-55.5 55.5"/>
-    <position name="r_hip_roll" joint="r_hip_roll" kp="3000" ctrllimited="true" ctrlrange="-0.3490658504 2.094395102" forcelimited="true" forcerange="-37 37"/>
-    <position name="r_hip_yaw" joint="r_hip_yaw" kp="3000" ctrllimited="true" ctrlrange="-1.396263402 1.396263402" forcelimited="true" forcerange="-37 37"/>
-    <position name="r_knee" joint="r_knee" kp="3000" ctrllimited="true" ctrlrange="-2.164208272 0" forcelimited="true" forcerange="-37 37"/>
-    <position name="r_ankle_pitch" joint="r_ankle_pitch" kp="3000" ctrllimited="true" ctrlrange="-0.6108652382 0.6108652382" forcelimited="true" forcerange="-37 37"/>
-    <position name="r_ankle_roll" joint="r_ankle_roll" kp="3000" ctrllimited="true" ctrlrange="-0.436332313 0.436332313" forcelimited="true" forcerange="-37 37"/>
-    <position name="torso_pitch" joint="torso_pitch" kp="400" ctrllimited="true" ctrlrange="-0.3490658504 0.6981317008" forcelimited="true" forcerange="-40 40"/>
-    <position name="torso_roll" joint="torso_roll" kp="400" ctrllimited="true" ctrlrange="-0.436332313 0.436332313" forcelimited="true" forcerange="-40 40"/>
-    <position name="torso_yaw" joint="torso_yaw" kp="300" ctrllimited="true" ctrlrange="-0.6981317008 0.6981317008" forcelimited="true" forcerange="-25 25"/>
-    <position name="l_shoulder_pitch" joint="l_shoulder_pitch" kp="60" ctrllimited="true" ctrlrange="-1.658062789 0.1745329252" forcelimited="true" forcerange="-20 20"/>
-    <position name="l_shoulder_roll" joint="l_shoulder_roll" kp="60" ctrllimited="true" ctrlrange="0 2.792526803" forcelimited="true" forcerange="-20 20"/>
-    <position name="l_shoulder_yaw" joint="l_shoulder_yaw" kp="30" ctrllimited="true" ctrlrange="-0.6457718232 1.396263402" forcelimited="true" forcerange="-10 10"/>
-    <position name="l_elbow" joint="l_elbow" kp="30" ctrllimited="true" ctrlrange="0.2617993878 1.850049007" forcelimited="true" forcerange="-10 10"/>
-    <position name="r_shoulder_pitch" joint="r_shoulder_pitch" kp="60" ctrllimited="true" ctrlrange="-1.658062789 0.1745329252" forcelimited="true" forcerange="-20 20"/>
-    <position name="r_shoulder_roll" joint="r_shoulder_roll" kp="60" ctrllimited="true" ctrlrange="0 2.792526803" forcelimited="true" forcerange="-20 20"/>
-    <position name="r_shoulder_yaw" joint="r_shoulder_yaw" kp="30" ctrllimited="true" ctrlrange="-0.6457718232 1.396263402" forcelimited="true" forcerange="-10 10"/>
-    <position name="r_elbow" joint="r_elbow" kp="30" ctrllimited="true" ctrlrange="0.2617993878 1.850049007" forcelimited="true" forcerange="-10 10"/>
+    <general name="l_hip_pitch" joint="l_hip_pitch" gainprm="3000" biastype="affine" biasprm="0 -3000 -30" ctrllimited="true" ctrlrange="-0.7853981634 2.338741198" forcelimited="true" forcerange="-55.5 55.5"/>
+    <general name="l_hip_roll" joint="l_hip_roll" gainprm="3000" biastype="affine" biasprm="0 -3000 -30" ctrllimited="true" ctrlrange="-0.3490658504 2.094395102" forcelimited="true" forcerange="-37 37"/>
+    <general name="l_hip_yaw" joint="l_hip_yaw" gainprm="3000" biastype="affine" biasprm="0 -3000 -30" ctrllimited="true" ctrlrange="-1.396263402 1.396263402" forcelimited="true" forcerange="-37 37"/>
+    <general name="l_knee" joint="l_knee" gainprm="3000" biastype="affine" biasprm="0 -3000 -30" ctrllimited="true" ctrlrange="-2.164208272 0" forcelimited="true" forcerange="-37 37"/>
+    <general name="l_ankle_pitch" joint="l_ankle_pitch" gainprm="3000" biastype="affine" biasprm="0 -3000 -30" ctrllimited="true" ctrlrange="-0.6108652382 0.6108652382" forcelimited="true" forcerange="-37 37"/>
+    <general name="l_ankle_roll" joint="l_ankle_roll" gainprm="3000" biastype="affine" biasprm="0 -3000 -30" ctrllimited="true" ctrlrange="-0.436332313 0.436332313" forcelimited="true" forcerange="-37 37"/>
+    <general name="r_hip_pitch" joint="r_hip_pitch" gainprm="3000" biastype="affine" biasprm="0 -3000 -30" ctrllimited="true" ctrlrange="-0.7853981634 2.338741198" forcelimited="true" forcerange="-55.5 55.5"/>
+    <general name="r_hip_roll" joint="r_hip_roll" gainprm="3000" biastype="affine" biasprm="0 -3000 -30" ctrllimited="true" ctrlrange="-0.3490658504 2.094395102" forcelimited="true" forcerange="-37 37"/>
+    <general name="r_hip_yaw" joint="r_hip_yaw" gainprm="3000" biastype="affine" biasprm="0 -3000 -30" ctrllimited="true" ctrlrange="-1.396263402 1.396263402" forcelimited="true" forcerange="-37 37"/>
+    <general name="r_knee" joint="r_knee" gainprm="3000" biastype="affine" biasprm="0 -3000 -30" ctrllimited="true" ctrlrange="-2.164208272 0" forcelimited="true" forcerange="-37 37"/>
+    <general name="r_ankle_pitch" joint="r_ankle_pitch" gainprm="3000" biastype="affine" biasprm="0 -3000 -30" ctrllimited="true" ctrlrange="-0.6108652382 0.6108652382" forcelimited="true" forcerange="-37 37"/>
+    <general name="r_ankle_roll" joint="r_ankle_roll" gainprm="3000" biastype="affine" biasprm="0 -3000 -30" ctrllimited="true" ctrlrange="-0.436332313 0.436332313" forcelimited="true" forcerange="-37 37"/>
+    <general name="torso_pitch" joint="torso_pitch" gainprm="400" biastype="affine" biasprm="0 -400 -60" ctrllimited="true" ctrlrange="-0.3490658504 0.6981317008" forcelimited="true" forcerange="-40 40"/>
+    <general name="torso_roll" joint="torso_roll" gainprm="400" biastype="affine" biasprm="0 -400 -60" ctrllimited="true" ctrlrange="-0.436332313 0.436332313" forcelimited="true" forcerange="-40 40"/>
+    <general name="torso_yaw" joint="torso_yaw" gainprm="300" biastype="affine" biasprm="0 -300 -60" ctrllimited="true" ctrlrange="-0.6981317008 0.6981317008" forcelimited="true" forcerange="-25 25"/>
+    <general name="l_shoulder_pitch" joint="l_shoulder_pitch" gainprm="60" biastype="affine" biasprm="0 -60 -2" ctrllimited="true" ctrlrange="-1.658062789 0.1745329252" forcelimited="true" forcerange="-20 20"/>
+    <general name="l_shoulder_roll" joint="l_shoulder_roll" gainprm="60" biastype="affine" biasprm="0 -60 -2" ctrllimited="true" ctrlrange="0 2.792526803" forcelimited="true" forcerange="-20 20"/>
+    <general name="l_shoulder_yaw" joint="l_shoulder_yaw" gainprm="30" biastype="affine" biasprm="0 -30 -2" ctrllimited="true" ctrlrange="-0.6457718232 1.396263402" forcelimited="true" forcerange="-10 10"/>
+    <general name="l_elbow" joint="l_elbow" gainprm="30" biastype="affine" biasprm="0 -30 -2" ctrllimited="true" ctrlrange="0.2617993878 1.850049007" forcelimited="true" forcerange="-10 10"/>
+    <general name="r_shoulder_pitch" joint="r_shoulder_pitch" gainprm="60" biastype="affine" biasprm="0 -60 -2" ctrllimited="true" ctrlrange="-1.658062789 0.1745329252" forcelimited="true" forcerange="-20 20"/>
+    <general name="r_shoulder_roll" joint="r_shoulder_roll" gainprm="60" biastype="affine" biasprm="0 -60 -2" ctrllimited="true" ctrlrange="0 2.792526803" forcelimited="true" forcerange="-20 20"/>
+    <general name="r_shoulder_yaw" joint="r_shoulder_yaw" gainprm="30" biastype="affine" biasprm="0 -30 -2" ctrllimited="true" ctrlrange="-0.6457718232 1.396263402" forcelimited="true" forcerange="-10 10"/>
+    <general name="r_elbow" joint="r_elbow" gainprm="30" biastype="affine" biasprm="0 -30 -2" ctrllimited="true" ctrlrange="0.2617993878 1.850049007" forcelimited="true" forcerange="-10 10"/>
   </actuator>
 
   <sensor>

@@ -162,6 +162,11 @@ void WalkingControllerSettings::validate() const {
     fail_field("landing_freeze_time", num(landing_freeze_time),
                "a number < step_duration (" + num(step_duration) + ")");
   positive("swing_max_speed", swing_max_speed);
+  if (!(early_touchdown_window >= 0.0 && early_touchdown_window <= 0.5 * step_duration))
+    fail_field("early_touchdown_window", num(early_touchdown_window),
+               "a number in [0, step_duration / 2 (" + num(0.5 * step_duration) + ")]");
+  require_int_range("late_touchdown_max_cycles", late_touchdown_max_cycles, 0,
+                    kMaxLateTouchdownCycles);
   positive("standing_cp_gain", standing_cp_gain);
   require_int_range("measurement_delay_cycles", measurement_delay_cycles, 0, kMaxDelayCompensation);
 

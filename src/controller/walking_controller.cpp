@@ -76,6 +76,8 @@ bool WalkingController::input_valid(const ControllerInput& in) const {
       !std::isfinite(in.command.vx) || !std::isfinite(in.command.vy) ||
       !std::isfinite(in.command.wz))
     return false;
+  const int contact = static_cast<int>(in.swing_contact);
+  if (contact < 0 || contact > static_cast<int>(SwingContact::kLoaded)) return false;
   // Feet farther apart than any step allows, or the CoM absurdly far: not a state to plan from.
   const double reach = 2.0 * (s_.step_bounds.max_width + s_.step_bounds.max_forward) + 1.0;
   if ((in.left_foot.position() - in.right_foot.position()).norm() > reach) return false;
@@ -204,8 +206,26 @@ void WalkingController::standing_cycle(const ControllerInput& in) {
 
 void WalkingController::stepping_cycle(const ControllerInput& in) {
   const double T = s_.sampling_time;
+  // --- touch-down measured (docs/mujoco.md): a swing foot that carries load late in the step
+  // has landed early: the next footstep is where it is (the support still switches on time: the
+  // CP has not reached it yet). At the end of the step, a foot not in contact yet (late) may hold
+  // the switch for a few cycles ---
+  bool landed_early = false;
+  if (step0_ != Support::kDouble && in.swing_contact != SwingContact::kUnknown) {
+    const double left = (ns_ - j_) * T;  // to the planned touch-down
+    if (in.swing_contact == SwingContact::kLoaded && j_ < ns_ && s_.early_touchdown_window > 0 &&
+        left <= s_.early_touchdown_window + 1e-9) {
+      landed_early = true;
+    } else if (in.swing_contact == SwingContact::kNoContact && j_ >= ns_ &&
+               late_wait_ < s_.late_touchdown_max_cycles) {
+      ++late_wait_;
+      j_ = ns_ - 1;  // the last sample of the step again
+    }
+  }
+  out_.early_touchdown = landed_early;
   // --- gait clock: switch support at the end of a step ---
   if (j_ >= ns_) {
+    late_wait_ = 0;
     // The ZMP variation is measured relative to the footsteps (translation_mpc.hpp): across a
     // switch between two single-support steps, the previous ZMP moves with the footstep.
     if (step0_ != Support::kDouble) {
@@ -253,6 +273,7 @@ void WalkingController::stepping_cycle(const ControllerInput& in) {
   const Pose2* known = nullptr;
   if (ds) known = first_stance_ == Support::kLeft ? &in.left_foot : &in.right_foot;
   const bool frozen = !ds && have_landing_ && time_left <= s_.landing_freeze_time + 1e-9;
+  if (landed_early) known = step0_ == Support::kLeft ? &in.right_foot : &in.left_foot;
   if (known || frozen) {
     const Pose2& p = known ? *known : landing_;
     tin.step1_fixed = true;
@@ -335,6 +356,7 @@ void WalkingController::stepping_cycle(const ControllerInput& in) {
   out_.swing_trajectory = swing_;
   out_.phase = static_cast<double>(j_) / ns_;
   out_.touchdown_at_cycle_end = !ds && j_ == ns_ - 1;
+  out_.late_cycles = late_wait_;
   out_.step_index = step_id_;
   last_zmp_ = out_.zmp_ref;
   have_last_zmp_ = true;

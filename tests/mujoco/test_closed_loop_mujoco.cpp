@@ -129,6 +129,51 @@ TEST(MujocoClosedLoop, TableITrackedWithoutFalling) {
   }
 }
 
+TEST(MujocoClosedLoop, WalksForwardAtTheFastestSpeedFor20s) {
+  // 0.22 m/s: the velocity limit, just under what the step bound allows (0.15 m per 0.64 s).
+  const Scenario sc = shipped("walk_forward");
+  ASSERT_GE(sc.duration, 20.0);
+  ASSERT_NEAR(sc.commands[0].vx, sc.controller.velocity_limits.vx, 1e-12);
+  const RunLog log = mujoco::run_scenario_mujoco(sc);
+  ASSERT_FALSE(log.fallen) << "fell at " << log.fall_time;
+  EXPECT_EQ(overlapping_cycles(log), 0);
+  expect_measured_zmp_inside(log, 1e-3, 0.95);
+  expect_measured_zmp_inside(log, 0.01, 1.0);
+  const SegmentError e = tracking_error(log, 0.0, sc.duration, sc.commands[0].vx, 0, 0);
+  EXPECT_LT(std::abs(e.vx), 0.02);
+  EXPECT_LT(std::abs(e.vy), 0.02);
+  EXPECT_LT(std::abs(e.wz), 0.02);
+  // Late touch-down: a stance sole without contact is sent below the ground, never deeper than
+  // mujoco.touchdown_max_depth.
+  double deepest = 0.0;
+  for (std::size_t k = 0; k < log.rows(); ++k)
+    deepest = std::max(deepest, value(log, k, "stance_reach"));
+  EXPECT_LE(deepest, sc.mujoco.touchdown_max_depth + 1e-12);
+}
+
+TEST(MujocoClosedLoop, EarlyTouchdownHoldsTheFootAndFixesTheStep) {
+  // With early touch-down on, the swing foot that carries load late in a step is reported as
+  // such and the controller fixes the next footstep where it is (`early_touchdown`).
+  Scenario sc = shipped("table1");
+  sc.controller.early_touchdown_window = 0.16;
+  sc.duration = 10.0;
+  const RunLog log = mujoco::run_scenario_mujoco(sc);
+  ASSERT_FALSE(log.fallen) << "fell at " << log.fall_time;
+  int early = 0, loaded = 0;
+  for (std::size_t k = 0; k < log.rows(); ++k) {
+    early += value(log, k, "early_touchdown") > 0.5;
+    loaded +=
+        static_cast<int>(value(log, k, "swing_contact")) == static_cast<int>(SwingContact::kLoaded);
+    if (value(log, k, "early_touchdown") > 0.5) {
+      EXPECT_GE(value(log, k, "phase"), 0.75 - 1e-9) << "0.16 s of a 0.64 s step";
+      EXPECT_EQ(static_cast<int>(value(log, k, "swing_contact")),
+                static_cast<int>(SwingContact::kLoaded));
+    }
+  }
+  EXPECT_GT(loaded, 0);
+  EXPECT_GT(early, 0) << "no early touch-down in 10 s of Table I";
+}
+
 TEST(MujocoClosedLoop, PushesWhileSteppingInPlaceWithStepAdjustment) {
   // The issue asks for 5 N·s forward and backward and 3 N·s sideways; the shipped files push
   // harder forward (8 N·s) and backward (6 N·s).

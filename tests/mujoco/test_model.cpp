@@ -254,10 +254,16 @@ TEST_F(ModelTest, NamesAndTypes) {
     EXPECT_EQ(a, static_cast<int>(k)) << "actuators are ordered like the joint list";
     EXPECT_EQ(m->actuator_trntype[a], mjTRN_JOINT) << name;
     EXPECT_EQ(m->actuator_trnid[2 * a], j) << name;
-    // A position servo: force = kp (ctrl - q).
+    // A PD position servo: force = kp (ctrl - q) - kv q̇ (README "Actuators").
     EXPECT_EQ(m->actuator_biastype[a], mjBIAS_AFFINE) << name;
+    EXPECT_EQ(m->actuator_gaintype[a], mjGAIN_FIXED) << name;
+    EXPECT_EQ(m->actuator_dyntype[a], mjDYN_NONE) << name;
     EXPECT_GT(m->actuator_gainprm[mjNGAIN * a], 0.0) << name;
     EXPECT_DOUBLE_EQ(m->actuator_biasprm[mjNBIAS * a + 1], -m->actuator_gainprm[mjNGAIN * a]);
+    const bool arm =
+        name.find("shoulder") != std::string::npos || name.find("elbow") != std::string::npos;
+    const double kv = name.rfind("torso", 0) == 0 ? 60.0 : arm ? 2.0 : 30.0;
+    EXPECT_DOUBLE_EQ(m->actuator_biasprm[mjNBIAS * a + 2], -kv) << name;
     EXPECT_TRUE(m->actuator_ctrllimited[a]) << name;
     EXPECT_DOUBLE_EQ(m->actuator_ctrlrange[2 * a], m->jnt_range[2 * j]) << name;
     EXPECT_DOUBLE_EQ(m->actuator_ctrlrange[2 * a + 1], m->jnt_range[2 * j + 1]) << name;

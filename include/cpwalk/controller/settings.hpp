@@ -12,6 +12,8 @@ namespace cpwalk {
 
 /// @brief Largest WalkingControllerSettings::measurement_delay_cycles.
 inline constexpr int kMaxDelayCompensation = 8;
+/// @brief Largest WalkingControllerSettings::late_touchdown_max_cycles.
+inline constexpr int kMaxLateTouchdownCycles = 25;
 
 /// @brief Cost weights of eqs. (7), (23), (24).
 struct MpcWeights {
@@ -66,6 +68,14 @@ struct WalkingControllerSettings {
   /** @brief m/s, landing pose reachable from the swing foot's position in the time left
    *  (re-planning bound). */
   double swing_max_speed = 1.5;
+  /** @brief s. Early touch-down, when the input reports the swing foot's contact
+   *  (ControllerInput::swing_contact): a swing foot that carries load this close to its planned
+   *  touch-down has landed: the next footstep is fixed where it is (the support still switches
+   *  on time). 0 = never. */
+  double early_touchdown_window = 0.0;
+  /** @brief Cycles the end of a step waits, at most, for a swing foot that the input reports
+   *  not in contact yet (late touch-down); 0 = the step ends on time. */
+  int late_touchdown_max_cycles = 0;
   double standing_cp_gain = 2.0;  ///< standing: p = ξ + k(ξ − ξ_d), dimensionless
   /** @brief Control cycles by which the measured CoM state is late (0: none). The controller
    *  predicts it forward through the LIPM (eq. 3) with its own ZMP references of those cycles
@@ -174,6 +184,10 @@ void visit_fields(V& v, WalkingControllerSettings& s) {
   v("swing_apex", s.swing_apex, "m, swing-foot apex height");
   v("landing_freeze_time", s.landing_freeze_time, "s, landing pose frozen before touch-down");
   v("swing_max_speed", s.swing_max_speed, "m/s, re-planning reach of the swing foot");
+  v("early_touchdown_window", s.early_touchdown_window,
+    "s before touch-down in which a loaded swing foot has landed, 0 = off");
+  v("late_touchdown_max_cycles", s.late_touchdown_max_cycles,
+    "cycles a step may wait for a late swing contact, 0 = none");
   v("standing_cp_gain", s.standing_cp_gain, "standing balance CP gain");
   v("measurement_delay_cycles", s.measurement_delay_cycles,
     "cycles of measurement delay to predict forward, 0 = none");

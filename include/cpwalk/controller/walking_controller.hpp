@@ -15,6 +15,7 @@
 /// Errors: the constructor throws ConfigError on bad settings; step() never throws and never
 /// returns NaN: bad input or a failed QP gives a status and the last safe plan.
 
+#include <algorithm>
 #include <array>
 
 #include "cpwalk/controller/settings.hpp"
@@ -35,6 +36,14 @@ struct VelocityCommand {
   bool operator==(const VelocityCommand&) const = default;
 };
 
+/// @brief What the robot measures of the swing foot's contact with the ground.
+enum class SwingContact : int {
+  kUnknown = 0,    ///< not measured (ideal robot): touch-down is time-driven
+  kNoContact = 1,  ///< the swing foot is off the ground: the end of the step may wait for it
+  kTouching = 2,   ///< in contact, carrying little of the weight
+  kLoaded = 3,     ///< carrying its share of the weight: landed (late in a step: early)
+};
+
 /// @brief The estimated state and the command for one cycle (world frame).
 struct ControllerInput {
   double time = 0.0;        ///< s
@@ -47,6 +56,9 @@ struct ControllerInput {
   /**@}*/
   VelocityCommand command;  ///< robot frame
   bool walk = true;         ///< request stepping (latched: once stepping, the robot steps)
+  /** @brief The swing foot's measured contact at the start of the cycle (contact-triggered
+   *  touch-down: WalkingControllerSettings::early_touchdown_window, late_touchdown_max_cycles). */
+  SwingContact swing_contact = SwingContact::kUnknown;
 };
 
 /// @brief Outcome of a control cycle (log.csv writes the integer value).
@@ -73,6 +85,10 @@ struct ControllerOutput {
   long step_index = 0;                    ///< steps started since the controller was created
   double phase = 0.0;                     ///< elapsed fraction of the current step, [0, 1)
   bool touchdown_at_cycle_end = false;    ///< the swing foot lands at the end of this cycle
+  /** @brief The input reported the swing foot in contact late in the step (early touch-down):
+   *  the next footstep is fixed where the foot is; the support switches on time. */
+  bool early_touchdown = false;
+  int late_cycles = 0;  ///< cycles the current step's end has waited for a late swing contact
   // References: ZMP over [t, t+T]; CoM, CP and yaw at t+T.
   Vec2 zmp_ref{0, 0};           ///< m, ZMP reference over [t, t+T]
   Vec3 com_ref{0, 0, 0};        ///< m, CoM reference at t+T (z = z_c)
@@ -122,6 +138,13 @@ class WalkingController {
   const TranslationMpc& translation_mpc() const { return translation_; }
   /// @brief True when the last cycle solved both QPs (so their last_problem() is this cycle's).
   bool solved_qps_last_cycle() const { return solved_last_; }
+  /** @brief The ZMP of the current plan over sample k (k = 0: this cycle), or of the last
+   *  sample when k is past the plan. */
+  Vec2 planned_zmp(int k) const {
+    if (plan_len_ <= 0) return out_.zmp_ref;
+    const int i = std::min(k + plan_age_, plan_len_ - 1);
+    return Vec2(plan_zmp_x_(i), plan_zmp_y_(i));
+  }
 
  private:
   bool input_valid(const ControllerInput& in) const;
@@ -145,6 +168,7 @@ class WalkingController {
   Support step0_ = Support::kDouble;  // support of the current step
   Support first_stance_ = Support::kLeft;
   int j_ = 0;
+  int late_wait_ = 0;  // cycles the end of the current step has waited (late touch-down)
   long cycle_ = 0, step_id_ = 0;
   bool have_landing_ = false;
   VelocityCommand applied_command_{0, 0, 0};  // last command after rate limiting

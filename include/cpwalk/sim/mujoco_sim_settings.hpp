@@ -25,7 +25,14 @@ struct MujocoSimSettings {
   double yaw_bias_time_constant = 1.28;
   double contact_threshold = 20.0;   ///< N, a foot is in contact above this normal force
   double fall_pelvis_height = 0.35;  ///< m, a fall below this pelvis height
-  std::string push_body = "chest";   ///< body that receives pushes and `com` forces
+  /** @brief m/s: a foot that should be on the ground and carries no load (late touch-down) is
+   *  lowered below the ground at this speed (and raised back at it once in contact) … */
+  double touchdown_descent_speed = 0.1;
+  double touchdown_max_depth = 0.01;  ///< m, … down to at most this depth below the ground
+  /** @brief The swing foot has touched down (early touch-down, controller.early_touchdown_window)
+   *  when it carries more than this fraction of the total normal force. */
+  double touchdown_load_fraction = 0.5;
+  std::string push_body = "chest";  ///< body that receives pushes and `com` forces
   // Degraded state estimate (faults, docs/faults.md): applied to what the controller is given.
   double noise_com_velocity = 0.0;  ///< m/s, std-dev of Gaussian noise on the CoM velocity
   int delay_cycles = 0;             ///< control cycles of delay of the state estimate
@@ -52,6 +59,11 @@ void visit_fields(V& v, MujocoSimSettings& s) {
     "s, slow measured-minus-reference yaw offset not fed back, 0 = off");
   v("contact_threshold", s.contact_threshold, "N, foot contact normal-force threshold");
   v("fall_pelvis_height", s.fall_pelvis_height, "m, pelvis height below which the robot fell");
+  v("touchdown_descent_speed", s.touchdown_descent_speed,
+    "m/s, a stance sole without contact is lowered at this speed");
+  v("touchdown_max_depth", s.touchdown_max_depth, "m, down to this depth, in [0, 0.05]");
+  v("touchdown_load_fraction", s.touchdown_load_fraction,
+    "share of the normal force that makes a swing foot landed, in [0, 1]");
   v("push_body", s.push_body, "body receiving pushes and com forces");
   v("noise_com_velocity", s.noise_com_velocity, "m/s, noise std-dev on the estimated CoM velocity");
   v("delay_cycles", s.delay_cycles, "control cycles of delay of the state estimate");

@@ -56,6 +56,9 @@ int require(const mjModel* m, int type, const std::string& name, const char* wha
   return id;
 }
 
+// N: a sole above this normal force is in contact for the log (support, foot poses).
+constexpr double kLoadedSoleForce = 1.0;
+
 }  // namespace
 
 RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const RunOptions& opt) {
@@ -142,7 +145,8 @@ RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const
   log.columns = run_log_columns();
   for (const char* c : {"pelvis_z", "ik_com_error", "ik_foot_error", "ik_us", "planned_support",
                         "com_est_x", "com_est_y", "lfoot_fz", "rfoot_fz", "torque_ratio",
-                        "torque_worst", "zmp_avg_x", "zmp_avg_y", "hand_fx", "hand_fy", "hand_mz"})
+                        "torque_worst", "zmp_avg_x", "zmp_avg_y", "hand_fx", "hand_fy", "hand_mz",
+                        "swing_contact", "early_touchdown", "stance_reach"})
     log.columns.emplace_back(c);
   const std::size_t nc = log.columns.size();
   auto col = [&](const char* name) { return log.column_index(name); };
@@ -178,6 +182,13 @@ RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const
   std::mt19937_64 noise_rng(rs.seed);
   std::normal_distribution<double> n01(0.0, 1.0);
 
+  std::vector<double> setpoint(m->nu, 0.0);  // the last joint setpoints (servo feedforward)
+  bool have_setpoint = false;
+  bool swing_touching = false;  // the swing foot touched the ground at the last physics step …
+  bool swing_loaded = false;    // … and carried its share of the weight
+  bool swing_held = false;      // it landed early: held where it touched down until the switch
+  SolePose swing_hold{Vec3::Zero(), 0.0}, last_swing_target{Vec3::Zero(), 0.0};
+  double reach[2] = {0.0, 0.0};  // m, how far below the ground each stance sole is sent
   for (long k = 0; k < cycles && !fallen; ++k) {
     const double t = k * T;
     const EstimatedState& estimate = est.update(d);  // logged as it is
@@ -240,8 +251,23 @@ RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const
     if (sc.admittance.enabled) fb = admittance.update(hand_force_robot, hand_moment_used);
     in.command = VelocityCommand{cmd.vx + fb.vx, cmd.vy + fb.vy, cmd.wz + fb.wz};
     in.walk = t >= sc.start_stepping - 1e-12;
+    // The swing foot's contact as the sole forces measure it (contact-triggered touch-down).
+    const bool was_single =
+        ctrl.output().mode == GaitMode::kStepping && prev_support != Support::kDouble;
+    if (was_single)
+      in.swing_contact = swing_loaded     ? SwingContact::kLoaded
+                         : swing_touching ? SwingContact::kTouching
+                                          : SwingContact::kNoContact;
+    const long prev_step = ctrl.output().step_index;
     const ControllerOutput& out = ctrl.step(in);
     if (opt.after_cycle) opt.after_cycle(k, t, ctrl);
+    if (out.step_index != prev_step && was_single) {
+      // A step ended (on time, early or late): the foot that swung has landed.
+      ++log.steps;
+      const bool left_landed = prev_support == Support::kRight;
+      markers.footsteps.push_back(FootstepMarker{left_landed ? lground : rground, left_landed});
+    }
+    if (out.step_index != prev_step) swing_held = false;
     if (out.support != prev_support && out.support != Support::kDouble)
       est.reanchor(out.support == Support::kLeft);
     prev_support = out.support;
@@ -275,15 +301,38 @@ RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const
         const bool single = out.mode == GaitMode::kStepping && out.support != Support::kDouble;
         auto ground = [](const Pose2& p) { return SolePose{Vec3(p.x, p.y, 0.0), p.yaw}; };
         SolePose swing{sw.position, sw.yaw};
+        if (swing_held) {
+          swing = swing_hold;  // landed early: stay where it touched down
+        } else {
+          // Late: past the planned touch-down and still waiting, reach down for the ground.
+          const double late = t + ta - out.swing_trajectory.t_end();
+          if (single && out.late_cycles > 0 && late > 0)
+            swing.position.z() =
+                -std::min(rs.touchdown_max_depth, rs.touchdown_descent_speed * late);
+        }
+        last_swing_target = swing;
         tg.left_sole = single && out.support == Support::kRight ? swing : ground(lfoot0);
         tg.right_sole = single && out.support == Support::kLeft ? swing : ground(rfoot0);
+        // Late touch-down on time-driven switching: a stance sole without contact reaches down.
+        if (!(single && out.support == Support::kRight)) tg.left_sole.position.z() = -reach[0];
+        if (!(single && out.support == Support::kLeft)) tg.right_sole.position.z() = -reach[1];
         tg.pelvis_yaw = in.yaw + wrap_angle(out.yaw_ref - in.yaw) * (ta / T);
         const IkResult& ir = ik.solve(tg, qseed.data());
         if (ir.status == IkStatus::kInvalidInput || !ir.qpos.allFinite()) {
           ++ik_failures;
         } else {
           std::copy(ir.qpos.data(), ir.qpos.data() + m->nq, qseed.begin());
-          for (int a = 0; a < m->nu; ++a) d->ctrl[a] = ir.qpos(act_qadr[a]);
+          for (int a = 0; a < m->nu; ++a) {
+            // A PD servo (gain kp, bias −kp q − kv q̇) tracks the setpoint's velocity too: the
+            // command is q_ref + (kv / kp) q̇_ref, so the torque is kp (q_ref − q) + kv (q̇_ref − q̇).
+            const double q_ref = ir.qpos(act_qadr[a]);
+            const double kp = m->actuator_gainprm[mjNGAIN * a];
+            const double kv = -m->actuator_biasprm[mjNBIAS * a + 2];
+            const double qd_ref = have_setpoint ? (q_ref - setpoint[a]) / (ik_every * dt) : 0.0;
+            setpoint[a] = q_ref;
+            d->ctrl[a] = kp > 0 && kv > 0 ? q_ref + (kv / kp) * qd_ref : q_ref;
+          }
+          have_setpoint = true;
           if (ir.status != IkStatus::kConverged) ++ik_failures;
         }
         ik_com_cycle = std::max(ik_com_cycle, ir.com_error);
@@ -357,13 +406,44 @@ RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const
       if (fz_l + fz_r > est_settings.contact_threshold) {
         zmp_sum += mom / (fz_l + fz_r);
         zmp_n += 1.0;
-        zmp_last = mom / (fz_l + fz_r);
       }
-      zmp_last_valid = fz_l + fz_r > est_settings.contact_threshold;
+      // The row's ZMP and contact state are of the same instant, with the same 1 N bound.
+      zmp_last_valid = fz_l + fz_r > kLoadedSoleForce;
+      if (zmp_last_valid) zmp_last = mom / (fz_l + fz_r);
       lfz = fz_l;
       rfz = fz_r;
-      if (fz_l > est_settings.contact_threshold) lground = site_pose(lsite);
-      if (fz_r > est_settings.contact_threshold) rground = site_pose(rsite);
+      {
+        // Early touch-down: the swing foot carries load late in the step; hold it where it
+        // landed until the switch (the controller fixes the next footstep there).
+        const bool single = out.mode == GaitMode::kStepping && out.support != Support::kDouble;
+        const double swing_fz = out.support == Support::kLeft ? fz_r : fz_l;
+        // Landed: the swing foot carries its share of the weight, not only a contact.
+        swing_touching = single && swing_fz > est_settings.contact_threshold;
+        swing_loaded = swing_touching && swing_fz > rs.touchdown_load_fraction * (fz_l + fz_r);
+        const double window = ctrl.settings().early_touchdown_window;
+        const double left = out.swing_trajectory.t_end() - (t + tau + dt);
+        if (swing_loaded && !swing_held && window > 0 && left <= window + 1e-9) {
+          swing_held = true;
+          swing_hold = last_swing_target;
+          swing_hold.position.z() = std::min(0.0, swing_hold.position.z());
+        }
+      }
+      {
+        // Late touch-down: a sole that should carry the robot and has no contact is sent down
+        // (at most touchdown_max_depth), and back up at the same rate once in contact.
+        const bool single = out.mode == GaitMode::kStepping && out.support != Support::kDouble;
+        const double rate = rs.touchdown_descent_speed * dt;
+        const bool stance[2] = {!(single && out.support == Support::kRight),
+                                !(single && out.support == Support::kLeft)};
+        const double fz[2] = {fz_l, fz_r};
+        for (int f = 0; f < 2; ++f)
+          reach[f] = !stance[f] || out.mode != GaitMode::kStepping ? 0.0
+                     : fz[f] > est_settings.contact_threshold
+                         ? std::max(0.0, reach[f] - rate)
+                         : std::min(rs.touchdown_max_depth, reach[f] + rate);
+      }
+      if (fz_l > kLoadedSoleForce) lground = site_pose(lsite);
+      if (fz_r > kLoadedSoleForce) rground = site_pose(rsite);
       if (d->xpos[3 * root + 2] < rs.fall_pelvis_height) fallen = true;
       if (video && ((k * steps_per_cycle + s) % frame_every == 0)) {
         markers.com = Vec2(d->subtree_com[3 * root], d->subtree_com[3 * root + 1]);
@@ -377,11 +457,6 @@ RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const
     }
     hand_force = hand_force_sum / steps_per_cycle;
     hand_moment = hand_moment_sum / steps_per_cycle;
-    if (out.touchdown_at_cycle_end) {
-      ++log.steps;
-      const bool left_landed = out.support == Support::kRight;
-      markers.footsteps.push_back(FootstepMarker{left_landed ? lground : rground, left_landed});
-    }
     // Log row: the true state of the simulated robot (privileged, for evaluation), the
     // estimate the controller used, the controller's outputs and the measured ZMP.
     const Vec3 com(d->subtree_com[3 * root], d->subtree_com[3 * root + 1],
@@ -414,7 +489,9 @@ RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const
     set("zmp_avg_y", zmp_avg.y());
     set("yaw", estimate.yaw);
     set("yaw_rate", estimate.yaw_rate);
-    const bool lc = lfz > est_settings.contact_threshold, rc = rfz > est_settings.contact_threshold;
+    // The contact state of the row is physical: a sole that carries any load (> 1 N) supports
+    // the robot and bounds the measured ZMP, even below the controller's contact threshold.
+    const bool lc = lfz > kLoadedSoleForce, rc = rfz > kLoadedSoleForce;
     set("support", lc && rc ? 2.0
                    : lc     ? 0.0
                    : rc     ? 1.0
@@ -475,6 +552,9 @@ RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const
     set("hand_fx", hand_force_robot.x());
     set("hand_fy", hand_force_robot.y());
     set("hand_mz", hand_moment_used);
+    set("swing_contact", static_cast<int>(in.swing_contact));
+    set("early_touchdown", out.early_touchdown ? 1.0 : 0.0);
+    set("stance_reach", std::max(reach[0], reach[1]));
     for (double& v : row)
       if (!std::isfinite(v)) v = 0.0;  // never NaN in the log; a non-finite state is a fall
     log.data.insert(log.data.end(), row.begin(), row.end());
