@@ -12,6 +12,12 @@ double dead_zone(double x, double w) {
   return x > 0 ? x - w : x + w;
 }
 
+Vec2 felt_zmp_error(const Vec2& cop_mean, const Vec2& cp_start, const Vec2& cp_end, double omega,
+                    double period) {
+  const double e = std::exp(omega * period);
+  return cop_mean - (cp_end - e * cp_start) / (1.0 - e);
+}
+
 void CompensatorSettings::validate() const {
   require_positive("rate", rate);
   require_finite("gain", gain);

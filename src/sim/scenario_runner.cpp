@@ -125,7 +125,7 @@ RunLog run_scenario(const Scenario& sc, const RunOptions& opt) {
   Compensator compensator(sc.compensator, sc.controller.velocity_limits, sc.robot.mass, omega_model,
                           T);
   Admittance admittance(sc.admittance, sc.controller.velocity_limits, T);
-  Vec2 felt_zmp_error = Vec2::Zero();  // world frame, from the previous cycle
+  Vec2 felt_error = Vec2::Zero();  // world frame, from the previous cycle
   ControllerInput prev_in;
   Vec2 prev_cop = Vec2::Zero();
   bool have_prev = false;
@@ -140,16 +140,15 @@ RunLog run_scenario(const Scenario& sc, const RunOptions& opt) {
     //   ξ_k = e^{ωT} (ξ_{k−1} − p_eff) + p_eff  ⇒  p_eff = (ξ_k − e^{ωT} ξ_{k−1}) / (1 − e^{ωT}).
     // An external force F on the CoM gives p_cop − p_eff = F/(m ω²), as on the full robot.
     if (have_prev) {
-      const double e = std::exp(omega_model * T);
       const Vec2 xi0 = Vec2(prev_in.com.x(), prev_in.com.y()) + prev_in.com_velocity / omega_model;
       const Vec2 xi1 = Vec2(in.com.x(), in.com.y()) + in.com_velocity / omega_model;
-      felt_zmp_error = prev_cop - (xi1 - e * xi0) / (1.0 - e);
+      felt_error = felt_zmp_error(prev_cop, xi0, xi1, omega_model, T);
     }
     const Mat2 Rt = rotation2(in.yaw).transpose();
     const Felt felt = felt_at(sc, t);
     VelocityCommand fb{0, 0, 0};
     if (sc.compensator.enabled) {
-      const VelocityCommand c = compensator.update(t, Rt * felt_zmp_error, felt.torque);
+      const VelocityCommand c = compensator.update(t, Rt * felt_error, felt.torque);
       fb = VelocityCommand{fb.vx + c.vx, fb.vy + c.vy, fb.wz + c.wz};
     }
     if (sc.admittance.enabled) {

@@ -158,3 +158,28 @@ TEST(Compensator, MovingAverageCancelsTheStepOscillationAndKeepsTheDcGain) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(FeltZmpError, IsTheCopShiftAnExternalForceCausesWhateverTheCpMotion) {
+  const double omega = std::sqrt(9.81 / 0.53), e = std::exp(omega * kT);
+  // The CP moves as the LIPM does under an effective ZMP p_eff (the ZMP the CoM motion
+  // explains); the measured CoP is p_eff shifted by d (an external force F: d = F h/(m g)).
+  for (const Vec2& p_eff : {Vec2(0.0, 0.0), Vec2(0.31, -0.07), Vec2(-1.2, 2.5)})
+    for (const Vec2& xi0 : {Vec2(0.0, 0.0), Vec2(0.35, -0.02), Vec2(-1.1, 2.4)})
+      for (const Vec2& d : {Vec2(0.0, 0.0), Vec2(0.004, -0.002), Vec2(-0.03, 0.05)}) {
+        const Vec2 xi1 = e * (xi0 - p_eff) + p_eff;
+        const Vec2 got = felt_zmp_error(p_eff + d, xi0, xi1, omega, kT);
+        EXPECT_NEAR(got.x(), d.x(), 1e-12);
+        EXPECT_NEAR(got.y(), d.y(), 1e-12);
+      }
+  // Standing still on the CoP: nothing felt.
+  EXPECT_NEAR(felt_zmp_error(Vec2(0.1, 0.2), Vec2(0.1, 0.2), Vec2(0.1, 0.2), omega, kT).norm(), 0.0,
+              1e-12);
+  // Non-finite in, non-finite out (the Compensator then holds its state): no silent zero.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(felt_zmp_error(Vec2(nan, 0), Vec2::Zero(), Vec2::Zero(), omega, kT).allFinite());
+  EXPECT_FALSE(felt_zmp_error(Vec2::Zero(), Vec2::Zero(), Vec2(0, nan), omega, kT).allFinite());
+}
+
+}  // namespace

@@ -62,6 +62,19 @@ void visit_fields(V& v, CompensatorSettings& s) {
 /// @brief Dead-zone with the threshold subtracted (continuous): 0 for |x| ≤ w, x − w·sign(x) above.
 double dead_zone(double x, double width);
 
+/// @brief The ZMP error an external horizontal force causes, from measurements over one control
+/// cycle of `period` (s): the measured CoP (its mean over the cycle, m) minus the effective ZMP
+/// that explains the measured capture-point motion from `cp_start` to `cp_end` (m) under the
+/// LIPM of `omega` (1/s):
+///   ξ_end = e^{ωT} (ξ_start − p_eff) + p_eff  ⇒  p_eff = (ξ_end − e^{ωT} ξ_start) / (1 − e^{ωT}).
+/// A force F at height h moves the CoP by F h/(m g) away from p_eff, whatever the robot's tracking
+/// error, so m ω² times the result is the force felt (F h/z_c). The rest is the rate of the
+/// robot's angular momentum about its CoM divided by m g, which is periodic while walking and
+/// averages out over a stride (`CompensatorSettings::average_time`). Non-finite input gives a
+/// non-finite result (the Compensator then holds its state).
+Vec2 felt_zmp_error(const Vec2& cop_mean, const Vec2& cp_start, const Vec2& cp_end, double omega,
+                    double period);
+
 /// @brief ZMP error and vertical-moment error → feedback velocity (see the file comment).
 class Compensator {
  public:
