@@ -203,20 +203,3 @@ TEST(MujocoClosedLoop, BadModelIsAClearError) {
 }
 
 }  // namespace
-
-namespace {
-
-TEST(MujocoClosedLoop, CompensatorNotYetOnTheFullRobotIsAClearError) {
-  for (const char* key : {"compensator"}) {
-    const Scenario sc = scenario(std::string("duration: 1\n") + key + ":\n  enabled: true\n");
-    try {
-      mujoco::run_scenario_mujoco(sc);
-      ADD_FAILURE() << key << ": no error";
-    } catch (const ConfigError& e) {
-      EXPECT_NE(std::string(e.what()).find(std::string(key) + ".enabled"), std::string::npos)
-          << e.what();
-    }
-  }
-}
-
-}  // namespace

@@ -60,11 +60,6 @@ int require(const mjModel* m, int type, const std::string& name, const char* wha
 
 RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const RunOptions& opt) {
   sc.validate();
-  if (sc.compensator.enabled)
-    fail_field(
-        "compensator.enabled", "true",
-        "false with --sim mujoco: on the full robot the walking-induced ZMP errors feed back "
-        "positively (docs/interaction.md); the admittance works on both simulators");
   const MujocoSimSettings& rs = sc.mujoco;
   const std::string model_path = rs.model.empty() ? default_model_path() : rs.model;
   const std::string robot_path =
@@ -116,6 +111,12 @@ RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const
   Admittance admittance(sc.admittance, sc.controller.velocity_limits, T);
   Vec3 hand_force_sum = Vec3::Zero(), hand_force = Vec3::Zero();  // world; cycle sum and mean
   double hand_moment_sum = 0.0, hand_moment = 0.0;
+  // ZMP compensator (paper Fig. 2): the previous cycle's mean CoP and vertical moment of the
+  // contact forces, and the estimated CP at its start (docs/interaction.md).
+  Compensator compensator(sc.compensator, sc.controller.velocity_limits, robot.mass, robot.omega(),
+                          T);
+  Vec2 felt_cop = Vec2::Zero(), felt_cp = Vec2::Zero();
+  double felt_moment = 0.0, moment_sum = 0.0, moment_n = 0.0;
 
   WalkingController ctrl(sc.controller, robot);
   StateEstimator est(m, est_settings);
@@ -140,9 +141,10 @@ RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const
 
   RunLog log;
   log.columns = run_log_columns();
-  for (const char* c : {"pelvis_z", "ik_com_error", "ik_foot_error", "ik_us", "planned_support",
-                        "com_est_x", "com_est_y", "lfoot_fz", "rfoot_fz", "torque_ratio",
-                        "torque_worst", "zmp_avg_x", "zmp_avg_y", "hand_fx", "hand_fy", "hand_mz"})
+  for (const char* c :
+       {"pelvis_z", "ik_com_error", "ik_foot_error", "ik_us", "planned_support", "com_est_x",
+        "com_est_y", "lfoot_fz", "rfoot_fz", "torque_ratio", "torque_worst", "zmp_avg_x",
+        "zmp_avg_y", "hand_fx", "hand_fy", "hand_mz", "felt_fx", "felt_fy", "felt_mz"})
     log.columns.emplace_back(c);
   const std::size_t nc = log.columns.size();
   auto col = [&](const char* name) { return log.column_index(name); };
@@ -238,6 +240,21 @@ RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const
     const Vec2 hand_force_robot = rotation2(es.yaw).transpose() * hand_force.head<2>();
     const double hand_moment_used = hand_moment;
     if (sc.admittance.enabled) fb = admittance.update(hand_force_robot, hand_moment_used);
+    // The contact CoP is in the world frame, the estimate in the estimator's (anchored at the
+    // stance sole): the CoP relative to the anchor sole, placed at the anchor's ground pose.
+    const bool al = est.anchor_left();
+    const Pose2 anchor = al ? estimate.left_foot : estimate.right_foot,
+                anchor_true = site_pose(al ? lsite : rsite);
+    const Vec2 cop_est = felt_cop + Vec2(anchor.x - anchor_true.x, anchor.y - anchor_true.y);
+    const Vec2 felt_error = k > 0 ? Vec2(rotation2(es.yaw).transpose() *
+                                         felt_zmp_error(cop_est, felt_cp, xi_meas, omega, T))
+                                  : Vec2::Zero();
+    const double felt_mz = k > 0 ? felt_moment : 0.0;
+    if (sc.compensator.enabled) {
+      const VelocityCommand c = compensator.update(t, felt_error, felt_mz);
+      fb = VelocityCommand{fb.vx + c.vx, fb.vy + c.vy, fb.wz + c.wz};
+    }
+    felt_cp = xi_meas;
     in.command = VelocityCommand{cmd.vx + fb.vx, cmd.vy + fb.vy, cmd.wz + fb.wz};
     in.walk = t >= sc.start_stepping - 1e-12;
     const ControllerOutput& out = ctrl.step(in);
@@ -261,6 +278,7 @@ RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const
     Vec2 ext_force = Vec2::Zero();  // horizontal pushes and forces at the last physics step
     hand_force_sum.setZero();
     hand_moment_sum = 0.0;
+    moment_sum = moment_n = 0.0;
     bool zmp_last_valid = false;
     int torque_worst = 0;
     for (int s = 0; s < steps_per_cycle; ++s) {
@@ -340,6 +358,8 @@ RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const
       // Measured ZMP over the cycle, from the sole contact forces; falls.
       double fz_l = 0, fz_r = 0;
       Vec2 mom = Vec2::Zero();
+      Vec2 fh = Vec2::Zero();  // horizontal contact force on the robot and its vertical moment
+      double mz = 0.0;         // about the world origin (the compensator's moment channel)
       mjtNum f6[6];
       for (int i = 0; i < d->ncon; ++i) {
         const mjContact& c = d->contact[i];
@@ -353,8 +373,19 @@ RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const
         const double fz = std::abs(f6[0] * c.frame[2]);
         (other == lgeom ? fz_l : fz_r) += fz;
         mom += fz * Vec2(c.pos[0], c.pos[1]);
+        // Contact frame rows: normal (from geom1 to geom2), tangents; force on geom2.
+        const double sg = c.geom2 == floor ? -1.0 : 1.0;
+        const Vec2 fc = sg * Vec2(f6[0] * c.frame[0] + f6[1] * c.frame[3] + f6[2] * c.frame[6],
+                                  f6[0] * c.frame[1] + f6[1] * c.frame[4] + f6[2] * c.frame[7]);
+        fh += fc;
+        mz += c.pos[0] * fc.y() - c.pos[1] * fc.x() +
+              sg * (f6[3] * c.frame[2] + f6[4] * c.frame[5] + f6[5] * c.frame[8]);
       }
       if (fz_l + fz_r > est_settings.contact_threshold) {
+        // The free moment about the CoP: what an external vertical torque is balanced by.
+        const Vec2 p = mom / (fz_l + fz_r);
+        moment_sum -= mz - (p.x() * fh.y() - p.y() * fh.x());
+        moment_n += 1.0;
         zmp_sum += mom / (fz_l + fz_r);
         zmp_n += 1.0;
         zmp_last = mom / (fz_l + fz_r);
@@ -376,6 +407,8 @@ RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const
       if (fallen) break;
     }
     hand_force = hand_force_sum / steps_per_cycle;
+    felt_cop = zmp_n > 0 ? Vec2(zmp_sum / zmp_n) : Vec2(es.zmp);
+    felt_moment = moment_n > 0 ? moment_sum / moment_n : 0.0;
     hand_moment = hand_moment_sum / steps_per_cycle;
     if (out.touchdown_at_cycle_end) {
       ++log.steps;
@@ -475,6 +508,9 @@ RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const
     set("hand_fx", hand_force_robot.x());
     set("hand_fy", hand_force_robot.y());
     set("hand_mz", hand_moment_used);
+    set("felt_fx", robot.mass * omega * omega * felt_error.x());
+    set("felt_fy", robot.mass * omega * omega * felt_error.y());
+    set("felt_mz", felt_mz);
     for (double& v : row)
       if (!std::isfinite(v)) v = 0.0;  // never NaN in the log; a non-finite state is a fall
     log.data.insert(log.data.end(), row.begin(), row.end());
