@@ -66,15 +66,16 @@ TEST(MujocoCompensator, GuidanceFollowsThePullsAndTorquesAtTheFeltForcesSpeed) {
     const bool yaw = f.torque[2] != 0.0, forward = !yaw && f.force[0] != 0.0;
     const double amount = yaw ? f.torque[2] : forward ? f.force[0] : f.force[1];
     const double t0 = f.t + 0.5 * f.duration, t1 = f.t + f.duration;
-    // The force it feels (stride-averaged over the second half of the force) is the physical
-    // one: F h/z_c for a pull at the hands, the torque itself about the vertical.
-    const double felt = stride_mean(log, sc,
-                                    yaw       ? "felt_mz"
-                                    : forward ? "felt_fx"
-                                              : "felt_fy",
-                                    t0, t1);
+    // The force it feels (stride-averaged over the second half of the force) changes from what
+    // it felt over the two strides before by the physical force: F h/z_c for a pull at the
+    // hands, the torque itself about the vertical. (Stepping in place the full robot reads
+    // about +0.2 N forward without any force: its estimated CoM; docs/interaction.md.)
+    const char* felt_col = yaw ? "felt_mz" : forward ? "felt_fx" : "felt_fy";
+    const double felt = stride_mean(log, sc, felt_col, t0, t1);
+    const double before =
+        stride_mean(log, sc, felt_col, f.t - 4 * sc.controller.step_duration, f.t);
     const double physical = yaw ? amount : amount * h_over_zc;
-    EXPECT_NEAR(felt, physical, 0.25 * std::abs(physical)) << "force at t = " << f.t;
+    EXPECT_NEAR(felt - before, physical, 0.15 * std::abs(physical)) << "force at t = " << f.t;
     // The steady state the gains predict for that force (DC gain, dead-zone).
     const double want = yaw ? dead_zone(c.yaw_gain / c.yaw_rate * felt, c.yaw_dead_zone)
                             : dead_zone(c.gain / c.rate * felt, c.dead_zone);
@@ -104,6 +105,28 @@ TEST(MujocoCompensator, NoForceNoDrift) {
   // 20 s from the closing of the loop: the feedback stays exactly zero (inside the dead-zone)
   // and the stride-averaged CoM moves less than 5 cm.
   expect_no_drift(mujoco::run_scenario_mujoco(sc), sc, sc.compensator.enable_time);
+}
+
+TEST(MujocoCompensator, WalkingIsNotFeltAsAForce) {
+  // The first integration fed the compensator the measured ZMP minus its reference: the full
+  // robot's own walking errors read as a forward force and ran the command to its limit. Felt as
+  // the CoP minus the ZMP of the estimated CP motion, walking at 0.05 m/s reads 0.25–0.28 N
+  // (stride-averaged, measured), inside the dead-zone: the feedback stays exactly zero.
+  Scenario sc = shipped("guidance_mujoco");
+  sc.forces.clear();
+  sc.duration = 20.0;
+  sc.commands = {CommandSegment{0.0, 0.05, 0.0, 0.0}};
+  const RunLog log = mujoco::run_scenario_mujoco(sc);
+  ASSERT_FALSE(log.fallen) << "fell at " << log.fall_time;
+  const auto t = log.column("t"), fbx = log.column("fb_vx"), fby = log.column("fb_vy"),
+             fbw = log.column("fb_wz");
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    EXPECT_EQ(fbx[k], 0.0) << t[k];
+    EXPECT_EQ(fby[k], 0.0) << t[k];
+    EXPECT_EQ(fbw[k], 0.0) << t[k];
+  }
+  const SegmentError e = tracking_error(log, 6.0, 20.0, 0.05, 0, 0, 0.0);
+  EXPECT_LT(std::abs(e.vx), 0.02);
 }
 
 }  // namespace
