@@ -1,10 +1,10 @@
-# Guidance by a person on the full robot (the paper's Sec. III-B, Figs. 6-7, with `--sim mujoco`):
+# Guidance by a person on the full robot (the paper's Sec. III-B, Figs. 6-7, with `--sim mujoco`),
 # command zero, the ZMP compensator's loop closed after 4 s; a sustained pull on both hands
 # forward, then sideways left and right, then torques about the vertical axis anticlockwise and
 # clockwise. Forces in the world frame (N, N*m).
-# The compensator feels a force F at the hands (0.59 m high, z_c = 0.56 m) as F h/z_c = 1.05 F:
+# The compensator feels a force F at the hands (0.59 m high, z_c 0.56 m) as F h/z_c, 1.05 F,
 # the contact CoP minus the ZMP that explains the estimated CP motion, averaged over a stride
-# (average_time 1.28 s = 2 T_sp). The lag is slower than the default (rate 2 1/s, gain 0.1: the
+# (average_time 1.28 s, 2 T_sp). The lag is slower than the default (rate 2 1/s, gain 0.1: the
 # same DC gain 0.05 (m/s)/N) and the yaw gain higher (DC gain 0.2 (rad/s)/(N*m)).
 # Measured (docs/interaction.md): 1.5 N -> 0.074 m/s feedback, 0.8 N -> 0.023 m/s,
 # 0.4 N*m -> 0.059 rad/s.
