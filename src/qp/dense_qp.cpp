@@ -96,6 +96,9 @@ struct DenseQpSolver::Workspace {
         cand_eq(max_n + max_m),
         Nb(max_n, max_n),
         Bb(max_n, max_n),
+        sp_cnt(max_m),
+        sp_col(static_cast<size_t>(max_m) * max_n),
+        sp_val(static_cast<size_t>(max_m) * max_n),
         guess(max_n + max_m) {
     L.setZero();
     Q.setZero();
@@ -113,6 +116,7 @@ struct DenseQpSolver::Workspace {
   MatX Q;  // columns 0..q-1: Q1
   MatX R;  // top-left q×q: upper triangular
   int q = 0;
+  bool rotate_d1 = false;  // drop() also turns d1 (drop_keeping_decomposition)
 
   // ---- active set (GI convention: n_jᵀx ≥ b_j, multiplier u_j ≥ 0 unless equality) ----
   VecX u, act_b;
@@ -128,8 +132,83 @@ struct DenseQpSolver::Workspace {
   std::vector<char> cand_upper, cand_eq;
   MatX Nb, Bb;  // batch of normals (columns) and Bb = L⁻¹ Nb
 
+  // Rows of A in compressed form (its non-zeros: column, value), built on demand: a row when it
+  // is first needed as a normal (L⁻¹aᵢ, aᵢᵀv, N u), all rows at once when the main loop's scan
+  // A x has run kDenseScans times. Row i occupies sp_col/sp_val[i·n, i·n + sp_cnt[i]);
+  // sp_cnt[i] < 0: not built. NaN and ±inf are non-zeros, so they still propagate.
+  std::vector<int> sp_cnt, sp_col;
+  std::vector<double> sp_val;
+  bool sp_all = false;  // every row built (the scan uses the compressed rows)
+  long sp_nnz = 0;      // non-zeros of A when sp_all
+
   std::vector<ActiveConstraint> guess;
   int guess_count = 0;
+
+  // Compressed row i of A (built on the first call).
+  int sparse_row(int i) {
+    if (sp_cnt[i] >= 0) return sp_cnt[i];
+    const auto row = prob->A.row(i);
+    int* cols = &sp_col[static_cast<size_t>(i) * n];
+    double* vals = &sp_val[static_cast<size_t>(i) * n];
+    int k = 0;
+    for (int j = 0; j < n; ++j) {  // branch-free: always store, advance on a non-zero
+      const double v = row(j);
+      cols[k] = j;
+      vals[k] = v;
+      k += (v != 0.0);
+    }
+    sp_cnt[i] = k;
+    return k;
+  }
+  // Every row, in one pass over A in its storage order.
+  void build_all_sparse_rows() {
+    for (int i = 0; i < m; ++i) sp_cnt[i] = 0;
+    const auto& A = prob->A;
+    for (int j = 0; j < n; ++j) {
+      const double* col = A.col(j).data();
+      for (int i = 0; i < m; ++i) {
+        const double v = col[i];
+        const size_t pos = static_cast<size_t>(i) * n + sp_cnt[i];
+        sp_col[pos] = j;
+        sp_val[pos] = v;
+        sp_cnt[i] += (v != 0.0);
+      }
+    }
+    sp_nnz = 0;
+    for (int i = 0; i < m; ++i) sp_nnz += sp_cnt[i];
+    sp_all = true;
+  }
+  // aᵢᵀ v from the compressed row.
+  double sparse_row_dot(int i, const double* v) const {
+    const int* cols = &sp_col[static_cast<size_t>(i) * n];
+    const double* vals = &sp_val[static_cast<size_t>(i) * n];
+    double acc = 0.0;
+    for (int k = 0; k < sp_cnt[i]; ++k) acc += vals[k] * v[cols[k]];
+    return acc;
+  }
+  // out += alpha · aᵢ
+  void sparse_row_axpy(int i, double alpha, Eigen::Ref<VecX> out) const {
+    const int* cols = &sp_col[static_cast<size_t>(i) * n];
+    const double* vals = &sp_val[static_cast<size_t>(i) * n];
+    for (int k = 0; k < sp_cnt[i]; ++k) out[cols[k]] += alpha * vals[k];
+  }
+  // Multiply-adds of L⁻¹aᵢ formed column by column from Linv (Σ over non-zeros of n − col).
+  long sparse_image_cost(int i) const {
+    const int* cols = &sp_col[static_cast<size_t>(i) * n];
+    long c = 0;
+    for (int k = 0; k < sp_cnt[i]; ++k) c += n - cols[k];
+    return c;
+  }
+  // out ← sg · Linv aᵢ = sg · Σ_k a_ik Linv(:, k) (Linv lower triangular: rows k..n−1).
+  void sparse_linv_image(int i, double sg, Eigen::Ref<VecX> out) const {
+    const int* cols = &sp_col[static_cast<size_t>(i) * n];
+    const double* vals = &sp_val[static_cast<size_t>(i) * n];
+    out.setZero();
+    for (int k = 0; k < sp_cnt[i]; ++k) {
+      const int c = cols[k];
+      out.tail(n - c).noalias() += (sg * vals[k]) * linv->col(c).tail(n - c);
+    }
+  }
 
   // Bb(:, 0..k-1) = Linv · Nb(:, 0..k-1) for lower-triangular Linv, by panels of 32 columns of
   // Linv: a small triangular block times a panel plus one general product below it. Every
@@ -177,9 +256,10 @@ struct DenseQpSolver::Workspace {
   }
 
   // nᵀ v for the normal of constraint (index, side).
-  double normal_dot(int idx, bool upper, const VecX& v) const {
+  double normal_dot(int idx, bool upper, const VecX& v) {
     if (idx < n) return sign(upper) * v[idx];
-    return sign(upper) * prob->A.row(idx - n).dot(v.head(n));
+    sparse_row(idx - n);
+    return sign(upper) * sparse_row_dot(idx - n, v.data());
   }
 
   // bp ← L⁻¹ n_p. For a bound, n_p = ±e_i and L⁻¹e_i is column i of L⁻¹ (zero above i).
@@ -196,8 +276,25 @@ struct DenseQpSolver::Workspace {
             .solveInPlace(bp.segment(idx, n - idx));
       }
     } else {
-      bp.head(n) = sg * prob->A.row(idx - n).transpose();
-      apply_linv(bp.head(n));
+      const int i = idx - n;
+      sparse_row(i);
+      if (linv) {
+        if (2 * sparse_image_cost(i) <= static_cast<long>(n) * n) {
+          sparse_linv_image(i, sg, bp.head(n));
+          return;
+        }
+        bp.head(n) = sg * prob->A.row(i).transpose();
+        apply_linv(bp.head(n));
+        return;
+      }
+      // L⁻¹aᵢ by forward substitution from aᵢ's first non-zero (the leading part is 0).
+      bp.head(n).setZero();
+      sparse_row_axpy(i, sg, bp.head(n));
+      const int c0 = sp_cnt[i] > 0 ? sp_col[static_cast<size_t>(i) * n] : n;
+      if (c0 < n)
+        L.block(c0, c0, n - c0, n - c0)
+            .triangularView<Eigen::Lower>()
+            .solveInPlace(bp.segment(c0, n - c0));
     }
   }
 
@@ -262,8 +359,20 @@ struct DenseQpSolver::Workspace {
       }
       auto Q1 = Q.block(0, 0, n, q);
       Q1.applyOnTheRight(j, j + 1, G);
+      if (rotate_d1) d1.applyOnTheLeft(j, j + 1, G.adjoint());
     }
     --q;
+  }
+
+  // Drop k while a decomposition (d1, w) of bp is in use (GI step 2 after a partial step): d1 =
+  // Q1ᵀbp turns with the rows of R; the column of Q1 that leaves the working set returns its
+  // part of bp to w. O(n + q) instead of a new decompose(). Returns the new ‖w‖.
+  double drop_keeping_decomposition(int k) {
+    rotate_d1 = true;
+    drop(k);
+    rotate_d1 = false;
+    w.head(n).noalias() += d1[q] * Q.col(q).head(n);
+    return w.head(n).norm();
   }
 
   // Solution of the equality-constrained QP on the working set (all active as equalities):
@@ -400,6 +509,8 @@ const QpResult& DenseQpSolver::run(const QpProblem& p, const CRefMatX* linv) {
   ws.m = m;
   ws.q = 0;
   std::fill(ws.state.begin(), ws.state.begin() + n + m, kInactive);
+  std::fill(ws.sp_cnt.begin(), ws.sp_cnt.begin() + m, -1);
+  ws.sp_all = false;
 
   // ---- factorisation H = L Lᵀ (only when H is given) ----
   if (!linv) {
@@ -441,15 +552,29 @@ const QpResult& DenseQpSolver::run(const QpProblem& p, const CRefMatX* linv) {
   // product also validates A (a finite A whose product overflows is rejected the same way).
   // Row norms, used to scale violations when choosing the constraint to add, are computed
   // lazily, only for rows found violated (NaN = not computed yet).
+  // After kDenseScans products with the dense A, a solve that keeps iterating compresses A's
+  // rows (one pass over A) and computes A x from the non-zeros when they are at most a quarter
+  // of A; the few-iteration solves of a warm-started sequence never pay for it.
+  constexpr int kDenseScans = 2;
+  int scans = 0;
   bool s_current = false;  // s = A x for the current x
   auto compute_s = [&]() -> bool {
     s_current = true;
     if (m == 0) return true;
-    ws.s.head(m).noalias() = p.A * ws.x.head(n);
+    if (!ws.sp_all && ++scans > kDenseScans) ws.build_all_sparse_rows();
+    if (ws.sp_all && 4 * ws.sp_nnz <= static_cast<long>(m) * n) {
+      for (int i = 0; i < m; ++i) ws.s[i] = ws.sparse_row_dot(i, ws.x.data());
+    } else {
+      ws.s.head(m).noalias() = p.A * ws.x.head(n);
+    }
     return all_finite(ws.s.head(m));
   };
   auto row_norm = [&](int i) -> double {
-    if (std::isnan(ws.row_norm[i])) ws.row_norm[i] = p.A.row(i).norm();
+    if (std::isnan(ws.row_norm[i])) {
+      const int k = ws.sparse_row(i);
+      ws.row_norm[i] =
+          Eigen::Map<const VecX>(&ws.sp_val[static_cast<size_t>(i) * n], k).norm();
+    }
     return ws.row_norm[i];
   };
   if (m > 0) ws.row_norm.head(m).setConstant(kNaN);
@@ -487,13 +612,28 @@ const QpResult& DenseQpSolver::run(const QpProblem& p, const CRefMatX* linv) {
     const int cn = std::min(n, ncand - c0);
     int nrows = 0;  // batch the rows of A of this chunk
     if (linv) {
+      // L⁻¹aᵢ column by column from Linv for sparse rows (cost Σ n − col over the non-zeros);
+      // the others in one blocked product.
       for (int c = c0; c < c0 + cn; ++c) {
         const int idx = ws.cand_index[c];
         if (idx < n) continue;
-        ws.Nb.col(nrows).head(n) = ws.sign(ws.cand_upper[c]) * p.A.row(idx - n).transpose();
+        const int i = idx - n;
+        ws.sparse_row(i);
+        if (2 * ws.sparse_image_cost(i) <= static_cast<long>(n) * n) {
+          ws.cand_col[c] = -1;
+          continue;
+        }
+        ws.Nb.col(nrows).head(n) = ws.sign(ws.cand_upper[c]) * p.A.row(i).transpose();
         ws.cand_col[c] = nrows++;
       }
       if (nrows > 0) ws.linv_times_batch(nrows);
+      int next = nrows;
+      for (int c = c0; c < c0 + cn; ++c) {
+        const int idx = ws.cand_index[c];
+        if (idx < n || ws.cand_col[c] >= 0) continue;
+        ws.sparse_linv_image(idx - n, ws.sign(ws.cand_upper[c]), ws.Bb.col(next).head(n));
+        ws.cand_col[c] = next++;
+      }
     }
     for (int c = c0; c < c0 + cn && !budget_hit; ++c) {
       const int idx = ws.cand_index[c];
@@ -579,6 +719,8 @@ const QpResult& DenseQpSolver::run(const QpProblem& p, const CRefMatX* linv) {
     ws.normal_image(pidx, pupper);
     const double bnorm = ws.bp.head(n).norm();
     double u_p = 0.0;
+    bool have_dec = false;  // (d1, w) of bp kept up to date through the last drop
+    double rho_dec = 0.0;
     // GI step 2: partial / full steps until p is added.
     for (;;) {
       if (out_of_budget()) {
@@ -587,8 +729,14 @@ const QpResult& DenseQpSolver::run(const QpProblem& p, const CRefMatX* linv) {
       }
       const int q = ws.q;
       // 2(a): step directions z (primal) and r (dual).
-      const double rho = q < n ? ws.decompose() : 0.0;
-      if (q >= n) ws.d1.head(q).noalias() = ws.Q.topLeftCorner(n, q).transpose() * ws.bp.head(n);
+      double rho = rho_dec;
+      if (!have_dec) {
+        rho = q < n ? ws.decompose() : 0.0;
+        if (q >= n) {  // Q1 is square: w = 0
+          ws.d1.head(q).noalias() = ws.Q.topLeftCorner(n, q).transpose() * ws.bp.head(n);
+          ws.w.head(n).setZero();
+        }
+      }
       bool dependent = !(rho > dep_tol * bnorm);
       double nz = 0.0;
       if (!dependent) {
@@ -620,7 +768,8 @@ const QpResult& DenseQpSolver::run(const QpProblem& p, const CRefMatX* linv) {
         if (q > 0) ws.u.head(q) -= t1 * ws.r.head(q);
         u_p += t1;
         ws.u[k] = 0.0;
-        ws.drop(k);
+        rho_dec = ws.drop_keeping_decomposition(k);
+        have_dec = true;
         ++iterations;
         continue;
       }
@@ -641,8 +790,9 @@ const QpResult& DenseQpSolver::run(const QpProblem& p, const CRefMatX* linv) {
         ++iterations;
         break;
       }
-      ws.u[k] = 0.0;  // partial step: drop k and recompute the directions
-      ws.drop(k);
+      ws.u[k] = 0.0;  // partial step: drop k and update the directions
+      rho_dec = ws.drop_keeping_decomposition(k);
+      have_dec = true;
       ++iterations;
     }
     if (!ws.x.head(n).allFinite() || !ws.u.head(ws.q).allFinite()) {
@@ -663,10 +813,12 @@ const QpResult& DenseQpSolver::run(const QpProblem& p, const CRefMatX* linv) {
     for (int j = 0; j < ws.q; ++j) {
       const int idx = ws.act_index[j];
       const double sg = ws.sign(ws.act_upper[j]);
-      if (idx < n)
+      if (idx < n) {
         ws.tmp[idx] += sg * uv[j];
-      else
-        ws.tmp.head(n) += (sg * uv[j]) * p.A.row(idx - n).transpose();
+      } else {
+        ws.sparse_row(idx - n);
+        ws.sparse_row_axpy(idx - n, sg * uv[j], ws.tmp.head(n));
+      }
     }
     ws.res.head(n) -= ws.tmp.head(n);
     *scale = 1.0 + ws.hx.head(n).lpNorm<Eigen::Infinity>() + p.g.lpNorm<Eigen::Infinity>() +
@@ -764,10 +916,12 @@ const QpResult& DenseQpSolver::run(const QpProblem& p, const CRefMatX* linv) {
       for (int j = 0; j < ws.q; ++j) {
         const int idx = ws.act_index[j];
         const double sg = ws.sign(ws.act_upper[j]);
-        if (idx < n)
+        if (idx < n) {
           ws.tmp[idx] += sg * ws.u[j];
-        else
-          ws.tmp.head(n) += (sg * ws.u[j]) * p.A.row(idx - n).transpose();
+        } else {
+          ws.sparse_row(idx - n);
+          ws.sparse_row_axpy(idx - n, sg * ws.u[j], ws.tmp.head(n));
+        }
       }
       res.objective = 0.5 * ws.x.head(n).dot(ws.tmp.head(n) - p.g) + p.g.dot(ws.x.head(n));
     }

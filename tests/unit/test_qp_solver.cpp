@@ -191,6 +191,80 @@ TEST(qp_kkt, ControllerSize) {
   });
 }
 
+// Rows with few non-zeros (as in the controller's QP), mixed with dense rows: the solver's
+// compressed-row paths (L⁻¹aᵢ from the columns of Linv, the compressed scan A x after a few
+// iterations) must give the same KKT points in both modes, cold and warm.
+RandomQp sparsified(RandomQp q, double density, double dense_rows, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  for (int i = 0; i < q.m(); ++i) {
+    const double before = q.A.row(i).dot(q.x_feasible);
+    if (U(rng) >= dense_rows) {
+      for (int j = 0; j < q.n(); ++j)
+        if (U(rng) >= density) q.A(i, j) = 0.0;
+      q.A(i, rand_int(rng, 0, q.n() - 1)) = 1.0 + U(rng);  // at least one non-zero
+    }
+    const double shift = q.A.row(i).dot(q.x_feasible) - before;
+    if (q.lbA[i] == q.ubA[i]) {
+      q.lbA[i] = q.ubA[i] = q.lbA[i] + shift;
+    } else {
+      q.lbA[i] += shift;  // ±inf stays ±inf
+      q.ubA[i] += shift;
+    }
+  }
+  return q;
+}
+
+TEST(qp_kkt, SparseRows) {
+  std::mt19937_64 rng(17);
+  double worst = 0.0, worst_d = 0.0;
+  int max_it = 0;
+  for (int k = 0; k < 300; ++k) {
+    RandomQpOptions o;
+    const bool big = k % 3 == 0;
+    o.n = big ? rand_int(rng, 60, 136) : rand_int(rng, 2, 40);
+    o.m = big ? rand_int(rng, 60, 256) : rand_int(rng, 0, 80);
+    o.cond = std::pow(10.0, std::uniform_real_distribution<double>(0, 6)(rng));
+    o.pull = std::uniform_real_distribution<double>(0.5, 6.0)(rng);
+    o.width = std::uniform_real_distribution<double>(0.05, 1.0)(rng);
+    if (k % 4 == 1) o.frac_duplicate_rows = o.frac_parallel_rows = 0.05;
+    const double density = std::uniform_real_distribution<double>(0.02, 0.3)(rng);
+    const double dense_rows = k % 2 == 0 ? 0.0 : 0.2;
+    const RandomQp q = sparsified(random_qp(o, rng), density, dense_rows, rng);
+    const MatX L = Eigen::LLT<MatX>(q.H).matrixL();
+    const MatX Linv = L.triangularView<Eigen::Lower>().solve(MatX::Identity(o.n, o.n));
+    QpSettings st;
+    st.max_iterations = 100000;  // a nonsense guess may take more than the default 500
+    DenseQpSolver a(o.n, std::max(1, o.m), st), b(o.n, std::max(1, o.m), st);
+    const QpResult& ra = a.solve(q.problem());
+    ASSERT_EQ(ra.status, QpStatus::kOptimal) << k;
+    const VecX xa = ra.x.head(o.n);
+    const std::vector<ActiveConstraint> exact(ra.active_set.begin(), ra.active_set.end());
+    EXPECT_LE(kkt_residuals(q.problem(), ra).max(), kKktTol) << k;
+    worst = std::max(worst, kkt_residuals(q.problem(), ra).max());
+    max_it = std::max(max_it, ra.iterations);
+    for (int trial = 0; trial < 3; ++trial) {
+      std::vector<ActiveConstraint> guess;
+      if (trial == 1) guess = exact;
+      if (trial == 2)
+        for (int i = 0; i < o.n / 2 + o.m / 2; ++i)
+          guess.push_back({rand_int(rng, 0, o.n + o.m - 1), rand_int(rng, 0, 1) == 1});
+      b.set_working_set_guess(guess.data(), static_cast<int>(guess.size()));
+      const QpResult& rb = b.solve_with_inverse_factor(q.problem(), Linv);
+      ASSERT_EQ(rb.status, QpStatus::kOptimal) << k << " trial " << trial;
+      const Kkt e = kkt_residuals(q.problem(), rb);
+      EXPECT_LE(e.max(), kKktTol) << k << " trial " << trial << ": stat " << e.stationarity
+                                  << " primal " << e.primal << " dual " << e.dual;
+      const double d = rel_diff(rb.x.head(o.n), xa);
+      EXPECT_LE(d, 1e-8) << k << " trial " << trial;
+      worst = std::max(worst, e.max());
+      worst_d = std::max(worst_d, d);
+    }
+  }
+  std::printf("[ qp ] sparse rows: worst KKT residual %.2e, worst difference between modes %.2e, "
+              "max iterations %d\n",
+              worst, worst_d, max_it);
+}
+
 TEST(qp_kkt, FixedVariablesAndEqualityRowsMixed) {
   // lb = ub on variables and lbA = ubA on rows describing the same constraint (dependent
   // equalities, consistent): the duplicate must be skipped, not reported infeasible.
