@@ -572,8 +572,7 @@ const QpResult& DenseQpSolver::run(const QpProblem& p, const CRefMatX* linv) {
   auto row_norm = [&](int i) -> double {
     if (std::isnan(ws.row_norm[i])) {
       const int k = ws.sparse_row(i);
-      ws.row_norm[i] =
-          Eigen::Map<const VecX>(&ws.sp_val[static_cast<size_t>(i) * n], k).norm();
+      ws.row_norm[i] = Eigen::Map<const VecX>(&ws.sp_val[static_cast<size_t>(i) * n], k).norm();
     }
     return ws.row_norm[i];
   };

@@ -260,9 +260,10 @@ TEST(qp_kkt, SparseRows) {
       worst_d = std::max(worst_d, d);
     }
   }
-  std::printf("[ qp ] sparse rows: worst KKT residual %.2e, worst difference between modes %.2e, "
-              "max iterations %d\n",
-              worst, worst_d, max_it);
+  std::printf(
+      "[ qp ] sparse rows: worst KKT residual %.2e, worst difference between modes %.2e, "
+      "max iterations %d\n",
+      worst, worst_d, max_it);
 }
 
 TEST(qp_kkt, FixedVariablesAndEqualityRowsMixed) {
