@@ -40,55 +40,86 @@ std::string tail_json(const Tail& t) {
 }  // namespace
 
 int run_bench_worst(long cycles, std::uint64_t seed, double budget_us, int max_iterations,
-                    bool json) {
+                    bool json, int repeats) {
   WalkingControllerSettings cs;
   if (max_iterations > 0) cs.qp.max_iterations = max_iterations;
   StressLoopSettings ls;
   ls.seed = seed;
-  StressLoop loop(cs, RobotDescription{}, ls);
-  std::vector<double> all, after_push;
-  all.reserve(static_cast<std::size_t>(cycles));
+  // The loop is deterministic: every repeat runs the same cycles (checked through the QP
+  // iteration counts), and each cycle keeps its shortest time over the repeats, which removes
+  // most of the preemption by other processes on a shared machine.
+  std::vector<double> time_us;
+  std::vector<char> measured, pushed;
+  std::vector<int> iters;
   int max_t_iter = 0, max_o_iter = 0;
-  long capped = 0, fallback = 0, invalid = 0;
-  while (loop.cycles() < cycles) {
-    const ControllerInput& in = loop.prepare();
-    const bool first = loop.first_cycle();
-    const bool pushed = loop.cycles_since_push() < 3;
-    const ControllerOutput& out = loop.controller().step(in);
-    if (!first) {  // a controller's first cycle sets itself up
-      all.push_back(out.total_us);
-      if (pushed) after_push.push_back(out.total_us);
+  long capped = 0, fallback = 0, invalid = 0, restarts = 0, done = 0;
+  for (int rep = 0; rep < repeats; ++rep) {
+    StressLoop loop(cs, RobotDescription{}, ls);
+    long k = 0;
+    while (loop.cycles() < cycles) {
+      const ControllerInput& in = loop.prepare();
+      const bool first = loop.first_cycle();
+      const bool after_push = loop.cycles_since_push() < 3;
+      const ControllerOutput& out = loop.controller().step(in);
+      const int it = out.translation_iterations + out.orientation_iterations;
+      if (rep == 0) {
+        time_us.push_back(out.total_us);
+        measured.push_back(first ? 0 : 1);  // a controller's first cycle sets itself up
+        pushed.push_back(after_push ? 1 : 0);
+        iters.push_back(it);
+        max_t_iter = std::max(max_t_iter, out.translation_iterations);
+        max_o_iter = std::max(max_o_iter, out.orientation_iterations);
+        if (out.translation_status == qp::QpStatus::kMaxIterations ||
+            out.orientation_status == qp::QpStatus::kMaxIterations)
+          ++capped;
+        if (out.status == CycleStatus::kFallbackPreviousPlan ||
+            out.status == CycleStatus::kFallbackCapture)
+          ++fallback;
+        if (out.status == CycleStatus::kInvalidInput) ++invalid;
+      } else {
+        if (iters[static_cast<std::size_t>(k)] != it) {
+          std::fprintf(stderr, "bench --worst: repeat %d differs from the first run at cycle %ld\n",
+                       rep + 1, k);
+          return 1;
+        }
+        double& t = time_us[static_cast<std::size_t>(k)];
+        t = std::min(t, out.total_us);
+      }
+      loop.finish(out);
+      ++k;
     }
-    max_t_iter = std::max(max_t_iter, out.translation_iterations);
-    max_o_iter = std::max(max_o_iter, out.orientation_iterations);
-    if (out.translation_status == qp::QpStatus::kMaxIterations ||
-        out.orientation_status == qp::QpStatus::kMaxIterations)
-      ++capped;
-    if (out.status == CycleStatus::kFallbackPreviousPlan ||
-        out.status == CycleStatus::kFallbackCapture)
-      ++fallback;
-    if (out.status == CycleStatus::kInvalidInput) ++invalid;
-    loop.finish(out);
+    restarts = loop.restarts();
+    done = loop.cycles();
+  }
+  std::vector<double> all, after_push;
+  all.reserve(time_us.size());
+  for (std::size_t k = 0; k < time_us.size(); ++k) {
+    if (!measured[k]) continue;
+    all.push_back(time_us[k]);
+    if (pushed[k]) after_push.push_back(time_us[k]);
   }
   const Tail a = tail_of(all), p = tail_of(after_push);
   const bool within = a.max < budget_us;
   if (json) {
     std::printf(
-        "{\"cycles\": %ld, \"seed\": %llu, \"qp_max_iterations\": %d, \"all\": %s, "
+        "{\"cycles\": %ld, \"seed\": %llu, \"repeats\": %d, \"qp_max_iterations\": %d, "
+        "\"all\": %s, "
         "\"after_push\": %s, \"translation_iterations_max\": %d, "
         "\"orientation_iterations_max\": %d, \"iteration_cap_cycles\": %ld, "
         "\"fallback_cycles\": %ld, \"invalid_input_cycles\": %ld, \"restarts\": %ld, "
         "\"budget_us\": %.1f, \"max_within_budget\": %s}\n",
-        loop.cycles(), static_cast<unsigned long long>(seed), cs.qp.max_iterations,
+        done, static_cast<unsigned long long>(seed), repeats, cs.qp.max_iterations,
         tail_json(a).c_str(), tail_json(p).c_str(), max_t_iter, max_o_iter, capped, fallback,
-        invalid, loop.restarts(), budget_us, within ? "true" : "false");
+        invalid, restarts, budget_us, within ? "true" : "false");
     return 0;
   }
   std::printf(
       "cpwalk bench --worst: %ld cycles of the stress loop (seed %llu): commands changed\n"
       "every 4 s, a 1-4 N*s push every 5 s, an invalid input every 1009 cycles; QP\n"
-      "iteration cap %d\n\n",
-      loop.cycles(), static_cast<unsigned long long>(seed), cs.qp.max_iterations);
+      "iteration cap %d\n",
+      done, static_cast<unsigned long long>(seed), cs.qp.max_iterations);
+  if (repeats > 1) std::printf("each cycle's time: the shortest of %d identical runs\n", repeats);
+  std::printf("\n");
   std::printf("%-34s %9s %9s %9s %9s %9s\n", "controller cycle (us)", "cycles", "median", "p99",
               "p99.9", "max");
   std::printf("%-34s %9ld %9.1f %9.1f %9.1f %9.1f\n", "all cycles", a.n, a.median, a.p99, a.p999,
@@ -98,7 +129,7 @@ int run_bench_worst(long cycles, std::uint64_t seed, double budget_us, int max_i
   std::printf(
       "\nlargest QP iterations: translation %d, orientation %d; cycles at the cap: %ld; "
       "fallback cycles: %ld; invalid inputs: %ld; falls (restarted): %ld\n",
-      max_t_iter, max_o_iter, capped, fallback, invalid, loop.restarts());
+      max_t_iter, max_o_iter, capped, fallback, invalid, restarts);
   std::printf("budget %.0f us: max %s (%.1f us)\n", budget_us,
               within ? "within budget" : "OVER BUDGET", a.max);
   return 0;

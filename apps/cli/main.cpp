@@ -169,6 +169,7 @@ int main(int argc, char** argv) {
   std::uint64_t worst_seed = 12345;
   double worst_budget = 1000.0;
   int worst_max_iterations = 0;
+  int worst_repeats = 1;
   bench->add_flag("--worst", bench_worst,
                   "Worst case instead: a long stress loop of varied walking with pushes "
                   "(p99.9 and max cycle time)");
@@ -183,6 +184,11 @@ int main(int argc, char** argv) {
       ->add_option("--qp-max-iterations", worst_max_iterations,
                    "With --worst: QP iteration cap (default: the settings' 500)")
       ->check(CLI::Range(1, 100000));
+  bench
+      ->add_option("--repeat", worst_repeats,
+                   "With --worst: run the loop N times, each cycle's time the shortest of the N "
+                   "(filters preemption on a shared machine; default 1)")
+      ->check(CLI::Range(1, 100));
 
   // --- plot ---
   auto* plot = app.add_subcommand("plot", "Draw the standard figures of a run directory");
@@ -296,7 +302,7 @@ int main(int argc, char** argv) {
       if (bench_sweep || !bench_scenario.empty())
         fail_field("--worst", "", "not combined with --horizons or --scenario");
       return cli::run_bench_worst(worst_cycles, worst_seed, worst_budget, worst_max_iterations,
-                                  bench_json);
+                                  bench_json, worst_repeats);
     }
     if (*bench) {
       Scenario sc;

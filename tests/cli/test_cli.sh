@@ -159,6 +159,13 @@ for k in ('all', 'after_push'):
 assert b['invalid_input_cycles'] >= 2 and b['translation_iterations_max'] <= 200, b
 assert isinstance(b['max_within_budget'], bool)
 " && ok || bad "bench --worst keys"
+expect_rc 0 "bench --worst --repeat 2 --json" "$cpwalk" bench --worst --cycles 1500 --repeat 2 --json
+/usr/bin/python3 -c "
+import json; b=json.load(open('$work/out.txt'))
+assert b['cycles'] == 1500 and b['repeats'] == 2, b
+s = b['all']
+assert s['cycles'] > 0 and 0 < s['median'] <= s['p99'] <= s['p99_9'] <= s['max'], s
+" && ok || bad "bench --worst --repeat keys"
 expect_rc 2 "bench --worst --horizons" "$cpwalk" bench --worst --horizons
 
 echo "$pass passed, $fail failed"
