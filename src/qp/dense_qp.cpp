@@ -138,8 +138,9 @@ struct DenseQpSolver::Workspace {
   // sp_cnt[i] < 0: not built. NaN and ±inf are non-zeros, so they still propagate.
   std::vector<int> sp_cnt, sp_col;
   std::vector<double> sp_val;
-  bool sp_all = false;  // every row built (the scan uses the compressed rows)
-  long sp_nnz = 0;      // non-zeros of A when sp_all
+  bool sp_all = false;               // every row built (the scan uses the compressed rows)
+  long sp_nnz = 0;                   // non-zeros of A when sp_all
+  long sp_rows = 0, sp_row_nnz = 0;  // rows compressed one by one, and their non-zeros
 
   std::vector<ActiveConstraint> guess;
   int guess_count = 0;
@@ -158,8 +159,13 @@ struct DenseQpSolver::Workspace {
       k += (v != 0.0);
     }
     sp_cnt[i] = k;
+    ++sp_rows;
+    sp_row_nnz += k;
     return k;
   }
+  // The rows compressed so far (the normals used) have at most a quarter non-zeros on average:
+  // compressing all of A is likely to pay.
+  bool rows_look_sparse() const { return 4 * sp_row_nnz <= sp_rows * static_cast<long>(n); }
   // Every row, in one pass over A in its storage order.
   void build_all_sparse_rows() {
     for (int i = 0; i < m; ++i) sp_cnt[i] = 0;
@@ -511,6 +517,7 @@ const QpResult& DenseQpSolver::run(const QpProblem& p, const CRefMatX* linv) {
   std::fill(ws.state.begin(), ws.state.begin() + n + m, kInactive);
   std::fill(ws.sp_cnt.begin(), ws.sp_cnt.begin() + m, -1);
   ws.sp_all = false;
+  ws.sp_rows = ws.sp_row_nnz = 0;
 
   // ---- factorisation H = L Lᵀ (only when H is given) ----
   if (!linv) {
@@ -553,15 +560,16 @@ const QpResult& DenseQpSolver::run(const QpProblem& p, const CRefMatX* linv) {
   // Row norms, used to scale violations when choosing the constraint to add, are computed
   // lazily, only for rows found violated (NaN = not computed yet).
   // After kDenseScans products with the dense A, a solve that keeps iterating compresses A's
-  // rows (one pass over A) and computes A x from the non-zeros when they are at most a quarter
-  // of A; the few-iteration solves of a warm-started sequence never pay for it.
+  // rows (one pass over A) when the rows used so far are sparse, and computes A x from the
+  // non-zeros when they are at most a quarter of A; the few-iteration solves of a warm-started
+  // sequence never pay for it.
   constexpr int kDenseScans = 2;
   int scans = 0;
   bool s_current = false;  // s = A x for the current x
   auto compute_s = [&]() -> bool {
     s_current = true;
     if (m == 0) return true;
-    if (!ws.sp_all && ++scans > kDenseScans) ws.build_all_sparse_rows();
+    if (!ws.sp_all && ++scans > kDenseScans && ws.rows_look_sparse()) ws.build_all_sparse_rows();
     if (ws.sp_all && 4 * ws.sp_nnz <= static_cast<long>(m) * n) {
       for (int i = 0; i < m; ++i) ws.s[i] = ws.sparse_row_dot(i, ws.x.data());
     } else {
