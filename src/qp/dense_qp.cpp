@@ -166,19 +166,25 @@ struct DenseQpSolver::Workspace {
   // The rows compressed so far (the normals used) have at most a quarter non-zeros on average:
   // compressing all of A is likely to pay.
   bool rows_look_sparse() const { return 4 * sp_row_nnz <= sp_rows * static_cast<long>(n); }
-  // Every row, in one pass over A in its storage order.
+  // Every row, in one pass over A in its storage order; runs of 4 zeros in a column are skipped
+  // with one test (NaN is not == 0, so it is kept).
   void build_all_sparse_rows() {
     for (int i = 0; i < m; ++i) sp_cnt[i] = 0;
     const auto& A = prob->A;
+    auto put = [&](int i, int j, double v) {
+      const size_t pos = static_cast<size_t>(i) * n + sp_cnt[i];
+      sp_col[pos] = j;
+      sp_val[pos] = v;
+      sp_cnt[i] += (v != 0.0);
+    };
     for (int j = 0; j < n; ++j) {
       const double* col = A.col(j).data();
-      for (int i = 0; i < m; ++i) {
-        const double v = col[i];
-        const size_t pos = static_cast<size_t>(i) * n + sp_cnt[i];
-        sp_col[pos] = j;
-        sp_val[pos] = v;
-        sp_cnt[i] += (v != 0.0);
+      int i = 0;
+      for (; i + 4 <= m; i += 4) {
+        if (col[i] == 0.0 && col[i + 1] == 0.0 && col[i + 2] == 0.0 && col[i + 3] == 0.0) continue;
+        for (int r = i; r < i + 4; ++r) put(r, j, col[r]);
       }
+      for (; i < m; ++i) put(i, j, col[i]);
     }
     sp_nnz = 0;
     for (int i = 0; i < m; ++i) sp_nnz += sp_cnt[i];
@@ -563,7 +569,7 @@ const QpResult& DenseQpSolver::run(const QpProblem& p, const CRefMatX* linv) {
   // rows (one pass over A) when the rows used so far are sparse, and computes A x from the
   // non-zeros when they are at most a quarter of A; the few-iteration solves of a warm-started
   // sequence never pay for it.
-  constexpr int kDenseScans = 2;
+  constexpr int kDenseScans = 6;
   int scans = 0;
   bool s_current = false;  // s = A x for the current x
   auto compute_s = [&]() -> bool {
