@@ -182,7 +182,7 @@ struct DenseQpSolver::Workspace {
       int i = 0;
       for (; i + 4 <= m; i += 4) {
         if (col[i] == 0.0 && col[i + 1] == 0.0 && col[i + 2] == 0.0 && col[i + 3] == 0.0) continue;
-        for (int r = i; r < i + 4; ++r) put(r, j, col[r]);
+        for (int ii = i; ii < i + 4; ++ii) put(ii, j, col[ii]);
       }
       for (; i < m; ++i) put(i, j, col[i]);
     }
@@ -207,9 +207,9 @@ struct DenseQpSolver::Workspace {
   // Multiply-adds of L⁻¹aᵢ formed column by column from Linv (Σ over non-zeros of n − col).
   long sparse_image_cost(int i) const {
     const int* cols = &sp_col[static_cast<size_t>(i) * n];
-    long c = 0;
-    for (int k = 0; k < sp_cnt[i]; ++k) c += n - cols[k];
-    return c;
+    long cost = 0;
+    for (int k = 0; k < sp_cnt[i]; ++k) cost += n - cols[k];
+    return cost;
   }
   // out ← sg · Linv aᵢ = sg · Σ_k a_ik Linv(:, k) (Linv lower triangular: rows k..n−1).
   void sparse_linv_image(int i, double sg, Eigen::Ref<VecX> out) const {
@@ -217,8 +217,8 @@ struct DenseQpSolver::Workspace {
     const double* vals = &sp_val[static_cast<size_t>(i) * n];
     out.setZero();
     for (int k = 0; k < sp_cnt[i]; ++k) {
-      const int c = cols[k];
-      out.tail(n - c).noalias() += (sg * vals[k]) * linv->col(c).tail(n - c);
+      const int col = cols[k];
+      out.tail(n - col) += (sg * vals[k]) * linv->col(col).tail(n - col);
     }
   }
 
