@@ -15,7 +15,6 @@
 /// Errors: the constructor throws ConfigError on bad settings; step() never throws and never
 /// returns NaN: bad input or a failed QP gives a status and the last safe plan.
 
-#include <algorithm>
 #include <array>
 
 #include "cpwalk/controller/settings.hpp"
@@ -138,13 +137,6 @@ class WalkingController {
   const TranslationMpc& translation_mpc() const { return translation_; }
   /// @brief True when the last cycle solved both QPs (so their last_problem() is this cycle's).
   bool solved_qps_last_cycle() const { return solved_last_; }
-  /** @brief The ZMP of the current plan over sample k (k = 0: this cycle), or of the last
-   *  sample when k is past the plan. */
-  Vec2 planned_zmp(int k) const {
-    if (plan_len_ <= 0) return out_.zmp_ref;
-    const int i = std::min(k + plan_age_, plan_len_ - 1);
-    return Vec2(plan_zmp_x_(i), plan_zmp_y_(i));
-  }
 
  private:
   bool input_valid(const ControllerInput& in) const;
