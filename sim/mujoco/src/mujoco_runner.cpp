@@ -186,6 +186,13 @@ RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const
   std::normal_distribution<double> n01(0.0, 1.0);
 
   std::vector<double> setpoint(m->nu, 0.0);  // the last joint setpoints (servo feedforward)
+  // kv/kp of each PD servo (gain kp, bias −kp q − kv q̇); 0 for a plain position servo.
+  std::vector<double> servo_lead(m->nu, 0.0);
+  for (int a = 0; a < m->nu; ++a) {
+    const double kp = m->actuator_gainprm[mjNGAIN * a];
+    const double kv = -m->actuator_biasprm[mjNBIAS * a + 2];
+    if (kp > 0 && kv > 0) servo_lead[a] = kv / kp;
+  }
   bool have_setpoint = false;
   bool swing_touching = false;  // the swing foot touched the ground at the last physics step …
   bool swing_loaded = false;    // … and carried its share of the weight
@@ -308,6 +315,10 @@ RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const
     moment_sum = moment_n = 0.0;
     bool zmp_last_valid = false;
     int torque_worst = 0;
+    // Single support in this cycle: the swing foot follows its trajectory, the other one stands.
+    const bool single = out.mode == GaitMode::kStepping && out.support != Support::kDouble;
+    const bool stance[2] = {!(single && out.support == Support::kRight),
+                            !(single && out.support == Support::kLeft)};
     for (int s = 0; s < steps_per_cycle; ++s) {
       const double tau = s * dt;
       if (s % ik_every == 0) {
@@ -317,7 +328,6 @@ RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const
           tg.com(h) = lipm_propagate(omega, Vec2(c0(h), xi0(h)), out.zmp_ref(h), ta)(0);
         tg.com.z() = ik_com_height;
         const SwingFootState sw = out.swing_trajectory.evaluate(t + ta);
-        const bool single = out.mode == GaitMode::kStepping && out.support != Support::kDouble;
         auto ground = [](const Pose2& p) { return SolePose{Vec3(p.x, p.y, 0.0), p.yaw}; };
         SolePose swing{sw.position, sw.yaw};
         if (swing_held) {
@@ -330,11 +340,11 @@ RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const
                 -std::min(rs.touchdown_max_depth, rs.touchdown_descent_speed * late);
         }
         last_swing_target = swing;
-        tg.left_sole = single && out.support == Support::kRight ? swing : ground(lfoot0);
-        tg.right_sole = single && out.support == Support::kLeft ? swing : ground(rfoot0);
+        tg.left_sole = stance[0] ? ground(lfoot0) : swing;
+        tg.right_sole = stance[1] ? ground(rfoot0) : swing;
         // Late touch-down on time-driven switching: a stance sole without contact reaches down.
-        if (!(single && out.support == Support::kRight)) tg.left_sole.position.z() = -reach[0];
-        if (!(single && out.support == Support::kLeft)) tg.right_sole.position.z() = -reach[1];
+        if (stance[0]) tg.left_sole.position.z() = -reach[0];
+        if (stance[1]) tg.right_sole.position.z() = -reach[1];
         tg.pelvis_yaw = in.yaw + wrap_angle(out.yaw_ref - in.yaw) * (ta / T);
         const IkResult& ir = ik.solve(tg, qseed.data());
         if (ir.status == IkStatus::kInvalidInput || !ir.qpos.allFinite()) {
@@ -345,11 +355,9 @@ RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const
             // A PD servo (gain kp, bias −kp q − kv q̇) tracks the setpoint's velocity too: the
             // command is q_ref + (kv / kp) q̇_ref, so the torque is kp (q_ref − q) + kv (q̇_ref − q̇).
             const double q_ref = ir.qpos(act_qadr[a]);
-            const double kp = m->actuator_gainprm[mjNGAIN * a];
-            const double kv = -m->actuator_biasprm[mjNBIAS * a + 2];
             const double qd_ref = have_setpoint ? (q_ref - setpoint[a]) / (ik_every * dt) : 0.0;
             setpoint[a] = q_ref;
-            d->ctrl[a] = kp > 0 && kv > 0 ? q_ref + (kv / kp) * qd_ref : q_ref;
+            d->ctrl[a] = q_ref + servo_lead[a] * qd_ref;
           }
           have_setpoint = true;
           if (ir.status != IkStatus::kConverged) ++ik_failures;
@@ -447,7 +455,6 @@ RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const
       {
         // Early touch-down: the swing foot carries load late in the step; hold it where it
         // landed until the switch (the controller fixes the next footstep there).
-        const bool single = out.mode == GaitMode::kStepping && out.support != Support::kDouble;
         const double swing_fz = out.support == Support::kLeft ? fz_r : fz_l;
         // Landed: the swing foot carries its share of the weight, not only a contact.
         swing_touching = single && swing_fz > est_settings.contact_threshold;
@@ -463,10 +470,7 @@ RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const
       {
         // Late touch-down: a sole that should carry the robot and has no contact is sent down
         // (at most touchdown_max_depth), and back up at the same rate once in contact.
-        const bool single = out.mode == GaitMode::kStepping && out.support != Support::kDouble;
         const double rate = rs.touchdown_descent_speed * dt;
-        const bool stance[2] = {!(single && out.support == Support::kRight),
-                                !(single && out.support == Support::kLeft)};
         const double fz[2] = {fz_l, fz_r};
         for (int f = 0; f < 2; ++f)
           reach[f] = !stance[f] || out.mode != GaitMode::kStepping ? 0.0
