@@ -167,6 +167,10 @@ void WalkingControllerSettings::validate() const {
                "a number in [0, step_duration / 2 (" + num(0.5 * step_duration) + ")]");
   require_int_range("late_touchdown_max_cycles", late_touchdown_max_cycles, 0,
                     kMaxLateTouchdownCycles);
+  nonnegative("push_recovery_trigger", push_recovery_trigger);
+  nonnegative("push_recovery_time", push_recovery_time);
+  require_int_range("push_recovery_extend_cycles", push_recovery_extend_cycles, 0,
+                    kMaxPushExtendCycles);
   positive("standing_cp_gain", standing_cp_gain);
   require_int_range("measurement_delay_cycles", measurement_delay_cycles, 0, kMaxDelayCompensation);
 

@@ -52,7 +52,28 @@ WalkingController::WalkingController(const WalkingControllerSettings& settings,
       lipm_(discretize_lipm(robot.omega(), settings.sampling_time)),
       orientation_(settings),
       translation_(settings, robot),
-      sole_region_(translation_.sole_region()) {
+      sole_region_(translation_.sole_region()),
+      full_sole_region_(translation_.full_sole_region()) {
+  // Push recovery: how far outwards (along +y of a left foot, −y of a right one) and inwards of a
+  // foot that has just landed the CP may be and still be captured by the next three steps with
+  // the CoP at the sole's edge (fixed timing, innermost step first: d = r + (d − r + ℓ) e^{−ω
+  // T_sp}, the steps alternating between the two sides within the step bounds; docs/sweep.md).
+  const double q = std::exp(-omega_ * s_.step_duration);
+  const double wmin = s_.step_bounds.min_width, wmax = s_.step_bounds.max_width;
+  for (int side = 0; side < 2; ++side) {
+    double r_out = 0.0, r_in = 0.0;
+    for (const Vec2& v : robot_.sole_polygon) {
+      r_out = std::max(r_out, side == 0 ? v.y() : -v.y());
+      r_in = std::max(r_in, side == 0 ? -v.y() : v.y());
+    }
+    // Outwards the next step goes inwards by at least min_width, the one after outwards by at
+    // most max_width; inwards the other way round.
+    double d_out = r_out, d_in = r_in;
+    for (double l : {-wmin, wmax, -wmin}) d_out = r_out + (d_out - r_out + l) * q;
+    for (double l : {wmax, -wmin, wmax}) d_in = r_in + (d_in - r_in + l) * q;
+    capture_out_[side] = d_out;
+    capture_in_[side] = d_in;
+  }
   const int N = s_.horizon_samples();
   for (VecX* v : {&plan_zmp_x_, &plan_zmp_y_, &plan_com_x_, &plan_com_y_, &plan_cp_x_, &plan_cp_y_})
     v->setZero(N);
@@ -83,6 +104,11 @@ bool WalkingController::input_valid(const ControllerInput& in) const {
   if ((in.left_foot.position() - in.right_foot.position()).norm() > reach) return false;
   const Vec2 mid = 0.5 * (in.left_foot.position() + in.right_foot.position());
   if ((Vec2(in.com.x(), in.com.y()) - mid).norm() > reach) return false;
+  // So is a capture point that far (a CoM velocity of metres per second): the QP's data would
+  // span hundreds of orders of magnitude and its constraints lose all precision (found by the
+  // mutated scenarios: a velocity noise of 1e179 m/s gave a ZMP reference of 1e161 m).
+  const Vec2 cp = Vec2(in.com.x(), in.com.y()) + in.com_velocity / omega_;
+  if (!((cp - mid).norm() <= reach)) return false;
   return true;
 }
 
@@ -115,12 +141,17 @@ const ControllerOutput& WalkingController::step(const ControllerInput& in) {
   if (!input_valid(in)) {
     fallback(in, CycleStatus::kInvalidInput);
     if (mode_ == GaitMode::kStepping) ++j_;  // time passes: the gait clock advances
+    out_.cp_error = 0.0;
+    out_.push_recovery = false;
   } else {
     if (s_.measurement_delay_cycles > 0)
       step_valid(compensate_delay(in));
     else
       step_valid(in);  // no copy of the input when there is nothing to compensate
   }
+  // The CP this cycle's plan predicts for the next one (push recovery).
+  cp_prediction_ = out_.cp_ref;
+  have_cp_prediction_ = out_.status != CycleStatus::kInvalidInput;
   // The ZMP reference of this cycle, for the delay compensation of the next ones.
   zmp_head_ = (zmp_head_ + 1) % kMaxDelayCompensation;
   zmp_history_[zmp_head_] = out_.zmp_ref;
@@ -154,6 +185,15 @@ ControllerInput WalkingController::compensate_delay(const ControllerInput& in) c
 
 void WalkingController::step_valid(const ControllerInput& in) {
   {
+    // Push recovery: the measured CP against the one the last cycle's plan predicted for now.
+    const Vec2 cp = Vec2(in.com.x(), in.com.y()) + in.com_velocity / omega_;
+    cp_error_ = have_cp_prediction_ ? Vec2(cp - cp_prediction_) : Vec2::Zero();
+    // A state so far out that the difference overflows is no prediction to compare with.
+    if (!finite2(cp_error_) || !std::isfinite(cp_error_.norm())) cp_error_.setZero();
+    out_.cp_error = cp_error_.norm();
+    if (s_.push_recovery_trigger > 0.0 && out_.cp_error > s_.push_recovery_trigger)
+      recovery_until_ = in.time + s_.push_recovery_time;
+    out_.push_recovery = mode_ == GaitMode::kStepping && in.time <= recovery_until_;
     out_.command = saturate(in.command, out_.command_saturated);
     if (mode_ == GaitMode::kStanding && in.walk) {
       // Gait initiation: a double-support step; the first swing foot is the one on the side of
@@ -226,6 +266,7 @@ void WalkingController::stepping_cycle(const ControllerInput& in) {
   // --- gait clock: switch support at the end of a step ---
   if (j_ >= ns_) {
     late_wait_ = 0;
+    extend_wait_ = 0;
     // The ZMP variation is measured relative to the footsteps (translation_mpc.hpp): across a
     // switch between two single-support steps, the previous ZMP moves with the footstep.
     if (step0_ != Support::kDouble) {
@@ -260,7 +301,7 @@ void WalkingController::stepping_cycle(const ControllerInput& in) {
     }
   } else {
     stance = step0_ == Support::kLeft ? in.left_foot : in.right_foot;
-    region0 = rotated(sole_region_, stance.yaw);
+    region0 = rotated(out_.push_recovery ? full_sole_region_ : sole_region_, stance.yaw);
   }
 
   const Vec2 f0 = stance.position();
@@ -272,7 +313,8 @@ void WalkingController::stepping_cycle(const ControllerInput& in) {
   TranslationMpcInput tin;
   const Pose2* known = nullptr;
   if (ds) known = first_stance_ == Support::kLeft ? &in.left_foot : &in.right_foot;
-  const bool frozen = !ds && have_landing_ && time_left <= s_.landing_freeze_time + 1e-9;
+  const bool frozen =
+      !ds && have_landing_ && !out_.push_recovery && time_left <= s_.landing_freeze_time + 1e-9;
   if (landed_early) known = step0_ == Support::kLeft ? &in.right_foot : &in.left_foot;
   if (known || frozen) {
     const Pose2& p = known ? *known : landing_;
@@ -318,6 +360,7 @@ void WalkingController::stepping_cycle(const ControllerInput& in) {
   tin.region0 = region0;
   tin.trunk_yaw = orr.trunk_yaw.data();
   tin.velocity_ref = Vec2(out_.command.vx, out_.command.vy);
+  tin.full_sole = out_.push_recovery;
   const TranslationMpcResult& tr = translation_.solve(tin);
   out_.translation_us = us_since(tt);
   out_.translation_status = tr.status;
@@ -344,6 +387,45 @@ void WalkingController::stepping_cycle(const ControllerInput& in) {
   landing_ = Pose2{tr.footsteps[1].x(), tr.footsteps[1].y(), orr.foot_yaws[1]};
   have_landing_ = !ds;
   out_.landing = landing_;
+  // Push recovery, at the last cycle of a step (docs/formulation.md, "Push recovery"): the step
+  // may wait one more cycle (the swing foot lands T later). It waits when this cycle detected a
+  // push (it may still go on), when the swing foot's reach held the landing back, or when the CP
+  // at touch-down would be outside what the steps after the landing can capture laterally (the
+  // next step must go back to the other side: the step bounds forbid crossing) — provided that
+  // waiting takes the CP no farther outside that range.
+  bool extend = false;
+  if (!ds && out_.push_recovery && j_ == ns_ - 1 && extend_wait_ < s_.push_recovery_extend_cycles &&
+      !tin.step1_fixed) {
+    const bool fresh = out_.cp_error > s_.push_recovery_trigger;
+    bool binding = false;
+    const Vec2 rel1 = R0t * (tr.footsteps[1] - f0);
+    const StepBounds& sb = s_.step_bounds;
+    const bool left1 = feet[1] == Support::kLeft;
+    const Vec2 blo(-sb.max_backward, left1 ? sb.min_width : -sb.max_width);
+    const Vec2 bhi(sb.max_forward, left1 ? sb.max_width : -sb.min_width);
+    for (int c = 0; c < 2; ++c) {
+      const double tol = 1e-6;
+      binding = binding || (tin.step1_lo(c) > blo(c) + tol && rel1(c) < tin.step1_lo(c) + tol) ||
+                (tin.step1_hi(c) < bhi(c) - tol && rel1(c) > tin.step1_hi(c) - tol);
+    }
+    // The CP at touch-down now (the end of this cycle) and one cycle later, under this cycle's
+    // ZMP (eq. 1); a push detected this cycle may go on: as much again.
+    Vec2 xi_later = out_.zmp_ref + (out_.cp_ref - out_.zmp_ref) * std::exp(omega_ * T);
+    if (fresh) xi_later += cp_error_;
+    const int side = left1 ? 0 : 1;
+    const double sign = left1 ? 1.0 : -1.0;  // outwards of the landing foot along its y
+    auto outside = [&](const Vec2& xi) {
+      const double o = sign * (R0t * (xi - landing_.position())).y();
+      return std::max({0.0, o - capture_out_[side], -capture_in_[side] - o});
+    };
+    const double now = outside(out_.cp_ref), later = outside(xi_later);
+    extend = (fresh || binding || now > 0.0) && later <= now;
+  }
+  if (extend) {
+    ++extend_wait_;
+    swing_.extend(in.time, T);
+  }
+  out_.extended_cycles = extend_wait_;
   if (!ds) {
     swing_.replan(in.time, landing_);
     out_.swing = swing_.evaluate(in.time);
@@ -355,6 +437,7 @@ void WalkingController::stepping_cycle(const ControllerInput& in) {
   }
   out_.swing_trajectory = swing_;
   out_.phase = static_cast<double>(j_) / ns_;
+  if (extend) --j_;  // the last sample of the step again next cycle
   out_.touchdown_at_cycle_end = !ds && j_ == ns_ - 1;
   out_.late_cycles = late_wait_;
   out_.step_index = step_id_;

@@ -41,6 +41,8 @@ void SwingFootTrajectory::start(const Pose2& lift_off, double step_duration, dou
   step_duration_ = step_duration;
   apex_ = apex;
   landing_ = lift_off;
+  t_descent_ = kInf;
+  profile_duration_ = step_duration;
   x_ = Quintic::between(lift_off.x, 0, 0, lift_off.x, 0, 0, step_duration);
   y_ = Quintic::between(lift_off.y, 0, 0, lift_off.y, 0, 0, step_duration);
   yaw_ = Quintic::between(lift_off.yaw, 0, 0, lift_off.yaw, 0, 0, step_duration);
@@ -68,11 +70,29 @@ Vec3 SwingFootTrajectory::height_profile(double tau, double Tsp, double apex) {
   return down.evaluate(tau - half);
 }
 
+void SwingFootTrajectory::extend(double t, double extra) {
+  if (!(extra > 0.0) || !(t < t_end())) return;
+  const Vec3 z = height(t);
+  step_duration_ += extra;
+  z_descent_ = Quintic::between(z(0), z(1), z(2), 0.0, 0.0, 0.0, t_end() - t);
+  t_descent_ = t;
+}
+
+Vec3 SwingFootTrajectory::height(double t) const {
+  if (t >= t_descent_) {
+    // The descent from a foot already on its way down undershoots the ground slightly (by about
+    // 0.03 mm for one cycle from 0.04 s before touch-down): the foot skims the ground instead.
+    const Vec3 z = t >= t_end() ? Vec3::Zero() : z_descent_.evaluate(t - t_descent_);
+    return z(0) > 0.0 ? z : Vec3::Zero();
+  }
+  return height_profile(t - t_start_, profile_duration_, apex_);
+}
+
 SwingFootState SwingFootTrajectory::evaluate(double t) const {
   SwingFootState s;
   const Vec3 sx = x_.evaluate(t - t_plan_), sy = y_.evaluate(t - t_plan_),
              sa = yaw_.evaluate(t - t_plan_);
-  const Vec3 sz = height_profile(t - t_start_, step_duration_, apex_);
+  const Vec3 sz = height(t);
   s.position = {sx(0), sy(0), sz(0)};
   s.velocity = {sx(1), sy(1), sz(1)};
   s.acceleration = {sx(2), sy(2), sz(2)};

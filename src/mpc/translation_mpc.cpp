@@ -58,12 +58,15 @@ TranslationMpc::TranslationMpc(const WalkingControllerSettings& s, const RobotDe
       pred_(robot.omega(), s.sampling_time, s.horizon_samples()),
       sole_region_(
           region_of(place_polygon(robot.sole_polygon, Pose2{}), Vec2::Zero(), s.cop_margin)),
-      solver_(2 * s.horizon_samples() + 2 * s.steps_in_horizon,
-              s.samples_per_step() * SupportRegion::kMax +
-                  s.horizon_samples() * region_of(place_polygon(robot.sole_polygon, Pose2{}),
-                                                  Vec2::Zero(), s.cop_margin)
-                                            .count,
-              s.qp) {
+      full_sole_region_(region_of(place_polygon(robot.sole_polygon, Pose2{}), Vec2::Zero(), 0.0)),
+      // Rows: the current step's region (at most kMax slabs) and a sole's (the margin can only
+      // remove slabs) for each sample.
+      solver_(
+          2 * s.horizon_samples() + 2 * s.steps_in_horizon,
+          s.samples_per_step() * SupportRegion::kMax +
+              s.horizon_samples() *
+                  region_of(place_polygon(robot.sole_polygon, Pose2{}), Vec2::Zero(), 0.0).count,
+          s.qp) {
   if (m_ > kMaxSteps) require_int_range("steps_in_horizon", m_, 2, kMaxSteps);
   rows_max_ = solver_.max_rows();
   const double Tsp = s.step_duration;
@@ -306,7 +309,8 @@ void TranslationMpc::build(const TranslationMpcInput& in) {
   // --- CoP in the support polygon of the stance footstep, eq. (29) ---
   std::array<SupportRegion, kMaxSteps> regions;
   regions[0] = in.region0;
-  for (int q = 1; q < m_; ++q) regions[q] = rotated(sole_region_, in.yaws[q]);
+  const SupportRegion& sole = in.full_sole ? full_sole_region_ : sole_region_;
+  for (int q = 1; q < m_; ++q) regions[q] = rotated(sole, in.yaws[q]);
   int rows = 0;
   for (int i = 0; i < N; ++i) rows += regions[L.step_of_interval(i)].count;
   rows = std::min(rows, rows_max_);

@@ -37,7 +37,9 @@ const char* const kColumns[] = {
     "com_ref_y", "cp_ref_x", "cp_ref_y", "yaw_ref", "swing_x", "swing_y", "swing_z", "swing_yaw",
     "orientation_us", "translation_us", "qp_iterations", "active_constraints", "ext_fx", "ext_fy",
     // interaction (robot frame): feedback velocity (compensator + admittance), command + feedback
-    "fb_vx", "fb_vy", "fb_wz", "cmd_sum_vx", "cmd_sum_vy", "cmd_sum_wz"};
+    "fb_vx", "fb_vy", "fb_wz", "cmd_sum_vx", "cmd_sum_vy", "cmd_sum_wz",
+    // push recovery: CP against the last plan's prediction, recovery on, cycles the step waited
+    "cp_error", "push_recovery", "step_extended"};
 
 struct ForceSchedule {
   const Scenario* sc;
@@ -237,6 +239,9 @@ RunLog run_scenario(const Scenario& sc, const RunOptions& opt) {
     put(in.command.vx);
     put(in.command.vy);
     put(in.command.wz);
+    put(out.cp_error);
+    put(out.push_recovery ? 1.0 : 0.0);
+    put(out.extended_cycles);
     prev_in = in;
     prev_cop = st.zmp;
     have_prev = true;

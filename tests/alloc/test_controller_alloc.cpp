@@ -27,14 +27,15 @@ namespace {
 struct LoopStats {
   long allocations = 0;
   long cycles = 0;
-  int fallbacks = 0, invalid = 0;
+  int fallbacks = 0, invalid = 0, extended = 0, recovering = 0;
 };
 
-LoopStats closed_loop(const WalkingControllerSettings& cs, int cycles, bool hostile) {
+LoopStats closed_loop(const WalkingControllerSettings& cs, int cycles, bool hostile,
+                      double push_t = 5.0, Vec2 push = Vec2(6.0, 2.0)) {
   const RobotDescription robot;
   WalkingController ctrl(cs, robot);
   LipmSimulator sim(robot, LipmSimSettings{});
-  sim.add_impulse(5.0, Vec2(6.0, 2.0));
+  sim.add_impulse(push_t, push);
   LoopStats st;
   for (int k = 0; k < cycles; ++k) {
     const double t = k * cs.sampling_time;
@@ -54,6 +55,8 @@ LoopStats closed_loop(const WalkingControllerSettings& cs, int cycles, bool host
         out.status == CycleStatus::kFallbackCapture)
       ++st.fallbacks;
     if (out.status == CycleStatus::kInvalidInput) ++st.invalid;
+    if (out.extended_cycles > 0) ++st.extended;
+    if (out.push_recovery) ++st.recovering;
     sim.advance(out, cs.sampling_time);
     ++st.cycles;
     if (sim.state().fallen) break;
@@ -85,6 +88,17 @@ TEST(ControllerAllocation, NoHeapOnInvalidInputAndFallbacks) {
   const LoopStats st2 = closed_loop(tight, 300, false);
   EXPECT_GT(st2.fallbacks, 0);
   EXPECT_EQ(st2.allocations, 0);
+}
+
+TEST(ControllerAllocation, NoHeapInPushRecoveryAndStepExtension) {
+  // A forward push just before the last cycle of a single-support step (steps start at
+  // 1.04 + 0.64 k s): push recovery and the step's extension (push_recovery_* settings).
+  const LoopStats st =
+      closed_loop(WalkingControllerSettings{}, 300, false, 1.04 + 6 * 0.64 - 0.05, Vec2(10.0, 0.0));
+  EXPECT_EQ(st.cycles, 300);
+  EXPECT_GT(st.recovering, 0);
+  EXPECT_GT(st.extended, 0);
+  EXPECT_EQ(st.allocations, 0);
 }
 
 TEST(ControllerAllocation, OtherHorizons) {

@@ -163,8 +163,12 @@ TEST(ClosedLoop, MeasurementDelayIsCompensated) {
     for (int d : {1, 2}) {
       Scenario sc = load(name);
       sc.lipm.delay_cycles = d;
+      // Without push recovery: the delay's CP errors (above its trigger) would switch it on and
+      // the robot would survive a delay of one cycle by recovering from it (docs/faults.md).
+      sc.controller.push_recovery_trigger = 0.0;
       const RunLog uncompensated = run_scenario(sc);
       EXPECT_TRUE(uncompensated.fallen) << name << " " << d << ": the fault does not bite";
+      sc.controller.push_recovery_trigger = WalkingControllerSettings{}.push_recovery_trigger;
       sc.controller.measurement_delay_cycles = d;
       const RunLog log = run_scenario(sc);
       expect_basic(log, sc);

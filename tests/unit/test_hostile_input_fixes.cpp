@@ -110,6 +110,7 @@ const Reproducer kReproducers[] = {
     {"f6_lipm_substeps.yaml", "lipm.time_step"},
     {"f6_long_horizon.yaml", "controller.sampling_time"},
     {"f7_stack_use_after_scope.yaml", nullptr},
+    {"f9_huge_velocity_noise.yaml", nullptr},
 };
 
 TEST(HostileInputFixes, EveryReproducerIsRejectedNamingFileKeyAndValueOrRunsFinite) {
@@ -144,6 +145,30 @@ TEST(HostileInputFixes, EveryReproducerIsRejectedNamingFileKeyAndValueOrRunsFini
     const std::size_t value_at = at + 2 + std::string(r.key).size() + 3;
     EXPECT_GT(expected, value_at) << "no value named: " << msg;
   }
+}
+
+// ---------------------------------------------------------------- F9: absurd capture point
+
+TEST(HostileInputFixes, ACapturePointBeyondAnyStepIsInvalidInput) {
+  // A measured CoM velocity of 1e179 m/s (F9): the cycle reports invalid input and the ZMP
+  // reference stays in the support polygon, with a finite summary.
+  Scenario sc = load_scenario_file((kFindings / "f9_huge_velocity_noise.yaml").string());
+  const RunLog log = run_scenario(sc);
+  EXPECT_TRUE(all_finite(log));
+  EXPECT_GT(log.invalid_cycles, 0);
+  EXPECT_TRUE(std::isfinite(log.zmp_ref_max_outside));
+  EXPECT_LT(log.zmp_ref_max_outside, 1e-9);
+  // A CP 1.5 m from the feet still plans (a 6 m/s CoM velocity is not invalid by itself).
+  const RobotDescription robot;
+  WalkingController ctrl(WalkingControllerSettings{}, robot);
+  ControllerInput in;
+  in.left_foot = Pose2{0, 0.075, 0};
+  in.right_foot = Pose2{0, -0.075, 0};
+  in.com = Vec3(0, 0, robot.com_height);
+  in.com_velocity = Vec2(1.5 * robot.omega(), 0);
+  EXPECT_NE(ctrl.step(in).status, CycleStatus::kInvalidInput);
+  in.com_velocity = Vec2(1e179, 0);
+  EXPECT_EQ(ctrl.step(in).status, CycleStatus::kInvalidInput);
 }
 
 // ---------------------------------------------------------------- F1: bounded document count

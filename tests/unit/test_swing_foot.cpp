@@ -164,3 +164,37 @@ TEST(swing_foot, YawUnwrapsAcrossPi) {
     EXPECT_LT(std::abs(sw.evaluate(t0 + Tsp).yaw - before), 0.3);
   }
 }
+
+TEST(swing_foot, ExtendedSwingLandsLaterAndStaysContinuous) {
+  // Push recovery (WalkingController): the touch-down moves one cycle later, twice; the foot is
+  // continuous (position, horizontal velocity) across each extension, never below the ground, and
+  // at rest on the landing pose at the new end.
+  SwingFootTrajectory sw;
+  const double T = 0.04, Tsp = 0.64;
+  sw.start(Pose2{0.0, 0.1, 0.0}, Tsp, 0.028, 1.0);
+  const Pose2 landing{0.05, 0.1, 0.0};
+  for (double t = 1.0; t < 1.0 + Tsp - T - 1e-9; t += T) sw.replan(t, landing);
+  double t = 1.0 + Tsp - T;
+  for (int k = 0; k < 2; ++k) {
+    const SwingFootState before = sw.evaluate(t);
+    const double end = sw.t_end();
+    sw.extend(t, T);
+    EXPECT_NEAR(sw.t_end(), end + T, 1e-12);
+    const Pose2 farther{0.05 + 0.05 * (k + 1), 0.1, 0.0};
+    sw.replan(t, farther);
+    const SwingFootState after = sw.evaluate(t);
+    EXPECT_NEAR((after.position - before.position).norm(), 0.0, kTol);
+    EXPECT_NEAR(after.velocity.x() - before.velocity.x(), 0.0, kTol);
+    for (double s = t; s <= sw.t_end() + 1e-9; s += 0.002)
+      EXPECT_GE(sw.evaluate(s).position.z(), 0.0);
+    t += T;
+  }
+  const SwingFootState end = sw.evaluate(sw.t_end());
+  EXPECT_NEAR(end.position.x(), 0.15, kTol);
+  EXPECT_NEAR(end.position.z(), 0.0, kTol);
+  EXPECT_NEAR(end.velocity.norm(), 0.0, kTol);
+  // No extension after the touch-down.
+  const double e = sw.t_end();
+  sw.extend(e + 0.01, T);
+  EXPECT_EQ(sw.t_end(), e);
+}

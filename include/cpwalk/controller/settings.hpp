@@ -14,6 +14,8 @@ namespace cpwalk {
 inline constexpr int kMaxDelayCompensation = 8;
 /// @brief Largest WalkingControllerSettings::late_touchdown_max_cycles.
 inline constexpr int kMaxLateTouchdownCycles = 25;
+/// @brief Largest WalkingControllerSettings::push_recovery_extend_cycles.
+inline constexpr int kMaxPushExtendCycles = 25;
 
 /// @brief Cost weights of eqs. (7), (23), (24).
 struct MpcWeights {
@@ -76,6 +78,15 @@ struct WalkingControllerSettings {
   /** @brief Cycles the end of a step waits, at most, for a swing foot that the input reports
    *  not in contact yet (late touch-down); 0 = the step ends on time. */
   int late_touchdown_max_cycles = 0;
+  /** @brief m. Push recovery (docs/formulation.md): a measured CP farther than this from the
+   *  CP that the last cycle's plan predicted for now starts push recovery; 0 = never. */
+  double push_recovery_trigger = 0.01;
+  /** @brief s. Push recovery lasts this long after the last cycle that triggered it: the ZMP may
+   *  use the whole sole (no cop_margin) and the landing pose is never frozen. */
+  double push_recovery_time = 1.28;
+  /** @brief Cycles the end of a step may wait, at most, during push recovery while the swing foot
+   *  cannot reach the landing the QP wants (the reach box of swing_max_speed binds); 0 = never. */
+  int push_recovery_extend_cycles = 6;
   double standing_cp_gain = 2.0;  ///< standing: p = ξ + k(ξ − ξ_d), dimensionless
   /** @brief Control cycles by which the measured CoM state is late (0: none). The controller
    *  predicts it forward through the LIPM (eq. 3) with its own ZMP references of those cycles
@@ -188,6 +199,11 @@ void visit_fields(V& v, WalkingControllerSettings& s) {
     "s before touch-down in which a loaded swing foot has landed, 0 = off");
   v("late_touchdown_max_cycles", s.late_touchdown_max_cycles,
     "cycles a step may wait for a late swing contact, 0 = none");
+  v("push_recovery_trigger", s.push_recovery_trigger,
+    "m, CP error against the last plan that starts push recovery, 0 = off");
+  v("push_recovery_time", s.push_recovery_time, "s, push recovery lasts this long after a trigger");
+  v("push_recovery_extend_cycles", s.push_recovery_extend_cycles,
+    "cycles a step may wait for a swing foot that cannot reach in push recovery, 0 = none");
   v("standing_cp_gain", s.standing_cp_gain, "standing balance CP gain");
   v("measurement_delay_cycles", s.measurement_delay_cycles,
     "cycles of measurement delay to predict forward, 0 = none");

@@ -88,6 +88,13 @@ struct ControllerOutput {
    *  the next footstep is fixed where the foot is; the support switches on time. */
   bool early_touchdown = false;
   int late_cycles = 0;  ///< cycles the current step's end has waited for a late swing contact
+  /** @brief m: the distance of the measured CP (after the delay compensation) from the CP the
+   *  last cycle predicted for now (out.cp_ref of the last cycle); 0 when there is no prediction. */
+  double cp_error = 0.0;
+  /** @brief Push recovery is on this cycle (WalkingControllerSettings::push_recovery_trigger):
+   *  whole sole, no landing freeze, and the step may wait for the swing foot. */
+  bool push_recovery = false;
+  int extended_cycles = 0;  ///< cycles the current step's end has waited in push recovery
   // References: ZMP over [t, t+T]; CoM, CP and yaw at t+T.
   Vec2 zmp_ref{0, 0};           ///< m, ZMP reference over [t, t+T]
   Vec3 com_ref{0, 0, 0};        ///< m, CoM reference at t+T (z = z_c)
@@ -160,7 +167,18 @@ class WalkingController {
   Support step0_ = Support::kDouble;  // support of the current step
   Support first_stance_ = Support::kLeft;
   int j_ = 0;
-  int late_wait_ = 0;  // cycles the end of the current step has waited (late touch-down)
+  int late_wait_ = 0;    // cycles the end of the current step has waited (late touch-down)
+  int extend_wait_ = 0;  // cycles the end of the current step has waited (push recovery)
+  SupportRegion full_sole_region_;
+  // Push recovery: the CP that the last cycle predicted for this one, the end of the recovery,
+  // and whether the last solve's landing was held back by the swing foot's reach.
+  Vec2 cp_prediction_{0, 0};
+  bool have_cp_prediction_ = false;
+  double recovery_until_ = -kInf;
+  // m: outward / inward CP offset from a left (0) / right (1) foot that has just landed that the
+  // steps after it can still capture (push recovery's step extension).
+  std::array<double, 2> capture_out_{}, capture_in_{};
+  Vec2 cp_error_{0, 0};  // measured CP minus the last cycle's prediction for it (m)
   long cycle_ = 0, step_id_ = 0;
   bool have_landing_ = false;
   VelocityCommand applied_command_{0, 0, 0};  // last command after rate limiting

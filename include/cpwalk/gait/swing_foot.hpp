@@ -44,6 +44,10 @@ class SwingFootTrajectory {
   void start(const Pose2& lift_off, double step_duration, double apex, double t_start);
   /// @brief Re-plan at time t (s) towards `landing` (world), keeping the current state.
   void replan(double t, const Pose2& landing);
+  /// @brief At time t (s, before t_end()), move the touch-down `extra` s later (push recovery):
+  /// the height is re-planned from its state at t as a quintic descent to the ground at rest at
+  /// the new t_end(); call replan() after it to re-plan the horizontal motion over the new time.
+  void extend(double t, double extra);
   /// @brief State at time t (s); before the start the lift-off pose, after the end the landing
   /// pose.
   SwingFootState evaluate(double t) const;
@@ -57,8 +61,12 @@ class SwingFootTrajectory {
   static Vec3 height_profile(double tau, double step_duration, double apex);
 
  private:
+  Vec3 height(double t) const;  // (z, ż, z̈) at time t, with an extension's descent
   Quintic x_, y_, yaw_;
-  double t_plan_ = 0.0;  // time at which x_, y_, yaw_ start
+  Quintic z_descent_;               // after extend(): the height from t_descent_ on
+  double t_descent_ = kInf;         // start of z_descent_ (∞: the fixed profile throughout)
+  double profile_duration_ = 0.64;  // T_sp of the fixed height profile (without extensions)
+  double t_plan_ = 0.0;             // time at which x_, y_, yaw_ start
   double t_start_ = 0.0, step_duration_ = 0.64, apex_ = 0.028;
   Pose2 landing_;
 };

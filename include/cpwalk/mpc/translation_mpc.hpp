@@ -50,6 +50,9 @@ struct TranslationMpcInput {
   Vec2 step1_value{0, 0};       ///< m, Δf_1 in the frame of step 0 when fixed
   Vec2 step1_lo{-kInf, -kInf};  ///< m, extra box on Δf_1 (swing-foot reach), frame of step 0
   Vec2 step1_hi{kInf, kInf};    ///< m, upper corner of that box
+  /** @brief The future footsteps' ZMP region is the whole sole, without cop_margin (push
+   *  recovery, WalkingControllerSettings::push_recovery_trigger). */
+  bool full_sole = false;
 };
 
 /// @brief Output of one translation solve: the plan of ZMP, CP, CoM and footsteps.
@@ -90,6 +93,8 @@ class TranslationMpc {
   const qp::QpResult& last_qp_result() const { return solver_.result(); }
   /// @brief The region of a single-support footstep in the sole frame (with the CoP margin).
   const SupportRegion& sole_region() const { return sole_region_; }
+  /// @brief The region of a single-support footstep in the sole frame: the whole sole.
+  const SupportRegion& full_sole_region() const { return full_sole_region_; }
   /// @brief Largest number of constraint rows of the QP (CoP constraints of eq. 29).
   int max_rows() const { return rows_max_; }
 
@@ -102,7 +107,7 @@ class TranslationMpc {
   RobotDescription robot_;
   int ns_, m_, nmax_, nw_, rows_max_;
   CpPrediction pred_;
-  SupportRegion sole_region_;
+  SupportRegion sole_region_, full_sole_region_;
   MatX DP_max_, EG_max_;          // D P_ξ and E G_c for N_max
   std::vector<MatX> H0_, L0inv_;  // per phase j
   qp::DenseQpSolver solver_;

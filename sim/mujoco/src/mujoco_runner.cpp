@@ -587,6 +587,9 @@ RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const
     set("cmd_sum_vx", in.command.vx);
     set("cmd_sum_vy", in.command.vy);
     set("cmd_sum_wz", in.command.wz);
+    set("cp_error", out.cp_error);
+    set("push_recovery", out.push_recovery ? 1.0 : 0.0);
+    set("step_extended", out.extended_cycles);
     set("hand_fx", hand_force_robot.x());
     set("hand_fy", hand_force_robot.y());
     set("hand_mz", hand_moment_used);
