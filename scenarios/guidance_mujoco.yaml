@@ -24,7 +24,7 @@ compensator:
   yaw_gain: 2.0
 forces:
   - {t: 6.0, duration: 10.0, target: hands, force: [1.5, 0.0, 0.0]}
-  - {t: 20.0, duration: 6.0, target: hands, force: [0.0, 0.8, 0.0]}
-  - {t: 29.0, duration: 6.0, target: hands, force: [0.0, -0.8, 0.0]}
+  - {t: 20.0, duration: 6.0, target: hands, force: [0.0, 1.0, 0.0]}
+  - {t: 29.0, duration: 6.0, target: hands, force: [0.0, -1.0, 0.0]}
   - {t: 38.0, duration: 7.0, target: hands, torque: [0.0, 0.0, 0.4]}
   - {t: 48.0, duration: 7.0, target: hands, torque: [0.0, 0.0, -0.4]}

@@ -18,6 +18,11 @@ Vec2 felt_zmp_error(const Vec2& cop_mean, const Vec2& cp_start, const Vec2& cp_e
   return cop_mean - (cp_end - e * cp_start) / (1.0 - e);
 }
 
+Vec2 felt_force(double mass, const Vec2& com_velocity_start, const Vec2& com_velocity_end,
+                const Vec2& contact_force_mean, double period) {
+  return mass * (com_velocity_end - com_velocity_start) / period - contact_force_mean;
+}
+
 void CompensatorSettings::validate() const {
   require_positive("rate", rate);
   require_finite("gain", gain);

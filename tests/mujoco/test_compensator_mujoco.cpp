@@ -1,9 +1,9 @@
-// The ZMP compensator on the full robot (issue 4): the contact CoP minus the ZMP that explains the
-// estimated capture-point motion, averaged over a stride, is the force the robot feels; the
-// compensator turns it into feedback velocities. guidance_mujoco.yaml: under sustained pulls the
-// robot walks at the speed the gains predict for the force it feels, comes back to stepping in
-// place within 3 s after each, turns under a torque and stops when it ends, and does not drift
-// without a force.
+// The ZMP compensator on the full robot (issue 4): the horizontal force the sole contacts do not
+// explain of the estimated CoM's momentum change, averaged over a stride, is the force the robot
+// feels; the compensator turns it into feedback velocities. guidance_mujoco.yaml: under sustained
+// pulls the robot walks at the speed the gains predict for the force it feels, comes back to
+// stepping in place within 3 s after each, turns under a torque and stops when it ends, and does
+// not drift without a force.
 
 #include <gtest/gtest.h>
 
@@ -33,8 +33,9 @@ double stride_mean(const RunLog& log, const Scenario& sc, const std::string& c, 
 }
 
 // The height of the hands (the CoM of the hand bodies, where the scenario's forces act) above the
-// floor at the initial keyframe: a horizontal force F there moves the CoP by F h/(m g), which the
-// compensator reads as F h/z_c.
+// floor at the initial keyframe: a horizontal force F there moves the CoP by F h/(m g), which a
+// ZMP error reads as F h/z_c (the issue's measure; the full robot's force balance reads F, 5 %
+// below it).
 double hand_height(const Scenario& sc) {
   char err[1000] = "";
   mjModel* m = mj_loadXML(mujoco::default_model_path().c_str(), nullptr, err, sizeof err);
@@ -67,9 +68,9 @@ TEST(MujocoCompensator, GuidanceFollowsThePullsAndTorquesAtTheFeltForcesSpeed) {
     const double amount = yaw ? f.torque[2] : forward ? f.force[0] : f.force[1];
     const double t0 = f.t + 0.5 * f.duration, t1 = f.t + f.duration;
     // The force it feels (stride-averaged over the second half of the force) changes from what
-    // it felt over the two strides before by the physical force: F h/z_c for a pull at the
-    // hands, the torque itself about the vertical. (Stepping in place the full robot reads
-    // about +0.2 N forward without any force: its estimated CoM; docs/interaction.md.)
+    // it felt over the two strides before by the physical force: F h/z_c within 20 % for a pull
+    // at the hands (the force balance reads F: h/z_c = 1.05), the torque itself about the
+    // vertical.
     const char* felt_col = yaw ? "felt_mz" : forward ? "felt_fx" : "felt_fy";
     const double felt = stride_mean(log, sc, felt_col, t0, t1);
     const double before =
@@ -78,23 +79,18 @@ TEST(MujocoCompensator, GuidanceFollowsThePullsAndTorquesAtTheFeltForcesSpeed) {
     const SegmentError e = tracking_error(log, t0, t1, 0, 0, 0, 0.0);
     ASSERT_GT(e.samples, 0);
     const double got = yaw ? e.wz : forward ? e.vx : e.vy;
-    if (!yaw && !forward) {
-      // Sideways the felt force does not settle while the robot walks sideways (its own
-      // walking adds ±1.7 N, stride-averaged, at 0.05 m/s): the 25 % criterion is not met with
-      // the damped servos (docs/interaction.md). The robot still gives way to the push.
-      EXPECT_GT(got * amount, 0.0) << "force at t = " << f.t;
-    } else {
-      // Measured 16 % low on the forward pull with the damped servos.
-      EXPECT_NEAR(felt - before, physical, 0.2 * std::abs(physical)) << "force at t = " << f.t;
-      // The steady state the gains predict for that force (DC gain, dead-zone).
-      const double want = yaw ? dead_zone(c.yaw_gain / c.yaw_rate * felt, c.yaw_dead_zone)
-                              : dead_zone(c.gain / c.rate * felt, c.dead_zone);
-      ASSERT_GT(std::abs(want), 0.01) << "a force inside the dead-zone tests nothing";
-      const double fb = stride_mean(log, sc, yaw ? "fb_wz" : forward ? "fb_vx" : "fb_vy", t0, t1);
-      EXPECT_NEAR(fb, want, 0.1 * std::abs(want)) << "force at t = " << f.t;
-      // The robot walks (or turns) at that speed within 25%, stride-averaged.
-      EXPECT_NEAR(got, want, 0.25 * std::abs(want)) << "force at t = " << f.t;
-    }
+    EXPECT_NEAR(felt - before, physical, 0.2 * std::abs(physical)) << "force at t = " << f.t;
+    // The steady state the gains predict for that force (DC gain, dead-zone), well outside the
+    // dead-zone (sideways too: 0.03 m/s).
+    const double want = yaw ? dead_zone(c.yaw_gain / c.yaw_rate * felt, c.yaw_dead_zone)
+                            : dead_zone(c.gain / c.rate * felt, c.dead_zone);
+    ASSERT_GT(std::abs(want), 0.025) << "force at t = " << f.t << ": too close to the dead-zone";
+    const double fb = stride_mean(log, sc, yaw ? "fb_wz" : forward ? "fb_vx" : "fb_vy", t0, t1);
+    EXPECT_NEAR(fb, want, 0.1 * std::abs(want)) << "force at t = " << f.t;
+    // The robot walks (or turns) at that speed within 25%, stride-averaged, forward, sideways
+    // and in yaw.
+    EXPECT_NEAR(got, want, 0.25 * std::abs(want)) << "force at t = " << f.t;
+    EXPECT_GT(got * amount, 0.0) << "force at t = " << f.t;
     // Back to stepping in place within 3 s of the end of the force.
     const SegmentError after = tracking_error(log, t1 + 3.0 - 2 * sc.controller.step_duration,
                                               t1 + 3.0 + 0.2, 0, 0, 0, 0.0);
@@ -118,10 +114,9 @@ TEST(MujocoCompensator, NoForceNoDrift) {
 TEST(MujocoCompensator, WalkingIsNotFeltAsAForce) {
   // The first integration fed the compensator the measured ZMP minus its reference: the full
   // robot's own walking errors read as a forward force and ran the command to its limit. Felt as
-  // the CoP minus the ZMP of the estimated CP motion, walking at 0.05 m/s reads 0.25–0.28 N
-  // (stride-averaged, measured with the undamped servos), inside the dead-zone. With the damped
-  // servos the gait's own felt force is up to ±2 N stride-averaged and leaks up to 0.012 m/s of
-  // feedback: no runaway (the first integration ran to the 0.22 m/s limit).
+  // the force the contacts do not explain (Newton), walking at 0.05 m/s reads 0.00 N on average
+  // (stride-averaged, at most ±2 N when the average's ends fall on a touch-down), inside the
+  // dead-zone.
   Scenario sc = shipped("guidance_mujoco");
   sc.forces.clear();
   sc.duration = 20.0;

@@ -182,4 +182,30 @@ TEST(FeltZmpError, IsTheCopShiftAnExternalForceCausesWhateverTheCpMotion) {
   EXPECT_FALSE(felt_zmp_error(Vec2::Zero(), Vec2::Zero(), Vec2(0, nan), omega, kT).allFinite());
 }
 
+TEST(FeltForce, IsWhatTheContactsDoNotExplainOfTheMomentumChange) {
+  const double m = 33.1;
+  // m dv/dt = contact force + external force: the external force is recovered exactly.
+  for (const Vec2& v0 : {Vec2(0.0, 0.0), Vec2(0.12, -0.03)})
+    for (const Vec2& contact : {Vec2(0.0, 0.0), Vec2(40.0, -25.0)})
+      for (const Vec2& f : {Vec2(0.0, 0.0), Vec2(1.5, -0.8)}) {
+        const Vec2 v1 = v0 + (contact + f) / m * kT;
+        const Vec2 got = felt_force(m, v0, v1, contact, kT);
+        EXPECT_NEAR(got.x(), f.x(), 1e-9);
+        EXPECT_NEAR(got.y(), f.y(), 1e-9);
+      }
+  // Over a moving average the velocity terms telescope: an oscillating contact force that
+  // returns the velocity to where it started reads as nothing.
+  Vec2 v = Vec2(0.05, 0.0), sum = Vec2::Zero();
+  for (int k = 0; k < 32; ++k) {
+    const Vec2 contact(60.0 * std::sin(2 * M_PI * k / 32.0), -30.0 * std::cos(2 * M_PI * k / 32.0));
+    const Vec2 v1 = v + contact / m * kT;
+    sum += felt_force(m, v, v1, contact, kT);
+    v = v1;
+  }
+  EXPECT_LT(sum.norm() / 32, 1e-9);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(felt_force(m, Vec2(nan, 0), Vec2::Zero(), Vec2::Zero(), kT).allFinite());
+  EXPECT_FALSE(felt_force(m, Vec2::Zero(), Vec2::Zero(), Vec2(0, nan), kT).allFinite());
+}
+
 }  // namespace

@@ -75,6 +75,18 @@ double dead_zone(double x, double width);
 Vec2 felt_zmp_error(const Vec2& cop_mean, const Vec2& cp_start, const Vec2& cp_end, double omega,
                     double period);
 
+/// @brief The external horizontal force on a robot, from measurements over one control cycle of
+/// `period` (s), by Newton's second law for the whole robot: its `mass` (kg) times the change of
+/// its CoM velocity from `com_velocity_start` to `com_velocity_end` (m/s) over the cycle, minus
+/// the mean horizontal contact force on it over the cycle (`contact_force_mean`, N, what foot
+/// force sensors measure). Unlike the ZMP error (felt_zmp_error), it holds through the impacts of
+/// touch-down, where the CoM's vertical deceleration breaks the LIPM's relation between the CoP
+/// and the horizontal acceleration. For a force at any height it reads the force itself, F
+/// (the ZMP error reads F h/z_c). The velocity terms telescope over a moving average, so a stride
+/// average needs the velocities only at its ends. Non-finite input gives a non-finite result.
+Vec2 felt_force(double mass, const Vec2& com_velocity_start, const Vec2& com_velocity_end,
+                const Vec2& contact_force_mean, double period);
+
 /// @brief ZMP error and vertical-moment error → feedback velocity (see the file comment).
 class Compensator {
  public:

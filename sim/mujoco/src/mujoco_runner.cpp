@@ -114,11 +114,12 @@ RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const
   Admittance admittance(sc.admittance, sc.controller.velocity_limits, T);
   Vec3 hand_force_sum = Vec3::Zero(), hand_force = Vec3::Zero();  // world; cycle sum and mean
   double hand_moment_sum = 0.0, hand_moment = 0.0;
-  // ZMP compensator (paper Fig. 2): the previous cycle's mean CoP and vertical moment of the
-  // contact forces, and the estimated CP at its start (docs/interaction.md).
+  // ZMP compensator (paper Fig. 2): the previous cycle's mean horizontal contact force and
+  // vertical moment of the contact forces, and the estimated CoM velocity at its start
+  // (docs/interaction.md).
   Compensator compensator(sc.compensator, sc.controller.velocity_limits, robot.mass, robot.omega(),
                           T);
-  Vec2 felt_cop = Vec2::Zero(), felt_cp = Vec2::Zero();
+  Vec2 felt_contact_force = Vec2::Zero(), felt_com_velocity = Vec2::Zero();
   double felt_moment = 0.0, moment_sum = 0.0, moment_n = 0.0;
 
   WalkingController ctrl(sc.controller, robot);
@@ -259,21 +260,23 @@ RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const
     const Vec2 hand_force_robot = rotation2(es.yaw).transpose() * hand_force.head<2>();
     const double hand_moment_used = hand_moment;
     if (sc.admittance.enabled) fb = admittance.update(hand_force_robot, hand_moment_used);
-    // The contact CoP is in the world frame, the estimate in the estimator's (anchored at the
-    // stance sole): the CoP relative to the anchor sole, placed at the anchor's ground pose.
-    const bool al = est.anchor_left();
-    const Pose2 anchor = al ? estimate.left_foot : estimate.right_foot,
-                anchor_true = site_pose(al ? lsite : rsite);
-    const Vec2 cop_est = felt_cop + Vec2(anchor.x - anchor_true.x, anchor.y - anchor_true.y);
-    const Vec2 felt_error = k > 0 ? Vec2(rotation2(es.yaw).transpose() *
-                                         felt_zmp_error(cop_est, felt_cp, xi_meas, omega, T))
-                                  : Vec2::Zero();
+    // The felt force: the horizontal force the sole contacts do not explain of the estimated
+    // CoM's momentum change over the last cycle (Newton; felt_force), in the robot frame. The
+    // compensator takes it as the ZMP error it would cause at the CoM, F/(m ω²). (The contact
+    // CoP minus the ZMP of the estimated CP motion, felt_zmp_error, reads each touch-down's
+    // horizontal impulse as a force: docs/interaction.md.)
+    const Vec2 felt_error =
+        k > 0 ? Vec2(rotation2(es.yaw).transpose() *
+                     felt_force(robot.mass, felt_com_velocity, es.com_velocity.head<2>(),
+                                felt_contact_force, T) /
+                     (robot.mass * omega * omega))
+              : Vec2::Zero();
     const double felt_mz = k > 0 ? felt_moment : 0.0;
     if (sc.compensator.enabled) {
       const VelocityCommand c = compensator.update(t, felt_error, felt_mz);
       fb = VelocityCommand{fb.vx + c.vx, fb.vy + c.vy, fb.wz + c.wz};
     }
-    felt_cp = xi_meas;
+    felt_com_velocity = es.com_velocity.head<2>();
     in.command = VelocityCommand{cmd.vx + fb.vx, cmd.vy + fb.vy, cmd.wz + fb.wz};
     in.walk = t >= sc.start_stepping - 1e-12;
     // The swing foot's contact as the sole forces measure it (contact-triggered touch-down).
@@ -307,6 +310,7 @@ RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const
     const Pose2 lfoot0 = in.left_foot, rfoot0 = in.right_foot;
     double ik_com_cycle = 0.0, ik_foot_cycle = 0.0, ik_us_cycle = 0.0;
     Vec2 zmp_sum = Vec2::Zero();
+    Vec2 contact_force_sum = Vec2::Zero();  // horizontal sole contact force, over the cycle
     double zmp_n = 0.0, lfz = 0.0, rfz = 0.0, torque_ratio = 0.0;
     Vec2 zmp_last = es.zmp;         // at the last physics step of the cycle
     Vec2 ext_force = Vec2::Zero();  // horizontal pushes and forces at the last physics step
@@ -439,6 +443,7 @@ RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const
         mz += c.pos[0] * fc.y() - c.pos[1] * fc.x() +
               sg * (f6[3] * c.frame[2] + f6[4] * c.frame[5] + f6[5] * c.frame[8]);
       }
+      contact_force_sum += fh;
       if (fz_l + fz_r > est_settings.contact_threshold) {
         // The free moment about the CoP: what an external vertical torque is balanced by.
         const Vec2 p = mom / (fz_l + fz_r);
@@ -492,7 +497,7 @@ RunLog run_scenario_mujoco(const Scenario& sc, const MujocoRunOptions& mo, const
       if (fallen) break;
     }
     hand_force = hand_force_sum / steps_per_cycle;
-    felt_cop = zmp_n > 0 ? Vec2(zmp_sum / zmp_n) : Vec2(es.zmp);
+    felt_contact_force = contact_force_sum / steps_per_cycle;
     felt_moment = moment_n > 0 ? moment_sum / moment_n : 0.0;
     hand_moment = hand_moment_sum / steps_per_cycle;
     // Log row: the true state of the simulated robot (privileged, for evaluation), the
