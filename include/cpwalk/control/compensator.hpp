@@ -69,9 +69,11 @@ double dead_zone(double x, double width);
 ///   ξ_end = e^{ωT} (ξ_start − p_eff) + p_eff  ⇒  p_eff = (ξ_end − e^{ωT} ξ_start) / (1 − e^{ωT}).
 /// A force F at height h moves the CoP by F h/(m g) away from p_eff, whatever the robot's tracking
 /// error, so m ω² times the result is the force felt (F h/z_c). The rest is the rate of the
-/// robot's angular momentum about its CoM divided by m g, which is periodic while walking and
-/// averages out over a stride (`CompensatorSettings::average_time`). Non-finite input gives a
-/// non-finite result (the Compensator then holds its state).
+/// robot's angular momentum about its CoM divided by m g and the CoM's vertical acceleration,
+/// periodic in a periodic gait and averaged out over a stride (`CompensatorSettings::
+/// average_time`); at the touch-downs of a full robot's non-periodic gait they are not (use
+/// felt_force there). Non-finite input gives a non-finite result (the Compensator then holds its
+/// state).
 Vec2 felt_zmp_error(const Vec2& cop_mean, const Vec2& cp_start, const Vec2& cp_end, double omega,
                     double period);
 
