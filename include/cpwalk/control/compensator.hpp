@@ -69,11 +69,25 @@ double dead_zone(double x, double width);
 ///   ξ_end = e^{ωT} (ξ_start − p_eff) + p_eff  ⇒  p_eff = (ξ_end − e^{ωT} ξ_start) / (1 − e^{ωT}).
 /// A force F at height h moves the CoP by F h/(m g) away from p_eff, whatever the robot's tracking
 /// error, so m ω² times the result is the force felt (F h/z_c). The rest is the rate of the
-/// robot's angular momentum about its CoM divided by m g, which is periodic while walking and
-/// averages out over a stride (`CompensatorSettings::average_time`). Non-finite input gives a
-/// non-finite result (the Compensator then holds its state).
+/// robot's angular momentum about its CoM divided by m g and the CoM's vertical acceleration,
+/// periodic in a periodic gait and averaged out over a stride (`CompensatorSettings::
+/// average_time`); at the touch-downs of a full robot's non-periodic gait they are not (use
+/// felt_force there). Non-finite input gives a non-finite result (the Compensator then holds its
+/// state).
 Vec2 felt_zmp_error(const Vec2& cop_mean, const Vec2& cp_start, const Vec2& cp_end, double omega,
                     double period);
+
+/// @brief The external horizontal force on a robot, from measurements over one control cycle of
+/// `period` (s), by Newton's second law for the whole robot: its `mass` (kg) times the change of
+/// its CoM velocity from `com_velocity_start` to `com_velocity_end` (m/s) over the cycle, minus
+/// the mean horizontal contact force on it over the cycle (`contact_force_mean`, N, what foot
+/// force sensors measure). Unlike the ZMP error (felt_zmp_error), it holds through the impacts of
+/// touch-down, where the CoM's vertical deceleration breaks the LIPM's relation between the CoP
+/// and the horizontal acceleration. For a force at any height it reads the force itself, F
+/// (the ZMP error reads F h/z_c). The velocity terms telescope over a moving average, so a stride
+/// average needs the velocities only at its ends. Non-finite input gives a non-finite result.
+Vec2 felt_force(double mass, const Vec2& com_velocity_start, const Vec2& com_velocity_end,
+                const Vec2& contact_force_mean, double period);
 
 /// @brief ZMP error and vertical-moment error → feedback velocity (see the file comment).
 class Compensator {
