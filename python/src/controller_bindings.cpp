@@ -251,6 +251,13 @@ void bind_controller(py::module_& m) {
       .def_readonly("step_index", &ControllerOutput::step_index)
       .def_readonly("phase", &ControllerOutput::phase, "elapsed fraction of the step, [0, 1)")
       .def_readonly("touchdown_at_cycle_end", &ControllerOutput::touchdown_at_cycle_end)
+      .def_readonly("early_touchdown", &ControllerOutput::early_touchdown)
+      .def_readonly("late_cycles", &ControllerOutput::late_cycles)
+      .def_readonly("cp_error", &ControllerOutput::cp_error,
+                    "m, measured CP minus the CP the last cycle predicted for now")
+      .def_readonly("push_recovery", &ControllerOutput::push_recovery)
+      .def_readonly("extended_cycles", &ControllerOutput::extended_cycles,
+                    "cycles the step's touch-down has waited in push recovery")
       .def_readonly("zmp_ref", &ControllerOutput::zmp_ref, "m, (2,)")
       .def_readonly("com_ref", &ControllerOutput::com_ref, "m, (3,)")
       .def_readonly("com_velocity_ref", &ControllerOutput::com_velocity_ref, "m/s, (2,)")

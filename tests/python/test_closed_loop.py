@@ -73,6 +73,8 @@ def python_loop(sc):
             "swing_z": out.swing.position[2], "swing_yaw": out.swing.yaw,
             "qp_iterations": out.translation_iterations,
             "active_constraints": out.active_constraints,
+            "cp_error": out.cp_error, "push_recovery": float(out.push_recovery),
+            "step_extended": out.extended_cycles,
         })
         if after.fallen:
             break
