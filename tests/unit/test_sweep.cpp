@@ -159,6 +159,9 @@ TEST(PushSweep, TinyLipmSweepGivesSaneCellsThatReplay) {
   s.directions = 2;  // forward and backward
   s.phases = 1;      // the middle of the step
   s.settle_time = 2.0;
+  // Fixed step timing, the bound's assumption (push recovery's step extension can beat it:
+  // docs/sweep.md, "Above the bound").
+  s.base.controller.push_recovery_extend_cycles = 0;
   std::vector<CellResult> seen;
   SweepCallbacks cb;
   cb.on_cell = [&](const CellResult& r) { seen.push_back(r); };
@@ -174,7 +177,8 @@ TEST(PushSweep, TinyLipmSweepGivesSaneCellsThatReplay) {
     EXPECT_LE(r.fell_impulse - r.survived_impulse, s.tolerance + 1e-12);
     ASSERT_TRUE(std::isfinite(r.ratio));
     EXPECT_GT(r.ratio, 0.0);
-    // The ideal robot cannot beat the exact LIPM bound (up to the bisection's resolution).
+    // At fixed timing the ideal robot cannot beat the exact LIPM bound (up to the bisection's
+    // resolution).
     EXPECT_LE(r.survived_impulse, r.bound.impulse + s.tolerance);
     EXPECT_NEAR(r.bound.time_left, 0.5 * s.base.controller.step_duration, 1e-9);
     EXPECT_FALSE(run_lipm(cell_scenario(s, r.cell, r.survived_impulse)).fallen);
