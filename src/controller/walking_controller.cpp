@@ -56,8 +56,10 @@ WalkingController::WalkingController(const WalkingControllerSettings& settings,
       full_sole_region_(translation_.full_sole_region()) {
   // Push recovery: how far outwards (along +y of a left foot, −y of a right one) and inwards of a
   // foot that has just landed the CP may be and still be captured by the next three steps with
-  // the CoP at the sole's edge (fixed timing, innermost step first: d = r + (d − r + ℓ) e^{−ω
-  // T_sp}, the steps alternating between the two sides within the step bounds; docs/sweep.md).
+  // the CoP at the sole's edge (fixed timing, innermost step first:
+  // d = r + (d − r + ℓ) e^{−ω T_sp}, the steps alternating between the two sides within the step
+  // bounds; docs/sweep.md).
+  cp_growth_ = std::exp(omega_ * s_.sampling_time);
   const double q = std::exp(-omega_ * s_.step_duration);
   const double wmin = s_.step_bounds.min_width, wmax = s_.step_bounds.max_width;
   for (int side = 0; side < 2; ++side) {
@@ -410,12 +412,13 @@ void WalkingController::stepping_cycle(const ControllerInput& in) {
     }
     // The CP at touch-down now (the end of this cycle) and one cycle later, under this cycle's
     // ZMP (eq. 1); a push detected this cycle may go on: as much again.
-    Vec2 xi_later = out_.zmp_ref + (out_.cp_ref - out_.zmp_ref) * std::exp(omega_ * T);
+    Vec2 xi_later = out_.zmp_ref + (out_.cp_ref - out_.zmp_ref) * cp_growth_;
     if (fresh) xi_later += cp_error_;
     const int side = left1 ? 0 : 1;
     const double sign = left1 ? 1.0 : -1.0;  // outwards of the landing foot along its y
+    const Mat2 R1t = rotation2(landing_.yaw).transpose();  // the landing foot's frame
     auto outside = [&](const Vec2& xi) {
-      const double o = sign * (R0t * (xi - landing_.position())).y();
+      const double o = sign * (R1t * (xi - landing_.position())).y();
       return std::max({0.0, o - capture_out_[side], -capture_in_[side] - o});
     };
     const double now = outside(out_.cp_ref), later = outside(xi_later);

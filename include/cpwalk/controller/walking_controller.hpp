@@ -178,7 +178,8 @@ class WalkingController {
   // m: outward / inward CP offset from a left (0) / right (1) foot that has just landed that the
   // steps after it can still capture (push recovery's step extension).
   std::array<double, 2> capture_out_{}, capture_in_{};
-  Vec2 cp_error_{0, 0};  // measured CP minus the last cycle's prediction for it (m)
+  double cp_growth_ = 1.0;  // e^{ωT}: the CP's growth over a cycle about a fixed ZMP (eq. 1)
+  Vec2 cp_error_{0, 0};     // measured CP minus the last cycle's prediction for it (m)
   long cycle_ = 0, step_id_ = 0;
   bool have_landing_ = false;
   VelocityCommand applied_command_{0, 0, 0};  // last command after rate limiting
