@@ -26,37 +26,11 @@
 
 #include "arrays.hpp"
 #include "cpwalk/core/check.hpp"
+#include "cpwalk/core/reflect.hpp"
 
 namespace cpwalk::python {
 
 namespace py = pybind11;
-
-struct NameCollector {
-  std::vector<std::string> names;
-  template <class T>
-  void operator()(const char* name, T&, const char*) {
-    names.emplace_back(name);
-  }
-};
-
-/// A settings struct: something visit_fields() knows.
-template <class T>
-concept Visitable = requires(NameCollector& c, T& t) {
-  visit_fields(c, t);
-};
-
-template <class T>
-struct VectorOf : std::false_type {};
-template <class E>
-struct VectorOf<std::vector<E>> : std::true_type {
-  using Element = E;
-};
-/// std::vector<S> of a settings struct S.
-template <class T>
-concept StructList = VectorOf<T>::value && Visitable<typename VectorOf<T>::Element>;
-
-template <class>
-inline constexpr bool kAlwaysFalse = false;
 
 /// The Python class name of a bound settings struct (set by bind_settings_class).
 template <class S>
@@ -85,7 +59,7 @@ inline std::string py_repr(py::handle h) { return py::repr(h).cast<std::string>(
 template <class S>
 std::vector<std::string> field_names() {
   S proto{};
-  NameCollector c;
+  FieldNameCollector c;
   visit_fields(c, proto);
   return c.names;
 }

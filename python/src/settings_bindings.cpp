@@ -7,13 +7,12 @@
 #include <string>
 
 #include "bindings.hpp"
-#include "cpwalk/controller/settings.hpp"
-#include "cpwalk/io/scenario.hpp"
+#include "cpwalk/settings/controller_settings.hpp"
+#include "cpwalk/settings/scenario.hpp"
 #include "cpwalk/io/yaml_io.hpp"
 #include "cpwalk/model/robot_description.hpp"
 #include "cpwalk/qp/dense_qp.hpp"
-#include "cpwalk/sim/lipm_simulator_settings.hpp"
-#include "cpwalk/sim/mujoco_sim_settings.hpp"
+#include "cpwalk/settings/plant_settings.hpp"
 #include "settings_binder.hpp"
 
 namespace cpwalk::python {

@@ -23,15 +23,15 @@ void PushSweepSettings::validate() const {
   require_positive("sweep.tolerance", tolerance);
   require_positive("sweep.max_impulse", max_impulse);
   if (max_impulse < tolerance)
-    fail_field("sweep.max_impulse", detail::describe(max_impulse),
-               "a number >= sweep.tolerance (" + detail::describe(tolerance) + ")");
+    fail_field("sweep.max_impulse", format_number(max_impulse),
+               "a number >= sweep.tolerance (" + format_number(tolerance) + ")");
   require_int_range("sweep.bound_steps", bound_steps, 0, 100);
   require_int_range("sweep.jobs", jobs, 1, 256);
   base.validate();
   const double T = base.controller.step_duration;
   if (push_duration >= T / phases)
-    fail_field("sweep.push_duration", detail::describe(push_duration),
-               "a duration shorter than step_duration / phases (" + detail::describe(T / phases) +
+    fail_field("sweep.push_duration", format_number(push_duration),
+               "a duration shorter than step_duration / phases (" + format_number(T / phases) +
                    " s), so that every push ends in its step");
 }
 
@@ -138,7 +138,7 @@ BisectionResult bisect_threshold(const std::function<bool(double)>& survives, do
   require_positive("tolerance", tolerance);
   require_finite("lo", lo);
   require_finite("hi", hi);
-  if (hi < lo) fail_field("hi", detail::describe(hi), ">= lo (" + detail::describe(lo) + ")");
+  if (hi < lo) fail_field("hi", format_number(hi), ">= lo (" + format_number(lo) + ")");
   BisectionResult r;
   r.survived = lo;
   r.fell = hi;

@@ -26,42 +26,10 @@
 #include <vector>
 
 #include "cpwalk/core/check.hpp"
+#include "cpwalk/core/reflect.hpp"
 
 namespace cpwalk {
 namespace {
-
-// ---------------------------------------------------------------- traits
-
-struct NameCollector {
-  std::vector<std::string> names;
-  template <class T>
-  void operator()(const char* name, T&, const char*) {
-    names.emplace_back(name);
-  }
-};
-
-/// A settings struct: something visit_fields() knows.
-template <class T>
-concept Visitable = requires(NameCollector& c, T& t) {
-  visit_fields(c, t);
-};
-
-template <class T>
-struct VectorOf {
-  static constexpr bool value = false;
-};
-template <class E>
-struct VectorOf<std::vector<E>> {
-  static constexpr bool value = true;
-  using Element = E;
-};
-
-/// std::vector<S> of a settings struct S (a YAML list of maps).
-template <class T>
-concept StructList = VectorOf<T>::value && Visitable<typename VectorOf<T>::Element>;
-
-template <class>
-inline constexpr bool kAlwaysFalse = false;
 
 // ---------------------------------------------------------------- numbers as text
 
@@ -69,9 +37,7 @@ inline constexpr bool kAlwaysFalse = false;
 std::string format_double(double v) {
   if (std::isnan(v)) return ".nan";
   if (std::isinf(v)) return v > 0 ? ".inf" : "-.inf";
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
+  return format_number(v);
 }
 
 std::optional<double> parse_double(std::string_view s) {
@@ -341,7 +307,7 @@ struct FieldReader {
 template <Visitable S>
 void read_struct(const Context& cx, const YAML::Node& n, const YAML::Node& key,
                  const std::string& path, S& s) {
-  NameCollector known;
+  FieldNameCollector known;
   visit_fields(known, s);
   if (!n.IsMap())
     fail_type(cx, n, key, path.empty() ? "(top level)" : path,

@@ -3,7 +3,6 @@
 #include "cpwalk/model/robot_description.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <string>
 #include <string_view>
@@ -15,17 +14,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-std::string num(double v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
-std::string point(const Vec2& p) { return "[" + num(p.x()) + ", " + num(p.y()) + "]"; }
-
-void positive(std::string_view field, double v) {
-  if (!std::isfinite(v) || !(v > 0.0)) fail_field(field, num(v), "a finite number > 0");
-}
+std::string point(const Vec2& p) { return "[" + format_number(p.x()) + ", " + format_number(p.y()) + "]"; }
 
 double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
@@ -34,9 +23,9 @@ double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(
 double RobotDescription::omega() const { return std::sqrt(gravity / com_height); }
 
 void RobotDescription::validate() const {
-  positive("mass", mass);
-  positive("com_height", com_height);
-  positive("gravity", gravity);
+  require_positive("mass", mass);
+  require_positive("com_height", com_height);
+  require_positive("gravity", gravity);
 
   const std::vector<Vec2>& p = sole_polygon;
   const auto n = p.size();
@@ -61,7 +50,7 @@ void RobotDescription::validate() const {
     turning += std::atan2(c, e0.dot(e1));
   }
   if (std::abs(turning - 2.0 * kPi) > 1e-6)
-    fail_field("sole_polygon", "a polygon winding " + num(turning / (2.0 * kPi)) + " times",
+    fail_field("sole_polygon", "a polygon winding " + format_number(turning / (2.0 * kPi)) + " times",
                "a simple convex counter-clockwise polygon (winding once)");
 
   for (std::size_t i = 0; i < n; ++i) {
@@ -72,7 +61,7 @@ void RobotDescription::validate() const {
                  "the sole origin [0, 0] strictly inside the polygon");
   }
 
-  positive("foot_separation", foot_separation);
+  require_positive("foot_separation", foot_separation);
   double y_min = p[0].y(), y_max = p[0].y();
   for (const Vec2& v : p) {
     y_min = std::min(y_min, v.y());
@@ -80,8 +69,8 @@ void RobotDescription::validate() const {
   }
   const double width = y_max - y_min;
   if (!(foot_separation >= width))
-    fail_field("foot_separation", num(foot_separation),
-               "a number >= the sole's lateral extent (" + num(width) +
+    fail_field("foot_separation", format_number(foot_separation),
+               "a number >= the sole's lateral extent (" + format_number(width) +
                    ") so that the soles do not overlap when standing");
 }
 

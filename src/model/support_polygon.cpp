@@ -146,7 +146,7 @@ SupportRegion region_of(const Polygon2& poly, const Vec2& origin, double margin)
   SupportRegion r;
   if (!make_region(poly, origin, margin, r))
     fail_field("support polygon",
-               std::to_string(poly.count) + " vertices with margin " + detail::describe(margin),
+               std::to_string(poly.count) + " vertices with margin " + format_number(margin),
                "a convex polygon of at most 16 edges that the margin (cop_margin) does not empty");
   return r;
 }

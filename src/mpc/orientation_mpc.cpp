@@ -10,7 +10,7 @@ namespace {
 int rows_for(int m) { return m > 2 ? m - 2 : 1; }
 }  // namespace
 
-OrientationMpc::OrientationMpc(const WalkingControllerSettings& s)
+OrientationMpc::OrientationMpc(const MpcSettings& s)
     : s_(s),
       ns_(s.samples_per_step()),
       m_(s.steps_in_horizon),

@@ -47,7 +47,7 @@ void small_lower_inverse(const MatX& L, MatX& Li, int n) {
 
 }  // namespace
 
-TranslationMpc::TranslationMpc(const WalkingControllerSettings& s, const RobotDescription& robot)
+TranslationMpc::TranslationMpc(const MpcSettings& s, const RobotDescription& robot)
     : s_(s),
       robot_(robot),
       ns_(s.samples_per_step()),

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "cpwalk/control/compensator.hpp"
-#include "cpwalk/io/scenario.hpp"
+#include "cpwalk/settings/scenario.hpp"
 #include "run_checks.hpp"
 
 namespace cpwalk::testing {

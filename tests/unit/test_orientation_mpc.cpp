@@ -11,7 +11,7 @@
 #include <random>
 #include <string>
 
-#include "cpwalk/controller/settings.hpp"
+#include "cpwalk/settings/controller_settings.hpp"
 #include "cpwalk/mpc/orientation_mpc.hpp"
 #include "cpwalk/qp/dense_qp.hpp"
 

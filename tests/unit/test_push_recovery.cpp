@@ -13,7 +13,7 @@
 
 #include "cpwalk/controller/walking_controller.hpp"
 #include "cpwalk/core/check.hpp"
-#include "cpwalk/io/scenario.hpp"
+#include "cpwalk/settings/scenario.hpp"
 #include "cpwalk/model/support_polygon.hpp"
 #include "cpwalk/sim/scenario_runner.hpp"
 

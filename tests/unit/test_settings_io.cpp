@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "cpwalk/core/check.hpp"
+#include "cpwalk/core/reflect.hpp"
 #include "cpwalk/io/yaml_io.hpp"
 
 namespace cpwalk {
@@ -25,22 +26,6 @@ namespace {
 using ::testing::HasSubstr;
 
 // ------------------------------------------------------------------ field-generic helpers
-
-struct NameProbe {
-  template <class T>
-  void operator()(const char*, T&, const char*) {}
-};
-template <class T>
-concept Visitable = requires(NameProbe& p, T& t) {
-  visit_fields(p, t);
-};
-
-template <class T>
-struct IsVector : std::false_type {};
-template <class E>
-struct IsVector<std::vector<E>> : std::true_type {};
-template <class T>
-concept StructList = IsVector<T>::value && Visitable<typename T::value_type>;
 
 /// Changes every field from its default while keeping the settings valid: doubles scaled by
 /// 1 + 1e-6 (0 becomes 1e-3), integers + 1, booleans flipped, strings suffixed, lists of

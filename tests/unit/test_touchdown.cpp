@@ -12,7 +12,7 @@
 #include "cpwalk/controller/walking_controller.hpp"
 #include "cpwalk/core/check.hpp"
 #include "cpwalk/sim/lipm_simulator.hpp"
-#include "cpwalk/sim/mujoco_sim_settings.hpp"
+#include "cpwalk/settings/plant_settings.hpp"
 
 using namespace cpwalk;
 

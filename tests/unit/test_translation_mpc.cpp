@@ -19,7 +19,7 @@
 #include <sstream>
 #include <vector>
 
-#include "cpwalk/controller/settings.hpp"
+#include "cpwalk/settings/controller_settings.hpp"
 #include "cpwalk/gait/swing_foot.hpp"
 #include "cpwalk/model/lipm.hpp"
 #include "cpwalk/model/robot_description.hpp"

@@ -14,7 +14,7 @@
 
 #include <vector>
 
-#include "cpwalk/controller/settings.hpp"
+#include "cpwalk/settings/controller_settings.hpp"
 #include "cpwalk/core/types.hpp"
 #include "cpwalk/model/robot_description.hpp"
 

@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "cpwalk/analysis/capturability.hpp"
-#include "cpwalk/io/scenario.hpp"
+#include "cpwalk/settings/scenario.hpp"
 #include "cpwalk/sim/scenario_runner.hpp"
 
 namespace cpwalk {

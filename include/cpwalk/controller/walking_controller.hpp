@@ -17,7 +17,7 @@
 
 #include <array>
 
-#include "cpwalk/controller/settings.hpp"
+#include "cpwalk/settings/controller_settings.hpp"
 #include "cpwalk/gait/swing_foot.hpp"
 #include "cpwalk/model/robot_description.hpp"
 #include "cpwalk/model/support_polygon.hpp"
@@ -25,15 +25,6 @@
 #include "cpwalk/mpc/translation_mpc.hpp"
 
 namespace cpwalk {
-
-/// @brief Velocity command in the robot (CoM) frame.
-struct VelocityCommand {
-  double vx = 0.0;  ///< m/s, forward
-  double vy = 0.0;  ///< m/s, left
-  double wz = 0.0;  ///< rad/s, yaw rate
-  /** @brief Field-wise equality. */
-  bool operator==(const VelocityCommand&) const = default;
-};
 
 /// @brief What the robot measures of the swing foot's contact with the ground.
 enum class SwingContact : int {

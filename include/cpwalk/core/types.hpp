@@ -53,6 +53,23 @@ inline double wrap_angle(double a) {
   return a - kPi;
 }
 
+/// @brief Most footsteps in an MPC horizon (`steps_in_horizon`): the capacity of the MPCs' and the
+/// controller's fixed-size arrays, and the bound of the setting's validation.
+inline constexpr int kMaxSteps = 10;
+/// @brief Fewest footsteps in an MPC horizon: with 2 the stride-averaged velocity rows (eq. 4,
+/// 2·T_sp long) vanish for most of the step and nothing anchors the free end-of-horizon CP (the
+/// ideal robot falls; `cpwalk bench --horizons`).
+inline constexpr int kMinSteps = 3;
+
+/// @brief Velocity command in the robot (CoM) frame.
+struct VelocityCommand {
+  double vx = 0.0;  ///< m/s, forward
+  double vy = 0.0;  ///< m/s, left
+  double wz = 0.0;  ///< rad/s, yaw rate
+  /** @brief Field-wise equality. */
+  bool operator==(const VelocityCommand&) const = default;
+};
+
 /// @brief Which foot carries the robot. The integer values are the ones written in log.csv.
 enum class Support : int {
   kLeft = 0,   ///< single support on the left foot

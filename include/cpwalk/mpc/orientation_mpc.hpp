@@ -18,15 +18,12 @@
 #include <array>
 #include <vector>
 
-#include "cpwalk/controller/settings.hpp"
+#include "cpwalk/settings/mpc_settings.hpp"
 #include "cpwalk/prediction/yaw_prediction.hpp"
 #include "cpwalk/qp/dense_qp.hpp"
 #include "cpwalk/reference/horizon.hpp"
 
 namespace cpwalk {
-
-/// @brief Capacity for footsteps in the horizon (WalkingControllerSettings::steps_in_horizon).
-inline constexpr int kMaxSteps = 10;
 
 /// @brief Input of one orientation solve (world frame unless stated).
 struct OrientationMpcInput {
@@ -56,7 +53,7 @@ struct OrientationMpcResult {
 class OrientationMpc {
  public:
   /// @brief Builds the prediction and the per-phase Hessian factors; allocates everything.
-  explicit OrientationMpc(const WalkingControllerSettings& settings);
+  explicit OrientationMpc(const MpcSettings& settings);
   /// @brief One solve. Allocates nothing. On a non-optimal status the plan fields keep their
   /// previous values; the caller decides the fallback (see WalkingController).
   const OrientationMpcResult& solve(const OrientationMpcInput& in);
@@ -70,7 +67,7 @@ class OrientationMpc {
   const qp::QpResult& last_qp_result() const { return solver_.result(); }
 
  private:
-  WalkingControllerSettings s_;
+  MpcSettings s_;
   int ns_, m_, nmax_;
   YawPrediction pred_;
   MatX EU_max_;                 // stride-average of U_θ, (N_max−2n+1)×N_max

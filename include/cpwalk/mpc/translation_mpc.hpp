@@ -22,7 +22,7 @@
 #include <array>
 #include <vector>
 
-#include "cpwalk/controller/settings.hpp"
+#include "cpwalk/settings/mpc_settings.hpp"
 #include "cpwalk/model/robot_description.hpp"
 #include "cpwalk/model/support_polygon.hpp"
 #include "cpwalk/mpc/orientation_mpc.hpp"
@@ -77,7 +77,7 @@ class TranslationMpc {
  public:
   /// @brief Builds the prediction and the per-phase factors; allocates everything. Throws
   /// ConfigError when the sole region cannot be built (e.g. the CoP margin empties the sole).
-  TranslationMpc(const WalkingControllerSettings& settings, const RobotDescription& robot);
+  TranslationMpc(const MpcSettings& settings, const RobotDescription& robot);
   /// @brief One solve. Allocates nothing.
   const TranslationMpcResult& solve(const TranslationMpcInput& in);
   /// @brief The result of the last solve.
@@ -103,7 +103,7 @@ class TranslationMpc {
   void warm_start_guess(const TranslationMpcInput& in);
   void remember_active_set(const TranslationMpcInput& in);
 
-  WalkingControllerSettings s_;
+  MpcSettings s_;
   RobotDescription robot_;
   int ns_, m_, nmax_, nw_, rows_max_;
   CpPrediction pred_;

@@ -17,7 +17,7 @@
 
 #include "cpwalk/controller/walking_controller.hpp"
 #include "cpwalk/model/support_polygon.hpp"
-#include "cpwalk/sim/lipm_simulator_settings.hpp"
+#include "cpwalk/settings/plant_settings.hpp"
 
 namespace cpwalk {
 

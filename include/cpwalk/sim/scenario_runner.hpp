@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "cpwalk/controller/walking_controller.hpp"
-#include "cpwalk/io/scenario.hpp"
+#include "cpwalk/settings/scenario.hpp"
 
 namespace cpwalk {
 

@@ -9,11 +9,10 @@
 #include <string>
 #include <vector>
 
-#include "cpwalk/control/compensator.hpp"
-#include "cpwalk/controller/settings.hpp"
 #include "cpwalk/model/robot_description.hpp"
-#include "cpwalk/sim/lipm_simulator_settings.hpp"
-#include "cpwalk/sim/mujoco_sim_settings.hpp"
+#include "cpwalk/settings/controller_settings.hpp"
+#include "cpwalk/settings/interaction_settings.hpp"
+#include "cpwalk/settings/plant_settings.hpp"
 
 namespace cpwalk {
 

@@ -1,0 +1,140 @@
+#pragma once
+/// @file
+/// @brief Settings of the two plants the closed loop drives: the ideal robot (a linear inverted
+/// pendulum integrated exactly, eq. 1, with the controller's ZMP clamped to the real support
+/// polygon) and the full robot (the MuJoCo adapter, sim/mujoco), and the measurement faults both
+/// apply to what the controller is given (docs/faults.md).
+///
+/// Plain values only: the core library knows them so that scenario files can set them, but
+/// nothing here needs MuJoCo.
+
+#include <cstdint>
+#include <string>
+
+namespace cpwalk {
+
+/// @brief Smallest integration step of the ideal robot, s (bounds the work of a run: at most
+/// 10^5 substeps per simulated second; docs/robustness.md F6).
+inline constexpr double kMinLipmTimeStep = 1e-5;
+/// @brief Smallest mass_scale and com_height_scale (model mismatch, not another robot).
+inline constexpr double kMinModelScale = 0.01;
+/// @brief Largest mass_scale and com_height_scale.
+inline constexpr double kMaxModelScale = 100.0;
+/// @brief Largest MeasurementFaults::delay_cycles and freeze_cycles.
+inline constexpr int kMaxFaultCycles = 1000;
+
+/// @brief A degraded measurement (docs/faults.md), applied by either plant to the state it gives
+/// the controller: noise, delay, a frozen estimate. Keys of the `lipm:` and `mujoco:` sections.
+struct MeasurementFaults {
+  double noise_com_velocity = 0.0;  ///< m/s, std-dev of Gaussian noise on the CoM velocity
+  int delay_cycles = 0;             ///< control cycles of delay of the measurement
+  /** @brief s: from this time on the measurement is stuck at its last value for
+   *  `freeze_cycles` control cycles (a frozen state estimate; negative: never). */
+  double freeze_time = -1.0;
+  int freeze_cycles = 3;   ///< control cycles the frozen measurement lasts
+  std::uint64_t seed = 1;  ///< noise seed (runs are deterministic)
+  /** @brief Field-wise equality. */
+  bool operator==(const MeasurementFaults&) const = default;
+  void validate() const;  ///< throws ConfigError naming the field
+};
+
+/// @brief Settings of LipmSimulator (a scenario's `lipm:` section), with its measurement faults.
+struct LipmSimSettings : MeasurementFaults {
+  double time_step = 0.001;         ///< s, integration step (pushes and forces are resolved at it)
+  double mass_scale = 1.0;          ///< actual mass / the controller's mass (model mismatch)
+  double com_height_scale = 1.0;    ///< actual CoM height / the controller's z_c (model mismatch)
+  double noise_com_position = 0.0;  ///< m, std-dev of Gaussian noise on the measured CoM
+  double noise_zmp = 0.0;           ///< m, std-dev on the measured ZMP
+  /** @brief s: the feet lose contact for one control period from this time on: no horizontal
+   *  force, the CoM moves on at constant velocity (negative: never). */
+  double contact_loss_time = -1.0;
+  /** @brief A fall is declared when the CoM is this far (horizontally) from the support polygon:
+   * the LIPM no longer describes a robot whose leg cannot reach under its CoM (≈ z_c·tan 25°). */
+  double fall_com_distance = 0.25;  ///< m
+  /** @brief m, height above the soles at which `hands` forces act: a horizontal force F there moves
+   *  the effective ZMP by F·h/(m g) (at the CoM height, h = z_c: F/(m ω²)). 0.70 m is the hand
+   *  sites' height of the iCub-like model with the forearms forward. */
+  double hand_height = 0.70;
+  /** @brief Field-wise equality. */
+  bool operator==(const LipmSimSettings&) const = default;
+  void validate() const;  ///< throws ConfigError naming the field
+};
+
+/// @brief Settings of the full-robot simulation (a scenario's `mujoco:` section), with its
+/// measurement faults (applied to the state estimate).
+struct MujocoSimSettings : MeasurementFaults {
+  std::string model;  ///< MJCF path; empty: the shipped models/icub_like/icub_like.xml
+  std::string robot;  ///< robot description YAML; empty: robot.yaml next to the model
+  std::string keyframe = "walk_ready";  ///< initial state
+  double ik_period = 0.005;             ///< s, IK and joint setpoint update period
+  /** @brief L in x̂ = x_ref + L (x_measured − x_ref): how much of the estimated CoM and CP
+   *  the controller sees beyond its own reference (1: all of it; docs/mujoco.md). */
+  double state_feedback_gain = 0.1;
+  double yaw_feedback_gain = 0.1;  ///< the same for the trunk yaw and yaw rate
+  /** @brief s, time constant of the filter that estimates the slowly varying part of the measured
+   * yaw and yaw rate minus their references, which is not fed back (0: none; docs/mujoco.md) */
+  double yaw_bias_time_constant = 1.28;
+  double contact_threshold = 20.0;   ///< N, a foot is in contact above this normal force
+  double fall_pelvis_height = 0.35;  ///< m, a fall below this pelvis height
+  /** @brief m/s: a foot that should be on the ground and carries no load (late touch-down) is
+   *  lowered below the ground at this speed (and raised back at it once in contact) … */
+  double touchdown_descent_speed = 0.1;
+  double touchdown_max_depth = 0.01;  ///< m, … down to at most this depth below the ground
+  /** @brief The swing foot has touched down (early touch-down, controller.early_touchdown_window)
+   *  when it carries more than this fraction of the total normal force. */
+  double touchdown_load_fraction = 0.5;
+  std::string push_body = "chest";  ///< body that receives pushes and `com` forces
+  /** @brief Field-wise equality. */
+  bool operator==(const MujocoSimSettings&) const = default;
+  void validate() const;  ///< throws ConfigError naming the field
+};
+
+/// @brief Calls `v(key, field, description)` for every field of `s` (YAML I/O, bindings, docs).
+template <class V>
+void visit_fields(V& v, MeasurementFaults& s) {
+  v("noise_com_velocity", s.noise_com_velocity, "m/s, noise std-dev on the measured CoM velocity");
+  v("delay_cycles", s.delay_cycles, "control cycles of measurement delay");
+  v("freeze_time", s.freeze_time, "s, measurement stuck from then on, negative = never");
+  v("freeze_cycles", s.freeze_cycles, "control cycles the measurement stays stuck");
+  v("seed", s.seed, "noise seed");
+}
+
+/// @brief Calls `v(key, field, description)` for every field of `s`, the measurement faults' at
+/// the same level (YAML I/O, bindings, docs).
+template <class V>
+void visit_fields(V& v, LipmSimSettings& s) {
+  v("time_step", s.time_step, "s, integration step, >= 1e-5");
+  v("mass_scale", s.mass_scale, "actual/model mass, in [0.01, 100]");
+  v("com_height_scale", s.com_height_scale, "actual/model CoM height, in [0.01, 100]");
+  v("noise_com_position", s.noise_com_position, "m, measurement noise std-dev");
+  v("noise_zmp", s.noise_zmp, "m, measurement noise std-dev");
+  v("hand_height", s.hand_height, "m, height at which hands forces act");
+  visit_fields(v, static_cast<MeasurementFaults&>(s));
+  v("contact_loss_time", s.contact_loss_time, "s, no contact for one cycle, negative = never");
+  v("fall_com_distance", s.fall_com_distance, "m, CoM distance from support that is a fall");
+}
+
+/// @brief Calls `v(key, field, description)` for every field of `s`, the measurement faults' at
+/// the same level (YAML I/O, bindings, docs).
+template <class V>
+void visit_fields(V& v, MujocoSimSettings& s) {
+  v("model", s.model, "MJCF model path, empty = the shipped iCub-like model");
+  v("robot", s.robot, "robot description YAML, empty = robot.yaml next to the model");
+  v("keyframe", s.keyframe, "initial keyframe of the model");
+  v("ik_period", s.ik_period, "s, IK and joint setpoint period");
+  v("state_feedback_gain", s.state_feedback_gain, "share of the measured state fed back, 0-1");
+  v("yaw_feedback_gain", s.yaw_feedback_gain, "share of the measured yaw fed back, 0-1");
+  v("yaw_bias_time_constant", s.yaw_bias_time_constant,
+    "s, slow measured-minus-reference yaw offset not fed back, 0 = off");
+  v("contact_threshold", s.contact_threshold, "N, foot contact normal-force threshold");
+  v("fall_pelvis_height", s.fall_pelvis_height, "m, pelvis height below which the robot fell");
+  v("touchdown_descent_speed", s.touchdown_descent_speed,
+    "m/s, a stance sole without contact is lowered at this speed");
+  v("touchdown_max_depth", s.touchdown_max_depth, "m, down to this depth, in [0, 0.05]");
+  v("touchdown_load_fraction", s.touchdown_load_fraction,
+    "share of the normal force that makes a swing foot landed, in [0, 1]");
+  v("push_body", s.push_body, "body receiving pushes and com forces");
+  visit_fields(v, static_cast<MeasurementFaults&>(s));
+}
+
+}  // namespace cpwalk

@@ -1,0 +1,51 @@
+// Validation of the plants' settings (settings/plant_settings.hpp).
+
+#include "cpwalk/settings/plant_settings.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "cpwalk/core/check.hpp"
+
+namespace cpwalk {
+
+void MeasurementFaults::validate() const {
+  require_nonnegative("noise_com_velocity", noise_com_velocity);
+  require_int_range("delay_cycles", delay_cycles, 0, kMaxFaultCycles);
+  require_finite("freeze_time", freeze_time);
+  require_int_range("freeze_cycles", freeze_cycles, 0, kMaxFaultCycles);
+}
+
+void LipmSimSettings::validate() const {
+  // The substeps of a run (docs/robustness.md F6): at most 1/kMinLipmTimeStep per simulated
+  // second.
+  if (!std::isfinite(time_step) || !(time_step >= kMinLipmTimeStep))
+    fail_field("time_step", format_number(time_step),
+               "a finite number >= " + format_number(kMinLipmTimeStep) + " s");
+  // Model mismatch, not another robot: a tiny scale would overflow the simulated pendulum.
+  require_range("mass_scale", mass_scale, kMinModelScale, kMaxModelScale);
+  require_range("com_height_scale", com_height_scale, kMinModelScale, kMaxModelScale);
+  require_nonnegative("noise_com_position", noise_com_position);
+  require_nonnegative("noise_zmp", noise_zmp);
+  MeasurementFaults::validate();
+  require_finite("contact_loss_time", contact_loss_time);
+  require_positive("fall_com_distance", fall_com_distance);
+  require_positive("hand_height", hand_height);
+}
+
+void MujocoSimSettings::validate() const {
+  require_positive("ik_period", ik_period);
+  require_range("state_feedback_gain", state_feedback_gain, 0.0, 1.0);
+  require_range("yaw_feedback_gain", yaw_feedback_gain, 0.0, 1.0);
+  require_nonnegative("yaw_bias_time_constant", yaw_bias_time_constant);
+  require_nonnegative("contact_threshold", contact_threshold);
+  require_positive("fall_pelvis_height", fall_pelvis_height);
+  require_range("touchdown_descent_speed", touchdown_descent_speed, 0.0, 10.0);
+  require_range("touchdown_max_depth", touchdown_max_depth, 0.0, 0.05);
+  require_range("touchdown_load_fraction", touchdown_load_fraction, 0.0, 1.0);
+  if (keyframe.empty()) fail_field("keyframe", "\"\"", "a keyframe name of the model");
+  if (push_body.empty()) fail_field("push_body", "\"\"", "a body name of the model");
+  MeasurementFaults::validate();
+}
+
+}  // namespace cpwalk
