@@ -7,12 +7,12 @@
 #include <string>
 
 #include "bindings.hpp"
-#include "cpwalk/settings/controller_settings.hpp"
-#include "cpwalk/settings/scenario.hpp"
 #include "cpwalk/io/yaml_io.hpp"
 #include "cpwalk/model/robot_description.hpp"
 #include "cpwalk/qp/dense_qp.hpp"
+#include "cpwalk/settings/controller_settings.hpp"
 #include "cpwalk/settings/plant_settings.hpp"
+#include "cpwalk/settings/scenario.hpp"
 #include "settings_binder.hpp"
 
 namespace cpwalk::python {

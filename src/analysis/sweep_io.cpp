@@ -1,6 +1,5 @@
-// Files of the push-recovery sweep: the settings YAML, cells.csv and summary.json (docs/sweep.md).
-
-#include <yaml-cpp/yaml.h>
+// Files of the push-recovery sweep: cells.csv and summary.json (docs/sweep.md; the settings file
+// is read by io/yaml_io like every settings file).
 
 #include <cmath>
 #include <cstdio>
@@ -11,51 +10,10 @@
 
 #include "cpwalk/analysis/push_sweep.hpp"
 #include "cpwalk/core/check.hpp"
-#include "cpwalk/io/yaml_io.hpp"
 
 namespace cpwalk {
 
 namespace {
-
-std::string where(std::string_view source, const YAML::Node& n) {
-  std::string s(source);
-  const YAML::Mark m = n.Mark();
-  if (m.line >= 0) {
-    s.push_back(':');
-    s.append(std::to_string(m.line + 1));
-    s.push_back(':');
-    s.append(std::to_string(m.column + 1));
-  }
-  return s;
-}
-
-[[noreturn]] void fail_at(std::string_view source, const YAML::Node& n, const std::string& key,
-                          const std::string& expected) {
-  std::string value = n.IsScalar() ? n.Scalar() : (n.IsMap() ? "a map" : "a list");
-  if (n.IsScalar() && n.Tag() == "!") value = "\"" + value + "\"";
-  throw ConfigError(where(source, n) + ": " + key + " = " + value + ": expected " + expected);
-}
-
-double read_number(std::string_view src, const YAML::Node& n, const std::string& key) {
-  if (!n.IsScalar() || n.Tag() == "!") fail_at(src, n, key, "a number");
-  double v = 0;
-  if (!YAML::convert<double>::decode(n, v)) fail_at(src, n, key, "a number");
-  return v;
-}
-
-int read_int(std::string_view src, const YAML::Node& n, const std::string& key) {
-  if (!n.IsScalar() || n.Tag() == "!") fail_at(src, n, key, "an integer");
-  int v = 0;
-  if (!YAML::convert<int>::decode(n, v)) fail_at(src, n, key, "an integer");
-  return v;
-}
-
-bool read_bool(std::string_view src, const YAML::Node& n, const std::string& key) {
-  if (!n.IsScalar() || n.Tag() == "!") fail_at(src, n, key, "true or false");
-  bool v = false;
-  if (!YAML::convert<bool>::decode(n, v)) fail_at(src, n, key, "true or false");
-  return v;
-}
 
 std::string fmt(double v) {
   if (std::isnan(v)) return "nan";
@@ -65,75 +23,6 @@ std::string fmt(double v) {
 }
 
 }  // namespace
-
-PushSweepSettings parse_sweep_settings(std::string_view yaml, std::string_view source) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(std::string(yaml));
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(std::string(source) + ":" + std::to_string(e.mark.line + 1) + ":" +
-                      std::to_string(e.mark.column + 1) + ": malformed YAML: " + e.msg);
-  }
-  PushSweepSettings s;
-  if (root.IsNull()) return s;
-  if (!root.IsMap())
-    throw ConfigError(where(source, root) + ": expected a map of sweep settings at the top level");
-  static const char* kKeys =
-      "directions, phases, walking, walking_speed, push_step, push_duration, settle_time, "
-      "tolerance, max_impulse, bound_steps, jobs, scenario";
-  for (const auto& kv : root) {
-    const std::string key = kv.first.as<std::string>();
-    const YAML::Node& v = kv.second;
-    const std::string field = "sweep." + key;
-    if (key == "directions")
-      s.directions = read_int(source, v, field);
-    else if (key == "phases")
-      s.phases = read_int(source, v, field);
-    else if (key == "walking")
-      s.walking = read_bool(source, v, field);
-    else if (key == "walking_speed")
-      s.walking_speed = read_number(source, v, field);
-    else if (key == "push_step")
-      s.push_step = read_int(source, v, field);
-    else if (key == "push_duration")
-      s.push_duration = read_number(source, v, field);
-    else if (key == "settle_time")
-      s.settle_time = read_number(source, v, field);
-    else if (key == "tolerance")
-      s.tolerance = read_number(source, v, field);
-    else if (key == "max_impulse")
-      s.max_impulse = read_number(source, v, field);
-    else if (key == "bound_steps")
-      s.bound_steps = read_int(source, v, field);
-    else if (key == "jobs")
-      s.jobs = read_int(source, v, field);
-    else if (key == "scenario") {
-      if (!v.IsMap() && !v.IsNull()) fail_at(source, v, field, "a map of scenario keys");
-      if (v.IsMap()) {
-        YAML::Emitter e;
-        e << v;
-        s.base = parse_scenario(e.c_str(), std::string(source) + " (scenario)");
-      }
-    } else {
-      throw ConfigError(where(source, kv.first) + ": " + key +
-                        ": unknown key (expected one of: " + kKeys + ")");
-    }
-  }
-  try {
-    s.validate();
-  } catch (const ConfigError& e) {
-    throw ConfigError(std::string(source) + ": " + e.what());
-  }
-  return s;
-}
-
-PushSweepSettings load_sweep_settings_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": cannot open the file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_sweep_settings(ss.str(), path);
-}
 
 const std::vector<std::string>& sweep_csv_columns() {
   static const std::vector<std::string> c = {"sim",

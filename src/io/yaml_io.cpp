@@ -393,13 +393,16 @@ YAML::Node load_document(std::string_view text, const Context& cx) {
   return root;
 }
 
+/// Reads a whole file into T (keys named `root_path.key` in messages when root_path is given),
+/// then validates it.
 template <class T, class Validate>
-T parse_settings(std::string_view yaml, std::string_view source_name, Validate validate) {
+T parse_settings(std::string_view yaml, std::string_view source_name, Validate validate,
+                 const std::string& root_path = "") {
   const Context cx{std::string(source_name)};
   const YAML::Node root = load_document(yaml, cx);
   T s{};
   try {
-    read_struct(cx, root, root, "", s);
+    read_struct(cx, root, root, root_path, s);
   } catch (const YAML::Exception& e) {  // not expected: the reader checks node kinds first
     throw ConfigError(cx.source + ": " + e.what());
   }
@@ -629,6 +632,15 @@ qp::QpSettings load_qp_settings_file(const std::string& path) {
   return parse_qp_settings(read_file(path), path);
 }
 std::string to_yaml(const qp::QpSettings& s) { return emit(s); }
+
+PushSweepSettings parse_sweep_settings(std::string_view yaml, std::string_view source_name) {
+  return parse_settings<PushSweepSettings>(
+      yaml, source_name, [](const PushSweepSettings& s) { s.validate(); }, "sweep");
+}
+PushSweepSettings load_sweep_settings_file(const std::string& path) {
+  return parse_sweep_settings(read_file(path), path);
+}
+std::string to_yaml(const PushSweepSettings& s) { return emit(s); }
 
 void save_yaml_file(const std::string& path, const Scenario& s) { write_file(path, to_yaml(s)); }
 void save_yaml_file(const std::string& path, const WalkingControllerSettings& s) {

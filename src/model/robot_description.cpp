@@ -14,7 +14,9 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-std::string point(const Vec2& p) { return "[" + format_number(p.x()) + ", " + format_number(p.y()) + "]"; }
+std::string point(const Vec2& p) {
+  return "[" + format_number(p.x()) + ", " + format_number(p.y()) + "]";
+}
 
 double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
@@ -50,7 +52,8 @@ void RobotDescription::validate() const {
     turning += std::atan2(c, e0.dot(e1));
   }
   if (std::abs(turning - 2.0 * kPi) > 1e-6)
-    fail_field("sole_polygon", "a polygon winding " + format_number(turning / (2.0 * kPi)) + " times",
+    fail_field("sole_polygon",
+               "a polygon winding " + format_number(turning / (2.0 * kPi)) + " times",
                "a simple convex counter-clockwise polygon (winding once)");
 
   for (std::size_t i = 0; i < n; ++i) {

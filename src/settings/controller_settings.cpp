@@ -19,8 +19,9 @@ void at_most(std::string_view field, double v, std::string_view product, double 
              std::string_view bound_name, double bound) {
   if (!(lhs <= bound * (1.0 + kSlack) + kSlack))
     fail_field(field, format_number(v),
-               std::string(product) + " (" + format_number(lhs) + ") <= " + std::string(bound_name) + " (" +
-                   format_number(bound) + ") so that the command is reachable by the step bounds");
+               std::string(product) + " (" + format_number(lhs) +
+                   ") <= " + std::string(bound_name) + " (" + format_number(bound) +
+                   ") so that the command is reachable by the step bounds");
 }
 
 }  // namespace
@@ -76,9 +77,10 @@ void validate_controller_setup(const WalkingControllerSettings& s, const RobotDe
   if (!std::isfinite(wT) || !(wT >= kMinOmegaSamplingTime) || !(wT <= kMaxOmegaSamplingTime) ||
       !(wTN <= kMaxOmegaHorizon))
     fail_field("robot.com_height", format_number(robot.com_height),
-               "omega * controller.sampling_time in [" + format_number(kMinOmegaSamplingTime) + ", " +
-                   format_number(kMaxOmegaSamplingTime) + "] and omega * the horizon's duration <= " +
-                   format_number(kMaxOmegaHorizon) + ", omega = sqrt(robot.gravity (" + format_number(robot.gravity) +
+               "omega * controller.sampling_time in [" + format_number(kMinOmegaSamplingTime) +
+                   ", " + format_number(kMaxOmegaSamplingTime) +
+                   "] and omega * the horizon's duration <= " + format_number(kMaxOmegaHorizon) +
+                   ", omega = sqrt(robot.gravity (" + format_number(robot.gravity) +
                    ") / robot.com_height): omega * T is " + format_number(wT) + ", omega * T * N " +
                    format_number(wTN));
 

@@ -19,8 +19,8 @@ void weight(std::string_view field, double v, bool zero_ok = false) {
   if (zero_ok && v == 0.0) return;
   if (!std::isfinite(v) || !(v >= kMinWeight) || !(v <= kMaxWeight))
     fail_field(field, format_number(v),
-               std::string(zero_ok ? "0 or " : "") + "a number in [" + format_number(kMinWeight) + ", " +
-                   format_number(kMaxWeight) + "]");
+               std::string(zero_ok ? "0 or " : "") + "a number in [" + format_number(kMinWeight) +
+                   ", " + format_number(kMaxWeight) + "]");
 }
 
 }  // namespace
@@ -34,7 +34,8 @@ void validate_qp_settings(const qp::QpSettings& s) {
   require_nonnegative("time_limit", s.time_limit);
   if (!std::isfinite(s.feasibility_tolerance) || !(s.feasibility_tolerance > 0.0) ||
       !(s.feasibility_tolerance <= 1.0))
-    fail_field("feasibility_tolerance", format_number(s.feasibility_tolerance), "a number in (0, 1]");
+    fail_field("feasibility_tolerance", format_number(s.feasibility_tolerance),
+               "a number in (0, 1]");
   if (!std::isfinite(s.dependency_tolerance) || !(s.dependency_tolerance > 0.0) ||
       !(s.dependency_tolerance <= 1e-2))
     fail_field("dependency_tolerance", format_number(s.dependency_tolerance),
@@ -45,9 +46,7 @@ int MpcSettings::samples_per_step() const {
   return static_cast<int>(std::lround(step_duration / sampling_time));
 }
 
-int MpcSettings::horizon_samples() const {
-  return steps_in_horizon * samples_per_step();
-}
+int MpcSettings::horizon_samples() const { return steps_in_horizon * samples_per_step(); }
 
 void MpcSettings::validate() const {
   // The cost of a cycle (docs/robustness.md F6): at most 1/kMinSamplingTime cycles per second,
@@ -55,7 +54,8 @@ void MpcSettings::validate() const {
   if (!std::isfinite(sampling_time) || !(sampling_time >= kMinSamplingTime) ||
       !(sampling_time <= kMaxSamplingTime))
     fail_field("sampling_time", format_number(sampling_time),
-               "a number in [" + format_number(kMinSamplingTime) + ", " + format_number(kMaxSamplingTime) + "] s");
+               "a number in [" + format_number(kMinSamplingTime) + ", " +
+                   format_number(kMaxSamplingTime) + "] s");
   require_positive("step_duration", step_duration);
   require_int_range("steps_in_horizon", steps_in_horizon, kMinSteps, kMaxSteps);
   {
@@ -69,14 +69,14 @@ void MpcSettings::validate() const {
       fail_field("step_duration", format_number(step_duration),
                  "a horizon of at most " + std::to_string(kMaxHorizonSamples) +
                      " samples: steps_in_horizon (" + std::to_string(steps_in_horizon) +
-                     ") * step_duration / sampling_time (" + format_number(sampling_time) + ") is " +
-                     format_number(whole * steps_in_horizon));
+                     ") * step_duration / sampling_time (" + format_number(sampling_time) +
+                     ") is " + format_number(whole * steps_in_horizon));
     const double horizon = steps_in_horizon * step_duration;
     if (!(horizon <= kMaxHorizonDuration * (1.0 + kSlack)))
       fail_field("step_duration", format_number(step_duration),
-                 "a horizon of at most " + format_number(kMaxHorizonDuration) + " s: steps_in_horizon (" +
-                     std::to_string(steps_in_horizon) + ") * step_duration is " + format_number(horizon) +
-                     " s");
+                 "a horizon of at most " + format_number(kMaxHorizonDuration) +
+                     " s: steps_in_horizon (" + std::to_string(steps_in_horizon) +
+                     ") * step_duration is " + format_number(horizon) + " s");
   }
 
   // Weights within kMaxWeight / kMinWeight of each other keep both QP Hessians positive definite

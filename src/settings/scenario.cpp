@@ -43,8 +43,8 @@ void Scenario::validate() const {
     require_finite(item("commands", i, "wz"), c.wz);
     if (i > 0 && c.t < commands[i - 1].t)
       fail_field(item("commands", i, "t"), format_number(c.t),
-                 "a time >= commands[" + std::to_string(i - 1) + "].t (" + format_number(commands[i - 1].t) +
-                     "): commands are sorted by t");
+                 "a time >= commands[" + std::to_string(i - 1) + "].t (" +
+                     format_number(commands[i - 1].t) + "): commands are sorted by t");
   }
   for (std::size_t i = 0; i < pushes.size(); ++i) {
     const Push& p = pushes[i];
@@ -74,8 +74,9 @@ void Scenario::validate() const {
   const double ratio = controller.sampling_time / lipm.time_step;
   if (!std::isfinite(ratio) || std::round(ratio) < 1.0 ||
       std::abs(ratio - std::round(ratio)) > 1e-9 * ratio)
-    fail_field("lipm.time_step", format_number(lipm.time_step),
-               "a divisor of controller.sampling_time (" + format_number(controller.sampling_time) + ")");
+    fail_field(
+        "lipm.time_step", format_number(lipm.time_step),
+        "a divisor of controller.sampling_time (" + format_number(controller.sampling_time) + ")");
 }
 
 }  // namespace cpwalk

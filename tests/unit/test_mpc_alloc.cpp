@@ -21,7 +21,7 @@ TEST(mpc_alloc, CounterIsAvailable) {
 }
 
 TEST(mpc_alloc, SolvesDoNotAllocate) {
-  const WalkingControllerSettings s;
+  const MpcSettings s;
   const RobotDescription rb;
   OrientationMpc om(s);
   TranslationMpc tm(s, rb);

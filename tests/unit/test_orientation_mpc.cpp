@@ -11,9 +11,9 @@
 #include <random>
 #include <string>
 
-#include "cpwalk/settings/controller_settings.hpp"
 #include "cpwalk/mpc/orientation_mpc.hpp"
 #include "cpwalk/qp/dense_qp.hpp"
+#include "cpwalk/settings/controller_settings.hpp"
 
 using namespace cpwalk;
 

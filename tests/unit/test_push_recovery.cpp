@@ -13,8 +13,8 @@
 
 #include "cpwalk/controller/walking_controller.hpp"
 #include "cpwalk/core/check.hpp"
-#include "cpwalk/settings/scenario.hpp"
 #include "cpwalk/model/support_polygon.hpp"
+#include "cpwalk/settings/scenario.hpp"
 #include "cpwalk/sim/scenario_runner.hpp"
 
 using namespace cpwalk;

@@ -13,6 +13,7 @@
 #include "cpwalk/analysis/capturability.hpp"
 #include "cpwalk/analysis/push_sweep.hpp"
 #include "cpwalk/core/check.hpp"
+#include "cpwalk/io/yaml_io.hpp"
 #include "cpwalk/sim/scenario_runner.hpp"
 
 namespace cpwalk {

@@ -11,8 +11,8 @@
 
 #include "cpwalk/controller/walking_controller.hpp"
 #include "cpwalk/core/check.hpp"
-#include "cpwalk/sim/lipm_simulator.hpp"
 #include "cpwalk/settings/plant_settings.hpp"
+#include "cpwalk/sim/lipm_simulator.hpp"
 
 using namespace cpwalk;
 

@@ -19,7 +19,6 @@
 #include <sstream>
 #include <vector>
 
-#include "cpwalk/settings/controller_settings.hpp"
 #include "cpwalk/gait/swing_foot.hpp"
 #include "cpwalk/model/lipm.hpp"
 #include "cpwalk/model/robot_description.hpp"
@@ -28,6 +27,7 @@
 #include "cpwalk/mpc/translation_mpc.hpp"
 #include "cpwalk/prediction/cp_prediction.hpp"
 #include "cpwalk/qp/dense_qp.hpp"
+#include "cpwalk/settings/controller_settings.hpp"
 
 using namespace cpwalk;
 

@@ -14,9 +14,9 @@
 
 #include <vector>
 
-#include "cpwalk/settings/controller_settings.hpp"
 #include "cpwalk/core/types.hpp"
 #include "cpwalk/model/robot_description.hpp"
+#include "cpwalk/settings/controller_settings.hpp"
 
 namespace cpwalk {
 

@@ -19,33 +19,10 @@
 
 #include "cpwalk/analysis/capturability.hpp"
 #include "cpwalk/settings/scenario.hpp"
+#include "cpwalk/settings/sweep_settings.hpp"
 #include "cpwalk/sim/scenario_runner.hpp"
 
 namespace cpwalk {
-
-/// What a sweep runs. Defaults: the 8 × 6 grid of issue 6 while stepping in place.
-struct PushSweepSettings {
-  std::string sim = "lipm";     ///< name written in cells.csv (lipm | mujoco); informative only
-  int directions = 8;           ///< push directions, evenly spaced CCW from 0 = world +x (forward)
-  int phases = 6;               ///< push times per step, at fractions (i + 0.5)/phases of it
-  bool walking = false;         ///< walk forward at walking_speed instead of stepping in place
-  double walking_speed = 0.1;   ///< m/s, vx of the walking grid (robot frame)
-  int push_step = 6;            ///< index of the pushed step (0 = the double-support start step)
-  double push_duration = 0.05;  ///< s, the impulse is spread evenly over it (0 = instantaneous)
-  double settle_time = 4.0;     ///< s after the end of the push that must pass without a fall
-  double tolerance = 0.25;      ///< N·s, bisection stops when the bracket is this narrow
-  double max_impulse = 64.0;    ///< N·s, upper end of the bisection bracket
-  int bound_steps = 3;          ///< N of the capturability bound (steps after the push)
-  int jobs = 2;                 ///< worker threads
-  /// Everything else of a run (controller, robot, lipm, mujoco sections, start_stepping); its
-  /// duration, commands and pushes are replaced per cell.
-  Scenario base;
-
-  /// Throws ConfigError naming the field (e.g. `sweep.phases = 0: expected an integer in ...`).
-  void validate() const;
-  /// vx of the cells' constant command: walking_speed when walking, else 0.
-  double command_vx() const { return walking ? walking_speed : 0.0; }
-};
 
 /// One cell of the grid: a push direction and a push time, with the run it is measured in.
 struct SweepCell {
@@ -143,12 +120,8 @@ std::vector<CellResult> run_sweep(const PushSweepSettings& settings, const RunFu
 
 // ---- files (docs/sweep.md) ----
 
-/// Reads a sweep settings file (keys of PushSweepSettings, `scenario:` a scenario map);
-/// ConfigError naming the file, key and value.
-PushSweepSettings load_sweep_settings_file(const std::string& path);
-/// @brief The same from YAML text; `source_name` starts every error message.
-PushSweepSettings parse_sweep_settings(std::string_view yaml,
-                                       std::string_view source_name = "<string>");
+// Sweep settings files are read by io/yaml_io.hpp (load_sweep_settings_file) like every other
+// settings file.
 
 /// The columns of cells.csv, in order.
 const std::vector<std::string>& sweep_csv_columns();

@@ -17,12 +17,12 @@
 
 #include <array>
 
-#include "cpwalk/settings/controller_settings.hpp"
 #include "cpwalk/gait/swing_foot.hpp"
 #include "cpwalk/model/robot_description.hpp"
 #include "cpwalk/model/support_polygon.hpp"
 #include "cpwalk/mpc/orientation_mpc.hpp"
 #include "cpwalk/mpc/translation_mpc.hpp"
+#include "cpwalk/settings/controller_settings.hpp"
 
 namespace cpwalk {
 

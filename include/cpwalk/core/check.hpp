@@ -44,14 +44,12 @@ inline void require_finite(std::string_view field, double v) {
 
 /// @brief Throws ConfigError naming `field` unless `v` is finite and > 0.
 inline void require_positive(std::string_view field, double v) {
-  if (!std::isfinite(v) || !(v > 0.0))
-    fail_field(field, format_number(v), "a finite number > 0");
+  if (!std::isfinite(v) || !(v > 0.0)) fail_field(field, format_number(v), "a finite number > 0");
 }
 
 /// @brief Throws ConfigError naming `field` unless `v` is finite and >= 0.
 inline void require_nonnegative(std::string_view field, double v) {
-  if (!std::isfinite(v) || !(v >= 0.0))
-    fail_field(field, format_number(v), "a finite number >= 0");
+  if (!std::isfinite(v) || !(v >= 0.0)) fail_field(field, format_number(v), "a finite number >= 0");
 }
 
 /// @brief Throws ConfigError naming `field` unless `v` is finite and in [lo, hi].

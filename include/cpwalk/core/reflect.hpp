@@ -25,7 +25,9 @@ struct FieldNameCollector {
 
 /// @brief A settings struct: something `visit_fields()` knows.
 template <class T>
-concept Visitable = requires(FieldNameCollector& c, T& t) { visit_fields(c, t); };
+concept Visitable = requires(FieldNameCollector& c, T& t) {
+  visit_fields(c, t);
+};
 
 /// @brief Whether `T` is a std::vector, and of what.
 template <class T>

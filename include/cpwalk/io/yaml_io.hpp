@@ -31,11 +31,12 @@
 #include <string>
 #include <string_view>
 
-#include "cpwalk/settings/controller_settings.hpp"
-#include "cpwalk/settings/scenario.hpp"
 #include "cpwalk/model/robot_description.hpp"
 #include "cpwalk/qp/dense_qp.hpp"
+#include "cpwalk/settings/controller_settings.hpp"
 #include "cpwalk/settings/plant_settings.hpp"
+#include "cpwalk/settings/scenario.hpp"
+#include "cpwalk/settings/sweep_settings.hpp"
 
 namespace cpwalk {
 
@@ -86,6 +87,18 @@ qp::QpSettings load_qp_settings_file(const std::string& path);
 qp::QpSettings parse_qp_settings(std::string_view yaml, std::string_view source_name = "<string>");
 /// @brief Every field of the QP solver settings as YAML.
 std::string to_yaml(const qp::QpSettings& s);
+
+// ---- Push-recovery sweep settings (scenarios/sweep/, docs/sweep.md) ----
+
+/// @brief Reads, completes with defaults and validates a sweep settings file (keys of
+/// PushSweepSettings, `scenario:` a scenario map); ConfigError naming the file, the key path
+/// ("sweep.phases") and the value.
+PushSweepSettings load_sweep_settings_file(const std::string& path);
+/// @brief Same from YAML text; `source_name` stands for the file name in messages.
+PushSweepSettings parse_sweep_settings(std::string_view yaml,
+                                       std::string_view source_name = "<string>");
+/// @brief Every key of the sweep settings as YAML.
+std::string to_yaml(const PushSweepSettings& s);
 
 // ---- Files ----
 

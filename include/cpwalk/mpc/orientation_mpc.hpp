@@ -18,10 +18,10 @@
 #include <array>
 #include <vector>
 
-#include "cpwalk/settings/mpc_settings.hpp"
 #include "cpwalk/prediction/yaw_prediction.hpp"
 #include "cpwalk/qp/dense_qp.hpp"
 #include "cpwalk/reference/horizon.hpp"
+#include "cpwalk/settings/mpc_settings.hpp"
 
 namespace cpwalk {
 

@@ -22,13 +22,13 @@
 #include <array>
 #include <vector>
 
-#include "cpwalk/settings/mpc_settings.hpp"
 #include "cpwalk/model/robot_description.hpp"
 #include "cpwalk/model/support_polygon.hpp"
 #include "cpwalk/mpc/orientation_mpc.hpp"
 #include "cpwalk/prediction/cp_prediction.hpp"
 #include "cpwalk/qp/dense_qp.hpp"
 #include "cpwalk/reference/horizon.hpp"
+#include "cpwalk/settings/mpc_settings.hpp"
 
 namespace cpwalk {
 

@@ -17,11 +17,11 @@
 
 #include <string>
 
-#include "cpwalk/settings/scenario.hpp"
 #include "cpwalk/mujoco/state_estimator.hpp"
 #include "cpwalk/mujoco/video_renderer.hpp"
 #include "cpwalk/mujoco/whole_body_ik.hpp"
 #include "cpwalk/settings/plant_settings.hpp"
+#include "cpwalk/settings/scenario.hpp"
 #include "cpwalk/sim/scenario_runner.hpp"
 
 namespace cpwalk::mujoco {

@@ -1,0 +1,59 @@
+#pragma once
+/// @file
+/// @brief Settings of a push-recovery sweep (analysis/push_sweep.hpp, docs/sweep.md): the grid,
+/// the bisection and the scenario every cell runs. A sweep file's keys (scenarios/sweep/).
+
+#include <string>
+
+#include "cpwalk/settings/scenario.hpp"
+
+namespace cpwalk {
+
+/// What a sweep runs. Defaults: the 8 × 6 grid of issue 6 while stepping in place.
+struct PushSweepSettings {
+  /// Name written in cells.csv (lipm | mujoco), set by the caller (`cpwalk sweep --sim`): not a
+  /// key of the file.
+  std::string sim = "lipm";
+  int directions = 8;           ///< push directions, evenly spaced CCW from 0 = world +x (forward)
+  int phases = 6;               ///< push times per step, at fractions (i + 0.5)/phases of it
+  bool walking = false;         ///< walk forward at walking_speed instead of stepping in place
+  double walking_speed = 0.1;   ///< m/s, vx of the walking grid (robot frame)
+  int push_step = 6;            ///< index of the pushed step (0 = the double-support start step)
+  double push_duration = 0.05;  ///< s, the impulse is spread evenly over it (0 = instantaneous)
+  double settle_time = 4.0;     ///< s after the end of the push that must pass without a fall
+  double tolerance = 0.25;      ///< N·s, bisection stops when the bracket is this narrow
+  double max_impulse = 64.0;    ///< N·s, upper end of the bisection bracket
+  int bound_steps = 3;          ///< N of the capturability bound (steps after the push)
+  int jobs = 2;                 ///< worker threads
+  /// Everything else of a run (controller, robot, lipm, mujoco sections, start_stepping); its
+  /// duration, commands and pushes are replaced per cell (the file's `scenario:` key).
+  Scenario base;
+  /** @brief Field-wise equality. */
+  bool operator==(const PushSweepSettings&) const = default;
+
+  /// Throws ConfigError naming the field (e.g. `sweep.phases = 0: expected an integer in ...`;
+  /// the scenario's as `sweep.scenario.controller.step_duration = ...`).
+  void validate() const;
+  /// vx of the cells' constant command: walking_speed when walking, else 0.
+  double command_vx() const { return walking ? walking_speed : 0.0; }
+};
+
+/// @brief Calls `v(key, field, description)` for every key of a sweep file (YAML I/O, bindings,
+/// docs); `sim` is set by the caller, not read.
+template <class V>
+void visit_fields(V& v, PushSweepSettings& s) {
+  v("directions", s.directions, "push directions, evenly spaced CCW from 0 deg = world +x");
+  v("phases", s.phases, "push times per single-support step, at (i + 0.5)/phases of it");
+  v("walking", s.walking, "walk forward at walking_speed instead of stepping in place");
+  v("walking_speed", s.walking_speed, "m/s, vx of the walking grid");
+  v("push_step", s.push_step, "the pushed step (0 = the double-support start step)");
+  v("push_duration", s.push_duration, "s, the impulse is spread evenly over it");
+  v("settle_time", s.settle_time, "s after the push that must pass without a fall");
+  v("tolerance", s.tolerance, "N*s, bisection resolution");
+  v("max_impulse", s.max_impulse, "N*s, upper end of the bisection bracket");
+  v("bound_steps", s.bound_steps, "N of the capturability bound");
+  v("jobs", s.jobs, "worker threads");
+  v("scenario", s.base, "the rest of every run: scenario keys but duration, commands, pushes");
+}
+
+}  // namespace cpwalk
