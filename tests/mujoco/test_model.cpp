@@ -421,6 +421,53 @@ TEST_F(ModelTest, HoldsWalkReadyForThreeSeconds) {
   EXPECT_NEAR(std::abs(fz), (total_mass() - feet) * 9.81, 0.03 * weight);
 }
 
+// The ankle 6-axis F/T sensors (as iCub's foot sensors): standing still, their vertical forces
+// add up to the weight above the feet and the CoP they give (site frame: (−τ_y, τ_x)/f_z, the
+// sites on the sole bottoms) is the contact forces' CoP within a millimetre (the foot's own
+// 0.7 kg, not seen by the sensor, moves it by less than that).
+TEST_F(ModelTest, FootForceTorqueSensorsGiveTheWeightAndTheContactCoP) {
+  reset_to_walk_ready();
+  simulate(2.0);
+  mj_forward(m, d);
+  const double weight = total_mass() * 9.81;
+  double fz_sum = 0;
+  for (int s = 0; s < 2; ++s) {
+    const char* side = s == 0 ? "l" : "r";
+    const int fs = id(mjOBJ_SENSOR, std::string(side) + "_foot_force");
+    const int ts = id(mjOBJ_SENSOR, std::string(side) + "_foot_torque");
+    ASSERT_GE(fs, 0);
+    ASSERT_GE(ts, 0);
+    ASSERT_EQ(m->sensor_objid[fs], sole_site_[s]);
+    ASSERT_EQ(m->sensor_objid[ts], sole_site_[s]);
+    // The ankle's force and torque on the foot; the ground's are their opposites.
+    const double* f = &d->sensordata[m->sensor_adr[fs]];
+    const double* t = &d->sensordata[m->sensor_adr[ts]];
+    const double fz = -f[2];
+    fz_sum += fz;
+    const double cx = t[1] / fz, cy = -t[0] / fz;  // (−τ_y, τ_x)/f_z of the ground's torque
+    const double* r = &d->site_xmat[9 * sole_site_[s]];
+    const double* o = &d->site_xpos[3 * sole_site_[s]];
+    const double cop_x = o[0] + r[0] * cx + r[1] * cy, cop_y = o[1] + r[3] * cx + r[4] * cy;
+    double n = 0, mx = 0, my = 0;
+    for (int i = 0; i < d->ncon; ++i) {
+      const mjContact& c = d->contact[i];
+      if (c.geom1 != sole_geom_[s] && c.geom2 != sole_geom_[s]) continue;
+      mjtNum f6[6];
+      mj_contactForce(m, d, i, f6);
+      const double fn = std::abs(f6[0] * c.frame[2]);
+      n += fn;
+      mx += fn * c.pos[0];
+      my += fn * c.pos[1];
+    }
+    ASSERT_GT(n, 0.0);
+    EXPECT_LT(std::hypot(cop_x - mx / n, cop_y - my / n), 1e-3) << side;
+  }
+  const double feet =
+      m->body_subtreemass[id(mjOBJ_BODY, "l_foot")] + m->body_subtreemass[id(mjOBJ_BODY, "r_foot")];
+  EXPECT_NEAR(fz_sum, (total_mass() - feet) * 9.81, 0.02 * weight);
+  EXPECT_NEAR(fz_sum, weight, 0.05 * weight);
+}
+
 TEST_F(ModelTest, SurvivesSmallPushAndHugePushIsDetectableFall) {
   // 30 N forward on the pelvis for 0.1 s (3 N·s) while standing: no fall. (Measured limit with
   // 0.1 s pushes: 12 N·s survived, 15 N·s falls, forward and backward.)

@@ -259,46 +259,145 @@ bool WholeBodyIk::converged() const {
          result_.right_foot_orientation_error < r && result_.pelvis_orientation_error < r;
 }
 
-const IkResult& WholeBodyIk::solve(const IkTargets& t, const double* qpos_seed) {
-  const auto start = std::chrono::steady_clock::now();
-  const auto& s = settings_;
-  mjData* d = data_.get();
-  result_.iterations = 0;
-  result_.joints_at_limit = 0;
+// ---- solve(): the phases (docs/ik.md) ----
 
-  // ---- input check ----
-  bool valid = finite3(t.com) && finite3(t.left_sole.position) && finite3(t.right_sole.position) &&
-               std::isfinite(t.left_sole.yaw) && std::isfinite(t.right_sole.yaw) &&
-               std::isfinite(t.pelvis_yaw) && (!t.torso_yaw || std::isfinite(*t.torso_yaw));
+bool WholeBodyIk::reject_invalid(const IkTargets& t, const double* qpos_seed) {
+  const bool valid = finite3(t.com) && finite3(t.left_sole.position) &&
+                     finite3(t.right_sole.position) && std::isfinite(t.left_sole.yaw) &&
+                     std::isfinite(t.right_sole.yaw) && std::isfinite(t.pelvis_yaw) &&
+                     (!t.torso_yaw || std::isfinite(*t.torso_yaw));
   const bool seed_valid =
       qpos_seed == nullptr ||
       std::all_of(qpos_seed, qpos_seed + nq_, [](double v) { return std::isfinite(v); });
-  if (!valid || !seed_valid) {
-    if (qpos_seed != nullptr && seed_valid)
-      std::copy(qpos_seed, qpos_seed + nq_, result_.qpos.data());
-    result_.status = IkStatus::kInvalidInput;
-    result_.com_error = result_.left_foot_position_error = result_.right_foot_position_error = kNaN;
-    result_.left_foot_orientation_error = result_.right_foot_orientation_error =
-        result_.pelvis_orientation_error = kNaN;
-    result_.solve_time =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    return result_;
-  }
+  if (valid && seed_valid) return false;
+  if (qpos_seed != nullptr && seed_valid)
+    std::copy(qpos_seed, qpos_seed + nq_, result_.qpos.data());
+  result_.status = IkStatus::kInvalidInput;
+  result_.com_error = result_.left_foot_position_error = result_.right_foot_position_error = kNaN;
+  result_.left_foot_orientation_error = result_.right_foot_orientation_error =
+      result_.pelvis_orientation_error = kNaN;
+  return true;
+}
 
-  // ---- seed ----
+void WholeBodyIk::seed(const IkTargets& t, const double* qpos_seed) {
+  mjData* d = data_.get();
   if (qpos_seed != nullptr)
     std::copy(qpos_seed, qpos_seed + nq_, d->qpos);
   else
     std::copy(result_.qpos.data(), result_.qpos.data() + nq_, d->qpos);
   mj_normalizeQuat(model_, d->qpos);
   clamp_to_limits(d->qpos);
-
   // Posture target: the torso-yaw joint follows the trunk yaw relative to the pelvis.
   if (torso_yaw_qadr_ >= 0)
     posture_target_[torso_yaw_qadr_] =
         t.torso_yaw ? wrap_angle(*t.torso_yaw - t.pelvis_yaw) : posture_[torso_yaw_qadr_];
+}
 
-  IkStatus status = IkStatus::kMaxIterations;
+void WholeBodyIk::build_jacobian() {
+  mjData* d = data_.get();
+  // ---- level-1 Jacobian A = √W J (18 × nv) ----
+  // CoM (rows 0-2): Jacobian of the subtree CoM of the root body.
+  mj_jacSubtreeCom(model_, d, jp_.data(), pelvis_);
+  a_.middleRows<3>(kRowCom) = jp_;
+  // Left sole position (3-5) and orientation (6-8).
+  mj_jacSite(model_, d, jp_.data(), jr_.data(), left_site_);
+  a_.middleRows<3>(kRowLeftPosition) = jp_;
+  a_.middleRows<3>(kRowLeftOrientation) = jr_;
+  // Right sole position (9-11) and orientation (12-14).
+  mj_jacSite(model_, d, jp_.data(), jr_.data(), right_site_);
+  a_.middleRows<3>(kRowRightPosition) = jp_;
+  a_.middleRows<3>(kRowRightOrientation) = jr_;
+  // Pelvis orientation (15-17): rotational Jacobian of the pelvis body.
+  mj_jacBody(model_, d, jp_.data(), jr_.data(), pelvis_);
+  a_.middleRows<3>(kRowPelvisOrientation) = jr_;
+  // Scaled: A = √W J D (rows by the task weights, columns by the joint mobility).
+  for (int r = 0; r < kRows; ++r) a_.row(r) *= sqrt_w_[r];
+  for (int v = 0; v < nv_; ++v) a_.col(v) *= mobility_[v];
+}
+
+void WholeBodyIk::posture_error(double posture_scale) {
+  const auto& s = settings_;
+  const mjData* d = data_.get();
+  // Posture error of the 1-DoF joints (rad), clipped; the free joint gets none.
+  posture_err_.setZero();
+  for (int j = 0; j < model_->njnt; ++j) {
+    const int type = model_->jnt_type[j];
+    if (type != mjJNT_HINGE && type != mjJNT_SLIDE) continue;
+    const int qa = model_->jnt_qposadr[j], va = model_->jnt_dofadr[j];
+    posture_err_[va] =
+        posture_scale * std::clamp(s.posture_weight * (posture_target_[qa] - d->qpos[qa]),
+                                   -s.posture_max_step, s.posture_max_step);
+  }
+}
+
+void WholeBodyIk::two_level_step(double lambda2) {
+  // Level 1: dq1 = D Aᵀ (A Aᵀ + λ²I)⁻¹ √W e.
+  m_.noalias() = a_ * a_.transpose();
+  m_damped_ = m_;
+  m_damped_.diagonal().array() += lambda2;
+  llt_.compute(m_damped_);
+  y_ = rhs_;
+  llt_.solveInPlace(y_);
+  dq_.noalias() = a_.transpose() * y_;
+  dq_.array() *= mobility_.array();
+  dq_ += fixed_step_;
+  // Level 2: posture p projected on the null space of J in the D⁻² metric:
+  //   p − D Aᵀ (A Aᵀ + εI)⁻¹ A D⁻¹ p.
+  dq_posture_ = posture_err_.cwiseQuotient(mobility_);
+  for (int v = 0; v < nv_; ++v)
+    if (locked_[v]) dq_posture_[v] = 0.0;
+  m_damped_ = m_;
+  m_damped_.diagonal().array() += kProjectorEpsilon;
+  llt_.compute(m_damped_);
+  y_.noalias() = a_ * dq_posture_;
+  llt_.solveInPlace(y_);
+  dq_posture_.noalias() -= a_.transpose() * y_;
+  dq_posture_.array() *= mobility_.array();
+  dq_ += dq_posture_;
+}
+
+bool WholeBodyIk::lock_joints_past_limits() {
+  // Joints that the step would take past a bound: fix their step to reach the bound exactly,
+  // remove them from the least squares (their motion moves to the right-hand side).
+  const mjData* d = data_.get();
+  bool newly_locked = false;
+  for (std::size_t i = 0; i < lim_qadr_.size(); ++i) {
+    const int v = lim_vadr_[i];
+    if (locked_[v]) continue;
+    const double q = d->qpos[lim_qadr_[i]];
+    const double step = q + dq_[v] < lim_lo_[i]   ? lim_lo_[i] - q
+                        : q + dq_[v] > lim_hi_[i] ? lim_hi_[i] - q
+                                                  : kNaN;
+    if (std::isnan(step)) continue;
+    locked_[v] = 1;
+    fixed_step_[v] = step;
+    rhs_.noalias() -= a_.col(v) * (step / mobility_[v]);
+    a_.col(v).setZero();
+    newly_locked = true;
+  }
+  return newly_locked;
+}
+
+void WholeBodyIk::step_within_limits(double lambda2) {
+  std::fill(locked_.begin(), locked_.end(), 0);
+  fixed_step_.setZero();
+  rhs_ = b_;
+  // Solve, lock the joints pushed out of their limits, solve again.
+  for (int pass = 0; pass < kLockPasses; ++pass) {
+    two_level_step(lambda2);
+    if (!lock_joints_past_limits()) break;
+  }
+  // Largest step: scale the whole step (keeps its direction).
+  mjData* d = data_.get();
+  const double largest = dq_.cwiseAbs().maxCoeff();
+  if (largest > settings_.max_step) dq_ *= settings_.max_step / largest;
+  mj_integratePos(model_, d->qpos, dq_.data(), 1.0);
+  mj_normalizeQuat(model_, d->qpos);
+  clamp_to_limits(d->qpos);
+}
+
+IkStatus WholeBodyIk::iterate(const IkTargets& t) {
+  const auto& s = settings_;
   double previous_cost = kInf;
   int stalled = 0;
   double posture_scale = 1.0;
@@ -306,127 +405,47 @@ const IkResult& WholeBodyIk::solve(const IkTargets& t, const double* qpos_seed) 
   for (int it = 0;; ++it) {
     evaluate(t);
     const double cost = b_.squaredNorm();
-    if (converged()) {
-      status = IkStatus::kConverged;
-      break;
-    }
+    if (converged()) return IkStatus::kConverged;
     stalled = cost > (1.0 - s.stall_ratio) * previous_cost ? stalled + 1 : 0;
     // The posture backs off while level 1 converges slowly (its step, exact in the null space
     // of the current Jacobian, disturbs level 1 at second order and when limits switch).
     if (cost > kPostureBackoffRatio * previous_cost) posture_scale *= 0.5;
     previous_cost = std::min(previous_cost, cost);
-    if (stalled >= s.stall_iterations) {
-      status = IkStatus::kUnreachable;
-      break;
-    }
+    if (stalled >= s.stall_iterations) return IkStatus::kUnreachable;
     if (it >= s.max_iterations) {
       // Out of iterations: unreachable when the last kProgressWindow iterations reduced the
       // weighted error by less than kProgressRatio (progress too slow to get there).
       if (it >= kProgressWindow &&
           cost > (1.0 - kProgressRatio) * cost_history[(it - kProgressWindow) % kProgressWindow])
-        status = IkStatus::kUnreachable;
-      break;
+        return IkStatus::kUnreachable;
+      return IkStatus::kMaxIterations;
     }
     cost_history[it % kProgressWindow] = cost;
-
-    // ---- level-1 Jacobian A = √W J (18 × nv) ----
-    // CoM (rows 0-2): Jacobian of the subtree CoM of the root body.
-    mj_jacSubtreeCom(model_, d, jp_.data(), pelvis_);
-    a_.middleRows<3>(kRowCom) = jp_;
-    // Left sole position (3-5) and orientation (6-8).
-    mj_jacSite(model_, d, jp_.data(), jr_.data(), left_site_);
-    a_.middleRows<3>(kRowLeftPosition) = jp_;
-    a_.middleRows<3>(kRowLeftOrientation) = jr_;
-    // Right sole position (9-11) and orientation (12-14).
-    mj_jacSite(model_, d, jp_.data(), jr_.data(), right_site_);
-    a_.middleRows<3>(kRowRightPosition) = jp_;
-    a_.middleRows<3>(kRowRightOrientation) = jr_;
-    // Pelvis orientation (15-17): rotational Jacobian of the pelvis body.
-    mj_jacBody(model_, d, jp_.data(), jr_.data(), pelvis_);
-    a_.middleRows<3>(kRowPelvisOrientation) = jr_;
-    // Scaled: A = √W J D (rows by the task weights, columns by the joint mobility).
-    for (int r = 0; r < kRows; ++r) a_.row(r) *= sqrt_w_[r];
-    for (int v = 0; v < nv_; ++v) a_.col(v) *= mobility_[v];
-
+    build_jacobian();
     // Levenberg-Marquardt damping: λ² = λ0² + k·Σ w‖e‖².
     const double lambda2 = s.damping * s.damping + s.damping_error_gain * cost;
-
-    // Posture error of the 1-DoF joints (rad), clipped; the free joint gets none.
-    posture_err_.setZero();
-    for (int j = 0; j < model_->njnt; ++j) {
-      const int type = model_->jnt_type[j];
-      if (type != mjJNT_HINGE && type != mjJNT_SLIDE) continue;
-      const int qa = model_->jnt_qposadr[j], va = model_->jnt_dofadr[j];
-      posture_err_[va] =
-          posture_scale * std::clamp(s.posture_weight * (posture_target_[qa] - d->qpos[qa]),
-                                     -s.posture_max_step, s.posture_max_step);
-    }
-
-    std::fill(locked_.begin(), locked_.end(), 0);
-    fixed_step_.setZero();
-    rhs_ = b_;
-    for (int pass = 0; pass < kLockPasses; ++pass) {
-      // Level 1: dq1 = D Aᵀ (A Aᵀ + λ²I)⁻¹ √W e.
-      m_.noalias() = a_ * a_.transpose();
-      m_damped_ = m_;
-      m_damped_.diagonal().array() += lambda2;
-      llt_.compute(m_damped_);
-      y_ = rhs_;
-      llt_.solveInPlace(y_);
-      dq_.noalias() = a_.transpose() * y_;
-      dq_.array() *= mobility_.array();
-      dq_ += fixed_step_;
-      // Level 2: posture p projected on the null space of J in the D⁻² metric:
-      //   p − D Aᵀ (A Aᵀ + εI)⁻¹ A D⁻¹ p.
-      dq_posture_ = posture_err_.cwiseQuotient(mobility_);
-      for (int v = 0; v < nv_; ++v)
-        if (locked_[v]) dq_posture_[v] = 0.0;
-      m_damped_ = m_;
-      m_damped_.diagonal().array() += kProjectorEpsilon;
-      llt_.compute(m_damped_);
-      y_.noalias() = a_ * dq_posture_;
-      llt_.solveInPlace(y_);
-      dq_posture_.noalias() -= a_.transpose() * y_;
-      dq_posture_.array() *= mobility_.array();
-      dq_ += dq_posture_;
-
-      // Joints that the step would take past a bound: fix their step to reach the bound
-      // exactly, remove them from the least squares (their motion moves to the right-hand
-      // side), and solve again.
-      bool newly_locked = false;
-      for (std::size_t i = 0; i < lim_qadr_.size(); ++i) {
-        const int v = lim_vadr_[i];
-        if (locked_[v]) continue;
-        const double q = d->qpos[lim_qadr_[i]];
-        const double step = q + dq_[v] < lim_lo_[i]   ? lim_lo_[i] - q
-                            : q + dq_[v] > lim_hi_[i] ? lim_hi_[i] - q
-                                                      : kNaN;
-        if (std::isnan(step)) continue;
-        locked_[v] = 1;
-        fixed_step_[v] = step;
-        rhs_.noalias() -= a_.col(v) * (step / mobility_[v]);
-        a_.col(v).setZero();
-        newly_locked = true;
-      }
-      if (!newly_locked) break;
-    }
-
-    // Largest step: scale the whole step (keeps its direction).
-    const double largest = dq_.cwiseAbs().maxCoeff();
-    if (largest > s.max_step) dq_ *= s.max_step / largest;
-    mj_integratePos(model_, d->qpos, dq_.data(), 1.0);
-    mj_normalizeQuat(model_, d->qpos);
-    clamp_to_limits(d->qpos);
+    posture_error(posture_scale);
+    step_within_limits(lambda2);
     result_.iterations = it + 1;
   }
+}
 
-  for (std::size_t i = 0; i < lim_qadr_.size(); ++i) {
-    const double q = d->qpos[lim_qadr_[i]];
-    if (q <= lim_lo_[i] + kOnBound || q >= lim_hi_[i] - kOnBound) ++result_.joints_at_limit;
+const IkResult& WholeBodyIk::solve(const IkTargets& t, const double* qpos_seed) {
+  const auto start = std::chrono::steady_clock::now();
+  result_.iterations = 0;
+  result_.joints_at_limit = 0;
+  if (!reject_invalid(t, qpos_seed)) {
+    seed(t, qpos_seed);
+    const IkStatus status = iterate(t);
+    const mjData* d = data_.get();
+    for (std::size_t i = 0; i < lim_qadr_.size(); ++i) {
+      const double q = d->qpos[lim_qadr_[i]];
+      if (q <= lim_lo_[i] + kOnBound || q >= lim_hi_[i] - kOnBound) ++result_.joints_at_limit;
+    }
+    std::copy(d->qpos, d->qpos + nq_, result_.qpos.data());
+    result_.status = status;
+    have_solution_ = true;
   }
-  std::copy(d->qpos, d->qpos + nq_, result_.qpos.data());
-  result_.status = status;
-  have_solution_ = true;
   result_.solve_time =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result_;

@@ -164,6 +164,15 @@ class WholeBodyIk {
   void evaluate(const IkTargets& t);  // FK at data_->qpos, fills error_ (18) and result_ errors
   bool converged() const;
   void clamp_to_limits(double* qpos) const;
+  // The phases of solve() (docs/ik.md): reject a non-finite input, seed, iterate.
+  bool reject_invalid(const IkTargets& t, const double* qpos_seed);  // true: kInvalidInput
+  void seed(const IkTargets& t, const double* qpos_seed);            // data_->qpos, posture target
+  IkStatus iterate(const IkTargets& t);      // until converged / stalled / budget
+  void build_jacobian();                     // a_ = √W J D at data_->qpos
+  void posture_error(double posture_scale);  // posture_err_ (level 2's input)
+  void step_within_limits(double lambda2);   // lock passes, step scaling, integration
+  void two_level_step(double lambda2);       // dq_ = level 1 + projected level 2
+  bool lock_joints_past_limits();            // true when a joint was newly locked
 
   const mjModel* model_ = nullptr;
   WholeBodyIkSettings settings_;
