@@ -186,10 +186,12 @@ struct StabilizerInput {
   Vec2 cp_ref_rate = Vec2::Zero();     ///< m/s, its rate (used with cp_rate_feedforward)
   Vec2 cp_measured = Vec2::Zero();     ///< m, the estimated capture point
   Vec2 zmp_measured = Vec2::Zero();    ///< m, the measured ZMP (both soles)
-  Pose2 left_sole, right_sole;         ///< sole centres (the IK's targets)
+  Pose2 left_sole;                     ///< left sole centre (the IK's target)
+  Pose2 right_sole;                    ///< right sole centre (the IK's target)
   Support support = Support::kDouble;  ///< planned support (kDouble: both soles down)
   double planned_touchdown = kNaN;     ///< s, planned touch-down of the swinging sole (NaN: none)
-  FootMeasurement left, right;         ///< the soles' F/T measurements
+  FootMeasurement left;                ///< the left sole's F/T measurement
+  FootMeasurement right;               ///< the right sole's F/T measurement
 };
 
 /// @brief Status of one update.
@@ -221,7 +223,8 @@ struct StabilizerResult {
   Vec2 cp_error = Vec2::Zero();      ///< m, ξ_measured − ξ_ref
   Vec2 dcm_integral = Vec2::Zero();  ///< m·s
   bool zmp_saturated = false;        ///< the projection moved the desired ZMP
-  FootStabilization left, right;     ///< per sole
+  FootStabilization left;            ///< the left sole
+  FootStabilization right;           ///< the right sole
   Vec2 com_offset = Vec2::Zero();    ///< m, add to the IK's CoM target (x, y)
   ContactEvents contact;             ///< contact state and events
 };

@@ -44,7 +44,8 @@ struct FootWrench {
 
 /// @brief Both soles.
 struct FootWrenches {
-  FootWrench left, right;  ///< per sole
+  FootWrench left;   ///< the left sole
+  FootWrench right;  ///< the right sole
 };
 
 /// @brief Ankle F/T sensors → the ground's wrench on the soles.
