@@ -36,6 +36,8 @@ target_include_directories(cpwalk PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(cpwalk PUBLIC Eigen3::Eigen PRIVATE yaml-cpp ${CMAKE_DL_LIBS})
+# The public headers need C++20 (defaulted operator==, concepts): consumers get it from the target.
+target_compile_features(cpwalk PUBLIC cxx_std_20)
 target_compile_options(cpwalk PRIVATE -Wall -Wextra -Wpedantic)
 if(CPWALK_NATIVE)
   target_compile_options(cpwalk PUBLIC -march=native)

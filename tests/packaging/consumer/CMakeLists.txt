@@ -1,8 +1,8 @@
-# A minimal downstream project: uses only the installed cpwalk package.
+# A minimal downstream project: uses only the installed cpwalk package. It sets no C++ standard on
+# purpose: the exported target carries cxx_std_20 (the public headers need C++20), so a consumer
+# that links cpwalk::cpwalk compiles them whatever its compiler's default standard is.
 cmake_minimum_required(VERSION 3.20)
 project(cpwalk_consumer LANGUAGES CXX)
-set(CMAKE_CXX_STANDARD 20)
-set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 option(CPWALK_EXPECT_MUJOCO "Fail unless the installed cpwalk provides cpwalk::mujoco" OFF)
 if(CPWALK_EXPECT_MUJOCO)
