@@ -55,6 +55,14 @@ void check_settings(const QpSettings& s) {
   require_range("QpSettings.dependency_tolerance", s.dependency_tolerance, 0.0, 1e-2);
 }
 
+// x·0 is 0 for finite x and NaN for ±inf/NaN: one vectorised pass (Eigen's allFinite() is not).
+template <class M>
+bool all_finite(const M& a) {
+  for (Eigen::Index j = 0; j < a.cols(); ++j)
+    if (!((a.col(j).array() * 0.0).sum() == 0.0)) return false;
+  return true;
+}
+
 // Constraint state codes (per constraint index, bounds first, then rows).
 constexpr signed char kInactive = 0;
 constexpr signed char kActiveLower = 1;
@@ -144,6 +152,168 @@ struct DenseQpSolver::Workspace {
 
   std::vector<ActiveConstraint> guess;
   int guess_count = 0;
+
+  // ---- state of one solve (DenseQpSolver::run and its phases) ----
+  Clock::time_point t_start{};
+  bool have_h = false;  // H is n×n (factored, or used for the residuals and the refinement)
+  double ftol = 0.0;    // settings of this solve
+  double dep_tol = 0.0;
+  double tlim = 0.0;
+  int max_it = 0;
+  int iterations = 0;
+  QpStatus status = QpStatus::kOptimal;
+  bool budget_hit = false;  // out_of_budget() said so (status tells which budget)
+  int ncand = 0;            // forced-add candidates collected
+  double st_final = kNaN;   // stationarity residual at the returned (x, u); hx = H x
+
+  // The violated constraint p that GI step 2 is adding, and the state of its steps.
+  struct Adding {
+    int index = -1;
+    bool upper = false;
+    bool eq = false;
+    double s = 0.0;          // s_p = n_pᵀx − b_p (< 0 while violated)
+    double u = 0.0;          // its multiplier u_p
+    double bnorm = 0.0;      // ‖L⁻¹ n_p‖
+    bool have_dec = false;   // (d1, w) of bp kept up to date through the last drop
+    double rho = 0.0;        // ‖w‖ of that decomposition
+    double nz = 0.0;         // n_pᵀ z
+    bool dependent = false;  // no primal direction: dual step only
+  } add;
+
+  // s = A x. A NaN/inf anywhere in A makes s non-finite (NaN·0 = inf·0 = NaN), so the first
+  // product also validates A (a finite A whose product overflows is rejected the same way).
+  // Row norms, used to scale violations when choosing the constraint to add, are computed
+  // lazily, only for rows found violated (NaN = not computed yet).
+  // After kDenseScans products with the dense A, a solve that keeps iterating compresses A's
+  // rows (one pass over A) when the rows used so far are sparse, and computes A x from the
+  // non-zeros when they are at most a quarter of A; the few-iteration solves of a warm-started
+  // sequence never pay for it.
+  static constexpr int kDenseScans = 6;
+  int scans = 0;
+  bool s_current = false;  // s = A x for the current x
+  bool compute_s() {
+    s_current = true;
+    if (m == 0) return true;
+    if (!sp_all && ++scans > kDenseScans && rows_look_sparse()) build_all_sparse_rows();
+    if (sp_all && 4 * sp_nnz <= static_cast<long>(m) * n) {
+      for (int i = 0; i < m; ++i) s[i] = sparse_row_dot(i, x.data());
+    } else {
+      s.head(m).noalias() = prob->A * x.head(n);
+    }
+    return all_finite(s.head(m));
+  }
+  double lazy_row_norm(int i) {
+    if (std::isnan(row_norm[i])) {
+      const int k = sparse_row(i);
+      row_norm[i] = Eigen::Map<const VecX>(&sp_val[static_cast<size_t>(i) * n], k).norm();
+    }
+    return row_norm[i];
+  }
+
+  // Iteration cap or time limit reached (sets status).
+  bool out_of_budget() {
+    if (iterations >= max_it) {
+      status = QpStatus::kMaxIterations;
+      return true;
+    }
+    if (tlim > 0.0 && std::chrono::duration<double>(Clock::now() - t_start).count() > tlim) {
+      status = QpStatus::kTimeLimit;
+      return true;
+    }
+    return false;
+  }
+
+  void push_candidate(int idx, bool upper, bool eq) {
+    state[idx] = kPending;
+    cand_index[ncand] = idx;
+    cand_upper[ncand] = upper ? 1 : 0;
+    cand_eq[ncand] = eq ? 1 : 0;
+    ++ncand;
+  }
+
+  // In inverse-factor mode: Bb columns ← L⁻¹ n_j of the row candidates c0..c0+cn−1, their
+  // column in cand_col. L⁻¹aᵢ column by column from Linv for sparse rows (cost Σ n − col over
+  // the non-zeros); the others in one blocked product.
+  void candidate_images(int c0, int cn) {
+    int nrows = 0;  // batch the rows of A of this chunk
+    for (int c = c0; c < c0 + cn; ++c) {
+      const int idx = cand_index[c];
+      if (idx < n) continue;
+      const int i = idx - n;
+      sparse_row(i);
+      if (2 * sparse_image_cost(i) <= static_cast<long>(n) * n) {
+        cand_col[c] = -1;
+        continue;
+      }
+      Nb.col(nrows).head(n) = sign(cand_upper[c]) * prob->A.row(i).transpose();
+      cand_col[c] = nrows++;
+    }
+    if (nrows > 0) linv_times_batch(nrows);
+    int next = nrows;
+    for (int c = c0; c < c0 + cn; ++c) {
+      const int idx = cand_index[c];
+      if (idx < n || cand_col[c] >= 0) continue;
+      sparse_linv_image(idx - n, sign(cand_upper[c]), Bb.col(next).head(n));
+      cand_col[c] = next++;
+    }
+  }
+
+  // GI step 2(b): partial step length t1 (first active inequality whose multiplier reaches 0)
+  // and that constraint k (−1 when none).
+  double partial_step_length(int* k) const {
+    double t1 = kInf;
+    *k = -1;
+    for (int j = 0; j < q; ++j) {
+      if (act_eq[j] || !(r[j] > 0.0)) continue;
+      const double t = u[j] / r[j];
+      if (t < t1) t1 = t, *k = j;
+    }
+    return t1;
+  }
+
+  // tmp ← N uv = Σ_j uv_j n_j over the working set.
+  void normals_times(const VecX& uv) {
+    tmp.head(n).setZero();
+    for (int j = 0; j < q; ++j) {
+      const int idx = act_index[j];
+      const double sg = sign(act_upper[j]);
+      if (idx < n) {
+        tmp[idx] += sg * uv[j];
+      } else {
+        sparse_row(idx - n);
+        sparse_row_axpy(idx - n, sg * uv[j], tmp.head(n));
+      }
+    }
+  }
+
+  // Scaled stationarity residual ‖Hx + g − N u‖∞ / scale at (xv, uv); leaves hx = H xv,
+  // res = Hx + g − N u, tmp = N u.
+  double stationarity(const VecX& xv, const VecX& uv, double* scale) {
+    const QpProblem& p = *prob;
+    hx.head(n).noalias() = p.H * xv.head(n);
+    res.head(n) = hx.head(n) + p.g;
+    normals_times(uv);
+    res.head(n) -= tmp.head(n);
+    *scale = 1.0 + hx.head(n).lpNorm<Eigen::Infinity>() + p.g.lpNorm<Eigen::Infinity>() +
+             tmp.head(n).lpNorm<Eigen::Infinity>();
+    return res.head(n).lpNorm<Eigen::Infinity>() / *scale;
+  }
+
+  // Every inactive bound and row satisfied within ftol at x (s = A x current).
+  bool inactive_constraints_satisfied() const {
+    const QpProblem& p = *prob;
+    bool ok = true;
+    for (int i = 0; i < n && ok; ++i)
+      if (state[i] == kInactive && (p.lb[i] - x[i] > ftol * std::max(1.0, std::abs(p.lb[i])) ||
+                                    x[i] - p.ub[i] > ftol * std::max(1.0, std::abs(p.ub[i]))))
+        ok = false;
+    for (int i = 0; i < m && ok; ++i)
+      if (state[n + i] == kInactive &&
+          (p.lbA[i] - s[i] > ftol * std::max(1.0, std::abs(p.lbA[i])) ||
+           s[i] - p.ubA[i] > ftol * std::max(1.0, std::abs(p.ubA[i]))))
+        ok = false;
+    return ok;
+  }
 
   // Compressed row i of A (built on the first call).
   int sparse_row(int i) {
@@ -446,21 +616,29 @@ const QpResult& DenseQpSolver::solve_with_inverse_factor(const QpProblem& proble
   return run(problem, &Linv);
 }
 
-namespace {
-
-// x·0 is 0 for finite x and NaN for ±inf/NaN: one vectorised pass (Eigen's allFinite() is not).
-template <class M>
-bool all_finite(const M& a) {
-  for (Eigen::Index j = 0; j < a.cols(); ++j)
-    if (!((a.col(j).array() * 0.0).sum() == 0.0)) return false;
-  return true;
+const QpResult& DenseQpSolver::run(const QpProblem& p, const CRefMatX* linv) {
+  Workspace& ws = *ws_;
+  ws.t_start = Clock::now();
+  reset_result();
+  if (!input_is_valid(p, linv)) return invalid();
+  begin_solve(p, linv);
+  if (!linv && !factorize()) return invalid();
+  if (!start_unconstrained()) return invalid();
+  warm_start();
+  if (!main_loop()) return invalid();
+  refine();
+  fill_result();
+  if (ws.status == QpStatus::kNumericalFailure) {
+    result_.x.setConstant(kNaN);
+    return finish(ws.status);
+  }
+  if (!compute_residuals()) return invalid();
+  if (ws.status == QpStatus::kOptimal && !result_.x.head(ws.n).allFinite())
+    ws.status = QpStatus::kNumericalFailure;
+  return finish(ws.status);
 }
 
-}  // namespace
-
-const QpResult& DenseQpSolver::run(const QpProblem& p, const CRefMatX* linv) {
-  const auto t_start = Clock::now();
-  Workspace& ws = *ws_;
+void DenseQpSolver::reset_result() {
   QpResult& res = result_;
   res.iterations = 0;
   res.objective = kNaN;
@@ -470,145 +648,134 @@ const QpResult& DenseQpSolver::run(const QpProblem& p, const CRefMatX* linv) {
   res.primal_residual = kNaN;
   res.dual_residual = kNaN;
   res.complementarity_residual = kNaN;
+}
 
-  auto finish = [&](QpStatus st) -> const QpResult& {
-    res.status = st;
-    res.solve_time = std::chrono::duration<double>(Clock::now() - t_start).count();
-    return res;
-  };
-  auto invalid = [&]() -> const QpResult& {
-    res.x.setConstant(kNaN);
-    res.y_bounds.setZero();
-    res.y_rows.setZero();
-    return finish(QpStatus::kInvalidInput);
-  };
+const QpResult& DenseQpSolver::finish(QpStatus st) {
+  result_.status = st;
+  result_.solve_time = std::chrono::duration<double>(Clock::now() - ws_->t_start).count();
+  return result_;
+}
 
-  // ---- input validation ----
+const QpResult& DenseQpSolver::invalid() {
+  result_.x.setConstant(kNaN);
+  result_.y_bounds.setZero();
+  result_.y_rows.setZero();
+  return finish(QpStatus::kInvalidInput);
+}
+
+// ---- input validation ----
+bool DenseQpSolver::input_is_valid(const QpProblem& p, const CRefMatX* linv) const {
   const Eigen::Index n_e = p.g.size();
   const Eigen::Index m_e = p.A.rows();
-  if (n_e < 1 || n_e > max_n_ || m_e > max_m_) return invalid();
+  if (n_e < 1 || n_e > max_n_ || m_e > max_m_) return false;
   const int n = static_cast<int>(n_e);
   const int m = static_cast<int>(m_e);
-  if (m > 0 && p.A.cols() != n) return invalid();
-  if (p.lbA.size() != m || p.ubA.size() != m || p.lb.size() != n || p.ub.size() != n)
-    return invalid();
+  if (m > 0 && p.A.cols() != n) return false;
+  if (p.lbA.size() != m || p.ubA.size() != m || p.lb.size() != n || p.ub.size() != n) return false;
   const bool have_h = p.H.rows() == n && p.H.cols() == n;
   if (linv) {
-    if (linv->rows() != n || linv->cols() != n) return invalid();
-    if (!(have_h || (p.H.rows() == 0 && p.H.cols() == 0))) return invalid();
+    if (linv->rows() != n || linv->cols() != n) return false;
+    if (!(have_h || (p.H.rows() == 0 && p.H.cols() == 0))) return false;
     for (int i = 0; i < n; ++i)
-      if ((*linv)(i, i) == 0.0) return invalid();
+      if ((*linv)(i, i) == 0.0) return false;
   } else if (!have_h) {
-    return invalid();
+    return false;
   }
   // Finiteness of the big matrices is checked without extra passes over them (memory traffic
   // dominates the cost of a warm-started solve): a NaN/inf in the lower triangle of Linv shows
   // up in L⁻¹g, in that of H in the Cholesky diagonal, anywhere in H in Hx (computed at the
   // end), in A in its row norms (computed with the first product A x).
-  if (!all_finite(p.g)) return invalid();
+  if (!all_finite(p.g)) return false;
   for (int i = 0; i < n; ++i) {
     const double l = p.lb[i], u = p.ub[i];
-    if (std::isnan(l) || std::isnan(u) || l > u || l == kInf || u == -kInf) return invalid();
+    if (std::isnan(l) || std::isnan(u) || l > u || l == kInf || u == -kInf) return false;
   }
   for (int i = 0; i < m; ++i) {
     const double l = p.lbA[i], u = p.ubA[i];
-    if (std::isnan(l) || std::isnan(u) || l > u || l == kInf || u == -kInf) return invalid();
+    if (std::isnan(l) || std::isnan(u) || l > u || l == kInf || u == -kInf) return false;
   }
+  return true;
+}
 
+// The workspace set up for a solve of the (valid) problem p.
+void DenseQpSolver::begin_solve(const QpProblem& p, const CRefMatX* linv) {
+  Workspace& ws = *ws_;
+  const int n = static_cast<int>(p.g.size());
+  const int m = static_cast<int>(p.A.rows());
   ws.prob = &p;
   ws.linv = linv;
   ws.n = n;
   ws.m = m;
   ws.q = 0;
+  ws.have_h = p.H.rows() == n && p.H.cols() == n;
   std::fill(ws.state.begin(), ws.state.begin() + n + m, kInactive);
   std::fill(ws.sp_cnt.begin(), ws.sp_cnt.begin() + m, -1);
   ws.sp_all = false;
   ws.sp_rows = ws.sp_row_nnz = 0;
 
-  // ---- factorisation H = L Lᵀ (only when H is given) ----
-  if (!linv) {
-    auto Lb = ws.L.topLeftCorner(n, n);
-    Lb = p.H;
-    Eigen::Ref<MatX> Lr(Lb);
-    Eigen::LLT<Eigen::Ref<MatX>, Eigen::Lower> llt(Lr);
-    if (llt.info() != Eigen::Success) return invalid();
-    for (int i = 0; i < n; ++i)
-      if (!(ws.L(i, i) > 0.0) || !std::isfinite(ws.L(i, i))) return invalid();
-  }
+  ws.ftol = settings_.feasibility_tolerance;
+  ws.dep_tol = settings_.dependency_tolerance;
+  ws.max_it = settings_.max_iterations;
+  ws.tlim = settings_.time_limit;
+  ws.iterations = 0;
+  ws.status = QpStatus::kOptimal;
+  ws.budget_hit = false;
+  ws.ncand = 0;
+  ws.st_final = kNaN;
+  ws.scans = 0;
+  ws.s_current = false;
+}
 
-  const double ftol = settings_.feasibility_tolerance;
-  const double dep_tol = settings_.dependency_tolerance;
-  const int max_it = settings_.max_iterations;
-  const double tlim = settings_.time_limit;
-  int iterations = 0;
-  QpStatus status = QpStatus::kOptimal;
+// ---- factorisation H = L Lᵀ (only when H is given) ----
+bool DenseQpSolver::factorize() {
+  Workspace& ws = *ws_;
+  const int n = ws.n;
+  auto Lb = ws.L.topLeftCorner(n, n);
+  Lb = ws.prob->H;
+  Eigen::Ref<MatX> Lr(Lb);
+  Eigen::LLT<Eigen::Ref<MatX>, Eigen::Lower> llt(Lr);
+  if (llt.info() != Eigen::Success) return false;
+  for (int i = 0; i < n; ++i)
+    if (!(ws.L(i, i) > 0.0) || !std::isfinite(ws.L(i, i))) return false;
+  return true;
+}
 
-  auto out_of_budget = [&]() -> bool {
-    if (iterations >= max_it) {
-      status = QpStatus::kMaxIterations;
-      return true;
-    }
-    if (tlim > 0.0 && std::chrono::duration<double>(Clock::now() - t_start).count() > tlim) {
-      status = QpStatus::kTimeLimit;
-      return true;
-    }
-    return false;
-  };
-
-  // ĝ = L⁻¹ g (GI step 0's unconstrained minimum is x = −L⁻ᵀ ĝ, computed below together with
-  // the warm start).
-  ws.ghat.head(n) = p.g;
+// ĝ = L⁻¹ g (GI step 0's unconstrained minimum is x = −L⁻ᵀ ĝ, computed below together with
+// the warm start).
+bool DenseQpSolver::start_unconstrained() {
+  Workspace& ws = *ws_;
+  const int n = ws.n;
+  ws.ghat.head(n) = ws.prob->g;
   ws.apply_linv(ws.ghat.head(n));
-  if (!all_finite(ws.ghat.head(n))) return invalid();
+  if (!all_finite(ws.ghat.head(n))) return false;
+  if (ws.m > 0) ws.row_norm.head(ws.m).setConstant(kNaN);
+  return true;
+}
 
-  // s = A x. A NaN/inf anywhere in A makes s non-finite (NaN·0 = inf·0 = NaN), so the first
-  // product also validates A (a finite A whose product overflows is rejected the same way).
-  // Row norms, used to scale violations when choosing the constraint to add, are computed
-  // lazily, only for rows found violated (NaN = not computed yet).
-  // After kDenseScans products with the dense A, a solve that keeps iterating compresses A's
-  // rows (one pass over A) when the rows used so far are sparse, and computes A x from the
-  // non-zeros when they are at most a quarter of A; the few-iteration solves of a warm-started
-  // sequence never pay for it.
-  constexpr int kDenseScans = 6;
-  int scans = 0;
-  bool s_current = false;  // s = A x for the current x
-  auto compute_s = [&]() -> bool {
-    s_current = true;
-    if (m == 0) return true;
-    if (!ws.sp_all && ++scans > kDenseScans && ws.rows_look_sparse()) ws.build_all_sparse_rows();
-    if (ws.sp_all && 4 * ws.sp_nnz <= static_cast<long>(m) * n) {
-      for (int i = 0; i < m; ++i) ws.s[i] = ws.sparse_row_dot(i, ws.x.data());
-    } else {
-      ws.s.head(m).noalias() = p.A * ws.x.head(n);
-    }
-    return all_finite(ws.s.head(m));
-  };
-  auto row_norm = [&](int i) -> double {
-    if (std::isnan(ws.row_norm[i])) {
-      const int k = ws.sparse_row(i);
-      ws.row_norm[i] = Eigen::Map<const VecX>(&ws.sp_val[static_cast<size_t>(i) * n], k).norm();
-    }
-    return ws.row_norm[i];
-  };
-  if (m > 0) ws.row_norm.head(m).setConstant(kNaN);
+// Forced adds (equalities, then the warm-start guess): factorisation update only, no step; then
+// the S-pair the main loop starts from.
+void DenseQpSolver::warm_start() {
+  Workspace& ws = *ws_;
+  collect_forced_candidates();
+  add_forced_candidates();
+  make_s_pair();
+  if (!ws.x.head(ws.n).allFinite()) ws.status = QpStatus::kNumericalFailure;
+}
 
-  // Forced adds (equalities, then the warm-start guess): factorisation update only, no step.
-  // Candidates are collected first (invalid, duplicate and infinite-side entries skipped) so
-  // that in inverse-factor mode L⁻¹ n_j can be formed for a whole batch with one blocked
-  // triangular product (one pass over Linv instead of one per constraint).
-  int ncand = 0;
-  auto push_candidate = [&](int idx, bool upper, bool eq) {
-    ws.state[idx] = kPending;
-    ws.cand_index[ncand] = idx;
-    ws.cand_upper[ncand] = upper ? 1 : 0;
-    ws.cand_eq[ncand] = eq ? 1 : 0;
-    ++ncand;
-  };
+// Candidates are collected first (invalid, duplicate and infinite-side entries skipped) so
+// that in inverse-factor mode L⁻¹ n_j can be formed for a whole batch with one blocked
+// triangular product (one pass over Linv instead of one per constraint).
+void DenseQpSolver::collect_forced_candidates() {
+  Workspace& ws = *ws_;
+  const QpProblem& p = *ws.prob;
+  const int n = ws.n;
+  const int m = ws.m;
+  ws.ncand = 0;
   // Equalities first (GI handle them before any inequality; never dropped).
   for (int i = 0; i < n; ++i)
-    if (p.lb[i] == p.ub[i]) push_candidate(i, false, true);
+    if (p.lb[i] == p.ub[i]) ws.push_candidate(i, false, true);
   for (int i = 0; i < m; ++i)
-    if (p.lbA[i] == p.ubA[i]) push_candidate(n + i, false, true);
+    if (p.lbA[i] == p.ubA[i]) ws.push_candidate(n + i, false, true);
   if (settings_.warm_start) {
     for (int k = 0; k < ws.guess_count; ++k) {
       const int idx = ws.guess[k].index;
@@ -617,285 +784,280 @@ const QpResult& DenseQpSolver::run(const QpProblem& p, const CRefMatX* linv) {
       const double lo = idx < n ? p.lb[idx] : p.lbA[idx - n];
       const double hi = idx < n ? p.ub[idx] : p.ubA[idx - n];
       if (upper ? !std::isfinite(hi) : !std::isfinite(lo)) continue;
-      push_candidate(idx, upper, false);
+      ws.push_candidate(idx, upper, false);
     }
   }
-  bool budget_hit = false;
-  for (int c0 = 0; c0 < ncand && !budget_hit && ws.q < n; c0 += n) {
+}
+
+// The candidates in chunks of n, each added unless dependent on the working set.
+void DenseQpSolver::add_forced_candidates() {
+  Workspace& ws = *ws_;
+  const int n = ws.n;
+  const int ncand = ws.ncand;
+  for (int c0 = 0; c0 < ncand && !ws.budget_hit && ws.q < n; c0 += n) {
     const int cn = std::min(n, ncand - c0);
-    int nrows = 0;  // batch the rows of A of this chunk
-    if (linv) {
-      // L⁻¹aᵢ column by column from Linv for sparse rows (cost Σ n − col over the non-zeros);
-      // the others in one blocked product.
-      for (int c = c0; c < c0 + cn; ++c) {
-        const int idx = ws.cand_index[c];
-        if (idx < n) continue;
-        const int i = idx - n;
-        ws.sparse_row(i);
-        if (2 * ws.sparse_image_cost(i) <= static_cast<long>(n) * n) {
-          ws.cand_col[c] = -1;
-          continue;
-        }
-        ws.Nb.col(nrows).head(n) = ws.sign(ws.cand_upper[c]) * p.A.row(i).transpose();
-        ws.cand_col[c] = nrows++;
-      }
-      if (nrows > 0) ws.linv_times_batch(nrows);
-      int next = nrows;
-      for (int c = c0; c < c0 + cn; ++c) {
-        const int idx = ws.cand_index[c];
-        if (idx < n || ws.cand_col[c] >= 0) continue;
-        ws.sparse_linv_image(idx - n, ws.sign(ws.cand_upper[c]), ws.Bb.col(next).head(n));
-        ws.cand_col[c] = next++;
-      }
-    }
-    for (int c = c0; c < c0 + cn && !budget_hit; ++c) {
+    if (ws.linv) ws.candidate_images(c0, cn);
+    for (int c = c0; c < c0 + cn && !ws.budget_hit; ++c) {
       const int idx = ws.cand_index[c];
       const bool upper = ws.cand_upper[c];
       ws.state[idx] = kInactive;
       if (ws.q >= n) continue;
-      if (linv && idx >= n)
+      if (ws.linv && idx >= n)
         ws.bp.head(n) = ws.Bb.col(ws.cand_col[c]).head(n);
       else
         ws.normal_image(idx, upper);
       const double bnorm = ws.bp.head(n).norm();
       if (!(bnorm > 0.0)) continue;
       const double rho = ws.decompose();
-      if (!(rho > dep_tol * bnorm)) continue;  // dependent on the working set: skip
+      if (!(rho > ws.dep_tol * bnorm)) continue;  // dependent on the working set: skip
       ws.add_to_factorisation(idx, upper, ws.cand_eq[c], rho, 0.0);
-      ++iterations;
-      budget_hit = out_of_budget();
+      ++ws.iterations;
+      ws.budget_hit = ws.out_of_budget();
     }
   }
   for (int c = 0; c < ncand; ++c)  // entries not reached (budget / full rank)
     if (ws.state[ws.cand_index[c]] == kPending) ws.state[ws.cand_index[c]] = kInactive;
-  // x, u = solution with the working set as equalities; then drop inequalities whose multiplier
-  // has the wrong sign until the pair (x, W) is an S-pair (the starting condition of GI).
+}
+
+// x, u = solution with the working set as equalities; then drop inequalities whose multiplier
+// has the wrong sign until the pair (x, W) is an S-pair (the starting condition of GI).
+void DenseQpSolver::make_s_pair() {
+  Workspace& ws = *ws_;
   if (ws.q == 0) ws.solve_working_set_eqp();  // x = −L⁻ᵀ ĝ
   if (ws.q > 0) {
     for (;;) {
       ws.solve_working_set_eqp();
-      if (budget_hit) break;
+      if (ws.budget_hit) break;
       bool dropped = false;
       for (int j = ws.q - 1; j >= 0; --j) {
         if (!ws.act_eq[j] && ws.u[j] < 0.0) {
           ws.drop(j);
-          ++iterations;
+          ++ws.iterations;
           dropped = true;
         }
       }
       if (!dropped) break;
-      budget_hit = out_of_budget();
+      ws.budget_hit = ws.out_of_budget();
     }
     for (int j = 0; j < ws.q; ++j)
       if (!ws.act_eq[j]) ws.u[j] = std::max(ws.u[j], 0.0);
   }
-  if (!ws.x.head(n).allFinite()) status = QpStatus::kNumericalFailure;
+}
 
-  // ---- main GI loop ----
-  while (!budget_hit && status == QpStatus::kOptimal) {
-    // GI step 1: choose a violated constraint p (largest violation scaled by the normal's norm).
-    if (!compute_s()) return invalid();
-    int pidx = -1;
-    bool pupper = false;
-    double best = 0.0, s_p = 0.0;
-    for (int i = 0; i < n; ++i) {
-      if (ws.state[i] != kInactive) continue;
-      const double xi = ws.x[i];
-      const double vl = p.lb[i] - xi, vu = xi - p.ub[i];
-      if (vl > ftol * std::max(1.0, std::abs(p.lb[i])) && vl > best) {
-        best = vl, pidx = i, pupper = false, s_p = -vl;
-      } else if (vu > ftol * std::max(1.0, std::abs(p.ub[i])) && vu > best) {
-        best = vu, pidx = i, pupper = true, s_p = -vu;
-      }
-    }
-    for (int i = 0; i < m; ++i) {
-      if (ws.state[n + i] != kInactive) continue;
-      const double ax = ws.s[i];
-      const double vl = p.lbA[i] - ax, vu = ax - p.ubA[i];
-      const bool low = vl > ftol * std::max(1.0, std::abs(p.lbA[i]));
-      const bool up = !low && vu > ftol * std::max(1.0, std::abs(p.ubA[i]));
-      if (!low && !up) continue;
-      const double rn = std::max(row_norm(i), std::numeric_limits<double>::min());
-      if (low && vl / rn > best) {
-        best = vl / rn, pidx = n + i, pupper = false, s_p = -vl;
-      } else if (up && vu / rn > best) {
-        best = vu / rn, pidx = n + i, pupper = true, s_p = -vu;
-      }
-    }
-    if (pidx < 0) break;  // all constraints satisfied: (x, u) is optimal
-    const bool p_is_eq = pidx < n ? p.lb[pidx] == p.ub[pidx] : p.lbA[pidx - n] == p.ubA[pidx - n];
+// ---- main GI loop ----
+bool DenseQpSolver::main_loop() {
+  Workspace& ws = *ws_;
+  const QpProblem& p = *ws.prob;
+  const int n = ws.n;
+  while (!ws.budget_hit && ws.status == QpStatus::kOptimal) {
+    if (!ws.compute_s()) return false;
+    if (!choose_violated()) break;  // all constraints satisfied: (x, u) is optimal
+    const int pidx = ws.add.index;
+    ws.add.eq = pidx < n ? p.lb[pidx] == p.ub[pidx] : p.lbA[pidx - n] == p.ubA[pidx - n];
     if (pidx >= n && ws.row_norm[pidx - n] == 0.0) {
-      status = QpStatus::kInfeasible;  // 0 ≥ b with b > 0
+      ws.status = QpStatus::kInfeasible;  // 0 ≥ b with b > 0
       break;
     }
-
-    ws.normal_image(pidx, pupper);
-    const double bnorm = ws.bp.head(n).norm();
-    double u_p = 0.0;
-    bool have_dec = false;  // (d1, w) of bp kept up to date through the last drop
-    double rho_dec = 0.0;
-    // GI step 2: partial / full steps until p is added.
-    for (;;) {
-      if (out_of_budget()) {
-        budget_hit = true;
-        break;
-      }
-      const int q = ws.q;
-      // 2(a): step directions z (primal) and r (dual).
-      double rho = rho_dec;
-      if (!have_dec) {
-        rho = q < n ? ws.decompose() : 0.0;
-        if (q >= n) {  // Q1 is square: w = 0
-          ws.d1.head(q).noalias() = ws.Q.topLeftCorner(n, q).transpose() * ws.bp.head(n);
-          ws.w.head(n).setZero();
-        }
-      }
-      bool dependent = !(rho > dep_tol * bnorm);
-      double nz = 0.0;
-      if (!dependent) {
-        ws.z.head(n) = ws.w.head(n);
-        ws.apply_linvt(ws.z.head(n));
-        nz = ws.normal_dot(pidx, pupper, ws.z);
-        if (!(nz > 0.0)) dependent = true;
-      }
-      if (q > 0) {
-        ws.r.head(q) = ws.d1.head(q);
-        ws.R.topLeftCorner(q, q).triangularView<Eigen::Upper>().solveInPlace(ws.r.head(q));
-      }
-      // 2(b): partial step length t1 (first active inequality whose multiplier reaches 0) and
-      // full step length t2 (makes p active).
-      double t1 = kInf;
-      int k = -1;
-      for (int j = 0; j < q; ++j) {
-        if (ws.act_eq[j] || !(ws.r[j] > 0.0)) continue;
-        const double t = ws.u[j] / ws.r[j];
-        if (t < t1) t1 = t, k = j;
-      }
-      const double t2 = dependent ? kInf : -s_p / nz;
-      // 2(c): take the step.
-      if (t1 == kInf && t2 == kInf) {
-        status = QpStatus::kInfeasible;
-        break;
-      }
-      if (dependent) {  // dual step only
-        if (q > 0) ws.u.head(q) -= t1 * ws.r.head(q);
-        u_p += t1;
-        ws.u[k] = 0.0;
-        rho_dec = ws.drop_keeping_decomposition(k);
-        have_dec = true;
-        ++iterations;
-        continue;
-      }
-      const double t = std::min(t1, t2);
-      if (!std::isfinite(t)) {
-        status = QpStatus::kNumericalFailure;
-        break;
-      }
-      ws.x.head(n) += t * ws.z.head(n);
-      s_current = false;
-      if (q > 0) ws.u.head(q) -= t * ws.r.head(q);
-      u_p += t;
-      s_p += t * nz;
-      if (t2 <= t1) {  // full step: add p to the working set
-        for (int j = 0; j < q; ++j)
-          if (!ws.act_eq[j] && ws.u[j] < 0.0) ws.u[j] = 0.0;
-        ws.add_to_factorisation(pidx, pupper, p_is_eq, rho, u_p);
-        ++iterations;
-        break;
-      }
-      ws.u[k] = 0.0;  // partial step: drop k and update the directions
-      rho_dec = ws.drop_keeping_decomposition(k);
-      have_dec = true;
-      ++iterations;
-    }
+    add_violated();
     if (!ws.x.head(n).allFinite() || !ws.u.head(ws.q).allFinite()) {
-      status = QpStatus::kNumericalFailure;
+      ws.status = QpStatus::kNumericalFailure;
       break;
     }
   }
+  return true;
+}
 
-  // ---- iterative refinement of (x, u) on the final working set (needs H) ----
-  // One step of fixed-precision refinement on the KKT system of the working set:
-  //   H δx − N δu = −(Hx + g − N u),  Nᵀ δx = b − Nᵀ x.
-  // Accepted only if it reduces the stationarity residual and keeps the inactive constraints
-  // satisfied; it matters for ill-conditioned H and costs O(n² + mn).
-  auto stationarity = [&](const VecX& xv, const VecX& uv, double* scale) {
-    ws.hx.head(n).noalias() = p.H * xv.head(n);
-    ws.res.head(n) = ws.hx.head(n) + p.g;
-    ws.tmp.head(n).setZero();  // N u
-    for (int j = 0; j < ws.q; ++j) {
-      const int idx = ws.act_index[j];
-      const double sg = ws.sign(ws.act_upper[j]);
-      if (idx < n) {
-        ws.tmp[idx] += sg * uv[j];
-      } else {
-        ws.sparse_row(idx - n);
-        ws.sparse_row_axpy(idx - n, sg * uv[j], ws.tmp.head(n));
-      }
-    }
-    ws.res.head(n) -= ws.tmp.head(n);
-    *scale = 1.0 + ws.hx.head(n).lpNorm<Eigen::Infinity>() + p.g.lpNorm<Eigen::Infinity>() +
-             ws.tmp.head(n).lpNorm<Eigen::Infinity>();
-    return ws.res.head(n).lpNorm<Eigen::Infinity>() / *scale;
-  };
-
-  double st_final = kNaN;  // stationarity residual at the returned (x, u); hx = H x
-  if (status == QpStatus::kOptimal && have_h) {
-    double scale = 1.0;
-    const double st0 = stationarity(ws.x, ws.u, &scale);
-    st_final = st0;
-    if (st0 > 1e-13) {
-      const int q = ws.q;
-      ws.x_save.head(n) = ws.x.head(n);
-      ws.u_save.head(q) = ws.u.head(q);
-      // ĝ ← L⁻¹ (stationarity residual); act_b temporarily ← b − Nᵀx.
-      ws.ghat.head(n) = ws.res.head(n);
-      ws.apply_linv(ws.ghat.head(n));
-      for (int j = 0; j < q; ++j) {
-        ws.r[j] = ws.act_b[j];
-        ws.act_b[j] = ws.act_b[j] - ws.normal_dot(ws.act_index[j], ws.act_upper[j], ws.x);
-      }
-      ws.solve_working_set_eqp();  // x ← δx, u ← δu
-      for (int j = 0; j < q; ++j) ws.act_b[j] = ws.r[j];
-      ws.x.head(n) += ws.x_save.head(n);
-      ws.u.head(q) += ws.u_save.head(q);
-      double scale1 = 1.0;
-      bool ok = all_finite(ws.x.head(n)) && all_finite(ws.u.head(q));
-      double st1 = kNaN;
-      if (ok) ok = (st1 = stationarity(ws.x, ws.u, &scale1)) < st0;
-      if (ok) {
-        for (int j = 0; j < q && ok; ++j)
-          if (!ws.act_eq[j] && ws.u[j] < -1e-12 * (1.0 + ws.u.head(q).lpNorm<Eigen::Infinity>()))
-            ok = false;
-      }
-      if (ok) {
-        compute_s();
-        for (int i = 0; i < n && ok; ++i)
-          if (ws.state[i] == kInactive &&
-              (p.lb[i] - ws.x[i] > ftol * std::max(1.0, std::abs(p.lb[i])) ||
-               ws.x[i] - p.ub[i] > ftol * std::max(1.0, std::abs(p.ub[i]))))
-            ok = false;
-        for (int i = 0; i < m && ok; ++i)
-          if (ws.state[n + i] == kInactive &&
-              (p.lbA[i] - ws.s[i] > ftol * std::max(1.0, std::abs(p.lbA[i])) ||
-               ws.s[i] - p.ubA[i] > ftol * std::max(1.0, std::abs(p.ubA[i]))))
-            ok = false;
-      }
-      if (!ok) {
-        ws.x.head(n) = ws.x_save.head(n);
-        ws.u.head(q) = ws.u_save.head(q);
-        s_current = false;
-        st_final = stationarity(ws.x, ws.u, &scale1);  // restores hx
-      } else {
-        st_final = st1;
-        for (int j = 0; j < q; ++j)
-          if (!ws.act_eq[j]) ws.u[j] = std::max(ws.u[j], 0.0);
-      }
+// GI step 1: choose a violated constraint p (largest violation scaled by the normal's norm).
+// False when there is none.
+bool DenseQpSolver::choose_violated() {
+  Workspace& ws = *ws_;
+  const QpProblem& p = *ws.prob;
+  const int n = ws.n;
+  const int m = ws.m;
+  const double ftol = ws.ftol;
+  int pidx = -1;
+  bool pupper = false;
+  double best = 0.0, s_p = 0.0;
+  for (int i = 0; i < n; ++i) {
+    if (ws.state[i] != kInactive) continue;
+    const double xi = ws.x[i];
+    const double vl = p.lb[i] - xi, vu = xi - p.ub[i];
+    if (vl > ftol * std::max(1.0, std::abs(p.lb[i])) && vl > best) {
+      best = vl, pidx = i, pupper = false, s_p = -vl;
+    } else if (vu > ftol * std::max(1.0, std::abs(p.ub[i])) && vu > best) {
+      best = vu, pidx = i, pupper = true, s_p = -vu;
     }
   }
+  for (int i = 0; i < m; ++i) {
+    if (ws.state[n + i] != kInactive) continue;
+    const double ax = ws.s[i];
+    const double vl = p.lbA[i] - ax, vu = ax - p.ubA[i];
+    const bool low = vl > ftol * std::max(1.0, std::abs(p.lbA[i]));
+    const bool up = !low && vu > ftol * std::max(1.0, std::abs(p.ubA[i]));
+    if (!low && !up) continue;
+    const double rn = std::max(ws.lazy_row_norm(i), std::numeric_limits<double>::min());
+    if (low && vl / rn > best) {
+      best = vl / rn, pidx = n + i, pupper = false, s_p = -vl;
+    } else if (up && vu / rn > best) {
+      best = vu / rn, pidx = n + i, pupper = true, s_p = -vu;
+    }
+  }
+  ws.add.index = pidx;
+  ws.add.upper = pupper;
+  ws.add.s = s_p;
+  return pidx >= 0;
+}
 
-  // ---- results ----
-  res.iterations = iterations;
+// GI step 2: partial / full steps until p is added.
+void DenseQpSolver::add_violated() {
+  Workspace& ws = *ws_;
+  Workspace::Adding& a = ws.add;
+  const int n = ws.n;
+  ws.normal_image(a.index, a.upper);
+  a.bnorm = ws.bp.head(n).norm();
+  a.u = 0.0;
+  a.have_dec = false;
+  a.rho = 0.0;
+  for (;;) {
+    if (ws.out_of_budget()) {
+      ws.budget_hit = true;
+      break;
+    }
+    const int q = ws.q;
+    step_directions();
+    // 2(b): partial step length t1 (first active inequality whose multiplier reaches 0) and
+    // full step length t2 (makes p active).
+    int k = -1;
+    const double t1 = ws.partial_step_length(&k);
+    const double t2 = a.dependent ? kInf : -a.s / a.nz;
+    // 2(c): take the step.
+    if (t1 == kInf && t2 == kInf) {
+      ws.status = QpStatus::kInfeasible;
+      break;
+    }
+    if (a.dependent) {  // dual step only
+      if (q > 0) ws.u.head(q) -= t1 * ws.r.head(q);
+      a.u += t1;
+      ws.u[k] = 0.0;
+      a.rho = ws.drop_keeping_decomposition(k);
+      a.have_dec = true;
+      ++ws.iterations;
+      continue;
+    }
+    const double t = std::min(t1, t2);
+    if (!std::isfinite(t)) {
+      ws.status = QpStatus::kNumericalFailure;
+      break;
+    }
+    ws.x.head(n) += t * ws.z.head(n);
+    ws.s_current = false;
+    if (q > 0) ws.u.head(q) -= t * ws.r.head(q);
+    a.u += t;
+    a.s += t * a.nz;
+    if (t2 <= t1) {  // full step: add p to the working set
+      for (int j = 0; j < q; ++j)
+        if (!ws.act_eq[j] && ws.u[j] < 0.0) ws.u[j] = 0.0;
+      ws.add_to_factorisation(a.index, a.upper, a.eq, a.rho, a.u);
+      ++ws.iterations;
+      break;
+    }
+    ws.u[k] = 0.0;  // partial step: drop k and update the directions
+    a.rho = ws.drop_keeping_decomposition(k);
+    a.have_dec = true;
+    ++ws.iterations;
+  }
+}
+
+// 2(a): step directions z (primal) and r (dual).
+void DenseQpSolver::step_directions() {
+  Workspace& ws = *ws_;
+  Workspace::Adding& a = ws.add;
+  const int n = ws.n;
+  const int q = ws.q;
+  if (!a.have_dec) {
+    a.rho = q < n ? ws.decompose() : 0.0;
+    if (q >= n) {  // Q1 is square: w = 0
+      ws.d1.head(q).noalias() = ws.Q.topLeftCorner(n, q).transpose() * ws.bp.head(n);
+      ws.w.head(n).setZero();
+    }
+  }
+  a.dependent = !(a.rho > ws.dep_tol * a.bnorm);
+  a.nz = 0.0;
+  if (!a.dependent) {
+    ws.z.head(n) = ws.w.head(n);
+    ws.apply_linvt(ws.z.head(n));
+    a.nz = ws.normal_dot(a.index, a.upper, ws.z);
+    if (!(a.nz > 0.0)) a.dependent = true;
+  }
+  if (q > 0) {
+    ws.r.head(q) = ws.d1.head(q);
+    ws.R.topLeftCorner(q, q).triangularView<Eigen::Upper>().solveInPlace(ws.r.head(q));
+  }
+}
+
+// ---- iterative refinement of (x, u) on the final working set (needs H) ----
+// One step of fixed-precision refinement on the KKT system of the working set:
+//   H δx − N δu = −(Hx + g − N u),  Nᵀ δx = b − Nᵀ x.
+// Accepted only if it reduces the stationarity residual and keeps the inactive constraints
+// satisfied; it matters for ill-conditioned H and costs O(n² + mn).
+void DenseQpSolver::refine() {
+  Workspace& ws = *ws_;
+  if (!(ws.status == QpStatus::kOptimal && ws.have_h)) return;
+  double scale = 1.0;
+  const double st0 = ws.stationarity(ws.x, ws.u, &scale);
+  ws.st_final = st0;
+  if (st0 > 1e-13) refinement_step(st0);
+}
+
+void DenseQpSolver::refinement_step(double st0) {
+  Workspace& ws = *ws_;
+  const int n = ws.n;
+  const int q = ws.q;
+  ws.x_save.head(n) = ws.x.head(n);
+  ws.u_save.head(q) = ws.u.head(q);
+  // ĝ ← L⁻¹ (stationarity residual); act_b temporarily ← b − Nᵀx.
+  ws.ghat.head(n) = ws.res.head(n);
+  ws.apply_linv(ws.ghat.head(n));
+  for (int j = 0; j < q; ++j) {
+    ws.r[j] = ws.act_b[j];
+    ws.act_b[j] = ws.act_b[j] - ws.normal_dot(ws.act_index[j], ws.act_upper[j], ws.x);
+  }
+  ws.solve_working_set_eqp();  // x ← δx, u ← δu
+  for (int j = 0; j < q; ++j) ws.act_b[j] = ws.r[j];
+  ws.x.head(n) += ws.x_save.head(n);
+  ws.u.head(q) += ws.u_save.head(q);
+  double scale1 = 1.0;
+  bool ok = all_finite(ws.x.head(n)) && all_finite(ws.u.head(q));
+  double st1 = kNaN;
+  if (ok) ok = (st1 = ws.stationarity(ws.x, ws.u, &scale1)) < st0;
+  if (ok) {
+    for (int j = 0; j < q && ok; ++j)
+      if (!ws.act_eq[j] && ws.u[j] < -1e-12 * (1.0 + ws.u.head(q).lpNorm<Eigen::Infinity>()))
+        ok = false;
+  }
+  if (ok) {
+    ws.compute_s();
+    ok = ws.inactive_constraints_satisfied();
+  }
+  if (!ok) {
+    ws.x.head(n) = ws.x_save.head(n);
+    ws.u.head(q) = ws.u_save.head(q);
+    ws.s_current = false;
+    ws.st_final = ws.stationarity(ws.x, ws.u, &scale1);  // restores hx
+  } else {
+    ws.st_final = st1;
+    for (int j = 0; j < q; ++j)
+      if (!ws.act_eq[j]) ws.u[j] = std::max(ws.u[j], 0.0);
+  }
+}
+
+// ---- results ----
+void DenseQpSolver::fill_result() {
+  Workspace& ws = *ws_;
+  QpResult& res = result_;
+  const int n = ws.n;
+  const int m = ws.m;
+  res.iterations = ws.iterations;
   res.x.head(n) = ws.x.head(n);
   res.y_bounds.head(n).setZero();
   if (m > 0) res.y_rows.head(m).setZero();
@@ -910,62 +1072,51 @@ const QpResult& DenseQpSolver::run(const QpProblem& p, const CRefMatX* linv) {
       res.y_rows[idx - n] = y;
     res.active_set.push_back({idx, ws.act_eq[j] ? false : static_cast<bool>(ws.act_upper[j])});
   }
-  if (status == QpStatus::kNumericalFailure) {
-    res.x.setConstant(kNaN);
-    return finish(status);
-  }
+}
 
-  // Objective and KKT residuals (docs/qp.md "Tolerances").
-  {
-    double scale = 1.0;
-    if (have_h) {
-      const double st = std::isnan(st_final) ? stationarity(ws.x, ws.u, &scale) : st_final;
-      if (!all_finite(ws.hx.head(n))) return invalid();  // NaN/inf in H
-      res.stationarity_residual = st;
-      res.objective = 0.5 * ws.x.head(n).dot(ws.hx.head(n)) + p.g.dot(ws.x.head(n));
-    } else {
-      // Hx = N u − g at a stationary point.
-      ws.tmp.head(n).setZero();
-      for (int j = 0; j < ws.q; ++j) {
-        const int idx = ws.act_index[j];
-        const double sg = ws.sign(ws.act_upper[j]);
-        if (idx < n) {
-          ws.tmp[idx] += sg * ws.u[j];
-        } else {
-          ws.sparse_row(idx - n);
-          ws.sparse_row_axpy(idx - n, sg * ws.u[j], ws.tmp.head(n));
-        }
-      }
-      res.objective = 0.5 * ws.x.head(n).dot(ws.tmp.head(n) - p.g) + p.g.dot(ws.x.head(n));
-    }
-    if (!s_current && !compute_s()) return invalid();
-    double pr = 0.0, cp = 0.0;
-    const double ymax = std::max(res.y_bounds.head(n).lpNorm<Eigen::Infinity>(),
-                                 m > 0 ? res.y_rows.head(m).lpNorm<Eigen::Infinity>() : 0.0);
-    auto check = [&](double v, double lo, double hi, double y) {
-      double viol = 0.0;
-      if (std::isfinite(lo)) viol = std::max(viol, lo - v);
-      if (std::isfinite(hi)) viol = std::max(viol, v - hi);
-      const double bmag =
-          std::max(std::isfinite(lo) ? std::abs(lo) : 0.0, std::isfinite(hi) ? std::abs(hi) : 0.0);
-      pr = std::max(pr, viol / (1.0 + std::abs(v) + bmag));
-      if (y != 0.0) {
-        const double slack = y > 0.0 ? hi - v : v - lo;
-        cp = std::max(cp, std::abs(y) * std::abs(slack) / ((1.0 + ymax) * (1.0 + bmag)));
-      }
-    };
-    for (int i = 0; i < n; ++i) check(ws.x[i], p.lb[i], p.ub[i], res.y_bounds[i]);
-    for (int i = 0; i < m; ++i) check(ws.s[i], p.lbA[i], p.ubA[i], res.y_rows[i]);
-    double du = 0.0;
-    for (int j = 0; j < ws.q; ++j)
-      if (!ws.act_eq[j]) du = std::max(du, -ws.u[j]);
-    res.primal_residual = pr;
-    res.dual_residual = du / (1.0 + ymax);
-    res.complementarity_residual = cp;
+// Objective and KKT residuals (docs/qp.md "Tolerances"). False: NaN/inf found in H or A.
+bool DenseQpSolver::compute_residuals() {
+  Workspace& ws = *ws_;
+  QpResult& res = result_;
+  const QpProblem& p = *ws.prob;
+  const int n = ws.n;
+  const int m = ws.m;
+  double scale = 1.0;
+  if (ws.have_h) {
+    const double st = std::isnan(ws.st_final) ? ws.stationarity(ws.x, ws.u, &scale) : ws.st_final;
+    if (!all_finite(ws.hx.head(n))) return false;  // NaN/inf in H
+    res.stationarity_residual = st;
+    res.objective = 0.5 * ws.x.head(n).dot(ws.hx.head(n)) + p.g.dot(ws.x.head(n));
+  } else {
+    // Hx = N u − g at a stationary point.
+    ws.normals_times(ws.u);
+    res.objective = 0.5 * ws.x.head(n).dot(ws.tmp.head(n) - p.g) + p.g.dot(ws.x.head(n));
   }
-  if (status == QpStatus::kOptimal && !res.x.head(n).allFinite())
-    status = QpStatus::kNumericalFailure;
-  return finish(status);
+  if (!ws.s_current && !ws.compute_s()) return false;
+  double pr = 0.0, cp = 0.0;
+  const double ymax = std::max(res.y_bounds.head(n).lpNorm<Eigen::Infinity>(),
+                               m > 0 ? res.y_rows.head(m).lpNorm<Eigen::Infinity>() : 0.0);
+  auto check = [&](double v, double lo, double hi, double y) {
+    double viol = 0.0;
+    if (std::isfinite(lo)) viol = std::max(viol, lo - v);
+    if (std::isfinite(hi)) viol = std::max(viol, v - hi);
+    const double bmag =
+        std::max(std::isfinite(lo) ? std::abs(lo) : 0.0, std::isfinite(hi) ? std::abs(hi) : 0.0);
+    pr = std::max(pr, viol / (1.0 + std::abs(v) + bmag));
+    if (y != 0.0) {
+      const double slack = y > 0.0 ? hi - v : v - lo;
+      cp = std::max(cp, std::abs(y) * std::abs(slack) / ((1.0 + ymax) * (1.0 + bmag)));
+    }
+  };
+  for (int i = 0; i < n; ++i) check(ws.x[i], p.lb[i], p.ub[i], res.y_bounds[i]);
+  for (int i = 0; i < m; ++i) check(ws.s[i], p.lbA[i], p.ubA[i], res.y_rows[i]);
+  double du = 0.0;
+  for (int j = 0; j < ws.q; ++j)
+    if (!ws.act_eq[j]) du = std::max(du, -ws.u[j]);
+  res.primal_residual = pr;
+  res.dual_residual = du / (1.0 + ymax);
+  res.complementarity_residual = cp;
+  return true;
 }
 
 }  // namespace cpwalk::qp

@@ -151,6 +151,28 @@ class DenseQpSolver {
   struct Workspace;  // all solver state, preallocated in the constructor (src/qp/dense_qp.cpp)
   const QpResult& run(const QpProblem& problem, const CRefMatX* linv);
 
+  // The phases of run() (src/qp/dense_qp.cpp), in the order it calls them. They work on *ws_
+  // and result_; those returning bool return false on invalid input (run() reports it).
+  void reset_result();
+  bool input_is_valid(const QpProblem& problem, const CRefMatX* linv) const;
+  void begin_solve(const QpProblem& problem, const CRefMatX* linv);
+  bool factorize();
+  bool start_unconstrained();
+  void warm_start();
+  void collect_forced_candidates();
+  void add_forced_candidates();
+  void make_s_pair();
+  bool main_loop();
+  bool choose_violated();
+  void add_violated();
+  void step_directions();
+  void refine();
+  void refinement_step(double st0);
+  void fill_result();
+  bool compute_residuals();
+  const QpResult& finish(QpStatus status);
+  const QpResult& invalid();
+
   QpSettings settings_;
   int max_n_ = 0;
   int max_m_ = 0;
