@@ -34,7 +34,10 @@ Arguments (numpy arrays or anything numpy converts):
         A poor x0 costs time, never correctness.
     working_set: optional list of (index, upper) pairs, e.g. info["active_set"] of an earlier
         solve, added to the guess (index as in info["active_set"]).
-    settings: a cpwalk.QpSettings (iteration cap, time limit, tolerances, warm_start).
+    settings: a cpwalk.QpSettings (iteration cap, time limit, tolerances, warm_start). The
+        default max_iterations = 0 is automatic: 20 (n + m) active-set changes for this problem
+        (random QPs need at most about 6 (n + m); docs/qp.md, "Iteration cap"). A positive
+        max_iterations is an explicit cap (the walking controller uses 500 for its MPC QPs).
 
 Returns (x, info): x (n,) is meaningful when info["status"] == "optimal" (NaN for
 "invalid_input" and "numerical_failure", the last iterate otherwise). info is a dict:

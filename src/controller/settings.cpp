@@ -60,21 +60,9 @@ void at_most(std::string_view field, double v, std::string_view product, double 
 
 }  // namespace
 
-// The same bounds as qp::DenseQpSolver's own check (src/qp/dense_qp.cpp), so that settings that
-// validate always construct the solvers (docs/robustness.md F4).
-void validate_qp_settings(const qp::QpSettings& s) {
-  if (s.max_iterations < 1 || s.max_iterations > 100000000)
-    fail_field("max_iterations", std::to_string(s.max_iterations),
-               "an integer >= 1 and <= 100000000");
-  nonnegative("time_limit", s.time_limit);
-  if (!std::isfinite(s.feasibility_tolerance) || !(s.feasibility_tolerance > 0.0) ||
-      !(s.feasibility_tolerance <= 1.0))
-    fail_field("feasibility_tolerance", num(s.feasibility_tolerance), "a number in (0, 1]");
-  if (!std::isfinite(s.dependency_tolerance) || !(s.dependency_tolerance > 0.0) ||
-      !(s.dependency_tolerance <= 1e-2))
-    fail_field("dependency_tolerance", num(s.dependency_tolerance),
-               "a number in (0, 1) and <= 0.01");
-}
+// One check for every user of QpSettings (qp::validate_settings, src/qp/dense_qp.cpp), so that
+// settings that validate always construct the solvers (docs/robustness.md F4).
+void validate_qp_settings(const qp::QpSettings& s) { qp::validate_settings(s); }
 
 int WalkingControllerSettings::samples_per_step() const {
   return static_cast<int>(std::lround(step_duration / sampling_time));

@@ -16,8 +16,10 @@
 #include "cpwalk/qp/dense_qp.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cmath>
+#include <string>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Jacobi>
@@ -48,11 +50,11 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-void check_settings(const QpSettings& s) {
-  require_int_range("QpSettings.max_iterations", s.max_iterations, 1, 100000000);
-  require_nonnegative("QpSettings.time_limit", s.time_limit);
-  require_range("QpSettings.feasibility_tolerance", s.feasibility_tolerance, 0.0, 1.0);
-  require_range("QpSettings.dependency_tolerance", s.dependency_tolerance, 0.0, 1e-2);
+/// Shortest text that reads back to v ("0.01", not "0.01000000000000000021").
+std::string num(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
 }
 
 // x·0 is 0 for finite x and NaN for ±inf/NaN: one vectorised pass (Eigen's allFinite() is not).
@@ -70,6 +72,31 @@ constexpr signed char kActiveUpper = 2;
 constexpr signed char kPending = 3;  // collected for a forced add
 
 }  // namespace
+
+// The one check of QpSettings (the walking controller's validate_qp_settings forwards here).
+void validate_settings(const QpSettings& s) {
+  if (s.max_iterations < 0 || s.max_iterations > kMaxIterationCap)
+    fail_field("max_iterations", std::to_string(s.max_iterations),
+               "an integer >= 0 and <= " + std::to_string(kMaxIterationCap) + " (0: automatic)");
+  if (!std::isfinite(s.time_limit) || !(s.time_limit >= 0.0))
+    fail_field("time_limit", num(s.time_limit), "a finite number >= 0");
+  if (!std::isfinite(s.feasibility_tolerance) || !(s.feasibility_tolerance > 0.0) ||
+      !(s.feasibility_tolerance <= 1.0))
+    fail_field("feasibility_tolerance", num(s.feasibility_tolerance), "a number in (0, 1]");
+  if (!std::isfinite(s.dependency_tolerance) || !(s.dependency_tolerance > 0.0) ||
+      !(s.dependency_tolerance <= 1e-2))
+    fail_field("dependency_tolerance", num(s.dependency_tolerance),
+               "a number in (0, 1) and <= 0.01");
+}
+
+// Automatic cap (max_iterations = 0): kAutoIterationsPerConstraint · (n + m); docs/qp.md
+// "Iteration cap" has the measurement behind the multiple.
+int iteration_cap(const QpSettings& s, int n, int m) {
+  if (s.max_iterations > 0) return s.max_iterations;
+  const long cap = static_cast<long>(kAutoIterationsPerConstraint) *
+                   (std::max(n, 0) + static_cast<long>(std::max(m, 0)));
+  return static_cast<int>(std::clamp<long>(cap, 1, kMaxIterationCap));
+}
 
 struct DenseQpSolver::Workspace {
   Workspace(int max_n, int max_m)
@@ -582,7 +609,7 @@ struct DenseQpSolver::Workspace {
 DenseQpSolver::DenseQpSolver(int max_variables, int max_rows, const QpSettings& settings) {
   require_int_range("DenseQpSolver.max_variables", max_variables, 1, 100000);
   require_int_range("DenseQpSolver.max_rows", max_rows, 0, 1000000);
-  check_settings(settings);
+  validate_settings(settings);
   settings_ = settings;
   max_n_ = max_variables;
   max_m_ = max_rows;
@@ -598,7 +625,7 @@ DenseQpSolver::DenseQpSolver(DenseQpSolver&&) noexcept = default;
 DenseQpSolver& DenseQpSolver::operator=(DenseQpSolver&&) noexcept = default;
 
 void DenseQpSolver::set_settings(const QpSettings& s) {
-  check_settings(s);
+  validate_settings(s);
   settings_ = s;
 }
 
@@ -715,7 +742,7 @@ void DenseQpSolver::begin_solve(const QpProblem& p, const CRefMatX* linv) {
 
   ws.ftol = settings_.feasibility_tolerance;
   ws.dep_tol = settings_.dependency_tolerance;
-  ws.max_it = settings_.max_iterations;
+  ws.max_it = iteration_cap(settings_, n, m);
   ws.tlim = settings_.time_limit;
   ws.iterations = 0;
   ws.status = QpStatus::kOptimal;

@@ -222,13 +222,13 @@ def test_bad_settings_raise_naming_the_field(tmp_path):
     with pytest.raises(cpwalk.ConfigError, match="steps_in_horizon"):
         cpwalk.WalkingControllerSettings(steps_in_horizon=2).validate()
     with pytest.raises(cpwalk.ConfigError, match="qp.max_iterations"):
-        cpwalk.WalkingController(cpwalk.WalkingControllerSettings(qp={"max_iterations": 0}))
+        cpwalk.WalkingController(cpwalk.WalkingControllerSettings(qp={"max_iterations": -1}))
     with pytest.raises(cpwalk.ConfigError, match="mass"):
         cpwalk.WalkingController(robot=cpwalk.RobotDescription(mass=-1.0))
     with pytest.raises(cpwalk.ConfigError, match="time_step"):
         cpwalk.LipmSimulator(settings=cpwalk.LipmSimSettings(time_step=0.0))
-    with pytest.raises(cpwalk.ConfigError, match="max_iterations = 0"):
-        cpwalk.QpSettings(max_iterations=0).validate()
+    with pytest.raises(cpwalk.ConfigError, match="max_iterations = -1"):
+        cpwalk.QpSettings(max_iterations=-1).validate()
     with pytest.raises(ValueError, match="duration = nan"):
         cpwalk.Scenario(duration=math.nan).validate()
     path = tmp_path / "bad.yaml"

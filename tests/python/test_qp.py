@@ -121,6 +121,28 @@ def test_random_problems_match_cvxopt(seed):
     assert info["stationarity_residual"] < 1e-9 and info["primal_residual"] < 1e-9
 
 
+@pytest.mark.parametrize("seed", [2, 3])
+def test_default_cap_solves_problems_beyond_500_iterations(seed):
+    """120 variables with bounds, 140 rows, H = I, a far-away unconstrained minimum: 700+ active-set
+    changes. The default max_iterations = 0 (automatic, 20 (n + m) = 5200 here) solves it; an
+    explicit cap of 500 (the controller's) still stops with "max_iterations"."""
+    rng = np.random.default_rng(seed)
+    _, g, A, lbA, ubA, lb, ub = random_problem(rng, 120, 140)
+    H, g = np.eye(120), 100.0 * g
+    x, info = cpwalk.qp.solve(H, g, A, lbA, ubA, lb, ub)
+    assert info["status"] == "optimal", info["status"]
+    assert info["iterations"] > 500
+    x_ref, tol = cvxopt_solve(H, g, A, lbA, ubA, lb, ub)
+    assert np.abs(x - x_ref).max() <= 1e4 * tol * (1 + np.abs(x_ref).max())
+    f, f_ref = objective(H, g, x), objective(H, g, x_ref)
+    assert f <= f_ref + 100 * tol * (1 + abs(f_ref))
+    assert f == pytest.approx(f_ref, rel=100 * tol, abs=100 * tol)
+    check_kkt(H, g, A, lbA, ubA, lb, ub, x, info)
+    _, capped = cpwalk.qp.solve(H, g, A, lbA, ubA, lb, ub,
+                                settings=cpwalk.QpSettings(max_iterations=500))
+    assert capped["status"] == "max_iterations"
+
+
 def test_bounds_only_and_unconstrained():
     rng = np.random.default_rng(100)
     H, g, A, lbA, ubA, lb, ub = random_problem(rng, 8, 0)
@@ -207,4 +229,4 @@ def test_infinite_bounds_are_allowed_and_settings_are_checked():
     np.testing.assert_allclose(x, [-1.0, 1.5])
     assert info["active_set"] == [(1, False)] and info["y_bounds"][1] < 0  # lower side: y < 0
     with pytest.raises(cpwalk.ConfigError, match="max_iterations"):
-        cpwalk.qp.solve(np.eye(2), [0.0, 0.0], settings=cpwalk.QpSettings(max_iterations=0))
+        cpwalk.qp.solve(np.eye(2), [0.0, 0.0], settings=cpwalk.QpSettings(max_iterations=-1))

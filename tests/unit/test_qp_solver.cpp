@@ -581,7 +581,9 @@ TEST(qp_config, BadSizesAndSettingsThrow) {
   expect_throw_naming([] { DenseQpSolver s(0, 3); }, "max_variables");
   expect_throw_naming([] { DenseQpSolver s(3, -1); }, "max_rows");
   QpSettings bad;
-  bad.max_iterations = 0;
+  bad.max_iterations = -1;
+  expect_throw_naming([&] { DenseQpSolver s(3, 3, bad); }, "max_iterations");
+  bad.max_iterations = kMaxIterationCap + 1;
   expect_throw_naming([&] { DenseQpSolver s(3, 3, bad); }, "max_iterations");
   bad = {};
   bad.time_limit = -1.0;
@@ -594,6 +596,104 @@ TEST(qp_config, BadSizesAndSettingsThrow) {
   bad.dependency_tolerance = -1.0;
   expect_throw_naming([&] { ok.set_settings(bad); }, "dependency_tolerance");
   EXPECT_NO_THROW(DenseQpSolver(3, 0));
+}
+
+// ---- iteration cap: 0 (the default) = automatic, kAutoIterationsPerConstraint · (n + m) ----
+
+// qp::validate_settings is the one check (the controller's validate_qp_settings forwards to it):
+// messages without prefix, 0 accepted as "automatic".
+TEST(qp_config, ValidateSettingsMessagesAndAutomaticCap) {
+  auto message = [](const QpSettings& s) {
+    try {
+      validate_settings(s);
+    } catch (const cpwalk::ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(message(QpSettings{}), "");
+  QpSettings s;
+  s.max_iterations = 0;
+  EXPECT_EQ(message(s), "");
+  EXPECT_NO_THROW(DenseQpSolver(3, 3, s));
+  s.max_iterations = kMaxIterationCap;
+  EXPECT_EQ(message(s), "");
+  s.max_iterations = -1;
+  EXPECT_EQ(message(s),
+            "max_iterations = -1: expected an integer >= 0 and <= 100000000 (0: automatic)");
+  s = {};
+  s.time_limit = -1.0;
+  EXPECT_EQ(message(s), "time_limit = -1: expected a finite number >= 0");
+  s = {};
+  s.feasibility_tolerance = 0.0;
+  EXPECT_EQ(message(s), "feasibility_tolerance = 0: expected a number in (0, 1]");
+  s = {};
+  s.dependency_tolerance = 0.02;
+  EXPECT_EQ(message(s).rfind("dependency_tolerance = 0.02: expected", 0), 0u) << message(s);
+
+  EXPECT_EQ(QpSettings{}.max_iterations, 0);
+  EXPECT_EQ(iteration_cap(QpSettings{}, 120, 140), kAutoIterationsPerConstraint * 260);
+  EXPECT_EQ(iteration_cap(QpSettings{}, 1, 0), kAutoIterationsPerConstraint);
+  s = {};
+  s.max_iterations = 77;
+  EXPECT_EQ(iteration_cap(s, 120, 140), 77);
+}
+
+// Random well-conditioned QPs (cond(H) = 100) of 120 variables, all with two-sided bounds, and 140
+// rows, whose boxes are tight and whose unconstrained minimum is far away: GI needs 500-800
+// active-set changes (more than the old default cap of 500, fewer than 6 (n + m) in
+// docs/qp.md's measurement).
+RandomQp large_tight_qp(uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  RandomQpOptions o;
+  o.n = 120;
+  o.m = 140;
+  o.cond = 1e2;
+  o.width = 0.05;
+  o.pull = 3.0;
+  o.frac_bounded_vars = 1.0;
+  o.frac_lower_vars = o.frac_upper_vars = o.frac_fixed_vars = 0.0;
+  return random_qp(o, rng);
+}
+
+TEST(qp_iteration_cap, DefaultSettingsSolveLargeProblemsToOptimality) {
+  for (uint64_t seed = 1; seed <= 3; ++seed) {
+    const RandomQp q = large_tight_qp(seed);
+    DenseQpSolver s(q.n(), q.m());  // default settings: automatic cap, 20 · 260 = 5200
+    const QpResult& r = s.solve(q.problem());
+    ASSERT_EQ(r.status, QpStatus::kOptimal) << "seed " << seed << ": " << r.iterations;
+    EXPECT_GT(r.iterations, 500) << "seed " << seed << ": not a problem beyond the old cap";
+    // Independent KKT check (tests/oracle/qp_random.hpp): strictly convex, so the KKT point is
+    // the unique minimiser.
+    const Kkt e = kkt_residuals(q.problem(), r);
+    EXPECT_LE(e.max(), kKktTol) << "seed " << seed << ": stat " << e.stationarity << " primal "
+                                << e.primal << " dual " << e.dual << " compl " << e.complementarity;
+    const VecX x = r.x.head(q.n());
+    const double obj = r.objective;
+    const int needed = r.iterations;
+    std::printf("[ qp ] seed %d: n + m = %d, %d iterations (%.2f (n + m))\n",
+                static_cast<int>(seed), q.n() + q.m(), needed,
+                static_cast<double>(needed) / (q.n() + q.m()));
+
+    // Explicit caps still stop: the controller's 500, and one below what the solve needs.
+    QpSettings st;
+    st.max_iterations = 500;
+    s.set_settings(st);
+    const QpResult& r500 = s.solve(q.problem());
+    EXPECT_EQ(r500.status, QpStatus::kMaxIterations) << "seed " << seed;
+    EXPECT_TRUE(r500.x.head(q.n()).allFinite());
+    st.max_iterations = needed - 1;
+    s.set_settings(st);
+    EXPECT_EQ(s.solve(q.problem()).status, QpStatus::kMaxIterations) << "seed " << seed;
+    // ... and a cap of exactly what it needs gives the same solution, bit for bit.
+    st.max_iterations = needed;
+    s.set_settings(st);
+    const QpResult& exact = s.solve(q.problem());
+    ASSERT_EQ(exact.status, QpStatus::kOptimal) << "seed " << seed;
+    EXPECT_EQ(exact.iterations, needed);
+    EXPECT_EQ(exact.objective, obj);
+    EXPECT_TRUE(exact.x.head(q.n()) == x);
+  }
 }
 
 // ---- warm start ----

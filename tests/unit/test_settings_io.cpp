@@ -480,8 +480,8 @@ TEST(ScenarioYaml, ValidationErrorsArePrefixedWithFileAndPath) {
   EXPECT_THAT(scenario_error("duration: -1"), HasSubstr("walk.yaml: duration = -1: expected"));
   EXPECT_THAT(error_of([] { parse_robot_description("mass: 0", "r.yaml"); }),
               HasSubstr("r.yaml: mass = 0: expected"));
-  EXPECT_THAT(error_of([] { parse_qp_settings("max_iterations: 0", "qp.yaml"); }),
-              HasSubstr("qp.yaml: max_iterations = 0: expected"));
+  EXPECT_THAT(error_of([] { parse_qp_settings("max_iterations: -1", "qp.yaml"); }),
+              HasSubstr("qp.yaml: max_iterations = -1: expected"));
   EXPECT_THAT(error_of([] { parse_lipm_settings("time_step: 0", "l.yaml"); }),
               HasSubstr("l.yaml: time_step = 0: expected"));
   EXPECT_THAT(error_of([] { parse_controller_settings("qp: {time_limit: -1}", "c.yaml"); }),
@@ -558,7 +558,7 @@ TEST(ControllerSettingsValidate, EachRule) {
       {"late_touchdown_max_cycles = -1: expected", [](W& s) { s.late_touchdown_max_cycles = -1; }},
       {"late_touchdown_max_cycles = 26: expected", [](W& s) { s.late_touchdown_max_cycles = 26; }},
       {"standing_cp_gain = 0: expected", [](W& s) { s.standing_cp_gain = 0; }},
-      {"qp.max_iterations = 0: expected an integer >= 1", [](W& s) { s.qp.max_iterations = 0; }},
+      {"qp.max_iterations = -1: expected an integer >= 0", [](W& s) { s.qp.max_iterations = -1; }},
       {"qp.time_limit = -1: expected", [](W& s) { s.qp.time_limit = -1; }},
       {"qp.feasibility_tolerance = 0: expected", [](W& s) { s.qp.feasibility_tolerance = 0; }},
       {"qp.dependency_tolerance = 1: expected a number in (0, 1)",
@@ -665,8 +665,8 @@ TEST(LipmSimSettingsValidate, EachRule) {
 TEST(QpSettingsValidate, EachRule) {
   EXPECT_NO_THROW(validate_qp_settings(qp::QpSettings{}));
   qp::QpSettings s;
-  s.max_iterations = 0;
-  EXPECT_THAT(error_of([&] { validate_qp_settings(s); }), HasSubstr("max_iterations = 0"));
+  s.max_iterations = -1;
+  EXPECT_THAT(error_of([&] { validate_qp_settings(s); }), HasSubstr("max_iterations = -1"));
   s = {};
   s.time_limit = -1;
   EXPECT_THAT(error_of([&] { validate_qp_settings(s); }), HasSubstr("time_limit = -1"));

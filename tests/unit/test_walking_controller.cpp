@@ -238,7 +238,7 @@ TEST(WalkingController, FallbackLadderWhenTheQpFails) {
   L.cycle({0.05, 0, 0});
   EXPECT_EQ(L.cycle({0.05, 0, 0}).status, CycleStatus::kOk);
   qp::QpSettings bad = L.cs.qp;
-  bad.max_iterations = 0;
+  bad.max_iterations = -1;
   EXPECT_THROW(L.ctrl.set_qp_settings(bad), ConfigError);
 }
 

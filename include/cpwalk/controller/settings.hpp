@@ -92,7 +92,7 @@ struct WalkingControllerSettings {
    *  predicts it forward through the LIPM (eq. 3) with its own ZMP references of those cycles
    *  (docs/faults.md). At most kMaxDelayCompensation. */
   int measurement_delay_cycles = 0;
-  qp::QpSettings qp;  ///< both MPC QPs
+  qp::QpSettings qp{.max_iterations = 500};  ///< both MPC QPs (own cap: docs/qp.md)
   /** @brief Field-wise equality. */
   bool operator==(const WalkingControllerSettings&) const = default;
 

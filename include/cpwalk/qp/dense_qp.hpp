@@ -22,9 +22,19 @@
 
 namespace cpwalk::qp {
 
+/// @brief Automatic iteration cap per constraint: QpSettings::max_iterations = 0 resolves, for a
+/// problem of n variables and m rows, to kAutoIterationsPerConstraint · (n + m) (docs/qp.md,
+/// "Iteration cap": random QPs took at most about 6 (n + m) active-set changes).
+inline constexpr int kAutoIterationsPerConstraint = 20;
+/// @brief Largest explicit QpSettings::max_iterations.
+inline constexpr int kMaxIterationCap = 100000000;
+
 /// @brief Solver settings (plain struct, defaults).
 struct QpSettings {
-  int max_iterations = 500;             ///< active-set changes (adds + drops) per solve
+  /** @brief Active-set changes (adds + drops) per solve; 0 = automatic,
+   *  kAutoIterationsPerConstraint · (n + m) for the problem solved (iteration_cap()). The walking
+   *  controller sets its own cap (WalkingControllerSettings::qp, 500). */
+  int max_iterations = 0;
   double time_limit = 0.0;              ///< s of wall time per solve; 0 = no limit
   double feasibility_tolerance = 1e-9;  ///< constraint violation accepted as satisfied
   bool warm_start = true;               ///< use the caller's initial working set when given
@@ -38,7 +48,8 @@ struct QpSettings {
 /// @brief Calls `v(key, field, description)` for every field of `s` (YAML I/O, bindings, docs).
 template <class V>
 void visit_fields(V& v, QpSettings& s) {
-  v("max_iterations", s.max_iterations, "active-set changes per solve");
+  v("max_iterations", s.max_iterations,
+    "active-set changes per solve, 0 = automatic (20 (n + m), docs/qp.md)");
   v("time_limit", s.time_limit, "s of wall time per solve, 0 = none");
   v("feasibility_tolerance", s.feasibility_tolerance, "accepted constraint violation");
   v("warm_start", s.warm_start, "start from the caller's working-set guess");
@@ -46,11 +57,21 @@ void visit_fields(V& v, QpSettings& s) {
     "relative norm below which a new constraint counts as dependent");
 }
 
+/// @brief Throws ConfigError naming the field when the settings are unusable: max_iterations in
+/// [0, kMaxIterationCap] (0: automatic), time_limit finite and >= 0, feasibility_tolerance in
+/// (0, 1], dependency_tolerance in (0, 0.01]. Messages have no prefix ("max_iterations = -1:
+/// expected ..."). The solver's constructor and set_settings() call it.
+void validate_settings(const QpSettings& s);
+
+/// @brief The iteration cap in force for a problem of n variables and m rows:
+/// s.max_iterations, or kAutoIterationsPerConstraint · (n + m) when it is 0 (automatic).
+int iteration_cap(const QpSettings& s, int n, int m);
+
 /// @brief Outcome of a solve.
 enum class QpStatus : int {
   kOptimal = 0,           ///< KKT point within tolerances; x is the solution (never NaN)
   kInfeasible = 1,        ///< the constraints cannot all be satisfied; x is the last iterate
-  kMaxIterations = 2,     ///< adds + drops reached QpSettings::max_iterations
+  kMaxIterations = 2,     ///< adds + drops reached the iteration cap (iteration_cap())
   kTimeLimit = 3,         ///< QpSettings::time_limit exceeded
   kNumericalFailure = 4,  ///< non-finite step or iterate; x is NaN
   kInvalidInput = 5,      ///< NaN/inf in data, lb > ub, wrong sizes, Hessian not positive definite
