@@ -82,7 +82,7 @@ WalkingController::WalkingController(const WalkingControllerSettings& settings,
 }
 
 void WalkingController::set_qp_settings(const qp::QpSettings& q) {
-  validate_qp_settings(q);
+  qp::validate_settings(q);
   orientation_.set_qp_settings(q);
   translation_.set_qp_settings(q);
   s_.qp = q;

@@ -626,7 +626,7 @@ std::string to_yaml(const LipmSimSettings& s) { return emit(s); }
 
 qp::QpSettings parse_qp_settings(std::string_view yaml, std::string_view source_name) {
   return parse_settings<qp::QpSettings>(yaml, source_name,
-                                        [](const qp::QpSettings& s) { validate_qp_settings(s); });
+                                        [](const qp::QpSettings& s) { qp::validate_settings(s); });
 }
 qp::QpSettings load_qp_settings_file(const std::string& path) {
   return parse_qp_settings(read_file(path), path);

@@ -63,7 +63,9 @@ struct MpcSettings {
   MpcWeights weights;           ///< cost weights
   StepBounds step_bounds;       ///< step bounds (eqs. 26–28)
   double cop_margin = 0.005;    ///< m, ZMP reference kept this far inside the sole edges
-  qp::QpSettings qp;            ///< both MPC QPs
+  /** @brief Both MPC QPs. The controller's own iteration cap, 500, not the general API's automatic
+   *  one (docs/qp.md, "Iteration cap"). */
+  qp::QpSettings qp{.max_iterations = 500};
   /** @brief Field-wise equality. */
   bool operator==(const MpcSettings&) const = default;
 
@@ -73,16 +75,10 @@ struct MpcSettings {
    *  sampling_time in [kMinSamplingTime, kMaxSamplingTime], steps_in_horizon in [kMinSteps,
    *  kMaxSteps], at most kMaxHorizonSamples horizon samples and kMaxHorizonDuration s, weights in
    *  [kMinWeight, kMaxWeight], positive step bounds, and the QP settings that
-   *  validate_qp_settings() accepts ("qp." prefixed). Implemented in src/settings/mpc_settings.cpp.
+   *  qp::validate_settings() accepts ("qp." prefixed). Implemented in src/settings/mpc_settings.cpp.
    */
   void validate() const;
 };
-
-/// @brief Throws ConfigError naming the field when QP settings are unusable; the same checks as
-/// qp::DenseQpSolver's: max_iterations in [1, 10^8], time_limit >= 0, feasibility_tolerance in
-/// (0, 1], dependency_tolerance in (0, 0.01] (all finite). Messages have no prefix
-/// ("max_iterations = 0: expected ..."); MpcSettings::validate() adds "qp.".
-void validate_qp_settings(const qp::QpSettings& s);
 
 /// @brief Calls `v(key, field, description)` for every field of `s` (YAML I/O, bindings, docs).
 template <class V>
