@@ -15,14 +15,7 @@ double capturable_offset(const CapturabilityInput& in) {
   require_finite("capturability.first_step_reach", in.first_step_reach);
   require_finite("capturability.next_step_reach", in.next_step_reach);
   require_int_range("capturability.steps", in.steps, 0, 1000);
-  const double r = in.cop_reach;
-  double d = r;                          // d_0: no step left, only the CoP
-  for (int k = in.steps; k >= 1; --k) {  // k = 1 is the step that ends the current stance
-    const double dt = k == 1 ? in.time_left : in.step_duration;
-    const double l = (k % 2 == 1) ? in.first_step_reach : in.next_step_reach;
-    d = r + (d - r + l) * std::exp(-in.omega * dt);
-  }
-  return d;
+  return n_step_capture_offset(in);
 }
 
 double cop_reach(const std::vector<Vec2>& sole_polygon, double yaw, const Vec2& u) {

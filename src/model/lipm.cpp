@@ -15,6 +15,17 @@ LipmDiscrete discretize_lipm(double omega, double T) {
   return d;
 }
 
+LipmPlanarState lipm_step(const LipmDiscrete& lipm, const Vec2& com, const Vec2& cp,
+                          const Vec2& zmp) {
+  LipmPlanarState next;
+  for (int h = 0; h < 2; ++h) {
+    const Vec2 x1 = lipm.A * Vec2(com(h), cp(h)) + lipm.B * zmp(h);  // eq. (3)
+    next.com(h) = x1(0);
+    next.cp(h) = x1(1);
+  }
+  return next;
+}
+
 void lipm_continuous(double omega, Mat2& Ac, Vec2& Bc) {
   Ac << -omega, omega, 0.0, omega;  // eq. (1)
   Bc << 0.0, -omega;

@@ -139,15 +139,20 @@ qp::QpProblem TranslationMpc::last_problem() const {
 }
 
 void TranslationMpc::build(const TranslationMpcInput& in) {
-  const HorizonLayout& L = in.layout;
-  const int N = L.samples(), nw = nw_, n = 2 * N + nw, j = L.elapsed;
-  const double Tsp = s_.step_duration, omega = robot_.omega();
-  const auto& w = s_.weights;
-  const double gamma = w.cp_tracking;
-  N_ = N;
-  n_ = n;
-  // --- CP reference, eqs. (8)–(14), and footsteps, eqs. (16)–(22) ---
-  cp_reference_matrices(omega, Tsp, L, Xi_f_, Xi_N_);
+  N_ = in.layout.samples();
+  n_ = 2 * N_ + nw_;
+  build_cp_reference(in);
+  build_hessian(in);
+  build_factor(in);
+  build_gradient(in);
+  build_bounds(in);
+  build_cop_rows(in);
+}
+
+void TranslationMpc::build_cp_reference(const TranslationMpcInput& in) {
+  // CP reference, eqs. (8)–(14), and footsteps, eqs. (16)–(22).
+  const int N = N_, nw = nw_;
+  cp_reference_matrices(robot_.omega(), s_.step_duration, in.layout, Xi_f_, Xi_N_);
   footstep_matrices(in.yaws.data(), m_, Fx_, Fy_);
   // ξ*_h − f_0,h = G_h w: G_h = Ξ_f F_h(0:m) + Ξ_ξN F_h(m)
   auto Gx = Gx_.topLeftCorner(N, nw);
@@ -156,9 +161,15 @@ void TranslationMpc::build(const TranslationMpcInput& in) {
   Gy.noalias() = Xi_f_.topLeftCorner(N, m_) * Fy_.topRows(m_);
   Gx.noalias() += Xi_N_.head(N) * Fx_.row(m_);
   Gy.noalias() += Xi_N_.head(N) * Fy_.row(m_);
+}
 
-  // --- Hessian (eq. 30 in the ξ variables) and its inverse Cholesky factor ---
-  const MatX& L0inv = L0inv_[j];
+void TranslationMpc::build_hessian(const TranslationMpcInput& in) {
+  // Hessian (eq. 30 in the ξ variables).
+  const HorizonLayout& L = in.layout;
+  const int N = N_, nw = nw_, n = n_, j = L.elapsed;
+  const double gamma = s_.weights.cp_tracking;
+  const auto Gx = Gx_.topLeftCorner(N, nw);
+  const auto Gy = Gy_.topLeftCorner(N, nw);
   auto H = H_.topLeftCorner(n, n);
   // Every entry is written below except the two ξ_x–ξ_y blocks, which are zero.
   H.block(0, N, N, N).setZero();
@@ -182,7 +193,7 @@ void TranslationMpc::build(const TranslationMpcInput& in) {
     if (i <= 0 || i >= N) continue;
     boundary_[nboundary_++] = {i, st};
   }
-  const double kappa = w.zmp_variation;
+  const double kappa = s_.weights.zmp_variation;
   const double dpv[3] = {pred_.a(), pred_.b() - pred_.a(), -pred_.b()};
   for (int k = 0; k < nboundary_; ++k) {
     const auto [i, st] = boundary_[k];
@@ -198,7 +209,14 @@ void TranslationMpc::build(const TranslationMpcInput& in) {
     }
   }
   H.block(2 * N, 0, nw, 2 * N) = H.block(0, 2 * N, 2 * N, nw).transpose();
-  // Schur complement: L = [L0 0 0; 0 L0 0; Yxᵀ Yyᵀ L22], Y_h = L0⁻¹ C_h, C_h = H_{ξ_h w}.
+}
+
+void TranslationMpc::build_factor(const TranslationMpcInput& in) {
+  // The Hessian's inverse Cholesky factor by a Schur complement: L = [L0 0 0; 0 L0 0; Yxᵀ Yyᵀ L22],
+  // Y_h = L0⁻¹ C_h, C_h = H_{ξ_h w}; L0⁻¹ of the phase was factored at construction.
+  const int N = N_, nw = nw_, n = n_;
+  const MatX& L0inv = L0inv_[in.layout.elapsed];
+  const auto H = H_.topLeftCorner(n, n);
   auto Yx = Yx_.topLeftCorner(N, nw);
   auto Yy = Yy_.topLeftCorner(N, nw);
   // Products with the triangular L0⁻¹ written as column updates: Eigen's blocked triangular
@@ -209,7 +227,7 @@ void TranslationMpc::build(const TranslationMpcInput& in) {
     Yx.bottomRows(N - c).noalias() += L0inv.col(c).tail(N - c) * H.row(c).segment(2 * N, nw);
     Yy.bottomRows(N - c).noalias() += L0inv.col(c).tail(N - c) * H.row(N + c).segment(2 * N, nw);
   }
-  S_ = Hw;
+  S_ = H.block(2 * N, 2 * N, nw, nw);
   S_.noalias() -= Yx.transpose() * Yx;
   S_.noalias() -= Yy.transpose() * Yy;
   L22_ = S_;
@@ -231,9 +249,14 @@ void TranslationMpc::build(const TranslationMpcInput& in) {
     K.col(c).noalias() = Yy.bottomRows(N - c).transpose() * L0inv.col(c).tail(N - c);
   Linv.block(2 * N, N, nw, N).noalias() = -L22inv_ * K;
   if (!pd) Linv(0, 0) = kNaN;  // reported by the solver as invalid input
+}
 
-  // --- gradient (eq. 33 in the ξ variables), relative to f_0 ---
-  const double a = pred_.a(), b = pred_.b();
+void TranslationMpc::build_gradient(const TranslationMpcInput& in) {
+  // Gradient (eq. 33 in the ξ variables), relative to f_0.
+  const int N = N_, nw = nw_;
+  const double Tsp = s_.step_duration;
+  const auto& w = s_.weights;
+  const double b = pred_.b();
   const int R = std::max(N - 2 * ns_ + 1, 0);
   const MatX& Sc = pred_.S_c();
   const MatX& Uc = pred_.U_c();
@@ -271,8 +294,11 @@ void TranslationMpc::build(const TranslationMpcInput& in) {
       g_.segment(2 * N, nw) -= (w.zmp_variation * delta) * brow_;
     }
   }
+}
 
-  // --- bounds: ξ free; step bounds (26)(27) on Δf; ξ_N free ---
+void TranslationMpc::build_bounds(const TranslationMpcInput& in) {
+  // Bounds: ξ free; step bounds (26)(27) on Δf, Δf_1 also within the swing foot's reach; ξ_N free.
+  const int N = N_, nw = nw_;
   lb_.head(2 * N).setConstant(-kInf);
   ub_.head(2 * N).setConstant(kInf);
   const StepBounds& sb = s_.step_bounds;
@@ -287,26 +313,31 @@ void TranslationMpc::build(const TranslationMpcInput& in) {
   }
   lb_.segment(2 * N + nw - 2, 2).setConstant(-kInf);
   ub_.segment(2 * N + nw - 2, 2).setConstant(kInf);
-  {
-    const int ix = 2 * N;
-    for (int c = 0; c < 2; ++c) {
-      if (in.step1_fixed) {
-        lb_(ix + c) = ub_(ix + c) = in.step1_value(c);
-        continue;
-      }
-      const double lo = std::max(lb_(ix + c), in.step1_lo(c));
-      const double hi = std::min(ub_(ix + c), in.step1_hi(c));
-      if (lo <= hi) {
-        lb_(ix + c) = lo;
-        ub_(ix + c) = hi;
-      } else {  // the swing foot cannot reach the step bounds in time: closest reachable point
-        const double centre = 0.5 * (in.step1_lo(c) + in.step1_hi(c));
-        lb_(ix + c) = ub_(ix + c) = std::clamp(centre, lb_(ix + c), ub_(ix + c));
-      }
+  const int ix = 2 * N;
+  for (int c = 0; c < 2; ++c) {
+    step1_box_lo_(c) = lb_(ix + c);
+    step1_box_hi_(c) = ub_(ix + c);
+    if (in.step1_fixed) {
+      lb_(ix + c) = ub_(ix + c) = in.step1_value(c);
+      continue;
+    }
+    const double lo = std::max(lb_(ix + c), in.step1_lo(c));
+    const double hi = std::min(ub_(ix + c), in.step1_hi(c));
+    if (lo <= hi) {
+      lb_(ix + c) = lo;
+      ub_(ix + c) = hi;
+    } else {  // the swing foot cannot reach the step bounds in time: closest reachable point
+      const double centre = 0.5 * (in.step1_lo(c) + in.step1_hi(c));
+      lb_(ix + c) = ub_(ix + c) = std::clamp(centre, lb_(ix + c), ub_(ix + c));
     }
   }
+}
 
-  // --- CoP in the support polygon of the stance footstep, eq. (29) ---
+void TranslationMpc::build_cop_rows(const TranslationMpcInput& in) {
+  // CoP in the support polygon of the stance footstep, eq. (29).
+  const HorizonLayout& L = in.layout;
+  const int N = N_, nw = nw_, n = n_;
+  const double a = pred_.a(), b = pred_.b();
   std::array<SupportRegion, kMaxSteps> regions;
   regions[0] = in.region0;
   const SupportRegion& sole = in.full_sole ? full_sole_region_ : sole_region_;
@@ -405,14 +436,21 @@ const TranslationMpcResult& TranslationMpc::solve(const TranslationMpcInput& in)
   result_.active = qr.active_count;
   if (qr.status != qp::QpStatus::kOptimal) {
     remembered_count_ = 0;
+    result_.step1_bound = {};
     return result_;
   }
   remember_active_set(in);
+  write_plan(in, qr.x);
+  classify_step1(in, qr.x);
+  return result_;
+}
+
+void TranslationMpc::write_plan(const TranslationMpcInput& in, const VecX& x) {
   const int N = N_;
   const double a = pred_.a(), b = pred_.b();
-  const auto wv = qr.x.segment(2 * N, nw_);
+  const auto wv = x.segment(2 * N, nw_);
   for (int h = 0; h < 2; ++h) {
-    const auto xi = qr.x.segment(h * N, N);
+    const auto xi = x.segment(h * N, N);
     const double f0 = in.f0(h), xi0 = in.cp(h) - f0;
     VecX& zmp = h == 0 ? result_.zmp_x : result_.zmp_y;
     VecX& cp = h == 0 ? result_.cp_x : result_.cp_y;
@@ -430,7 +468,28 @@ const TranslationMpcResult& TranslationMpc::solve(const TranslationMpcInput& in)
   for (int st = 0; st < m_; ++st)
     result_.footsteps[st] = in.f0 + Vec2(Fx_.row(st).dot(wv), Fy_.row(st).dot(wv));
   result_.cp_end = in.f0 + Vec2(Fx_.row(m_).dot(wv), Fy_.row(m_).dot(wv));
-  return result_;
+}
+
+void TranslationMpc::classify_step1(const TranslationMpcInput& in, const VecX& x) {
+  // Which box bounds Δf_1 (push recovery's step extension reads it: a landing held back by the
+  // swing foot's reach asks for a longer step).
+  constexpr double tol = 1e-6;  // m
+  for (int c = 0; c < 2; ++c) {
+    Step1Bound& sb = result_.step1_bound[c];
+    if (in.step1_fixed) {
+      sb = Step1Bound::kFixed;
+      continue;
+    }
+    const double v = x(2 * N_ + c);
+    const bool reach_lo = in.step1_lo(c) > step1_box_lo_(c) + tol && v < in.step1_lo(c) + tol;
+    const bool reach_hi = in.step1_hi(c) < step1_box_hi_(c) - tol && v > in.step1_hi(c) - tol;
+    if (reach_lo || reach_hi)
+      sb = Step1Bound::kReach;
+    else if (v < step1_box_lo_(c) + tol || v > step1_box_hi_(c) - tol)
+      sb = Step1Bound::kStepBounds;
+    else
+      sb = Step1Bound::kFree;
+  }
 }
 
 }  // namespace cpwalk

@@ -3,36 +3,22 @@
 /// @brief The N-step capturability bound of the LIPM per push direction (notes §5, docs/sweep.md).
 //
 // The N-step capturability bound of the LIPM (Koolen et al. 2012; notes §5), per push direction,
-// for the state of the robot at the push time. docs/sweep.md states every decision.
-//
-//   d_0 = r,   d_k = r + (d_{k−1} − r + ℓ_k) e^{−ω Δt_k},
-//
-// computed from the last step inwards; the outermost step (the one that ends the current
-// stance) has Δt = the time left in the current step, the others the step duration T_sp. The
-// step reaches ℓ_k alternate between the two stance sides (the step bounds fix the side the
-// swing foot lands on), so ℓ_k can be negative for a push towards the stance side.
+// for the state of the robot at the push time. docs/sweep.md states every decision. The
+// recursion itself, d_k = r + (d_{k−1} − r + ℓ_k) e^{−ω Δt_k}, and its input CapturabilityInput
+// are in model/capture_range.hpp (the controller's push recovery uses it too).
 
 #include <vector>
 
-#include "cpwalk/settings/controller_settings.hpp"
 #include "cpwalk/core/types.hpp"
+#include "cpwalk/model/capture_range.hpp"
 #include "cpwalk/model/robot_description.hpp"
+#include "cpwalk/settings/controller_settings.hpp"
 
 namespace cpwalk {
 
-/// Inputs of the scalar recursion, all along one push direction u.
-struct CapturabilityInput {
-  double omega = 0.0;             ///< 1/s, √(g/z_c)
-  double cop_reach = 0.0;         ///< m, r: furthest CoP point of the sole along u
-  double first_step_reach = 0.0;  ///< m, ℓ of the step ending the current stance (may be < 0)
-  double next_step_reach = 0.0;   ///< m, ℓ of the step after it (the other stance side)
-  double time_left = 0.0;         ///< s, Δt of the first step: time left in the current step
-  double step_duration = 0.0;     ///< s, Δt of every later step
-  int steps = 3;                  ///< N, number of steps taken into account (≥ 0)
-};
-
 /// d_N: the largest capture-point offset from the stance sole centre along u that is
-/// N-step capturable. Throws ConfigError naming the field for negative times or N < 0.
+/// N-step capturable (n_step_capture_offset() on a validated input). Throws ConfigError naming the
+/// field for negative times or N < 0.
 double capturable_offset(const CapturabilityInput& in);
 
 /// Support function of the sole polygon (sole frame, m) rotated by `yaw`, along the unit

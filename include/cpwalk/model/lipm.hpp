@@ -27,6 +27,17 @@ struct LipmDiscrete {
 /// @brief Exact discretisation of eq. (1) with a ZMP held constant over each sample, eq. (3).
 LipmDiscrete discretize_lipm(double omega, double T);
 
+/// @brief CoM and CP of both horizontal axes (m).
+struct LipmPlanarState {
+  Vec2 com{0, 0};  ///< c (x, y)
+  Vec2 cp{0, 0};   ///< ξ (x, y)
+};
+
+/// @brief One sample of eq. (3) on both horizontal axes: [c; ξ] after T under the ZMP `zmp` held
+/// over the sample, x_h ← A x_h + B p_h for h = x, y.
+LipmPlanarState lipm_step(const LipmDiscrete& lipm, const Vec2& com, const Vec2& cp,
+                          const Vec2& zmp);
+
 /// @brief Continuous-time matrices of eq. (1): ẋ = Ac x + Bc p.
 void lipm_continuous(double omega, Mat2& Ac, Vec2& Bc);
 

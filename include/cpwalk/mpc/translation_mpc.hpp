@@ -22,13 +22,13 @@
 #include <array>
 #include <vector>
 
-#include "cpwalk/settings/mpc_settings.hpp"
 #include "cpwalk/model/robot_description.hpp"
 #include "cpwalk/model/support_polygon.hpp"
 #include "cpwalk/mpc/orientation_mpc.hpp"
 #include "cpwalk/prediction/cp_prediction.hpp"
 #include "cpwalk/qp/dense_qp.hpp"
 #include "cpwalk/reference/horizon.hpp"
+#include "cpwalk/settings/mpc_settings.hpp"
 
 namespace cpwalk {
 
@@ -55,6 +55,14 @@ struct TranslationMpcInput {
   bool full_sole = false;
 };
 
+/// @brief What bounds a component of Δf_1 at the optimum (TranslationMpcResult::step1_bound).
+enum class Step1Bound : int {
+  kFree = 0,        ///< neither box is within 1e-6 m of the optimum
+  kStepBounds = 1,  ///< at a step bound of eqs. (26)(27)
+  kReach = 2,       ///< at a side of the reach box (step1_lo/hi) inside the step bounds
+  kFixed = 3,       ///< Δf_1 is fixed (TranslationMpcInput::step1_fixed)
+};
+
 /// @brief Output of one translation solve: the plan of ZMP, CP, CoM and footsteps.
 struct TranslationMpcResult {
   qp::QpStatus status = qp::QpStatus::kInvalidInput;  ///< status of the QP
@@ -70,6 +78,14 @@ struct TranslationMpcResult {
   /**@}*/
   std::array<Vec2, kMaxSteps> footsteps{};  ///< m, world, f_0 … f_{m−1}
   Vec2 cp_end{0, 0};                        ///< ξ_N (world)
+  /** @brief Per component of Δf_1 (frame of step 0): which box bounds it at the optimum. A side
+   *  of the reach box counts when it is tighter than the step bound by more than 1e-6 m and the
+   *  optimum is within 1e-6 m of it. */
+  std::array<Step1Bound, 2> step1_bound{};
+  /// @brief The reach box (rather than the step bounds) bounds Δf_1 at the optimum.
+  bool step1_reach_bound() const {
+    return step1_bound[0] == Step1Bound::kReach || step1_bound[1] == Step1Bound::kReach;
+  }
 };
 
 /// @brief The translation QP: footstep positions and the CP/ZMP/CoM plan (see the file comment).
@@ -99,7 +115,16 @@ class TranslationMpc {
   int max_rows() const { return rows_max_; }
 
  private:
+  // build(): the phases of assembling the QP of one cycle, in this order.
   void build(const TranslationMpcInput& in);
+  void build_cp_reference(const TranslationMpcInput& in);
+  void build_hessian(const TranslationMpcInput& in);
+  void build_factor(const TranslationMpcInput& in);
+  void build_gradient(const TranslationMpcInput& in);
+  void build_bounds(const TranslationMpcInput& in);
+  void build_cop_rows(const TranslationMpcInput& in);
+  void classify_step1(const TranslationMpcInput& in, const VecX& x);
+  void write_plan(const TranslationMpcInput& in, const VecX& x);
   void warm_start_guess(const TranslationMpcInput& in);
   void remember_active_set(const TranslationMpcInput& in);
 
@@ -117,6 +142,7 @@ class TranslationMpc {
   std::vector<int> row_interval_, row_slab_;
   std::array<std::pair<int, int>, kMaxSteps> boundary_{};  // (interval, step) of SS→SS switches
   int nboundary_ = 0;
+  Vec2 step1_box_lo_{0, 0}, step1_box_hi_{0, 0};  // step bounds of Δf_1 before the reach box
   int N_ = 0, n_ = 0, rows_ = 0;
   // warm start memory: rows by (absolute interval, slab), bounds by (absolute step, component)
   struct Remembered {

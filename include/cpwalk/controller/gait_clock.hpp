@@ -1,0 +1,77 @@
+#pragma once
+/// @file
+/// @brief The walking controller's gait clock (state, changes every cycle): standing or stepping,
+/// the support of the current step, the sample within it, the waits of a late touch-down and of
+/// push recovery's step extension, and the step and cycle counters. Fixed step timing as in the
+/// paper: the support switches after samples_per_step cycles (plus the waits).
+
+#include <array>
+
+#include "cpwalk/controller/controller_io.hpp"
+#include "cpwalk/core/types.hpp"
+#include "cpwalk/reference/horizon.hpp"
+
+namespace cpwalk {
+
+/// @brief The gait clock (see the file comment).
+class GaitClock {
+ public:
+  /// @brief A standing robot; a step has `samples_per_step` cycles (n_s ≥ 1).
+  explicit GaitClock(int samples_per_step) : ns_(samples_per_step) {}
+
+  /// @brief Gait initiation: stepping, a double-support step first, then single support on the
+  /// foot opposite to the first swing foot (the left one lifts first when `left_swings_first`).
+  void start_stepping(bool left_swings_first);
+
+  /// @brief The swing foot's measured contact at the start of a cycle (single support only): true
+  /// when it carries load within `early_window` s of the planned touch-down (landed early); a foot
+  /// not in contact at the end of the step holds the switch (the last sample again), at most
+  /// `late_max_cycles` times per step. T: the control cycle, s.
+  bool apply_contact(SwingContact contact, double T, double early_window, int late_max_cycles);
+
+  /// @brief The current step has ended: the support switches this cycle.
+  bool switch_due() const { return j_ >= ns_; }
+  /// @brief The support after the next switch (the first stance after the double support).
+  Support next_support() const { return ds() ? first_stance_ : other_foot(step0_); }
+  /// @brief Switches the support: a new step at sample 0, the waits reset.
+  void switch_support();
+
+  /// @brief Push recovery's step extension: the last sample of the step again next cycle.
+  void extend_step();
+  /// @brief The end of a cycle: the next sample of the step.
+  void advance() { ++j_; }
+  /// @brief The end of a control cycle (standing or stepping).
+  void count_cycle() { ++cycle_; }
+
+  /// @brief The horizon of this cycle: m steps of n_s samples from the current sample.
+  HorizonLayout layout(int steps, double T) const { return HorizonLayout{ns_, steps, j_, T}; }
+  /// @brief The foot of each step of the horizon (step 0 the current one).
+  std::array<Support, kMaxSteps> horizon_feet(int steps) const;
+
+  GaitMode mode() const { return mode_; }                         ///< standing or stepping
+  bool stepping() const { return mode_ == GaitMode::kStepping; }  ///< stepping
+  Support support() const { return step0_; }                      ///< support of the current step
+  bool ds() const { return step0_ == Support::kDouble; }          ///< double support now
+  Support first_stance() const { return first_stance_; }  ///< stance after the double support
+  int sample() const { return j_; }                       ///< j: cycles since the step started
+  int samples_per_step() const { return ns_; }            ///< n_s
+  double phase() const { return static_cast<double>(j_) / ns_; }  ///< j / n_s
+  /// @brief This cycle is the last of a single-support step: the swing foot lands at its end.
+  bool touchdown_at_cycle_end() const { return !ds() && j_ == ns_ - 1; }
+  int late_wait() const { return late_wait_; }      ///< cycles waited for a late touch-down
+  int extend_wait() const { return extend_wait_; }  ///< cycles the step was extended
+  long step_id() const { return step_id_; }         ///< steps started since construction
+  long cycle() const { return cycle_; }             ///< cycles since construction
+
+ private:
+  int ns_;
+  GaitMode mode_ = GaitMode::kStanding;
+  Support step0_ = Support::kDouble;  // support of the current step
+  Support first_stance_ = Support::kLeft;
+  int j_ = 0;
+  int late_wait_ = 0;    // cycles the end of the current step has waited (late touch-down)
+  int extend_wait_ = 0;  // cycles the end of the current step has waited (push recovery)
+  long step_id_ = 0, cycle_ = 0;
+};
+
+}  // namespace cpwalk

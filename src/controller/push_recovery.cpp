@@ -1,0 +1,39 @@
+#include "cpwalk/controller/push_recovery.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace cpwalk {
+
+double PushRecovery::measure(const Vec2& cp, double time, const WalkingControllerSettings& s) {
+  error_ = have_prediction_ ? Vec2(cp - prediction_) : Vec2::Zero();
+  // A state so far out that the difference overflows is no prediction to compare with.
+  if (!std::isfinite(error_.x()) || !std::isfinite(error_.y()) || !std::isfinite(error_.norm()))
+    error_.setZero();
+  error_norm_ = error_.norm();
+  if (s.push_recovery_trigger > 0.0 && error_norm_ > s.push_recovery_trigger)
+    until_ = time + s.push_recovery_time;
+  return error_norm_;
+}
+
+double outside_capture_range(const LateralCaptureRange& range, const Pose2& landing, bool left,
+                             const Vec2& xi) {
+  const int side = left ? 0 : 1;
+  const double sign = left ? 1.0 : -1.0;                // outwards of the landing foot along its y
+  const Mat2 R1t = rotation2(landing.yaw).transpose();  // the landing foot's frame
+  const double o = sign * (R1t * (xi - landing.position())).y();
+  return std::max({0.0, o - range.outward[side], -range.inward[side] - o});
+}
+
+bool PushRecovery::should_extend(const ControllerModel& model, const StepExtensionQuery& q) const {
+  const bool is_fresh = fresh(model.settings);
+  // The CP at touch-down now (the end of this cycle) and one cycle later, under this cycle's ZMP
+  // (eq. 1); a push detected this cycle may go on: as much again.
+  Vec2 xi_later = q.zmp + (q.cp_end - q.zmp) * model.cp_growth;
+  if (is_fresh) xi_later += error_;
+  const double now = outside_capture_range(model.capture, q.landing, q.landing_left, q.cp_end);
+  const double later = outside_capture_range(model.capture, q.landing, q.landing_left, xi_later);
+  return (is_fresh || q.reach_binding || now > 0.0) && later <= now;
+}
+
+}  // namespace cpwalk
