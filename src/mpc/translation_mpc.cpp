@@ -94,6 +94,10 @@ TranslationMpc::TranslationMpc(const MpcSettings& s, const RobotDescription& rob
     L0inv_[j] = L0.triangularView<Eigen::Lower>().solve(MatX::Identity(N, N));
     H0_[j] = std::move(H0);
   }
+  allocate_workspace();
+}
+
+void TranslationMpc::allocate_workspace() {
   const int n_max = 2 * nmax_ + nw_;
   Xi_f_.setZero(nmax_, m_);
   Xi_N_.setZero(nmax_);

@@ -14,6 +14,7 @@
 #include "cpwalk/controller/fallback_plan.hpp"
 #include "cpwalk/controller/gait_clock.hpp"
 #include "cpwalk/controller/push_recovery.hpp"
+#include "cpwalk/core/check.hpp"
 #include "cpwalk/model/capture_range.hpp"
 #include "cpwalk/model/lipm.hpp"
 #include "cpwalk/mpc/translation_mpc.hpp"
@@ -94,9 +95,9 @@ TEST(ControllerModel, DerivesTheCycleConstantsOnce) {
   const ControllerModel m(s, kRobot);
   EXPECT_EQ(m.samples_per_step, s.samples_per_step());
   EXPECT_DOUBLE_EQ(m.cp_growth, std::exp(kRobot.omega() * s.sampling_time));
-  const LateralCaptureRange c =
-      lateral_capture_range(kRobot.omega(), s.step_duration, s.step_bounds.min_width,
-                            s.step_bounds.max_width, kRobot.sole_polygon, kPushRecoveryCaptureSteps);
+  const LateralCaptureRange c = lateral_capture_range(
+      kRobot.omega(), s.step_duration, s.step_bounds.min_width, s.step_bounds.max_width,
+      kRobot.sole_polygon, kPushRecoveryCaptureSteps);
   EXPECT_EQ(m.capture.outward, c.outward);
   EXPECT_EQ(m.capture.inward, c.inward);
   WalkingControllerSettings bad;

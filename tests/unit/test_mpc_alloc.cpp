@@ -10,6 +10,7 @@
 #include "cpwalk/model/support_polygon.hpp"
 #include "cpwalk/mpc/orientation_mpc.hpp"
 #include "cpwalk/mpc/translation_mpc.hpp"
+#include "cpwalk/settings/controller_settings.hpp"
 
 using namespace cpwalk;
 

@@ -115,6 +115,7 @@ class TranslationMpc {
   int max_rows() const { return rows_max_; }
 
  private:
+  void allocate_workspace();
   // build(): the phases of assembling the QP of one cycle, in this order.
   void build(const TranslationMpcInput& in);
   void build_cp_reference(const TranslationMpcInput& in);
