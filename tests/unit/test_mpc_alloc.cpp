@@ -10,7 +10,6 @@
 #include "cpwalk/model/support_polygon.hpp"
 #include "cpwalk/mpc/orientation_mpc.hpp"
 #include "cpwalk/mpc/translation_mpc.hpp"
-#include "cpwalk/settings/controller_settings.hpp"
 
 using namespace cpwalk;
 
@@ -22,7 +21,7 @@ TEST(mpc_alloc, CounterIsAvailable) {
 }
 
 TEST(mpc_alloc, SolvesDoNotAllocate) {
-  const WalkingControllerSettings s;
+  const MpcSettings s;
   const RobotDescription rb;
   OrientationMpc om(s);
   TranslationMpc tm(s, rb);
