@@ -12,11 +12,12 @@
 
 #include <unistd.h>  // isatty
 
+#include "cli_common.hpp"
 #include "cpwalk/analysis/push_sweep.hpp"
 #include "cpwalk/core/check.hpp"
 #include "cpwalk/io/data_paths.hpp"
 #include "cpwalk/io/yaml_io.hpp"
-#include "cpwalk/sim/scenario_runner.hpp"
+#include "cpwalk/sim/closed_loop.hpp"
 #ifdef CPWALK_HAVE_MUJOCO
 #include "cpwalk/mujoco/mujoco_runner.hpp"
 #endif
@@ -79,7 +80,9 @@ CLI::App* add_sweep_command(CLI::App& app, SweepCommandOptions& o) {
   return sw;
 }
 
-int run_sweep_command(const SweepCommandOptions& o) {
+namespace {
+
+PushSweepSettings sweep_settings(const SweepCommandOptions& o) {
   PushSweepSettings s = o.config.empty() ? PushSweepSettings{} : load_sweep_settings_file(o.config);
   s.sim = o.sim;
   if (o.directions > 0) s.directions = o.directions;
@@ -87,11 +90,8 @@ int run_sweep_command(const SweepCommandOptions& o) {
   if (o.jobs > 0) s.jobs = o.jobs;
   if (o.walking) s.walking = true;
   s.validate();
-
-  RunFunction run;
-  if (o.sim == "mujoco") {
 #ifdef CPWALK_HAVE_MUJOCO
-    run = [](const Scenario& sc) { return mujoco::run_scenario_mujoco(sc); };
+  if (o.sim == "mujoco") {
     // The full robot's controller uses the model's robot description (robot.yaml next to the
     // model, z_c = 0.56 m for the shipped one), so the bound must too.
     const std::string model =
@@ -99,25 +99,27 @@ int run_sweep_command(const SweepCommandOptions& o) {
     s.base.robot = load_robot_description_file(
         s.base.mujoco.robot.empty() ? (fs::path(model).parent_path() / "robot.yaml").string()
                                     : s.base.mujoco.robot);
-#else
-    fail_field("--sim", "mujoco", "a simulator built into this cpwalk (lipm)");
-#endif
-  } else {
-    run = [](const Scenario& sc) {
-      RunOptions ro;
-      ro.sim = "lipm";
-      return run_scenario(sc, ro);
-    };
   }
+#endif
+  return s;
+}
 
+// One cell's run: the closed loop on the plant `sim` names.
+RunFunction run_function(const std::string& sim) {
+#ifndef CPWALK_HAVE_MUJOCO
+  if (sim == "mujoco") fail_field("--sim", "mujoco", "a simulator built into this cpwalk (lipm)");
+#endif
+  return [sim](const Scenario& sc) { return ClosedLoop(sc, make_plant(sim, sc)).run(); };
+}
+
+// The cells of an earlier sweep in the output directory, and a fresh cells.csv header.
+std::vector<CellResult> open_output(const SweepCommandOptions& o, const PushSweepSettings& s,
+                                    const std::string& mode) {
   const fs::path dir(o.out_dir);
   fs::create_directories(dir / "replay");
   const fs::path csv = dir / "cells.csv";
   if (o.restart) fs::remove(csv);
   std::vector<CellResult> all = read_sweep_csv(csv.string());
-  const std::string mode = s.walking ? "walking" : "stepping";
-  std::set<std::string> done;
-  for (const CellResult& r : all) done.insert(cell_key(r.sim, r.mode, r.cell));
   if (!fs::exists(csv)) {
     std::ofstream h(csv);
     std::string header;
@@ -126,7 +128,57 @@ int run_sweep_command(const SweepCommandOptions& o) {
     if (!h) throw std::runtime_error("cannot write " + csv.string());
   }
   save_yaml_file((dir / ("base_scenario_" + o.sim + "_" + mode + ".yaml")).string(), s.base);
+  return all;
+}
 
+void print_done(const SweepCommandOptions& o, const std::vector<CellResult>& all,
+                const std::string& mode, int finished, int done, int total, double wall,
+                bool interrupted) {
+  std::printf("%s: %d cells measured in %.1f s of wall time (%d of %d cells done)\n",
+              interrupted ? "interrupted" : "done", finished, wall, done, total);
+  double sum = 0, mn = INFINITY;
+  int n = 0;
+  for (const CellResult& r : all)
+    if (r.sim == o.sim && r.mode == mode && std::isfinite(r.ratio)) {
+      sum += r.ratio;
+      mn = std::min(mn, r.ratio);
+      ++n;
+    }
+  if (n)
+    std::printf("%s %s: mean ratio %.3f, min ratio %.3f over %d cells\n", o.sim.c_str(),
+                mode.c_str(), sum / n, mn, n);
+  std::printf(
+      "outputs: %s/cells.csv, %s/summary.json; replay a cell (at its survived impulse):"
+      "\n  cpwalk run %s/replay/%s_%s_d000_p0.yaml --sim %s\n",
+      o.out_dir.c_str(), o.out_dir.c_str(), o.out_dir.c_str(), o.sim.c_str(), mode.c_str(),
+      o.sim.c_str());
+  if (interrupted) std::printf("run the same command again to measure the remaining cells\n");
+}
+
+int plot_sweep(const SweepCommandOptions& o) {
+  const std::string script = sweep_plot_script();
+  if (script.empty()) {
+    std::cerr << "cpwalk: sweep_plot.py not found\n";
+    return 1;
+  }
+  std::string cmd = "/usr/bin/python3 '" + script + "' '" + o.out_dir + "' --format " + o.format;
+  if (o.quiet) cmd += " > /dev/null";
+  if (std::system(cmd.c_str()) != 0) {
+    std::cerr << "cpwalk: plotting failed (" << cmd << ")\n";
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+int run_sweep_command(const SweepCommandOptions& o) {
+  const PushSweepSettings s = sweep_settings(o);
+  const RunFunction run = run_function(o.sim);
+  const std::string mode = s.walking ? "walking" : "stepping";
+  std::vector<CellResult> all = open_output(o, s, mode);
+  std::set<std::string> done;
+  for (const CellResult& r : all) done.insert(cell_key(r.sim, r.mode, r.cell));
   const std::vector<SweepCell> grid = sweep_grid(s);
   int skipped = 0;
   for (const SweepCell& c : grid) skipped += done.count(cell_key(s.sim, mode, c)) ? 1 : 0;
@@ -139,7 +191,8 @@ int run_sweep_command(const SweepCommandOptions& o) {
 
   g_stop = false;
   std::signal(SIGINT, on_sigint);
-  std::ofstream out(csv, std::ios::app);
+  const fs::path dir(o.out_dir);
+  std::ofstream out(dir / "cells.csv", std::ios::app);
   const auto t0 = std::chrono::steady_clock::now();
   int finished = 0;
   SweepCallbacks cb;
@@ -151,65 +204,31 @@ int run_sweep_command(const SweepCommandOptions& o) {
     ++finished;
     save_yaml_file((dir / "replay" / replay_name(r)).string(),
                    cell_scenario(s, r.cell, r.survived_impulse));
-    if (progress) {
-      const double el =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const int left = total - skipped - finished;
-      std::fprintf(stderr, "\r\033[Ksweep %s %s: %d/%d cells, %.0f s, about %.0f s left",
-                   s.sim.c_str(), mode.c_str(), skipped + finished, total, el,
-                   finished ? el / finished * left : 0.0);
-      std::fflush(stderr);
-    }
+    if (!progress) return;
+    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const int left = total - skipped - finished;
+    std::fprintf(stderr, "\r\033[Ksweep %s %s: %d/%d cells, %.0f s, about %.0f s left",
+                 s.sim.c_str(), mode.c_str(), skipped + finished, total, el,
+                 finished ? el / finished * left : 0.0);
+    std::fflush(stderr);
   };
   run_sweep(s, run, cb);
   std::signal(SIGINT, SIG_DFL);
   out.close();
   if (progress) std::fprintf(stderr, "\r\033[K");
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-
   {
     std::ofstream js(dir / "summary.json");
     js << sweep_summary_json(all);
     if (!js) throw std::runtime_error("cannot write " + (dir / "summary.json").string());
   }
   const bool interrupted = g_stop.load();
-  if (!o.quiet) {
-    std::printf("%s: %d cells measured in %.1f s of wall time (%d of %d cells done)\n",
-                interrupted ? "interrupted" : "done", finished, wall, skipped + finished, total);
-    double sum = 0, mn = INFINITY;
-    int n = 0;
-    for (const CellResult& r : all)
-      if (r.sim == s.sim && r.mode == mode && std::isfinite(r.ratio)) {
-        sum += r.ratio;
-        mn = std::min(mn, r.ratio);
-        ++n;
-      }
-    if (n)
-      std::printf("%s %s: mean ratio %.3f, min ratio %.3f over %d cells\n", s.sim.c_str(),
-                  mode.c_str(), sum / n, mn, n);
-    std::printf(
-        "outputs: %s/cells.csv, %s/summary.json; replay a cell (at its survived impulse):"
-        "\n  cpwalk run %s/replay/%s_%s_d000_p0.yaml --sim %s\n",
-        o.out_dir.c_str(), o.out_dir.c_str(), o.out_dir.c_str(), s.sim.c_str(), mode.c_str(),
-        s.sim.c_str());
-    if (interrupted) std::printf("run the same command again to measure the remaining cells\n");
-  } else {
+  if (!o.quiet)
+    print_done(o, all, mode, finished, skipped + finished, total, wall, interrupted);
+  else
     std::printf("%s\n", o.out_dir.c_str());
-  }
   std::fflush(stdout);
-  if (!o.no_plot && !all.empty()) {
-    const std::string script = sweep_plot_script();
-    if (script.empty()) {
-      std::cerr << "cpwalk: sweep_plot.py not found\n";
-      return 1;
-    }
-    std::string cmd = "/usr/bin/python3 '" + script + "' '" + o.out_dir + "' --format " + o.format;
-    if (o.quiet) cmd += " > /dev/null";
-    if (std::system(cmd.c_str()) != 0) {
-      std::cerr << "cpwalk: plotting failed (" << cmd << ")\n";
-      return 1;
-    }
-  }
+  if (!o.no_plot && !all.empty() && plot_sweep(o) != 0) return 1;
   return interrupted ? 130 : 0;
 }
 

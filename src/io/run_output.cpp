@@ -4,28 +4,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <stdexcept>
 
-namespace cpwalk {
+#include "cpwalk/io/json_writer.hpp"
+#include "cpwalk/sim/log_columns.hpp"
 
-namespace {
-std::string num(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
-}
-std::string quoted(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\';
-    if (static_cast<unsigned char>(c) < 0x20) continue;
-    o += c;
-  }
-  return o + "\"";
-}
-}  // namespace
+namespace cpwalk {
 
 void write_log_csv(const RunLog& log, const std::string& path) {
   std::ofstream f(path);
@@ -49,41 +33,7 @@ void write_log_csv(const RunLog& log, const std::string& path) {
   if (!f) throw std::runtime_error("error writing " + path);
 }
 
-std::string summary_json(const RunLog& log) {
-  std::ostringstream o;
-  o << "{\n";
-  o << "  \"scenario\": " << quoted(log.scenario) << ",\n";
-  o << "  \"sim\": " << quoted(log.sim) << ",\n";
-  o << "  \"duration_s\": " << num(log.duration_s) << ",\n";
-  o << "  \"fallen\": " << (log.fallen ? "true" : "false") << ",\n";
-  o << "  \"fall_time\": " << (log.fallen ? num(log.fall_time) : "null") << ",\n";
-  o << "  \"steps\": " << log.steps << ",\n";
-  o << "  \"sole_polygon\": [";
-  for (std::size_t i = 0; i < log.sole_polygon.size(); ++i)
-    o << (i ? ", " : "") << "[" << num(log.sole_polygon[i].x()) << ", "
-      << num(log.sole_polygon[i].y()) << "]";
-  o << "],\n";
-  o << "  \"cycle_us\": {\"median\": " << num(log.cycle_us_median)
-    << ", \"p99\": " << num(log.cycle_us_p99) << ", \"max\": " << num(log.cycle_us_max) << "},\n";
-  o << "  \"real_time_factor\": " << num(log.real_time_factor) << ",\n";
-  o << "  \"step_duration\": " << num(log.step_duration) << ",\n";
-  o << "  \"sampling_time\": " << num(log.sampling_time) << ",\n";
-  o << "  \"fallback_cycles\": " << log.fallback_cycles << ",\n";
-  o << "  \"invalid_input_cycles\": " << log.invalid_cycles << ",\n";
-  o << "  \"saturated_cycles\": " << log.saturated_cycles << ",\n";
-  o << "  \"zmp_ref_max_outside_m\": " << num(log.zmp_ref_max_outside) << ",\n";
-  for (const auto& [key, value] : log.extra)
-    o << "  " << quoted(key) << ": " << num(value) << ",\n";
-  o << "  \"pushes\": [";
-  for (std::size_t i = 0; i < log.pushes.size(); ++i) {
-    const Push& p = log.pushes[i];
-    o << (i ? ", " : "") << "{\"t\": " << num(p.t) << ", \"impulse\": [" << num(p.impulse[0])
-      << ", " << num(p.impulse[1]) << ", " << num(p.impulse[2])
-      << "], \"duration\": " << num(p.duration) << "}";
-  }
-  o << "]\n}\n";
-  return o.str();
-}
+std::string summary_json(const RunSummary& summary) { return json_object(summary, summary.extra); }
 
 void write_run(const RunLog& log, const std::string& dir) {
   std::error_code ec;
@@ -93,6 +43,81 @@ void write_run(const RunLog& log, const std::string& dir) {
   std::ofstream f(dir + "/summary.json");
   if (!f) throw std::runtime_error("cannot write " + dir + "/summary.json");
   f << summary_json(log);
+  if (!f) throw std::runtime_error("error writing " + dir + "/summary.json");
+}
+
+namespace {
+
+const char* plants_label(ColumnPlants p) {
+  switch (p) {
+    case ColumnPlants::kRequired:
+      return "all (required)";
+    case ColumnPlants::kAll:
+      return "all";
+    case ColumnPlants::kMujoco:
+      return "mujoco";
+  }
+  return "";
+}
+
+const char* plants_key(ColumnPlants p) {
+  switch (p) {
+    case ColumnPlants::kRequired:
+      return "required";
+    case ColumnPlants::kAll:
+      return "all";
+    case ColumnPlants::kMujoco:
+      return "mujoco";
+  }
+  return "";
+}
+
+std::string python_string(const std::string& s) {
+  std::string o = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') o += '\\';
+    o += c;
+  }
+  return o + "\"";
+}
+
+}  // namespace
+
+std::string log_columns_markdown() {
+  std::string o = "| column | unit | plants | meaning |\n|---|---|---|---|\n";
+  for (const LogColumn& c : kLogColumns)
+    o += std::string("| `") + c.name + "` | " + c.unit + " | " + plants_label(c.plants) + " | " +
+         c.description + " |\n";
+  return o;
+}
+
+std::string summary_keys_markdown() {
+  std::string o = "| key | meaning |\n|---|---|\n";
+  RunSummary s;
+  auto visitor = [&](const char* name, auto&, const char* description) {
+    o += std::string("| `") + name + "` | " + description + " |\n";
+  };
+  visit_fields(visitor, s);
+  return o;
+}
+
+std::string log_columns_python() {
+  std::string o =
+      "\"\"\"The columns of log.csv: (name, unit, plants, meaning), in log.csv order.\n\n"
+      "Generated from include/cpwalk/sim/log_columns.hpp by `cpwalk columns --python`; do not "
+      "edit\n(tests/scenario/test_log_columns.cpp fails when this file is stale). plants: "
+      "\"required\" (every\nplant writes it and the plot script needs it), \"all\" (every plant), "
+      "\"mujoco\" (the full robot).\n\"\"\"\n\nCOLUMNS = (\n";
+  for (const LogColumn& c : kLogColumns)
+    o += "    (" + python_string(c.name) + ", " + python_string(c.unit) + ", " +
+         python_string(plants_key(c.plants)) + ",\n     " + python_string(c.description) + "),\n";
+  o += ")\n\n#: Names, in log.csv order.\nNAMES = tuple(c[0] for c in COLUMNS)\n"
+       "#: Columns every log.csv has (the plot script requires them).\n"
+       "REQUIRED = tuple(c[0] for c in COLUMNS if c[2] == \"required\")\n"
+       "#: Columns every plant writes.\n"
+       "COMMON = tuple(c[0] for c in COLUMNS if c[2] in (\"required\", \"all\"))\n"
+       "#: Unit of each column.\nUNITS = {c[0]: c[1] for c in COLUMNS}\n";
+  return o;
 }
 
 }  // namespace cpwalk

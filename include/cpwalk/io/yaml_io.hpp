@@ -31,11 +31,11 @@
 #include <string>
 #include <string_view>
 
-#include "cpwalk/settings/controller_settings.hpp"
-#include "cpwalk/settings/scenario.hpp"
 #include "cpwalk/model/robot_description.hpp"
 #include "cpwalk/qp/dense_qp.hpp"
+#include "cpwalk/settings/controller_settings.hpp"
 #include "cpwalk/settings/plant_settings.hpp"
+#include "cpwalk/settings/scenario.hpp"
 
 namespace cpwalk {
 

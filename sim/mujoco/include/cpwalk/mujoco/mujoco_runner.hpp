@@ -40,7 +40,8 @@ struct MujocoRunOptions {
 /// source tree).
 std::string default_model_path();
 
-/// @brief Runs the scenario on the full robot with the scenario's `mujoco` settings. The controller
+/// @brief Runs the scenario on the full robot with the scenario's `mujoco` settings: a thin
+/// wrapper of ClosedLoop (cpwalk/sim/closed_loop.hpp) over MujocoPlant (mujoco_plant.hpp). The controller
 /// uses the robot description of the model (robot.yaml), not the scenario's `robot` section. Throws
 /// ConfigError (bad model, missing names, no EGL context for --video) or std::runtime_error (I/O).
 RunLog run_scenario_mujoco(const Scenario& scenario, const MujocoRunOptions& mujoco_options = {},

@@ -1,0 +1,172 @@
+#include "bench_command.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <vector>
+
+#include "bench_worst.hpp"
+#include "cli_common.hpp"
+#include "cpwalk/core/check.hpp"
+#include "cpwalk/io/yaml_io.hpp"
+#include "cpwalk/qp/qp_io.hpp"
+#include "cpwalk/sim/closed_loop.hpp"
+
+namespace cpwalk::cli {
+
+CLI::App* add_bench_command(CLI::App& app, BenchCommandOptions& o) {
+  auto* bench = app.add_subcommand("bench", "Time the controller cycle on the Table I loop");
+  bench->add_flag("--json", o.json, "Print a JSON object");
+  bench->add_flag("--horizons", o.horizons, "Also time horizons of 3 to 8 steps");
+  bench->add_option("--scenario", o.scenario, "Scenario to loop (default: the paper's Table I)");
+  bench->add_flag("--worst", o.worst,
+                  "Worst case instead: a long stress loop of varied walking with pushes "
+                  "(p99.9 and max cycle time)");
+  bench->add_option("--cycles", o.worst_cycles, "With --worst: control cycles (default 100000)")
+      ->check(CLI::Range(1L, 100000000L));
+  bench->add_option("--seed", o.worst_seed, "With --worst: random seed (default 12345)");
+  bench
+      ->add_option("--budget-us", o.worst_budget,
+                   "With --worst: cycle-time budget in us (default 1000: a 1 kHz loop)")
+      ->check(CLI::Range(1.0, 1e7));
+  bench
+      ->add_option("--qp-max-iterations", o.worst_max_iterations,
+                   "With --worst: QP iteration cap (default: the settings' 500)")
+      ->check(CLI::Range(1, 100000));
+  bench
+      ->add_option("--repeat", o.worst_repeats,
+                   "With --worst: run the loop N times, each cycle's time the shortest of the N "
+                   "(filters preemption on a shared machine; default 1)")
+      ->check(CLI::Range(1, 100));
+  return bench;
+}
+
+namespace {
+
+// The closed loop; for each cycle, also solves the cycle's two QPs with the reference path (the
+// same solver, cold, on the plain dense problem: it factors H itself, no warm start).
+struct BenchResult {
+  std::vector<double> cycle, reference, qp_structured, qp_reference;
+  bool fallen = false;
+};
+
+BenchResult bench_loop(const Scenario& sc, bool with_reference) {
+  BenchResult br;
+  ClosedLoop loop(sc, make_lipm_plant(sc));
+  const WalkingController& ctrl = loop.controller();
+  qp::QpSettings cold = sc.controller.qp;
+  cold.warm_start = false;
+  const long nx = static_cast<long>(ctrl.translation_mpc().last_qp_result().x.size());
+  auto ref_t = std::make_shared<qp::DenseQpSolver>(
+      nx > 0 ? static_cast<int>(nx)
+             : 2 * sc.controller.horizon_samples() + 2 * sc.controller.steps_in_horizon,
+      ctrl.translation_mpc().max_rows(), cold);
+  auto ref_o = std::make_shared<qp::DenseQpSolver>(
+      sc.controller.horizon_samples() + sc.controller.steps_in_horizon - 1,
+      std::max(1, sc.controller.steps_in_horizon - 2), cold);
+  using Clock = std::chrono::steady_clock;
+  loop.set_cycle_hook(
+      [&br, with_reference, ref_t, ref_o](long, double, const WalkingController& c) {
+        const ControllerOutput& out = c.output();
+        br.cycle.push_back(out.total_us);
+        if (!with_reference || !c.solved_qps_last_cycle()) return;
+        const double structured_qp = 1e6 * (c.translation_mpc().last_qp_result().solve_time +
+                                            c.orientation_mpc().last_qp_result().solve_time);
+        const auto t0 = Clock::now();
+        ref_o->solve(c.orientation_mpc().last_problem());
+        ref_t->solve(c.translation_mpc().last_problem());
+        const double ref_qp = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+        br.qp_structured.push_back(structured_qp);
+        br.qp_reference.push_back(ref_qp);
+        br.reference.push_back(out.total_us - structured_qp + ref_qp);
+      });
+  while (loop.step()) {
+  }
+  br.fallen = loop.log().fallen;
+  return br;
+}
+
+Scenario bench_scenario(const std::string& path) {
+  if (!path.empty()) return load_scenario_file(path);
+  return parse_scenario(
+      "name: table1\nduration: 20\ncommands:\n"
+      "  - {t: 0, vx: 0.06, vy: 0.03, wz: 0}\n  - {t: 6, vx: 0, vy: 0, wz: -0.1}\n"
+      "  - {t: 14, vx: 0.05, vy: 0, wz: -0.05}\n",
+      "table1 (built in)");
+}
+
+struct HorizonRow {
+  int steps;
+  Stats cycle;
+  bool fallen;
+};
+
+void print_json(const Scenario& sc, const BenchResult& br, const std::vector<HorizonRow>& rows) {
+  const Stats c = stats(br.cycle), r = stats(br.reference);
+  std::printf("{\"scenario\": \"%s\", \"cycles\": %zu, \"fallen\": %s,\n", sc.name.c_str(),
+              br.cycle.size(), br.fallen ? "true" : "false");
+  std::printf(" \"cycle_us\": %s,\n \"reference_cycle_us\": %s,\n \"ratio\": %.3f,\n",
+              json_stats(c).c_str(), json_stats(r).c_str(), c.median > 0 ? r.median / c.median : 0);
+  std::printf(" \"qp_us\": %s,\n \"reference_qp_us\": %s",
+              json_stats(stats(br.qp_structured)).c_str(),
+              json_stats(stats(br.qp_reference)).c_str());
+  if (!rows.empty()) {
+    std::printf(",\n \"horizons\": [");
+    for (std::size_t i = 0; i < rows.size(); ++i)
+      std::printf("%s{\"steps\": %d, \"cycle_us\": %s, \"fallen\": %s}", i ? ", " : "",
+                  rows[i].steps, json_stats(rows[i].cycle).c_str(),
+                  rows[i].fallen ? "true" : "false");
+    std::printf("]");
+  }
+  std::printf("\n}\n");
+}
+
+void print_table(const Scenario& sc, const BenchResult& br, const std::vector<HorizonRow>& rows) {
+  const Stats c = stats(br.cycle), r = stats(br.reference);
+  const Stats qs = stats(br.qp_structured), qr = stats(br.qp_reference);
+  std::printf("Table I closed loop, %zu cycles (%s)\n", br.cycle.size(),
+              br.fallen ? "FELL" : "no fall");
+  std::printf("%-34s %10s %10s %10s\n", "", "median us", "p99 us", "max us");
+  const auto line = [](const char* label, const Stats& s) {
+    std::printf("%-34s %10.1f %10.1f %10.1f\n", label, s.median, s.p99, s.max);
+  };
+  line("controller cycle (both QPs)", c);
+  line("  of which QP solves", qs);
+  line("reference cycle (cold, plain dense)", r);
+  line("  of which QP solves", qr);
+  std::printf("ratio reference/controller (median): %.2f\n",
+              c.median > 0 ? r.median / c.median : 0);
+  for (const HorizonRow& h : rows)
+    std::printf("horizon %d steps (%3d samples): median %8.1f  p99 %8.1f  max %8.1f us%s\n",
+                h.steps, h.steps * sc.controller.samples_per_step(), h.cycle.median, h.cycle.p99,
+                h.cycle.max, h.fallen ? "  (FELL)" : "");
+}
+
+}  // namespace
+
+int run_bench_command(const BenchCommandOptions& o) {
+  if (o.worst) {
+    if (o.horizons || !o.scenario.empty())
+      fail_field("--worst", "", "not combined with --horizons or --scenario");
+    return run_bench_worst(o.worst_cycles, o.worst_seed, o.worst_budget, o.worst_max_iterations,
+                           o.json, o.worst_repeats);
+  }
+  const Scenario sc = bench_scenario(o.scenario);
+  const BenchResult br = bench_loop(sc, true);
+  std::vector<HorizonRow> rows;
+  if (o.horizons)
+    for (int m = 3; m <= 8; ++m) {
+      Scenario s2 = sc;
+      s2.controller.steps_in_horizon = m;
+      const BenchResult b = bench_loop(s2, false);
+      rows.push_back({m, stats(b.cycle), b.fallen});
+    }
+  if (o.json)
+    print_json(sc, br, rows);
+  else
+    print_table(sc, br, rows);
+  return 0;
+}
+
+}  // namespace cpwalk::cli

@@ -1,0 +1,146 @@
+#pragma once
+/// @file
+/// @brief The full robot as a Plant (cpwalk/sim/plant.hpp): MuJoCo physics at the model's time
+/// step, the state estimator, its blend with the controller's plan and the measurement faults,
+/// the whole-body IK at `ik_period` and the PD servos (mujoco_runner.hpp describes the loop).
+
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "cpwalk/mujoco/hand_wrench.hpp"
+#include "cpwalk/mujoco/mujoco_runner.hpp"
+#include "cpwalk/mujoco/state_estimator.hpp"
+#include "cpwalk/mujoco/video_renderer.hpp"
+#include "cpwalk/mujoco/whole_body_ik.hpp"
+#include "cpwalk/sim/plant.hpp"
+
+namespace cpwalk::mujoco {
+
+/// @brief The full robot driven by ClosedLoop; throws ConfigError (bad model, missing names, no
+/// EGL context for a video) on construction.
+class MujocoPlant final : public Plant {
+ public:
+  /// @brief The scenario's `mujoco` settings, pushes and forces (validated by the caller).
+  MujocoPlant(const Scenario& scenario, const MujocoRunOptions& options);
+  ~MujocoPlant() override;
+
+  std::string name() const override { return "mujoco"; }
+  const RobotDescription& robot() const override { return robot_; }
+  std::size_t log_column_count() const override { return kLogColumnCount; }
+  ControllerInput measure(double t, const ControllerOutput& last) override;
+  InteractionSensing sense_interaction(double t, const ControllerInput& in) override;
+  PlantStep advance(const ControllerInput& in, const ControllerOutput& out) override;
+  void write_log(LogRow& row) const override;
+  void add_push(const Push& push) override;
+  void add_force(const ExternalForce& force) override;
+  void summarize(RunSummary& summary) const override;
+  void finish() override;
+
+  /// @brief The simulation (read-only: for a viewer).
+  const mjData* data() const { return d_; }
+  /// @brief The model.
+  const mjModel* model() const { return m_; }
+
+ private:
+  struct Ids {
+    int push_body, root, lgeom, rgeom, floor, lsite, rsite, lhand, rhand;
+  };
+  // Degraded estimate (noise_com_velocity, delay_cycles, freeze_*): a delay line of what the
+  // controller is given, allocated once.
+  struct Measured {
+    Vec3 com, com_velocity;
+    double yaw, yaw_rate;
+  };
+  // The cycle being advanced: what the controller planned from, and the sums over its physics.
+  struct Cycle {
+    double t = 0.0;
+    Vec2 c0{0, 0}, xi0{0, 0};
+    Pose2 lfoot0, rfoot0;
+    double in_yaw = 0.0;
+    bool single = false, stance[2] = {true, true};
+    const ControllerOutput* out = nullptr;
+    double ik_com = 0.0, ik_foot = 0.0, ik_us = 0.0;
+    Vec2 zmp_sum{0, 0}, contact_force_sum{0, 0}, zmp_last{0, 0}, ext_force{0, 0};
+    double zmp_n = 0.0, lfz = 0.0, rfz = 0.0, torque_ratio = 0.0;
+    bool zmp_last_valid = false;
+    int torque_worst = 0;
+  };
+
+  MujocoSimSettings rs_;
+  MujocoRunOptions options_;
+  StateEstimatorSettings est_settings_;
+  mjModel* m_ = nullptr;
+  mjData* d_ = nullptr;
+  RobotDescription robot_;
+  Ids id_{};
+  double T_, dt_, omega_;
+  int steps_per_cycle_, ik_every_, frame_every_;
+  std::vector<Push> pushes_;
+  std::vector<ExternalForce> forces_;
+  std::vector<int> force_body_;
+  std::unique_ptr<HandWrenchEstimator> hand_wrench_;
+  std::unique_ptr<StateEstimator> est_;
+  std::unique_ptr<WholeBodyIk> ik_;
+  std::unique_ptr<VideoRenderer> video_;
+  Markers markers_;
+  std::vector<int> act_qadr_;
+  std::vector<double> qseed_, setpoint_, servo_lead_, ik_us_;
+  bool have_setpoint_ = false;
+  long k_ = 0;  // cycles measured
+  // summary
+  double ik_com_worst_ = 0.0, ik_foot_worst_ = 0.0;
+  int ik_failures_ = 0;
+  // feet, contacts and the touch-down logic
+  Pose2 lground_, rground_;
+  Support prev_support_ = Support::kDouble;
+  long prev_step_ = 0;
+  bool was_single_ = false;
+  SwingContact swing_contact_ = SwingContact::kUnknown;
+  bool swing_touching_ = false;  // the swing foot touched the ground at the last physics step …
+  bool swing_loaded_ = false;    // … and carried its share of the weight
+  bool swing_held_ = false;      // it landed early: held where it touched down until the switch
+  SolePose swing_hold_{Vec3::Zero(), 0.0}, last_swing_target_{Vec3::Zero(), 0.0};
+  double reach_[2] = {0.0, 0.0};  // m, how far below the ground each stance sole is sent
+  double ik_com_height_ = 0.0, early_touchdown_window_ = 0.0;
+  // the estimate, its faults and its blend with the plan
+  EstimatedState es_;
+  std::vector<Measured> delay_line_;
+  int delay_head_ = 0;
+  bool delay_primed_ = false;
+  std::mt19937_64 noise_rng_;
+  std::normal_distribution<double> n01_{0.0, 1.0};
+  Vec2 c_ref_{0, 0}, xi_ref_{0, 0}, c_hat_{0, 0}, xi_hat_{0, 0};
+  double yaw_ref_ = 0.0, yaw_rate_ref_ = 0.0, bias_yaw_ = 0.0, bias_yaw_rate_ = 0.0;
+  // interaction sensing
+  Vec3 hand_force_sum_ = Vec3::Zero(), hand_force_ = Vec3::Zero();  // world; cycle sum, mean
+  double hand_moment_sum_ = 0.0, hand_moment_ = 0.0;
+  Vec2 felt_contact_force_{0, 0}, felt_com_velocity_{0, 0};
+  double felt_moment_ = 0.0, moment_sum_ = 0.0, moment_n_ = 0.0;
+  Vec2 hand_force_robot_{0, 0}, felt_error_{0, 0};
+  double hand_moment_used_ = 0.0, felt_mz_ = 0.0;
+  // the cycle just advanced, for write_log()
+  Cycle cyc_;
+  Vec3 com_prev_ = Vec3::Zero(), com_ = Vec3::Zero(), vel_ = Vec3::Zero();
+  Support planned_support_ = Support::kDouble;
+  bool early_touchdown_ = false, fallen_ = false;
+
+  void set_up(const Scenario& sc);
+  void apply_faults(double t);
+  ControllerInput blend(double t);
+  void begin_cycle(const ControllerInput& in, const ControllerOutput& out, PlantStep& ps);
+  void ik_step(double tau);
+  void apply_external_forces(double tn);
+  void read_contacts(double tau);
+  void physics_step(int s);
+  void end_cycle();
+  Pose2 site_pose(int site) const;
+  int force_body(const ExternalForce& f, std::size_t index) const;
+};
+
+/// @brief A MujocoPlant for `scenario` (validated here) behind the Plant interface.
+std::unique_ptr<Plant> make_mujoco_plant(const Scenario& scenario,
+                                         const MujocoRunOptions& options = {});
+
+}  // namespace cpwalk::mujoco

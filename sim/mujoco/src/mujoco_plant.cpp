@@ -1,0 +1,597 @@
+#include "cpwalk/mujoco/mujoco_plant.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <mutex>
+
+#include "cpwalk/control/compensator.hpp"
+#include "cpwalk/core/check.hpp"
+#include "cpwalk/io/yaml_io.hpp"
+#include "cpwalk/model/lipm.hpp"
+
+namespace cpwalk::mujoco {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+mjModel* load_model(const std::string& path) {
+  if (!fs::exists(path)) fail_field("model", "\"" + path + "\"", "an existing MJCF file");
+  char err[1000] = "";
+  mjModel* m = nullptr;
+  {
+    // One load at a time: MuJoCo 2.2 does not document its XML loader as thread-safe, and a
+    // sweep runs several closed loops in parallel threads.
+    static std::mutex load_mutex;
+    const std::lock_guard<std::mutex> lock(load_mutex);
+    m = mj_loadXML(path.c_str(), nullptr, err, sizeof err);
+  }
+  if (!m) fail_field("model", "\"" + path + "\"", std::string("a valid MJCF model (") + err + ")");
+  return m;
+}
+
+int require(const mjModel* m, int type, const std::string& name, const char* what) {
+  const int id = mj_name2id(m, type, name.c_str());
+  if (id < 0) fail_field(what, "\"" + name + "\"", "a name that exists in the robot model");
+  return id;
+}
+
+std::string model_path_of(const MujocoSimSettings& rs) {
+  return rs.model.empty() ? default_model_path() : rs.model;
+}
+
+std::string robot_path_of(const MujocoSimSettings& rs) {
+  return rs.robot.empty() ? (fs::path(model_path_of(rs)).parent_path() / "robot.yaml").string()
+                          : rs.robot;
+}
+
+// N: a sole above this normal force is in contact for the log (support, foot poses).
+constexpr double kLoadedSoleForce = 1.0;
+
+}  // namespace
+
+MujocoPlant::MujocoPlant(const Scenario& sc, const MujocoRunOptions& mo)
+    : rs_(sc.mujoco), options_(mo), est_settings_(mo.estimator), noise_rng_(sc.mujoco.seed) {
+  est_settings_.contact_threshold = rs_.contact_threshold;
+  m_ = load_model(model_path_of(rs_));
+  try {
+    robot_ = load_robot_description_file(robot_path_of(rs_));
+    d_ = mj_makeData(m_);
+    set_up(sc);
+  } catch (...) {
+    if (d_) mj_deleteData(d_);
+    mj_deleteModel(m_);
+    throw;
+  }
+}
+
+MujocoPlant::~MujocoPlant() {
+  video_.reset();
+  ik_.reset();
+  est_.reset();
+  hand_wrench_.reset();
+  if (d_) mj_deleteData(d_);
+  if (m_) mj_deleteModel(m_);
+}
+
+Pose2 MujocoPlant::site_pose(int s) const {
+  return Pose2{d_->site_xpos[3 * s], d_->site_xpos[3 * s + 1],
+               std::atan2(d_->site_xmat[9 * s + 3], d_->site_xmat[9 * s])};
+}
+
+void MujocoPlant::set_up(const Scenario& sc) {
+  const int key = require(m_, mjOBJ_KEY, rs_.keyframe, "keyframe");
+  mj_resetDataKeyframe(m_, d_, key);
+  mj_forward(m_, d_);
+  T_ = sc.controller.sampling_time;
+  dt_ = m_->opt.timestep;
+  steps_per_cycle_ = static_cast<int>(std::lround(T_ / dt_));
+  if (std::abs(steps_per_cycle_ * dt_ - T_) > 1e-9)
+    fail_field("controller.sampling_time", std::to_string(T_),
+               "a whole multiple of the model's time step (" + std::to_string(dt_) + ")");
+  ik_every_ = std::max(1, static_cast<int>(std::lround(rs_.ik_period / dt_)));
+  const HandWrenchSettings hand_settings;
+  id_ = Ids{require(m_, mjOBJ_BODY, rs_.push_body, "push_body"),
+            require(m_, mjOBJ_BODY, est_settings_.root_body, "root_body"),
+            require(m_, mjOBJ_GEOM, est_settings_.left_sole_geom, "left_sole_geom"),
+            require(m_, mjOBJ_GEOM, est_settings_.right_sole_geom, "right_sole_geom"),
+            require(m_, mjOBJ_GEOM, est_settings_.floor_geom, "floor_geom"),
+            require(m_, mjOBJ_SITE, est_settings_.left_sole_site, "left_sole_site"),
+            require(m_, mjOBJ_SITE, est_settings_.right_sole_site, "right_sole_site"),
+            require(m_, mjOBJ_BODY, hand_settings.left_hand_body, "hand body"),
+            require(m_, mjOBJ_BODY, hand_settings.right_hand_body, "hand body")};
+  for (const ExternalForce& f : sc.forces) add_force(f);
+  pushes_ = sc.pushes;
+  // Interaction: the hands' external wrench from the wrist sensors drives the admittance.
+  hand_wrench_ = std::make_unique<HandWrenchEstimator>(m_, hand_settings);
+  est_ = std::make_unique<StateEstimator>(m_, est_settings_);
+  ik_ = std::make_unique<WholeBodyIk>(m_, options_.ik);
+  est_->set_anchor(true, site_pose(id_.lsite));
+  // Actuator → qpos address of its joint; kv/kp of each PD servo (gain kp, bias −kp q − kv q̇),
+  // 0 for a plain position servo.
+  act_qadr_.resize(m_->nu);
+  servo_lead_.assign(m_->nu, 0.0);
+  setpoint_.assign(m_->nu, 0.0);  // the last joint setpoints (servo feedforward)
+  for (int a = 0; a < m_->nu; ++a) {
+    act_qadr_[a] = m_->jnt_qposadr[m_->actuator_trnid[2 * a]];
+    const double kp = m_->actuator_gainprm[mjNGAIN * a];
+    const double kv = -m_->actuator_biasprm[mjNBIAS * a + 2];
+    if (kp > 0 && kv > 0) servo_lead_[a] = kv / kp;
+  }
+  qseed_.assign(d_->qpos, d_->qpos + m_->nq);
+  if (!options_.video_path.empty()) {
+    video_ = std::make_unique<VideoRenderer>(m_, options_.video);
+    video_->open(options_.video_path);
+  }
+  frame_every_ = std::max(1, static_cast<int>(std::lround(1.0 / (options_.video.fps * dt_))));
+  const long cycles = static_cast<long>(std::floor(sc.duration / T_ + 1e-9));
+  ik_us_.reserve(static_cast<std::size_t>(cycles) * (steps_per_cycle_ / ik_every_ + 1));
+  lground_ = site_pose(id_.lsite);
+  rground_ = site_pose(id_.rsite);
+  const int root = id_.root;
+  com_prev_ =
+      Vec3(d_->subtree_com[3 * root], d_->subtree_com[3 * root + 1], d_->subtree_com[3 * root + 2]);
+  // The IK holds the CoM at the height of the initial keyframe (the robot's real one); the
+  // controller plans with its description's com_height, which a model error can make differ.
+  ik_com_height_ =
+      com_prev_.z() - std::min(d_->site_xpos[3 * id_.lsite + 2], d_->site_xpos[3 * id_.rsite + 2]);
+  omega_ = robot_.omega();
+  early_touchdown_window_ = sc.controller.early_touchdown_window;
+  delay_line_.resize(rs_.delay_cycles + 1);
+}
+
+// Where each sustained force acts: `hands` split over both hand bodies (−1), `com` on the root
+// body, any other target on the body of that name.
+int MujocoPlant::force_body(const ExternalForce& f, std::size_t i) const {
+  if (f.target == "com") return id_.root;
+  if (f.target == "hands") return -1;
+  const int b = mj_name2id(m_, mjOBJ_BODY, f.target.c_str());
+  if (b < 0)
+    fail_field("forces[" + std::to_string(i) + "].target", "\"" + f.target + "\"",
+               "\"hands\", \"com\" or a body name of the robot model");
+  return b;
+}
+
+void MujocoPlant::add_force(const ExternalForce& f) {
+  force_body_.push_back(force_body(f, forces_.size()));
+  forces_.push_back(f);
+}
+
+void MujocoPlant::add_push(const Push& p) { pushes_.push_back(p); }
+
+// Degraded estimate (mujoco.noise_com_velocity, delay_cycles, freeze_*; docs/faults.md), applied
+// to the estimator's output before the blend: noise, then a delay line primed with the first
+// estimate whose newest entry repeats itself while frozen.
+void MujocoPlant::apply_faults(double t) {
+  Measured now{es_.com, es_.com_velocity, es_.yaw, es_.yaw_rate};
+  if (rs_.noise_com_velocity > 0)
+    now.com_velocity.head<2>() += rs_.noise_com_velocity * Vec2(n01_(noise_rng_), n01_(noise_rng_));
+  const bool frozen = rs_.freeze_time >= 0 && t >= rs_.freeze_time - 1e-9 &&
+                      t < rs_.freeze_time + rs_.freeze_cycles * T_ - 1e-9;
+  if (!delay_primed_) {
+    std::fill(delay_line_.begin(), delay_line_.end(), now);
+    delay_primed_ = true;
+  } else {
+    const Measured last = delay_line_[delay_head_];
+    delay_head_ = (delay_head_ + 1) % static_cast<int>(delay_line_.size());
+    delay_line_[delay_head_] = frozen ? last : now;
+  }
+  const Measured& used = delay_line_[(delay_head_ + 1) % delay_line_.size()];
+  es_.com = used.com;
+  es_.com_velocity = used.com_velocity;
+  es_.yaw = used.yaw;
+  es_.yaw_rate = used.yaw_rate;
+}
+
+// Blend the estimate with the controller's own reference for this instant (docs/mujoco.md).
+ControllerInput MujocoPlant::blend(double t) {
+  const Vec2 c_meas = es_.com.head<2>();
+  const Vec2 xi_meas = c_meas + es_.com_velocity.head<2>() / omega_;
+  if (k_ == 0) {
+    c_ref_ = c_meas;
+    xi_ref_ = xi_meas;
+    yaw_ref_ = es_.yaw;
+    yaw_rate_ref_ = es_.yaw_rate;
+  }
+  const double L = rs_.state_feedback_gain;
+  c_hat_ = c_ref_ + L * (c_meas - c_ref_);
+  xi_hat_ = xi_ref_ + L * (xi_meas - xi_ref_);
+  ControllerInput in;
+  in.time = t;
+  in.com = Vec3(c_hat_.x(), c_hat_.y(), es_.com.z());
+  in.com_velocity = omega_ * (xi_hat_ - c_hat_);
+  const double Ly = rs_.yaw_feedback_gain;
+  // The slowly varying part of the yaw error (a foot that slipped in yaw, compliance) is
+  // estimated by a first-order filter and not fed back: the blend would otherwise turn a
+  // constant offset into a yaw-rate drift of the plan (docs/mujoco.md).
+  const double kb =
+      rs_.yaw_bias_time_constant > 0 ? std::min(1.0, T_ / rs_.yaw_bias_time_constant) : 0.0;
+  bias_yaw_ += kb * (wrap_angle(es_.yaw - yaw_ref_) - bias_yaw_);
+  bias_yaw_rate_ += kb * (es_.yaw_rate - yaw_rate_ref_ - bias_yaw_rate_);
+  in.yaw = yaw_ref_ + Ly * (wrap_angle(es_.yaw - yaw_ref_) - bias_yaw_);
+  in.yaw_rate = yaw_rate_ref_ + Ly * (es_.yaw_rate - yaw_rate_ref_ - bias_yaw_rate_);
+  in.left_foot = es_.left_foot;
+  in.right_foot = es_.right_foot;
+  return in;
+}
+
+ControllerInput MujocoPlant::measure(double t, const ControllerOutput& last) {
+  es_ = est_->update(d_);  // the estimator's state() is logged as it is
+  apply_faults(t);
+  ControllerInput in = blend(t);
+  // The swing foot's contact as the sole forces measure it (contact-triggered touch-down).
+  was_single_ = last.mode == GaitMode::kStepping && prev_support_ != Support::kDouble;
+  swing_contact_ = SwingContact::kUnknown;
+  if (was_single_)
+    swing_contact_ = swing_loaded_     ? SwingContact::kLoaded
+                     : swing_touching_ ? SwingContact::kTouching
+                                       : SwingContact::kNoContact;
+  in.swing_contact = swing_contact_;
+  prev_step_ = last.step_index;
+  ++k_;
+  return in;
+}
+
+InteractionSensing MujocoPlant::sense_interaction(double, const ControllerInput&) {
+  // Admittance (paper Sec. III-B): the hands' wrench measured over the previous cycle, in the
+  // robot frame (estimated yaw).
+  InteractionSensing s;
+  hand_force_robot_ = rotation2(es_.yaw).transpose() * hand_force_.head<2>();
+  hand_moment_used_ = hand_moment_;
+  s.hand_force = hand_force_robot_;
+  s.hand_moment = hand_moment_used_;
+  // The felt force: the horizontal force the sole contacts do not explain of the estimated
+  // CoM's momentum change over the last cycle (Newton; felt_force), in the robot frame. The
+  // compensator takes it as the ZMP error it would cause at the CoM, F/(m ω²). (The contact
+  // CoP minus the ZMP of the estimated CP motion, felt_zmp_error, reads each touch-down's
+  // horizontal impulse as a force: docs/interaction.md.)
+  const bool first = k_ == 1;
+  const double m = robot_.mass;
+  felt_error_ = !first ? Vec2(rotation2(es_.yaw).transpose() *
+                              felt_force(m, felt_com_velocity_, es_.com_velocity.head<2>(),
+                                         felt_contact_force_, T_) /
+                              (m * omega_ * omega_))
+                       : Vec2::Zero();
+  felt_mz_ = !first ? felt_moment_ : 0.0;
+  s.zmp_error = felt_error_;
+  s.moment = felt_mz_;
+  felt_com_velocity_ = es_.com_velocity.head<2>();
+  return s;
+}
+
+void MujocoPlant::begin_cycle(const ControllerInput& in, const ControllerOutput& out,
+                              PlantStep& ps) {
+  if (out.step_index != prev_step_ && was_single_) {
+    // A step ended (on time, early or late): the foot that swung has landed.
+    ps.touchdown = true;
+    const bool left_landed = prev_support_ == Support::kRight;
+    markers_.footsteps.push_back(FootstepMarker{left_landed ? lground_ : rground_, left_landed});
+  }
+  if (out.step_index != prev_step_) swing_held_ = false;
+  if (out.support != prev_support_ && out.support != Support::kDouble)
+    est_->reanchor(out.support == Support::kLeft);
+  prev_support_ = out.support;
+  // Reference state at the start of the cycle (what the controller planned from); the
+  // reference for the next cycle is its prediction.
+  cyc_ = Cycle{};
+  cyc_.t = in.time;
+  cyc_.c0 = c_hat_;
+  cyc_.xi0 = xi_hat_;
+  cyc_.lfoot0 = in.left_foot;
+  cyc_.rfoot0 = in.right_foot;
+  cyc_.in_yaw = in.yaw;
+  cyc_.out = &out;
+  cyc_.zmp_last = es_.zmp;  // at the last physics step of the cycle
+  c_ref_ = out.com_ref.head<2>();
+  xi_ref_ = out.cp_ref;
+  yaw_ref_ = out.yaw_ref;
+  yaw_rate_ref_ = out.yaw_rate_ref;
+  hand_force_sum_.setZero();
+  hand_moment_sum_ = 0.0;
+  moment_sum_ = moment_n_ = 0.0;
+  // Single support in this cycle: the swing foot follows its trajectory, the other one stands.
+  cyc_.single = out.mode == GaitMode::kStepping && out.support != Support::kDouble;
+  cyc_.stance[0] = !(cyc_.single && out.support == Support::kRight);
+  cyc_.stance[1] = !(cyc_.single && out.support == Support::kLeft);
+}
+
+// The IK at the start of an IK period `tau` into the cycle, and the servo setpoints.
+void MujocoPlant::ik_step(double tau) {
+  const ControllerOutput& out = *cyc_.out;
+  const double ta = std::min(tau + ik_every_ * dt_, T_);  // the setpoint's target time
+  IkTargets tg;
+  for (int h = 0; h < 2; ++h)
+    tg.com(h) = lipm_propagate(omega_, Vec2(cyc_.c0(h), cyc_.xi0(h)), out.zmp_ref(h), ta)(0);
+  tg.com.z() = ik_com_height_;
+  const SwingFootState sw = out.swing_trajectory.evaluate(cyc_.t + ta);
+  auto ground = [](const Pose2& p) { return SolePose{Vec3(p.x, p.y, 0.0), p.yaw}; };
+  SolePose swing{sw.position, sw.yaw};
+  if (swing_held_) {
+    swing = swing_hold_;  // landed early: stay where it touched down
+  } else {
+    // Late: past the planned touch-down and still waiting, reach down for the ground.
+    const double late = cyc_.t + ta - out.swing_trajectory.t_end();
+    if (cyc_.single && out.late_cycles > 0 && late > 0)
+      swing.position.z() = -std::min(rs_.touchdown_max_depth, rs_.touchdown_descent_speed * late);
+  }
+  last_swing_target_ = swing;
+  tg.left_sole = cyc_.stance[0] ? ground(cyc_.lfoot0) : swing;
+  tg.right_sole = cyc_.stance[1] ? ground(cyc_.rfoot0) : swing;
+  // Late touch-down on time-driven switching: a stance sole without contact reaches down.
+  if (cyc_.stance[0]) tg.left_sole.position.z() = -reach_[0];
+  if (cyc_.stance[1]) tg.right_sole.position.z() = -reach_[1];
+  tg.pelvis_yaw = cyc_.in_yaw + wrap_angle(out.yaw_ref - cyc_.in_yaw) * (ta / T_);
+  const IkResult& ir = ik_->solve(tg, qseed_.data());
+  if (ir.status == IkStatus::kInvalidInput || !ir.qpos.allFinite()) {
+    ++ik_failures_;
+  } else {
+    std::copy(ir.qpos.data(), ir.qpos.data() + m_->nq, qseed_.begin());
+    for (int a = 0; a < m_->nu; ++a) {
+      // A PD servo (gain kp, bias −kp q − kv q̇) tracks the setpoint's velocity too: the
+      // command is q_ref + (kv / kp) q̇_ref, so the torque is kp (q_ref − q) + kv (q̇_ref − q̇).
+      const double q_ref = ir.qpos(act_qadr_[a]);
+      const double qd_ref = have_setpoint_ ? (q_ref - setpoint_[a]) / (ik_every_ * dt_) : 0.0;
+      setpoint_[a] = q_ref;
+      d_->ctrl[a] = q_ref + servo_lead_[a] * qd_ref;
+    }
+    have_setpoint_ = true;
+    if (ir.status != IkStatus::kConverged) ++ik_failures_;
+  }
+  cyc_.ik_com = std::max(cyc_.ik_com, ir.com_error);
+  cyc_.ik_foot =
+      std::max({cyc_.ik_foot, ir.left_foot_position_error, ir.right_foot_position_error});
+  cyc_.ik_us += 1e6 * ir.solve_time;
+  ik_us_.push_back(1e6 * ir.solve_time);
+}
+
+// External pushes (on the push body) and sustained forces (world frame) at time tn.
+void MujocoPlant::apply_external_forces(double tn) {
+  mju_zero(d_->xfrc_applied, 6 * m_->nbody);
+  cyc_.ext_force = Vec2::Zero();
+  for (const Push& p : pushes_) {
+    const double dur = p.duration > 0 ? p.duration : dt_;
+    if (tn >= p.t - 1e-12 && tn < p.t + dur - 1e-12) {
+      for (int a = 0; a < 3; ++a) d_->xfrc_applied[6 * id_.push_body + a] += p.impulse[a] / dur;
+      cyc_.ext_force += Vec2(p.impulse[0], p.impulse[1]) / dur;
+    }
+  }
+  for (std::size_t i = 0; i < forces_.size(); ++i) {
+    const ExternalForce& f = forces_[i];
+    if (!(tn >= f.t && tn < f.t + f.duration)) continue;
+    cyc_.ext_force += Vec2(f.force[0], f.force[1]);
+    if (force_body_[i] >= 0) {
+      for (int a = 0; a < 3; ++a) {
+        d_->xfrc_applied[6 * force_body_[i] + a] += f.force[a];
+        d_->xfrc_applied[6 * force_body_[i] + 3 + a] += f.torque[a];
+      }
+    } else {  // hands: half on each
+      for (int hb : {id_.lhand, id_.rhand})
+        for (int a = 0; a < 3; ++a) {
+          d_->xfrc_applied[6 * hb + a] += 0.5 * f.force[a];
+          d_->xfrc_applied[6 * hb + 3 + a] += 0.5 * f.torque[a];
+        }
+    }
+  }
+}
+
+// After a physics step: the sole contact forces (measured ZMP, the compensator's contact force
+// and free moment, falls) and the touch-down logic that reads them.
+void MujocoPlant::read_contacts(double tau) {
+  const ControllerOutput& out = *cyc_.out;
+  double fz_l = 0, fz_r = 0;
+  Vec2 mom = Vec2::Zero();
+  Vec2 fh = Vec2::Zero();  // horizontal contact force on the robot and its vertical moment
+  double mz = 0.0;         // about the world origin (the compensator's moment channel)
+  mjtNum f6[6];
+  for (int i = 0; i < d_->ncon; ++i) {
+    const mjContact& c = d_->contact[i];
+    const int other = c.geom1 == id_.floor ? c.geom2 : c.geom2 == id_.floor ? c.geom1 : -1;
+    if (other < 0) continue;
+    if (other != id_.lgeom && other != id_.rgeom) {
+      fallen_ = true;  // a body other than the soles touches the floor
+      continue;
+    }
+    mj_contactForce(m_, d_, i, f6);
+    const double fz = std::abs(f6[0] * c.frame[2]);
+    (other == id_.lgeom ? fz_l : fz_r) += fz;
+    mom += fz * Vec2(c.pos[0], c.pos[1]);
+    // Contact frame rows: normal (from geom1 to geom2), tangents; force on geom2.
+    const double sg = c.geom2 == id_.floor ? -1.0 : 1.0;
+    const Vec2 fc = sg * Vec2(f6[0] * c.frame[0] + f6[1] * c.frame[3] + f6[2] * c.frame[6],
+                              f6[0] * c.frame[1] + f6[1] * c.frame[4] + f6[2] * c.frame[7]);
+    fh += fc;
+    mz += c.pos[0] * fc.y() - c.pos[1] * fc.x() +
+          sg * (f6[3] * c.frame[2] + f6[4] * c.frame[5] + f6[5] * c.frame[8]);
+  }
+  cyc_.contact_force_sum += fh;
+  if (fz_l + fz_r > est_settings_.contact_threshold) {
+    // The free moment about the CoP: what an external vertical torque is balanced by.
+    const Vec2 p = mom / (fz_l + fz_r);
+    moment_sum_ -= mz - (p.x() * fh.y() - p.y() * fh.x());
+    moment_n_ += 1.0;
+    cyc_.zmp_sum += mom / (fz_l + fz_r);
+    cyc_.zmp_n += 1.0;
+  }
+  // The row's ZMP and contact state are of the same instant, with the same 1 N bound.
+  cyc_.zmp_last_valid = fz_l + fz_r > kLoadedSoleForce;
+  if (cyc_.zmp_last_valid) cyc_.zmp_last = mom / (fz_l + fz_r);
+  cyc_.lfz = fz_l;
+  cyc_.rfz = fz_r;
+  // Early touch-down: the swing foot carries load late in the step; hold it where it landed
+  // until the switch (the controller fixes the next footstep there).
+  const double swing_fz = out.support == Support::kLeft ? fz_r : fz_l;
+  // Landed: the swing foot carries its share of the weight, not only a contact.
+  swing_touching_ = cyc_.single && swing_fz > est_settings_.contact_threshold;
+  swing_loaded_ = swing_touching_ && swing_fz > rs_.touchdown_load_fraction * (fz_l + fz_r);
+  const double window = early_touchdown_window_;
+  const double left = out.swing_trajectory.t_end() - (cyc_.t + tau + dt_);
+  if (swing_loaded_ && !swing_held_ && window > 0 && left <= window + 1e-9) {
+    swing_held_ = true;
+    swing_hold_ = last_swing_target_;
+    swing_hold_.position.z() = std::min(0.0, swing_hold_.position.z());
+  }
+  // Late touch-down: a sole that should carry the robot and has no contact is sent down (at
+  // most touchdown_max_depth), and back up at the same rate once in contact.
+  const double rate = rs_.touchdown_descent_speed * dt_;
+  const double fz[2] = {fz_l, fz_r};
+  for (int f = 0; f < 2; ++f)
+    reach_[f] = !cyc_.stance[f] || out.mode != GaitMode::kStepping ? 0.0
+                : fz[f] > est_settings_.contact_threshold
+                    ? std::max(0.0, reach_[f] - rate)
+                    : std::min(rs_.touchdown_max_depth, reach_[f] + rate);
+  if (fz_l > kLoadedSoleForce) lground_ = site_pose(id_.lsite);
+  if (fz_r > kLoadedSoleForce) rground_ = site_pose(id_.rsite);
+}
+
+void MujocoPlant::physics_step(int s) {
+  const double tau = s * dt_;
+  if (s % ik_every_ == 0) ik_step(tau);
+  apply_external_forces(cyc_.t + tau);
+  mj_step(m_, d_);
+  const HandWrench hw = hand_wrench_->measure(d_);
+  hand_force_sum_ += hw.force;
+  hand_moment_sum_ += hw.vertical_moment;
+  for (int a = 0; a < m_->nu; ++a)
+    if (m_->actuator_forcelimited[a] && m_->actuator_forcerange[2 * a + 1] > 0) {
+      const double r = std::abs(d_->actuator_force[a]) / m_->actuator_forcerange[2 * a + 1];
+      if (r > cyc_.torque_ratio) {
+        cyc_.torque_ratio = r;
+        cyc_.torque_worst = a;
+      }
+    }
+  read_contacts(tau);
+  if (d_->xpos[3 * id_.root + 2] < rs_.fall_pelvis_height) fallen_ = true;
+  if (video_ && ((k_ - 1) * steps_per_cycle_ + s) % frame_every_ == 0) {
+    const ControllerOutput& out = *cyc_.out;
+    markers_.com = Vec2(d_->subtree_com[3 * id_.root], d_->subtree_com[3 * id_.root + 1]);
+    markers_.zmp_ref = out.zmp_ref;
+    if (cyc_.zmp_n > 0) markers_.zmp = cyc_.zmp_sum / cyc_.zmp_n;
+    markers_.capture_point = cyc_.xi0;
+    markers_.next_footstep = FootstepMarker{out.landing, out.support == Support::kRight};
+    video_->add_frame(d_, markers_);
+  }
+}
+
+// The cycle's means (what the interaction feedback reads next cycle) and the true CoM.
+void MujocoPlant::end_cycle() {
+  hand_force_ = hand_force_sum_ / steps_per_cycle_;
+  felt_contact_force_ = cyc_.contact_force_sum / steps_per_cycle_;
+  felt_moment_ = moment_n_ > 0 ? moment_sum_ / moment_n_ : 0.0;
+  hand_moment_ = hand_moment_sum_ / steps_per_cycle_;
+  const int root = id_.root;
+  com_ =
+      Vec3(d_->subtree_com[3 * root], d_->subtree_com[3 * root + 1], d_->subtree_com[3 * root + 2]);
+  vel_ = (com_ - com_prev_) / (steps_per_cycle_ * dt_);
+  com_prev_ = com_;
+  ik_com_worst_ = std::max(ik_com_worst_, cyc_.ik_com);
+  ik_foot_worst_ = std::max(ik_foot_worst_, cyc_.ik_foot);
+}
+
+PlantStep MujocoPlant::advance(const ControllerInput& in, const ControllerOutput& out) {
+  PlantStep ps;
+  if (fallen_) {
+    ps.fallen = true;
+    return ps;
+  }
+  begin_cycle(in, out, ps);
+  planned_support_ = out.support;
+  early_touchdown_ = out.early_touchdown;
+  for (int s = 0; s < steps_per_cycle_; ++s) {
+    physics_step(s);
+    if (fallen_) break;
+  }
+  end_cycle();
+  if (!com_.allFinite()) fallen_ = true;
+  cyc_.out = nullptr;
+  ps.fallen = fallen_;
+  return ps;
+}
+
+// The true state of the simulated robot (privileged, for evaluation), the estimate the
+// controller used and the measured ZMP.
+void MujocoPlant::write_log(LogRow& row) const {
+  const EstimatedState& estimate = est_->state();
+  row.set(Col::com_x, com_.x());
+  row.set(Col::com_y, com_.y());
+  row.set(Col::com_z, com_.z());
+  row.set(Col::com_vx, vel_.x());
+  row.set(Col::com_vy, vel_.y());
+  row.set(Col::cp_x, com_.x() + vel_.x() / omega_);
+  row.set(Col::cp_y, com_.y() + vel_.y() / omega_);
+  // zmp_x/y: the measured ZMP at the end of the cycle, the same instant as the contact state
+  // (`support`) and the foot poses of the row; zmp_avg_x/y: its mean over the cycle.
+  const Vec2 zmp_avg = cyc_.zmp_n > 0 ? Vec2(cyc_.zmp_sum / cyc_.zmp_n) : Vec2(es_.zmp);
+  const Vec2 zmp = cyc_.zmp_last_valid ? cyc_.zmp_last : zmp_avg;
+  row.set(Col::zmp_x, zmp.x());
+  row.set(Col::zmp_y, zmp.y());
+  row.set(Col::zmp_avg_x, zmp_avg.x());
+  row.set(Col::zmp_avg_y, zmp_avg.y());
+  row.set(Col::yaw, estimate.yaw);
+  row.set(Col::yaw_rate, estimate.yaw_rate);
+  // The contact state of the row is physical: a sole that carries any load (> 1 N) supports
+  // the robot and bounds the measured ZMP, even below the controller's contact threshold.
+  const bool lc = cyc_.lfz > kLoadedSoleForce, rc = cyc_.rfz > kLoadedSoleForce;
+  row.set(Col::support, lc && rc ? 2.0
+                        : lc     ? 0.0
+                        : rc     ? 1.0
+                                 : static_cast<double>(static_cast<int>(planned_support_)));
+  row.set(Col::lfoot_x, lground_.x);
+  row.set(Col::lfoot_y, lground_.y);
+  row.set(Col::lfoot_yaw, lground_.yaw);
+  row.set(Col::rfoot_x, rground_.x);
+  row.set(Col::rfoot_y, rground_.y);
+  row.set(Col::rfoot_yaw, rground_.yaw);
+  row.set(Col::fallen, fallen_ ? 1.0 : 0.0);
+  row.set(Col::ext_fx, cyc_.ext_force.x());
+  row.set(Col::ext_fy, cyc_.ext_force.y());
+  row.set(Col::pelvis_z, d_->xpos[3 * id_.root + 2]);
+  row.set(Col::ik_com_error, cyc_.ik_com);
+  row.set(Col::ik_foot_error, cyc_.ik_foot);
+  row.set(Col::ik_us, cyc_.ik_us);
+  row.set(Col::planned_support, static_cast<int>(planned_support_));
+  row.set(Col::com_est_x, estimate.com.x());
+  row.set(Col::com_est_y, estimate.com.y());
+  row.set(Col::lfoot_fz, cyc_.lfz);
+  row.set(Col::rfoot_fz, cyc_.rfz);
+  row.set(Col::torque_ratio, cyc_.torque_ratio);
+  row.set(Col::torque_worst, cyc_.torque_worst);
+  row.set(Col::hand_fx, hand_force_robot_.x());
+  row.set(Col::hand_fy, hand_force_robot_.y());
+  row.set(Col::hand_mz, hand_moment_used_);
+  row.set(Col::swing_contact, static_cast<int>(swing_contact_));
+  row.set(Col::early_touchdown, early_touchdown_ ? 1.0 : 0.0);
+  row.set(Col::stance_reach, std::max(reach_[0], reach_[1]));
+  const double mw2 = robot_.mass * omega_ * omega_;
+  row.set(Col::felt_fx, mw2 * felt_error_.x());
+  row.set(Col::felt_fy, mw2 * felt_error_.y());
+  row.set(Col::felt_mz, felt_mz_);
+}
+
+void MujocoPlant::summarize(RunSummary& s) const {
+  s.extra = {{"ik_com_error_max_m", ik_com_worst_},
+             {"ik_foot_error_max_m", ik_foot_worst_},
+             {"ik_not_converged_calls", static_cast<double>(ik_failures_)},
+             {"ik_us_median", percentile(ik_us_, 0.5)},
+             {"ik_us_p99", percentile(ik_us_, 0.99)},
+             {"physics_time_step", dt_},
+             {"ik_period", ik_every_ * dt_}};
+}
+
+void MujocoPlant::finish() {
+  if (!video_) return;
+  video_->close();
+  const std::string sheet = options_.contact_sheet_path.empty()
+                                ? (fs::path(options_.video_path).replace_extension(".png")).string()
+                                : options_.contact_sheet_path;
+  video_->write_contact_sheet(sheet);
+  video_.reset();
+}
+
+std::unique_ptr<Plant> make_mujoco_plant(const Scenario& scenario,
+                                         const MujocoRunOptions& options) {
+  scenario.validate();
+  return std::make_unique<MujocoPlant>(scenario, options);
+}
+
+}  // namespace cpwalk::mujoco
