@@ -49,24 +49,34 @@ except ImportError:  # pragma: no cover - reported by main()
     np = None
 
 __all__ = [
-    "REQUIRED_COLUMNS", "FEEDBACK_COLUMNS", "FIGURES", "DEFAULT_STEP_DURATION", "LogError",
+    "REQUIRED_COLUMNS", "FEEDBACK_COLUMNS", "FIGURES", "LogError",
     "load_log", "load_summary", "load_run", "support_bounds", "landing_poses",
     "stride_averaged_velocity", "plot_cp_com_zmp", "plot_footprints", "plot_velocity",
     "plot_timing", "plot_run", "main",
 ]
 
-REQUIRED_COLUMNS = (
-    "t", "cmd_vx", "cmd_vy", "cmd_wz", "com_x", "com_y", "com_z", "com_vx", "com_vy",
-    "cp_x", "cp_y", "zmp_ref_x", "zmp_ref_y", "zmp_x", "zmp_y", "yaw", "yaw_rate", "support",
-    "lfoot_x", "lfoot_y", "lfoot_yaw", "rfoot_x", "rfoot_y", "rfoot_yaw",
-    "next_x", "next_y", "next_yaw", "cycle_us", "qp_status", "fallen",
-)
+
+
+def _log_columns_module():
+    """The generated column table (log_columns.py next to this file; `cpwalk columns --python`),
+    also when this file runs as a script (its directory is then not on sys.path)."""
+    if __package__:
+        from . import log_columns
+        return log_columns
+    import importlib.util
+    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "log_columns.py")
+    spec = importlib.util.spec_from_file_location("_cpwalk_log_columns", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+#: Columns every log.csv has (from the C++ column table, include/cpwalk/sim/log_columns.hpp).
+REQUIRED_COLUMNS = _log_columns_module().REQUIRED
 #: Optional columns that are plotted when present (feedback velocity correction).
 FEEDBACK_COLUMNS = ("fb_vx", "fb_vy", "fb_wz")
 #: Figure base names, in the order they are written.
 FIGURES = ("cp_com_zmp", "footprints", "velocity", "timing")
-#: Single-support duration T_sp used when summary.json has no ``step_duration`` (s).
-DEFAULT_STEP_DURATION = 0.64
 SUPPORT_LEFT, SUPPORT_RIGHT, SUPPORT_DOUBLE = 0, 1, 2
 FORMATS = ("png", "svg", "pdf")
 
@@ -201,7 +211,8 @@ def _polygon(path, key, value):
 
 def load_summary(path):
     """Reads and validates summary.json. Returns the dict with extra keys ``_sole_left``,
-    ``_sole_right`` (vertex arrays), ``_pushes`` (normalised list) and ``_step_duration``."""
+    ``_sole_right`` (vertex arrays), ``_pushes`` (normalised list) and ``_step_duration`` (the
+    run's T_sp: ``step_duration``, a required key)."""
     if not os.path.exists(path):
         raise LogError(f"{path}: file not found")
     try:
@@ -217,7 +228,7 @@ def load_summary(path):
     if not isinstance(s, dict):
         raise LogError(f"{path}: top level must be a JSON object")
     missing = [k for k in ("scenario", "sim", "duration_s", "fallen", "steps", "sole_polygon",
-                           "cycle_us") if k not in s]
+                           "cycle_us", "step_duration") if k not in s]
     if missing:
         raise LogError(f"{path}: missing required key(s): {', '.join(missing)}")
 
@@ -236,10 +247,8 @@ def load_summary(path):
         if not (cyc[k] is None or _is_number(cyc[k])):
             raise LogError(f"{path}: 'cycle_us.{k}' must be a number, got {json.dumps(cyc[k])}")
 
-    sd = s.get("step_duration")
-    if sd is None:
-        s["_step_duration"] = DEFAULT_STEP_DURATION
-    elif _is_number(sd) and sd > 0:
+    sd = s["step_duration"]  # T_sp of the run (summary.json always has it)
+    if _is_number(sd) and sd > 0:
         s["_step_duration"] = float(sd)
     else:
         raise LogError(f"{path}: 'step_duration' must be a positive number, got {json.dumps(sd)}")

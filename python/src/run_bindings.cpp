@@ -5,7 +5,9 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <string>
+#include <type_traits>
 
 #include "arrays.hpp"
 #include "bindings.hpp"
@@ -13,10 +15,11 @@
 #include "cpwalk/io/data_paths.hpp"
 #include "cpwalk/io/run_output.hpp"
 #include "cpwalk/io/yaml_io.hpp"
-#include "cpwalk/sim/scenario_runner.hpp"
+#include "cpwalk/sim/closed_loop.hpp"
+#include "cpwalk/sim/log_columns.hpp"
 #include "settings_binder.hpp"
 #ifdef CPWALK_HAVE_MUJOCO
-#include "cpwalk/mujoco/mujoco_runner.hpp"
+#include "cpwalk/mujoco/mujoco_plant.hpp"
 #endif
 
 namespace cpwalk::python {
@@ -52,44 +55,20 @@ Scenario scenario_from(py::handle obj) {
       py::str(py::type::handle_of(obj).attr("__name__")).cast<std::string>());
 }
 
-py::dict summary_dict(const RunLog& log) {
+// The summary from RunSummary's visit_fields (the keys of summary.json): a non-finite number is
+// None (null in the file), nested structs and lists as plain dicts and lists.
+py::dict summary_dict(const RunSummary& summary) {
   py::dict s;
-  s["scenario"] = log.scenario;
-  s["sim"] = log.sim;
-  s["duration_s"] = log.duration_s;
-  s["fallen"] = log.fallen;
-  s["fall_time"] = log.fallen ? py::object(py::float_(log.fall_time)) : py::object(py::none());
-  s["steps"] = log.steps;
-  py::list sole;
-  for (const Vec2& p : log.sole_polygon) {
-    py::list pt;
-    pt.append(p.x());
-    pt.append(p.y());
-    sole.append(pt);
-  }
-  s["sole_polygon"] = sole;
-  py::dict cyc;
-  cyc["median"] = log.cycle_us_median;
-  cyc["p99"] = log.cycle_us_p99;
-  cyc["max"] = log.cycle_us_max;
-  s["cycle_us"] = cyc;
-  s["real_time_factor"] = log.real_time_factor;
-  s["step_duration"] = log.step_duration;
-  s["sampling_time"] = log.sampling_time;
-  s["fallback_cycles"] = log.fallback_cycles;
-  s["invalid_input_cycles"] = log.invalid_cycles;
-  s["saturated_cycles"] = log.saturated_cycles;
-  s["zmp_ref_max_outside_m"] = log.zmp_ref_max_outside;
-  for (const auto& [key, value] : log.extra) s[py::str(key)] = value;
-  py::list pushes;
-  for (const Push& p : log.pushes) {
-    py::dict d;
-    d["t"] = p.t;
-    d["impulse"] = std::vector<double>(p.impulse.begin(), p.impulse.end());
-    d["duration"] = p.duration;
-    pushes.append(d);
-  }
-  s["pushes"] = pushes;
+  RunSummary copy = summary;
+  auto visitor = [&](const char* name, auto& member, const char*) {
+    using T = std::remove_cvref_t<decltype(member)>;
+    if constexpr (std::is_same_v<T, double>)
+      s[py::str(name)] = std::isfinite(member) ? py::object(py::float_(member)) : py::none();
+    else
+      s[py::str(name)] = to_plain(member);
+  };
+  visit_fields(visitor, copy);
+  for (const auto& [key, value] : summary.extra) s[py::str(key)] = value;
   return s;
 }
 
@@ -113,16 +92,13 @@ py::dict run(py::handle scenario, const std::string& sim, py::object out, py::ob
     fail_field("sim", "\"" + sim + "\"", "\"lipm\" or \"mujoco\"");
   if (!video.is_none() && sim != "mujoco")
     fail_field("video", py::str(video).cast<std::string>(), "used with sim=\"mujoco\" only");
-  RunLog log;
+  std::unique_ptr<Plant> plant;
   if (sim == "mujoco") {
 #ifdef CPWALK_HAVE_MUJOCO
     mujoco::MujocoRunOptions mo;
     if (!video.is_none())
       mo.video_path = py::module_::import("os").attr("fspath")(video).cast<std::string>();
-    RunOptions opt;
-    opt.sim = "mujoco";
-    py::gil_scoped_release release;
-    log = mujoco::run_scenario_mujoco(sc, mo, opt);
+    plant = mujoco::make_mujoco_plant(sc, mo);
 #else
     throw std::runtime_error(
         "run_scenario(sim=\"mujoco\"): this cpwalk was built without the MuJoCo adapter "
@@ -130,8 +106,12 @@ py::dict run(py::handle scenario, const std::string& sim, py::object out, py::ob
         "cpwalk.HAVE_MUJOCO is False. Use sim=\"lipm\".");
 #endif
   } else {
+    plant = make_lipm_plant(sc);
+  }
+  RunLog log;
+  {
     py::gil_scoped_release release;
-    log = run_scenario(sc);
+    log = ClosedLoop(sc, std::move(plant)).run();
   }
   if (!out.is_none())
     write_run(log, py::module_::import("os").attr("fspath")(out).cast<std::string>());
@@ -162,6 +142,34 @@ and the key path.)");
         "Scenario.load(path): reads, completes with defaults and validates a scenario file.");
   m.def("log_columns", &run_log_columns,
         "The log columns common to every simulator, in log.csv order.");
+  m.def(
+      "log_column_table",
+      [] {
+        py::list rows;
+        for (const LogColumn& c : kLogColumns) {
+          const char* plants = c.plants == ColumnPlants::kRequired ? "required"
+                               : c.plants == ColumnPlants::kAll    ? "all"
+                                                                   : "mujoco";
+          rows.append(py::make_tuple(c.name, c.unit, plants, c.description));
+        }
+        return rows;
+      },
+      "Every log.csv column as (name, unit, plants, meaning), in log.csv order; plants is "
+      "\"required\" (every plant; the plot script needs it), \"all\" or \"mujoco\" "
+      "(docs/log_columns.md is generated from the same table).");
+  m.def(
+      "summary_keys",
+      [] {
+        py::list keys;
+        RunSummary s;
+        auto visitor = [&](const char* name, auto&, const char* doc) {
+          keys.append(py::make_tuple(name, doc));
+        };
+        visit_fields(visitor, s);
+        return keys;
+      },
+      "The keys of summary.json (and of run_scenario()'s \"summary\") as (key, meaning), beyond "
+      "which a plant may add its own numbers (docs/mujoco.md).");
   m.def("find_data_file", &find_data_file, py::arg("relative"),
         "The path of a data file (e.g. \"scenarios/table1.yaml\", "
         "\"models/icub_like/icub_like.xml\") in the first directory of data_search_path() "

@@ -24,12 +24,19 @@ REPO = os.path.dirname(os.path.dirname(HERE))
 PLOT = os.path.join(REPO, "python", "cpwalk", "plot.py")
 PYTHON = "/usr/bin/python3"
 
-COLUMNS = [
-    "t", "cmd_vx", "cmd_vy", "cmd_wz", "com_x", "com_y", "com_z", "com_vx", "com_vy",
-    "cp_x", "cp_y", "zmp_ref_x", "zmp_ref_y", "zmp_x", "zmp_y", "yaw", "yaw_rate", "support",
-    "lfoot_x", "lfoot_y", "lfoot_yaw", "rfoot_x", "rfoot_y", "rfoot_yaw",
-    "next_x", "next_y", "next_yaw", "cycle_us", "qp_status", "fallen",
-]
+
+
+def _generated_columns():
+    """The required columns from the generated table (python/cpwalk/log_columns.py)."""
+    import importlib.util
+    spec = importlib.util.spec_from_file_location(
+        "_log_columns", os.path.join(REPO, "python", "cpwalk", "log_columns.py"))
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return list(module.REQUIRED)
+
+
+COLUMNS = _generated_columns()
 FIGURES = ("cp_com_zmp", "footprints", "velocity", "timing")
 SOLE = [[0.11, 0.045], [-0.09, 0.045], [-0.09, -0.045], [0.11, -0.045]]
 
@@ -177,7 +184,7 @@ def write_run(run_dir, rows=None, summary_extra=None, columns=None, **kw):
         "fallen": any(r["fallen"] for r in rows), "steps": 14, "sole_polygon": SOLE,
         "cycle_us": {"median": cyc[len(cyc) // 2],
                      "p99": cyc[min(len(cyc) - 1, int(0.99 * len(cyc)))], "max": cyc[-1]},
-        "pushes": pushes,
+        "step_duration": 0.64, "pushes": pushes,
     }
     if summary_extra:
         summary.update(summary_extra)

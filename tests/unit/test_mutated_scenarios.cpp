@@ -504,10 +504,10 @@ std::string check_message(const std::string& msg, const std::string& file) {
 }
 
 bool finite_summary(const RunLog& log) {
-  for (double v : {log.duration_s, log.fall_time, log.cycle_us_median, log.cycle_us_p99,
-                   log.cycle_us_max, log.real_time_factor, log.zmp_ref_max_outside})
+  for (double v : {log.duration_s, log.cycle_us.median, log.cycle_us.p99, log.cycle_us.max,
+                   log.real_time_factor, log.zmp_ref_max_outside})
     if (!std::isfinite(v)) return false;
-  return true;
+  return !log.fallen || std::isfinite(log.fall_time);  // NaN (null) when no fall
 }
 
 // ---------------------------------------------------------------- watchdog

@@ -116,7 +116,7 @@ enum class ColumnPlants {
     "mean over the previous cycle: what the admittance used in this cycle "                        \
     "([interaction.md](interaction.md))")                                                          \
   X(hand_fy, "N", kMujoco, "external force on both hands, lateral (robot frame)")                  \
-  X(hand_mz, "N*m", kMujoco, "vertical moment on both hands from the wrist sensors")               \
+  X(hand_mz, "N*m", kMujoco, "the same for the vertical moment about the pelvis")               \
   X(swing_contact, "-", kMujoco, "the swing foot's contact the controller was given: 0 not "       \
     "measured (standing, double support), 1 off the ground, 2 touching (above "                   \
     "`contact_threshold`), 3 carrying more than `touchdown_load_fraction` of the normal force")   \
@@ -129,7 +129,8 @@ enum class ColumnPlants {
     "sole contact force (`felt_force`); before its stride average "                                \
     "([interaction.md](interaction.md))")                                                          \
   X(felt_fy, "N", kMujoco, "the force the ZMP compensator reads, lateral (robot frame)")          \
-  X(felt_mz, "N*m", kMujoco, "the vertical moment the ZMP compensator reads")
+  X(felt_mz, "N*m", kMujoco, "the vertical moment the ZMP compensator reads: minus the free "  \
+    "moment of the contact forces about the CoP, mean over the previous cycle")
 // clang-format on
 
 /// @brief A column's index in a full log row (LogRow), by name: `Col::com_x`.
