@@ -8,9 +8,11 @@
 #include <fstream>
 #include <string>
 
+#include "../common/closed_loop_cases.hpp"
 #include "../scenario/run_checks.hpp"
 #include "cpwalk/core/check.hpp"
 #include "cpwalk/io/yaml_io.hpp"
+#include "cpwalk/mujoco/mujoco_plant.hpp"
 #include "cpwalk/mujoco/mujoco_runner.hpp"
 #include "cpwalk/mujoco/state_estimator.hpp"
 
@@ -92,6 +94,29 @@ Scenario shipped(const std::string& name) {
   return load_scenario_file(std::string(CPWALK_SOURCE_DIR) + "/scenarios/" + name + ".yaml");
 }
 
+// The closed-loop tests shared with the ideal robot (tests/common/closed_loop_cases.hpp): Table I
+// within 0.02 per segment, stop-and-go, the shipped pushes, the compensator's guidance
+// (guidance_mujoco.yaml) and the cycle-by-cycle equivalence; the measured ZMP inside the
+// support on the runs without external forces.
+PlantCase mujoco_case() {
+  PlantCase pc;
+  pc.name = "mujoco";
+  pc.make = [](const Scenario& sc) { return mujoco::make_mujoco_plant(sc); };
+  pc.tracking = 0.02;
+  pc.at_rest = 0.02;
+  pc.guidance = "guidance_mujoco";
+  pc.short_duration = 3.0;
+  pc.extra_checks = [](const Scenario& sc, const RunLog& log) {
+    if (!sc.pushes.empty() || !sc.forces.empty()) return;
+    expect_measured_zmp_inside(log, 1e-3, 0.95);
+    expect_measured_zmp_inside(log, 0.01, 1.0);
+  };
+  return pc;
+}
+
+INSTANTIATE_TEST_SUITE_P(Full, PlantClosedLoop, ::testing::Values(mujoco_case()),
+                         [](const auto& info) { return info.param.name; });
+
 TEST(MujocoClosedLoop, TurnsInPlaceFor20s) {
   const Scenario sc = shipped("turn_in_place");
   ASSERT_GE(sc.duration, 20.0);
@@ -102,31 +127,6 @@ TEST(MujocoClosedLoop, TurnsInPlaceFor20s) {
   EXPECT_EQ(overlapping_cycles(log), 0);
   expect_measured_zmp_inside(log, 1e-3, 0.95);
   expect_measured_zmp_inside(log, 0.01, 1.0);
-}
-
-TEST(MujocoClosedLoop, StopAndGoWithoutFalling) {
-  const RunLog log = mujoco::run_scenario_mujoco(shipped("stop_and_go"));
-  ASSERT_FALSE(log.fallen) << "fell at " << log.fall_time;
-  EXPECT_EQ(overlapping_cycles(log), 0);
-  expect_measured_zmp_inside(log, 1e-3, 0.95);
-}
-
-TEST(MujocoClosedLoop, TableITrackedWithoutFalling) {
-  const Scenario sc = shipped("table1");
-  const RunLog log = mujoco::run_scenario_mujoco(sc);
-  ASSERT_FALSE(log.fallen) << "fell at " << log.fall_time;
-  EXPECT_EQ(overlapping_cycles(log), 0);
-  expect_measured_zmp_inside(log, 1e-3, 0.95);
-  expect_measured_zmp_inside(log, 0.01, 1.0);
-  // Stride-averaged velocity and yaw rate within the issue's 0.02 per segment after its first 2 s.
-  for (std::size_t s = 0; s < sc.commands.size(); ++s) {
-    const CommandSegment& c = sc.commands[s];
-    const double t1 = s + 1 < sc.commands.size() ? sc.commands[s + 1].t : sc.duration;
-    const SegmentError e = tracking_error(log, c.t, t1, c.vx, c.vy, c.wz);
-    EXPECT_LT(std::abs(e.vx), 0.02) << "segment " << s;
-    EXPECT_LT(std::abs(e.vy), 0.02) << "segment " << s;
-    EXPECT_LT(std::abs(e.wz), 0.02) << "segment " << s;
-  }
 }
 
 TEST(MujocoClosedLoop, WalksForwardAtTheFastestSpeedFor20s) {
@@ -172,37 +172,6 @@ TEST(MujocoClosedLoop, EarlyTouchdownHoldsTheFootAndFixesTheStep) {
   }
   EXPECT_GT(loaded, 0);
   EXPECT_GT(early, 0) << "no early touch-down in 10 s of Table I";
-}
-
-TEST(MujocoClosedLoop, PushesWhileSteppingInPlaceWithStepAdjustment) {
-  // The issue asks for 5 N·s forward and backward and 3 N·s sideways; the shipped files push
-  // harder forward (8 N·s) and backward (6 N·s).
-  Scenario calm = shipped("push_forward");
-  calm.pushes.clear();
-  const RunLog ref = mujoco::run_scenario_mujoco(calm);
-  ASSERT_FALSE(ref.fallen);
-  for (const char* name : {"push_forward", "push_backward", "push_left", "push_right"}) {
-    const Scenario sc = shipped(name);
-    ASSERT_EQ(sc.pushes.size(), 1u);
-    const Vec2 j(sc.pushes[0].impulse[0], sc.pushes[0].impulse[1]);
-    EXPECT_GE(j.norm(), std::abs(j.x()) > 0 ? 5.0 : 3.0) << name;
-    const RunLog log = mujoco::run_scenario_mujoco(sc);
-    EXPECT_FALSE(log.fallen) << name << " fell at " << log.fall_time;
-    const SegmentError end = tracking_error(log, log.duration_s - 3.0, log.duration_s, 0, 0, 0, 0);
-    EXPECT_LT(std::hypot(end.vx, end.vy), 0.03) << name << ": not back to stepping in place";
-    // Step adjustment: within the two steps after the push a planned landing moves toward it,
-    // compared with the same run without the push.
-    const std::size_t kp =
-        static_cast<std::size_t>(std::lround(sc.pushes[0].t / log.sampling_time));
-    const std::size_t n =
-        static_cast<std::size_t>(std::lround(log.step_duration / log.sampling_time));
-    double shift = 0.0;
-    for (std::size_t k = kp; k < kp + 2 * n && k < log.rows() && k < ref.rows(); ++k)
-      shift = std::max(shift,
-                       j.normalized().dot(Vec2(value(log, k, "next_x") - value(ref, k, "next_x"),
-                                               value(log, k, "next_y") - value(ref, k, "next_y"))));
-    EXPECT_GT(shift, 0.01) << name << ": no footstep moved toward the push";
-  }
 }
 
 TEST(MujocoClosedLoop, Deterministic) {

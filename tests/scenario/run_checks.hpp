@@ -11,11 +11,6 @@
 
 namespace cpwalk::testing {
 
-struct Col {
-  const RunLog& log;
-  std::vector<double> operator()(const std::string& name) const { return log.column(name); }
-};
-
 /// Stride-averaged CoM velocity in the robot frame and yaw rate, averaged over [t0 + settle, t1]
 /// (windows of 2·T_sp ending in that interval and starting after t0).
 struct SegmentError {

@@ -32,20 +32,7 @@ void expect_basic(const RunLog& log, const Scenario& sc) {
   EXPECT_EQ(log.fallback_cycles, 0);
 }
 
-TEST(ClosedLoop, TableIVelocityTracking) {
-  const Scenario sc = load("table1");
-  const RunLog log = run_scenario(sc);
-  expect_basic(log, sc);
-  for (std::size_t s = 0; s < sc.commands.size(); ++s) {
-    const CommandSegment& c = sc.commands[s];
-    const double t1 = s + 1 < sc.commands.size() ? sc.commands[s + 1].t : sc.duration;
-    const SegmentError e = tracking_error(log, c.t, t1, c.vx, c.vy, c.wz);
-    ASSERT_GT(e.samples, 10);
-    EXPECT_LE(std::abs(e.vx), 0.01) << "segment " << s;
-    EXPECT_LE(std::abs(e.vy), 0.01) << "segment " << s;
-    EXPECT_LE(std::abs(e.wz), 0.01) << "segment " << s;
-  }
-}
+// Table I tracking, stop-and-go, pushes and guidance on both plants: test_closed_loop_plants.cpp.
 
 TEST(ClosedLoop, TurnInPlace) {
   const Scenario sc = load("turn_in_place");
@@ -66,15 +53,6 @@ TEST(ClosedLoop, WalkForwardFastest) {
   const SegmentError e = tracking_error(log, 0.0, sc.duration, sc.commands[0].vx, 0.0, 0.0);
   EXPECT_LE(std::abs(e.vx), 0.01);
   EXPECT_GT(log.column("com_x").back(), 3.5);
-}
-
-TEST(ClosedLoop, StopAndGo) {
-  const Scenario sc = load("stop_and_go");
-  const RunLog log = run_scenario(sc);
-  expect_basic(log, sc);
-  // The stop segments end stepping in place (stride speed small at their end).
-  const SegmentError stop = tracking_error(log, 5.0, 9.0, 0.0, 0.0, 0.0);
-  EXPECT_LE(std::hypot(stop.vx, stop.vy), 0.02);
 }
 
 TEST(ClosedLoop, IdenticalRunsGiveIdenticalLogs) {
