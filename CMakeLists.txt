@@ -75,7 +75,7 @@ install(DIRECTORY scenarios DESTINATION ${CMAKE_INSTALL_DATADIR}/cpwalk)
 install(FILES models/icub_like/icub_like.xml models/icub_like/robot.yaml models/icub_like/README.md
   DESTINATION ${CMAKE_INSTALL_DATADIR}/cpwalk/models/icub_like)
 # the plot scripts the tool runs (found with cpwalk::find_data_file)
-install(FILES python/cpwalk/plot.py python/cpwalk/log_columns.py python/cpwalk/sweep_plot.py
+install(FILES python/cpwalk/plot.py python/cpwalk/columns.py python/cpwalk/sweep_plot.py
   DESTINATION ${CMAKE_INSTALL_DATADIR}/cpwalk/python/cpwalk)
 install(EXPORT cpwalkTargets NAMESPACE cpwalk:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cpwalk)
 configure_package_config_file(cmake/cpwalkConfig.cmake.in

@@ -45,7 +45,7 @@ Commands add_commands(CLI::App& app, Options& o) {
       "columns", "Print the log.csv columns (name, unit, plants, meaning) or summary.json keys");
   c.columns->add_flag("--markdown", o.columns_markdown,
                       "The Markdown table of docs/log_columns.md");
-  c.columns->add_flag("--python", o.columns_python, "python/cpwalk/log_columns.py");
+  c.columns->add_flag("--python", o.columns_python, "python/cpwalk/columns.py");
   c.columns->add_flag("--summary", o.summary_markdown, "The Markdown table of summary.json's keys");
   return c;
 }

@@ -58,14 +58,14 @@ __all__ = [
 
 
 def _log_columns_module():
-    """The generated column table (log_columns.py next to this file; `cpwalk columns --python`),
+    """The generated column table (columns.py next to this file; `cpwalk columns --python`),
     also when this file runs as a script (its directory is then not on sys.path)."""
+    import importlib
     if __package__:
-        from . import log_columns
-        return log_columns
+        return importlib.import_module(__package__ + ".columns")  # not the package's attributes
     import importlib.util
-    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "log_columns.py")
-    spec = importlib.util.spec_from_file_location("_cpwalk_log_columns", path)
+    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "columns.py")
+    spec = importlib.util.spec_from_file_location("_cpwalk_columns", path)
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module

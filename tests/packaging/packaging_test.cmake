@@ -107,7 +107,7 @@ if(NOT step_output MATCHES "run")
                       "${step_output}")
 endif()
 foreach(f share/cpwalk/scenarios/table1.yaml share/cpwalk/python/cpwalk/plot.py
-          share/cpwalk/python/cpwalk/sweep_plot.py share/cpwalk/python/cpwalk/log_columns.py
+          share/cpwalk/python/cpwalk/sweep_plot.py share/cpwalk/python/cpwalk/columns.py
           share/cpwalk/scenarios/sweep/default.yaml
           share/cpwalk/models/icub_like/icub_like.xml share/cpwalk/models/icub_like/robot.yaml
           include/cpwalk/controller/walking_controller.hpp include/cpwalk/io/data_paths.hpp

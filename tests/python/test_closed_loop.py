@@ -202,3 +202,18 @@ def test_out_dir_matches_summary_and_plots(tmp_path):
     assert r.returncode == 0, r.stderr
     for fig in ("cp_com_zmp", "footprints", "velocity", "timing"):
         assert (out / f"{fig}.svg").stat().st_size > 1000
+
+
+def test_columns_and_summary_keys_come_from_one_definition(tmp_path):
+    import importlib
+    columns = importlib.import_module("cpwalk.columns")  # generated: cpwalk columns --python
+    table = cpwalk.log_column_table()
+    assert [tuple(r) for r in table] == [tuple(c) for c in columns.COLUMNS]
+    assert tuple(cpwalk.log_columns()) == columns.COMMON
+    keys = [k for k, _ in cpwalk.summary_keys()]
+    log = cpwalk.run_scenario({"name": "keys", "duration": 0.4}, out=str(tmp_path / "run"))
+    assert list(log["summary"]) == keys
+    assert list(log)[:-1] == list(columns.COMMON)
+    with open(tmp_path / "run" / "summary.json") as f:
+        on_disk = json.load(f)
+    assert on_disk == log["summary"]  # the file and the dict: the same definition and values

@@ -27,10 +27,10 @@ PYTHON = "/usr/bin/python3"
 
 
 def _generated_columns():
-    """The required columns from the generated table (python/cpwalk/log_columns.py)."""
+    """The required columns from the generated table (python/cpwalk/columns.py)."""
     import importlib.util
     spec = importlib.util.spec_from_file_location(
-        "_log_columns", os.path.join(REPO, "python", "cpwalk", "log_columns.py"))
+        "_log_columns", os.path.join(REPO, "python", "cpwalk", "columns.py"))
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return list(module.REQUIRED)

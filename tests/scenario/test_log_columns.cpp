@@ -1,6 +1,6 @@
 // The log columns and the summary keys are defined once in C++ (sim/log_columns.hpp,
 // RunSummary's visit_fields): the generated docs/log_columns.md tables and
-// python/cpwalk/log_columns.py must equal what the generators print now, and the logs of both
+// python/cpwalk/columns.py must equal what the generators print now, and the logs of both
 // plants must follow the table.
 
 #include <gtest/gtest.h>
@@ -45,9 +45,9 @@ TEST(LogColumns, DocsTablesAreGeneratedFromTheDefinitions) {
 }
 
 TEST(LogColumns, PythonTableIsGeneratedFromTheDefinition) {
-  EXPECT_EQ(read_file("python/cpwalk/log_columns.py"), log_columns_python())
-      << "python/cpwalk/log_columns.py is stale: `cpwalk columns --python > "
-         "python/cpwalk/log_columns.py`";
+  EXPECT_EQ(read_file("python/cpwalk/columns.py"), log_columns_python())
+      << "python/cpwalk/columns.py is stale: `cpwalk columns --python > "
+         "python/cpwalk/columns.py`";
 }
 
 TEST(LogColumns, TableIsOrderedAndUnique) {

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// @brief Writing a run's outputs: log.csv (one row per control cycle) and summary.json, and the
-/// generated documentation of both (docs/log_columns.md, python/cpwalk/log_columns.py).
+/// generated documentation of both (docs/log_columns.md, python/cpwalk/columns.py).
 
 #include <string>
 
@@ -23,7 +23,7 @@ void write_log_csv(const RunLog& log, const std::string& path);
 std::string log_columns_markdown();
 /// @brief The Markdown table of summary.json's keys (RunSummary's visit_fields).
 std::string summary_keys_markdown();
-/// @brief python/cpwalk/log_columns.py: the column table as Python data.
+/// @brief python/cpwalk/columns.py: the column table as Python data.
 std::string log_columns_python();
 
 }  // namespace cpwalk

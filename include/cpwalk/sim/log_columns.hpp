@@ -2,7 +2,7 @@
 /// @file
 /// @brief The columns of log.csv, defined once: name, unit, meaning and which plants write them.
 ///
-/// docs/log_columns.md, the Python column list (python/cpwalk/log_columns.py,
+/// docs/log_columns.md, the Python column list (python/cpwalk/columns.py,
 /// `cpwalk.log_columns()`) and the plot script's required columns are generated from this table
 /// (`cpwalk columns --markdown | --python`; a test fails when a generated file is stale).
 
