@@ -17,11 +17,11 @@
 
 #include <string>
 
-#include "cpwalk/settings/scenario.hpp"
 #include "cpwalk/mujoco/state_estimator.hpp"
 #include "cpwalk/mujoco/video_renderer.hpp"
 #include "cpwalk/mujoco/whole_body_ik.hpp"
 #include "cpwalk/settings/plant_settings.hpp"
+#include "cpwalk/settings/scenario.hpp"
 #include "cpwalk/sim/scenario_runner.hpp"
 
 namespace cpwalk::mujoco {
@@ -41,9 +41,10 @@ struct MujocoRunOptions {
 std::string default_model_path();
 
 /// @brief Runs the scenario on the full robot with the scenario's `mujoco` settings: a thin
-/// wrapper of ClosedLoop (cpwalk/sim/closed_loop.hpp) over MujocoPlant (mujoco_plant.hpp). The controller
-/// uses the robot description of the model (robot.yaml), not the scenario's `robot` section. Throws
-/// ConfigError (bad model, missing names, no EGL context for --video) or std::runtime_error (I/O).
+/// wrapper of ClosedLoop (cpwalk/sim/closed_loop.hpp) over MujocoPlant (mujoco_plant.hpp). The
+/// controller uses the robot description of the model (robot.yaml), not the scenario's `robot`
+/// section. Throws ConfigError (bad model, missing names, no EGL context for --video) or
+/// std::runtime_error (I/O).
 RunLog run_scenario_mujoco(const Scenario& scenario, const MujocoRunOptions& mujoco_options = {},
                            const RunOptions& options = {});
 
