@@ -14,6 +14,7 @@ option(CPWALK_BUILD_APPS "Build the cpwalk command-line tool" ON)
 option(CPWALK_NATIVE "Optimise for this machine (-march=native)" OFF)
 option(CPWALK_WITH_MUJOCO "Build the MuJoCo adapter (full robot, IK, rendering)" ON)
 option(CPWALK_WITH_PYTHON "Build the Python bindings (pybind11, /usr/bin/python3)" ON)
+option(CPWALK_WITH_SERVE "Build `cpwalk serve` (Boost.Beast, nlohmann-json; docs/serve.md)" ON)
 option(CPWALK_SANITIZE "Build every target with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 # ---- sanitizers (the second pass of scripts/test.sh; docs/robustness.md) ----
@@ -47,6 +48,9 @@ target_compile_definitions(cpwalk PRIVATE
 
 if(CPWALK_WITH_MUJOCO)
   add_subdirectory(sim/mujoco)
+endif()
+if(CPWALK_WITH_SERVE)
+  add_subdirectory(serve)
 endif()
 if(CPWALK_WITH_PYTHON)
   add_subdirectory(python)

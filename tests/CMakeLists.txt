@@ -59,6 +59,9 @@ endif()
 if(TARGET cpwalk_mujoco)
   add_subdirectory(mujoco)
 endif()
+if(TARGET cpwalk_serve)
+  add_subdirectory(serve)
+endif()
 
 # Oracle tests (independent solvers; may link GPL code, never the library itself).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/oracle/CMakeLists.txt)

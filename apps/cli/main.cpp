@@ -24,6 +24,9 @@
 #include "cpwalk/sim/lipm_simulator.hpp"
 #include "cpwalk/sim/scenario_runner.hpp"
 #include "sweep_command.hpp"
+#ifdef CPWALK_HAVE_SERVE
+#include "serve_command.hpp"
+#endif
 #ifdef CPWALK_HAVE_MUJOCO
 #include "cpwalk/mujoco/mujoco_runner.hpp"
 #endif
@@ -205,6 +208,10 @@ int main(int argc, char** argv) {
   // --- sweep ---
   cli::SweepCommandOptions sweep_options;
   auto* sweep = cli::add_sweep_command(app, sweep_options);
+#ifdef CPWALK_HAVE_SERVE
+  cli::ServeCommandOptions serve_options;
+  const auto [serve, view] = cli::add_serve_commands(app, serve_options);
+#endif
 
   try {
     app.parse(argc, argv);
@@ -292,6 +299,9 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*sweep) return cli::run_sweep_command(sweep_options);
+#ifdef CPWALK_HAVE_SERVE
+    if (*serve || *view) return cli::run_serve_command(serve_options, view->parsed());
+#endif
     if (*plot) return run_plot(plot_dir, format, false) == 0 ? 0 : 2;
     if (*check) {
       const Scenario sc = load_scenario_file(check_path);
