@@ -26,6 +26,7 @@ set(CPWALK_BUILD_BENCH OFF CACHE BOOL "" FORCE)
 set(CPWALK_BUILD_APPS OFF CACHE BOOL "" FORCE)
 set(CPWALK_WITH_MUJOCO OFF CACHE BOOL "" FORCE)
 set(CPWALK_WITH_PYTHON OFF CACHE BOOL "" FORCE)
+set(CPWALK_WITH_SERVE OFF CACHE BOOL "" FORCE)
 add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
                     -fno-sanitize-recover=undefined)
 add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/.. cpwalk EXCLUDE_FROM_ALL)
@@ -38,3 +39,11 @@ foreach(target IN ITEMS fuzz_scenario_loader fuzz_controller_cycle)
   target_link_libraries(${target} PRIVATE cpwalk::cpwalk)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined)
 endforeach()
+
+# The message parser of `cpwalk serve`: its pure protocol unit, compiled here (the server and
+# its Boost networking are not part of the fuzz build).
+find_package(nlohmann_json 3.10 REQUIRED)
+add_executable(fuzz_serve_protocol fuzz_serve_protocol.cpp ../serve/src/protocol.cpp)
+target_include_directories(fuzz_serve_protocol PRIVATE ../serve/include)
+target_link_libraries(fuzz_serve_protocol PRIVATE cpwalk::cpwalk nlohmann_json::nlohmann_json)
+target_link_options(fuzz_serve_protocol PRIVATE -fsanitize=fuzzer,address,undefined)

@@ -2,7 +2,8 @@
 # Build the libFuzzer targets (fuzz/, Debian's clang, ASan + UBSan) and run each for SECONDS:
 #   bash scripts/fuzz.sh [SECONDS] [TARGET...]     (default: 60 s, every target)
 # Targets: fuzz_scenario_loader (scenario/settings YAML loader), fuzz_controller_cycle (controller
-# cycles fed arbitrary state and command). The targets run in parallel, one per core, each from
+# cycles fed arbitrary state and command), fuzz_serve_protocol (the message parser of `cpwalk
+# serve`). The targets run in parallel, one per core, each from
 # its seed corpus fuzz/corpus/<target>/ (read only); new inputs go to BUILD/corpus/<target>/.
 # A crash, sanitizer report, wrong exception type, NaN output, leak or hang (FUZZ_TIMEOUT s per
 # input) stops that target, keeps the input in BUILD/findings/<target>/ and makes the script exit
@@ -18,7 +19,7 @@ cd "$ROOT"
 SECONDS_EACH=${1:-60}
 shift || true
 TARGETS=("$@")
-((${#TARGETS[@]})) || TARGETS=(fuzz_scenario_loader fuzz_controller_cycle)
+((${#TARGETS[@]})) || TARGETS=(fuzz_scenario_loader fuzz_controller_cycle fuzz_serve_protocol)
 BUILD=${FUZZ_BUILD_DIR:-$ROOT/build-fuzz}
 [[ "$BUILD" == /* ]] || BUILD=$ROOT/$BUILD
 JOBS=${JOBS:-2}

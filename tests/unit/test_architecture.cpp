@@ -1,14 +1,14 @@
 // The one-way dependencies of docs/architecture.md, checked on the sources. The ranks are read from
-// that page's table of stages (one definition): every folder of include/cpwalk/, src/ and
-// sim/mujoco/ has one rank, every #include "cpwalk/..." goes to a folder of lower rank (or its own
-// folder), so no include runs upward and no two folders include each other; and the QP solver
-// includes nothing but core (it knows nothing about robots).
+// that page's table of stages (one definition): every folder of include/cpwalk/, src/,
+// sim/mujoco/ and serve/ has one rank, every #include "cpwalk/..." goes to a folder of lower rank
+// (or its own folder), so no include runs upward and no two folders include each other; and the QP
+// solver includes nothing but core (it knows nothing about robots).
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <functional>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <regex>
 #include <set>
@@ -47,6 +47,8 @@ std::vector<File> sources() {
       {root / "src", ""},
       {root / "sim" / "mujoco" / "include" / "cpwalk", ""},
       {root / "sim" / "mujoco" / "src", "mujoco/"},
+      {root / "serve" / "include" / "cpwalk", ""},
+      {root / "serve" / "src", "serve/"},
   };
   for (const auto& [dir, prefix] : dirs) {
     if (!fs::is_directory(dir)) continue;
