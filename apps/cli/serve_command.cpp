@@ -52,11 +52,15 @@ std::string save_run(const std::string& out_dir, RunLog log, int index) {
 serve::LiveFactory make_factory(const ServeCommandOptions& o) {
   Scenario sc;
   sc.name = "serve";
+  sc.admittance.enabled = true;  // the page's hand pulls (no force: no effect)
   if (!o.scenario.empty()) sc = load_scenario_file(o.scenario);
   sc.duration = o.duration;
   sc.validate();
   if (o.sim == "lipm") return [sc] { return serve::make_lipm_live(sc); };
-  fail_field("--sim", o.sim, "lipm (mujoco: not yet in serve)");
+#ifdef CPWALK_SERVE_HAVE_MUJOCO
+  if (o.sim == "mujoco") return [sc] { return serve::make_mujoco_live(sc); };
+#endif
+  fail_field("--sim", o.sim, "a simulator built into this cpwalk serve");
 }
 
 }  // namespace

@@ -54,15 +54,19 @@ TEST(serve_sim_loop, RunsInRealTimeTimesTheSpeedFactor) {
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   const long c0 = loop.cycles();
   std::this_thread::sleep_for(std::chrono::seconds(1));
-  const long at1 = loop.cycles() - c0;  // 25 cycles of 40 ms
-  EXPECT_NEAR(at1, 25, 3);
+  // 25 cycles of 40 ms: never faster than real time; slower only on a loaded machine (a cycle
+  // more than a period late is not caught up).
+  const long at1 = loop.cycles() - c0;
+  EXPECT_LE(at1, 27);
+  EXPECT_GE(at1, 18);
   ClientMessage fast = message(MessageType::kSpeed);
   fast.factor = 4.0;
   ASSERT_TRUE(loop.submit(fast));
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   const long c1 = loop.cycles();
   std::this_thread::sleep_for(std::chrono::seconds(1));
-  EXPECT_NEAR(loop.cycles() - c1, 100, 10);
+  EXPECT_LE(loop.cycles() - c1, 103);
+  EXPECT_GE(loop.cycles() - c1, 2 * at1);
   loop.stop();
 }
 

@@ -12,6 +12,11 @@ namespace cpwalk::serve {
 /// @brief The ideal robot (LIPM) on `scenario` (validated here; throws ConfigError).
 std::unique_ptr<LiveSimulation> make_lipm_live(const Scenario& scenario);
 
+#ifdef CPWALK_SERVE_HAVE_MUJOCO
+/// @brief The full robot (MuJoCo) on `scenario`, with its geoms (throws ConfigError).
+std::unique_ptr<LiveSimulation> make_mujoco_live(const Scenario& scenario);
+#endif
+
 /// @brief The plan's footsteps after the landing (world), from the controller's last solve.
 int plan_after_landing(const WalkingController& controller, std::array<Pose2, kMaxSteps>& plan);
 
