@@ -87,6 +87,7 @@ std::string state_json(const LiveFrame& f, const LoopStatus& s) {
                {"speed", s.speed},
                {"cmd_seq", s.cmd_seq},
                {"cmd_latency_cycles", s.cmd_latency_cycles},
+               {"cmd_latency_ms", r5(s.cmd_latency_ms)},
                {"driver", s.driver},
                {"clients", s.clients},
                {"pushes", s.pushes},

@@ -51,7 +51,7 @@ bool SimLoop::submit(const ClientMessage& m) {
   {
     std::lock_guard<std::mutex> lock(inbox_mutex_);
     if (inbox_.size() >= kInbox) return false;
-    inbox_.push_back(Op{m, cycles_.load()});
+    inbox_.push_back(Op{m, cycles_.load(), Clock::now()});
   }
   if (m.type != MessageType::kCommand && m.type != MessageType::kPush &&
       m.type != MessageType::kPull)
@@ -124,6 +124,8 @@ void SimLoop::apply(const Op& op) {
       sim_->set_command(m.command);
       status_.cmd_seq = m.seq;
       status_.cmd_latency_cycles = cycles_.load() - op.arrival;
+      status_.cmd_latency_ms =
+          std::chrono::duration<double, std::milli>(Clock::now() - op.arrived).count();
       break;
     case MessageType::kPush:
       sim_->push(m.impulse, m.duration);

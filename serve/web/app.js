@@ -52,6 +52,7 @@ function onState(s) {
   if (now - rateStart >= 1000) { app.rateHz = 1000 * rateCount / (now - rateStart); rateCount = 0; rateStart = now; }
   if (pendingKey && s.loop.cmd_seq >= pendingKey.seq) {
     app.keyLatency = { ms: now - pendingKey.t0, cycles: s.loop.cmd_latency_cycles, seq: pendingKey.seq };
+    app.keyServerMs = s.loop.cmd_latency_ms;
     pendingKey = null;
   }
   show(s, s.loop.velocity);

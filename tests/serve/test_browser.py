@@ -117,6 +117,8 @@ def main():
         hold_key(driver, "w", 5.0)
         s1 = get_state(port)
         latency = driver.execute_script("return window.cpwalk.keyLatency")
+        if latency:  # the server's wall time from the key's command arriving to the cycle using it
+            latency["server_ms"] = driver.execute_script("return window.cpwalk.keyServerMs")
         stride_speed = s1["loop"]["velocity"][0]
         dx = s1["com"][0] - s0["com"][0]
         # Push from the page (the "forward" button of the push grid) and see it in the state.

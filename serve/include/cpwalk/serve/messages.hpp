@@ -16,6 +16,7 @@ struct LoopStatus {
   double speed = 1.0;            ///< real-time factor
   long cmd_seq = -1;             ///< `seq` of the last command applied to a cycle
   long cmd_latency_cycles = -1;  ///< cycles from its arrival to the cycle that used it
+  double cmd_latency_ms = -1.0;  ///< ms from its arrival to the start of the cycle that used it
   int driver = -1;               ///< id of the client whose commands are applied, −1: none
   int clients = 0;               ///< clients connected
   int pushes = 0;                ///< pushes applied since the reset

@@ -9,6 +9,7 @@
 
 #include <array>
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <functional>
 #include <mutex>
@@ -61,6 +62,7 @@ class SimLoop {
   struct Op {
     ClientMessage msg;
     long arrival = 0;  // cycles() when it arrived
+    std::chrono::steady_clock::time_point arrived;
   };
   static constexpr std::size_t kInbox = 64;
   static constexpr std::size_t kTimingWindow = 250;
