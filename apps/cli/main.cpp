@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 #include <string>
+#include <tuple>
 
 #include "bench_command.hpp"
 #include "cli_common.hpp"
@@ -13,6 +14,9 @@
 #include "cpwalk/sim/log_columns.hpp"
 #include "run_command.hpp"
 #include "sweep_command.hpp"
+#ifdef CPWALK_HAVE_SERVE
+#include "serve_command.hpp"
+#endif
 
 using namespace cpwalk;
 
@@ -24,10 +28,14 @@ struct Options {
   cli::SweepCommandOptions sweep;
   std::string plot_dir, plot_format = "png", check_path;
   bool columns_markdown = false, columns_python = false, summary_markdown = false;
+#ifdef CPWALK_HAVE_SERVE
+  cli::ServeCommandOptions serve;
+#endif
 };
 
 struct Commands {
   CLI::App *run, *bench, *plot, *check, *sweep, *columns;
+  CLI::App *serve = nullptr, *view = nullptr;
 };
 
 Commands add_commands(CLI::App& app, Options& o) {
@@ -47,6 +55,9 @@ Commands add_commands(CLI::App& app, Options& o) {
                       "The Markdown table of docs/log_columns.md");
   c.columns->add_flag("--python", o.columns_python, "python/cpwalk/columns.py");
   c.columns->add_flag("--summary", o.summary_markdown, "The Markdown table of summary.json's keys");
+#ifdef CPWALK_HAVE_SERVE
+  std::tie(c.serve, c.view) = cli::add_serve_commands(app, o.serve);
+#endif
   return c;
 }
 
@@ -73,6 +84,9 @@ int dispatch(const Commands& c, const Options& o) {
   }
   if (*c.bench) return cli::run_bench_command(o.bench);
   if (*c.columns) return print_columns(o);
+#ifdef CPWALK_HAVE_SERVE
+  if (*c.serve || *c.view) return cli::run_serve_command(o.serve, c.view->parsed());
+#endif
   return 0;
 }
 
