@@ -56,14 +56,6 @@ inline std::string join_path(const std::string& prefix, const std::string& name)
 
 inline std::string py_repr(py::handle h) { return py::repr(h).cast<std::string>(); }
 
-template <class S>
-std::vector<std::string> field_names() {
-  S proto{};
-  FieldNameCollector c;
-  visit_fields(c, proto);
-  return c.names;
-}
-
 inline std::string join_names(const std::vector<std::string>& names) {
   std::string s;
   for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
