@@ -117,6 +117,9 @@ void bind_settings(py::module_& m) {
   bind<LipmSimSettings>(m, "LipmSimSettings",
                         "Settings of the ideal robot (LIPM simulator): model mismatch, noise, "
                         "delay, fall criterion.");
+  bind<StateEstimationSettings>(m, "StateEstimationSettings",
+                                "The full robot's state estimator: method (fused or anchored) "
+                                "and the fused one's constants.");
   bind<MujocoSimSettings>(m, "MujocoSimSettings",
                           "Settings of the full-robot simulation (sim='mujoco').");
   bind<CommandSegment>(m, "CommandSegment",

@@ -33,6 +33,12 @@ void LipmSimSettings::validate() const {
   require_positive("hand_height", hand_height);
 }
 
+void StateEstimationSettings::validate() const {
+  require_positive("estimation.anchor_force", anchor_force);
+  require_range("estimation.release_force", release_force, 0.0, anchor_force);
+  require_range("estimation.velocity_time_constant", velocity_time_constant, 0.0, 100.0);
+}
+
 void MujocoSimSettings::validate() const {
   require_positive("ik_period", ik_period);
   require_range("state_feedback_gain", state_feedback_gain, 0.0, 1.0);
@@ -45,6 +51,7 @@ void MujocoSimSettings::validate() const {
   require_range("touchdown_load_fraction", touchdown_load_fraction, 0.0, 1.0);
   if (keyframe.empty()) fail_field("keyframe", "\"\"", "a keyframe name of the model");
   if (push_body.empty()) fail_field("push_body", "\"\"", "a body name of the model");
+  estimation.validate();
   MeasurementFaults::validate();
 }
 

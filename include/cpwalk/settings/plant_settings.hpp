@@ -60,6 +60,42 @@ struct LipmSimSettings : MeasurementFaults {
   void validate() const;  ///< throws ConfigError naming the field
 };
 
+/// @brief The full robot's state estimator (sim/mujoco/state_estimator.hpp, docs/mujoco.md): which
+/// method, and the constants of the fused one (a scenario's `mujoco.estimation:` section).
+struct StateEstimationSettings {
+  /** @brief true: the fused estimate (leg odometry weighted by the soles' measured normal forces,
+   *  soles anchored by their load, the IMU's accelerometer fused with a complementary filter);
+   *  false: the anchored one (the stance sole still at its ground pose, re-anchored on the
+   *  controller's support switch, no accelerometer), the estimator before issue 14. */
+  bool fused = false;
+  /** @brief N: a sole is anchored (its pose held on the ground) once its normal force rises above
+   *  this, and enters the position and velocity estimates … */
+  double anchor_force = 60.0;
+  /** @brief N: … and is released below this; each anchored sole weighs (f − release_force). */
+  double release_force = 20.0;
+  /** @brief s, time constant of the complementary filter: the accelerometer's integral is pulled
+   *  towards the leg-odometry velocity with it (0: the odometry alone, no accelerometer). */
+  double velocity_time_constant = 0.1;
+  /** @brief true: a loaded sole is still at its measured CoP (the point it rocks about, from its
+   *  F/T sensor); false: at the sole centre (the anchored estimator's assumption). */
+  bool still_at_cop = true;
+  /** @brief Field-wise equality. */
+  bool operator==(const StateEstimationSettings&) const = default;
+  void validate() const;  ///< throws ConfigError naming the field
+};
+
+/// @brief Calls `v(key, field, description)` for every field of `s` (YAML I/O, bindings, docs).
+template <class V>
+void visit_fields(V& v, StateEstimationSettings& s) {
+  v("fused", s.fused,
+    "true: odometry weighted by sole loads + accelerometer; false: anchored (old) estimator");
+  v("anchor_force", s.anchor_force, "N, a sole is anchored on the ground above this normal force");
+  v("release_force", s.release_force, "N, and released below this (< anchor_force)");
+  v("velocity_time_constant", s.velocity_time_constant,
+    "s, complementary filter of accelerometer and odometry velocity, 0 = odometry only");
+  v("still_at_cop", s.still_at_cop, "a loaded sole is still at its measured CoP (else its centre)");
+}
+
 /// @brief Settings of the full-robot simulation (a scenario's `mujoco:` section), with its
 /// measurement faults (applied to the state estimate).
 struct MujocoSimSettings : MeasurementFaults {
@@ -83,7 +119,8 @@ struct MujocoSimSettings : MeasurementFaults {
   /** @brief The swing foot has touched down (early touch-down, controller.early_touchdown_window)
    *  when it carries more than this fraction of the total normal force. */
   double touchdown_load_fraction = 0.5;
-  std::string push_body = "chest";  ///< body that receives pushes and `com` forces
+  std::string push_body = "chest";     ///< body that receives pushes and `com` forces
+  StateEstimationSettings estimation;  ///< the state estimator's method and constants
   /** @brief Field-wise equality. */
   bool operator==(const MujocoSimSettings&) const = default;
   void validate() const;  ///< throws ConfigError naming the field
@@ -134,6 +171,7 @@ void visit_fields(V& v, MujocoSimSettings& s) {
   v("touchdown_load_fraction", s.touchdown_load_fraction,
     "share of the normal force that makes a swing foot landed, in [0, 1]");
   v("push_body", s.push_body, "body receiving pushes and com forces");
+  v("estimation", s.estimation, "the state estimator's method and constants");
   visit_fields(v, static_cast<MeasurementFaults&>(s));
 }
 

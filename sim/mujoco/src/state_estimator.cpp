@@ -1,5 +1,6 @@
 #include "cpwalk/mujoco/state_estimator.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -16,7 +17,9 @@ int require_id(const mjModel* m, int type, const std::string& name, const char* 
 double yaw_of(const mjtNum* R) { return std::atan2(R[3], R[0]); }  // row-major xmat
 }  // namespace
 
-StateEstimator::StateEstimator(const mjModel* m, const StateEstimatorSettings& s) : m_(m), s_(s) {
+StateEstimator::StateEstimator(const mjModel* m, const StateEstimatorSettings& s)
+    : m_(m), s_(s), foot_wrench_(m, s.foot_wrench) {
+  s.estimation.validate();
   lsite_ = require_id(m, mjOBJ_SITE, s.left_sole_site, "left_sole_site");
   rsite_ = require_id(m, mjOBJ_SITE, s.right_sole_site, "right_sole_site");
   lgeom_ = require_id(m, mjOBJ_GEOM, s.left_sole_geom, "left_sole_geom");
@@ -26,8 +29,12 @@ StateEstimator::StateEstimator(const mjModel* m, const StateEstimatorSettings& s
   root_ = require_id(m, mjOBJ_BODY, s.root_body, "root_body");
   const int qs = require_id(m, mjOBJ_SENSOR, s.imu_quat_sensor, "imu_quat_sensor");
   const int gs = require_id(m, mjOBJ_SENSOR, s.imu_gyro_sensor, "imu_gyro_sensor");
+  const int as = require_id(m, mjOBJ_SENSOR, s.imu_acc_sensor, "imu_acc_sensor");
   quat_adr_ = m->sensor_adr[qs];
   gyro_adr_ = m->sensor_adr[gs];
+  acc_adr_ = m->sensor_adr[as];
+  lbody_ = m->site_bodyid[lsite_];
+  rbody_ = m->site_bodyid[rsite_];
   if (m->njnt < 1 || m->jnt_type[0] != mjJNT_FREE || m->jnt_bodyid[0] != root_)
     fail_field("root joint", "joint 0", "a free joint on the root body");
   d_ = mj_makeData(m);
@@ -44,9 +51,16 @@ StateEstimator::~StateEstimator() {
 void StateEstimator::set_anchor(bool left, const Pose2& ground_pose) {
   anchor_left_ = left;
   anchor_ = ground_pose;
+  for (Anchor& a : feet_) a = Anchor{};
+  Anchor& a = feet_[left ? 0 : 1];
+  a.on = true;
+  a.position = Vec3(ground_pose.x, ground_pose.y, 0.0);
+  a.yaw = ground_pose.yaw;
+  started_ = false;
 }
 
 void StateEstimator::reanchor(bool left) {
+  if (s_.estimation.fused) return;  // the soles' loads anchor them
   set_anchor(left, left ? state_.left_foot : state_.right_foot);
 }
 
@@ -69,7 +83,11 @@ FootContact StateEstimator::foot_contact(const mjData* sim, int geom) const {
   return fc;
 }
 
-const EstimatedState& StateEstimator::update(const mjData* sim) {
+Vec3 StateEstimator::site_position(int site) const {
+  return Vec3(d_->site_xpos[3 * site], d_->site_xpos[3 * site + 1], d_->site_xpos[3 * site + 2]);
+}
+
+void StateEstimator::load_kinematics(const mjData* sim, mjtNum* w_pelvis) {
   const int nq = m_->nq, nv = m_->nv;
   // Joint encoders: every joint after the free joint.
   std::memcpy(d_->qpos + 7, sim->qpos + 7, sizeof(mjtNum) * (nq - 7));
@@ -83,6 +101,18 @@ const EstimatedState& StateEstimator::update(const mjData* sim) {
   std::memcpy(d_->qpos + 3, qp, sizeof(mjtNum) * 4);
   mj_kinematics(m_, d_);
   mj_comPos(m_, d_);
+  // Angular velocity: the gyro measures in the IMU site frame; the free joint's angular velocity
+  // is in the pelvis frame: ω_pelvis = R_site_local · ω_site.
+  mjtNum Rl[9], w_site[3];
+  mju_quat2Mat(Rl, m_->site_quat + 4 * imu_site_);
+  std::memcpy(w_site, sim->sensordata + gyro_adr_, sizeof w_site);
+  mju_mulMatVec(w_pelvis, Rl, w_site, 3, 3);
+  d_->qvel[0] = d_->qvel[1] = d_->qvel[2] = 0.0;
+  for (int k = 0; k < 3; ++k) d_->qvel[3 + k] = w_pelvis[k];
+}
+
+void StateEstimator::anchored_base() {
+  const int nv = m_->nv;
   // Anchor: the stance sole at its ground pose (x, y, z = 0).
   const int as = anchor_left_ ? lsite_ : rsite_;
   const Vec3 shift(anchor_.x - d_->site_xpos[3 * as], anchor_.y - d_->site_xpos[3 * as + 1],
@@ -90,14 +120,6 @@ const EstimatedState& StateEstimator::update(const mjData* sim) {
   for (int k = 0; k < 3; ++k) d_->qpos[k] = shift(k);
   mj_kinematics(m_, d_);
   mj_comPos(m_, d_);
-  // Angular velocity: the gyro measures in the IMU site frame; the free joint's angular velocity
-  // is in the pelvis frame: ω_pelvis = R_site_local · ω_site.
-  mjtNum Rl[9], w_site[3], w_pelvis[3];
-  mju_quat2Mat(Rl, m_->site_quat + 4 * imu_site_);
-  std::memcpy(w_site, sim->sensordata + gyro_adr_, sizeof w_site);
-  mju_mulMatVec(w_pelvis, Rl, w_site, 3, 3);
-  d_->qvel[0] = d_->qvel[1] = d_->qvel[2] = 0.0;
-  for (int k = 0; k < 3; ++k) d_->qvel[3 + k] = w_pelvis[k];
   // Base linear velocity from the still stance sole: the free joint's linear dofs enter the
   // sole's translational Jacobian as the identity, so v = −J_sole[:, 3:] q̇[3:].
   mj_jacSite(m_, d_, jac_, nullptr, as);
@@ -106,7 +128,123 @@ const EstimatedState& StateEstimator::update(const mjData* sim) {
     for (int c = 3; c < nv; ++c) v += jac_[r * nv + c] * d_->qvel[c];
     d_->qvel[r] = -v;
   }
-  // CoM and its velocity.
+  state_.left_weight = anchor_left_ ? 1.0 : 0.0;
+  state_.right_weight = 1.0 - state_.left_weight;
+}
+
+void StateEstimator::update_anchors(const FootWrenches& fw) {
+  // d_ holds the kinematics with the base at the origin: base_ + site position = the sole's
+  // estimated world position. A sole is anchored at it (on the floor, z = 0) once loaded.
+  const StateEstimationSettings& e = s_.estimation;
+  const int sites[2] = {lsite_, rsite_};
+  const double f[2] = {fw.left.normal_force, fw.right.normal_force};
+  for (int i = 0; i < 2; ++i) {
+    Anchor& a = feet_[i];
+    if (!a.on && f[i] > e.anchor_force) {
+      a.on = true;
+      a.position = base_ + site_position(sites[i]);
+      a.position.z() = 0.0;
+      a.yaw = yaw_of(d_->site_xmat + 9 * sites[i]);
+    } else if (a.on && f[i] < e.release_force) {
+      a.on = false;
+    }
+    a.weight = a.on ? std::max(0.0, f[i] - e.release_force) : 0.0;
+  }
+}
+
+Vec3 StateEstimator::odometry_velocity(const FootWrenches& fw) {
+  // Each loaded sole still at its measured CoP (clamped to the sole box, the site at its centre):
+  // v_base = −J_point[:, 3:] q̇[3:]; the loads weigh the soles.
+  const int nv = m_->nv;
+  const int sites[2] = {lsite_, rsite_}, bodies[2] = {lbody_, rbody_}, geoms[2] = {lgeom_, rgeom_};
+  const FootWrench* w[2] = {&fw.left, &fw.right};
+  Vec3 v = Vec3::Zero();
+  double wsum = 0.0;
+  for (int i = 0; i < 2; ++i) {
+    if (feet_[i].weight <= 0.0) continue;
+    const mjtNum* R = d_->site_xmat + 9 * sites[i];
+    Vec2 c = Vec2::Zero();
+    if (s_.estimation.still_at_cop && w[i]->local_cop.allFinite()) {
+      const mjtNum* hs = m_->geom_size + 3 * geoms[i];
+      c = Vec2(std::clamp(w[i]->local_cop.x(), -hs[0], hs[0]),
+               std::clamp(w[i]->local_cop.y(), -hs[1], hs[1]));
+    }
+    mjtNum p[3];
+    for (int r = 0; r < 3; ++r)
+      p[r] = d_->site_xpos[3 * sites[i] + r] + R[3 * r] * c.x() + R[3 * r + 1] * c.y();
+    mj_jac(m_, d_, jac_, nullptr, p, bodies[i]);
+    for (int r = 0; r < 3; ++r) {
+      double vr = 0.0;
+      for (int col = 3; col < nv; ++col) vr += jac_[r * nv + col] * d_->qvel[col];
+      v(r) -= feet_[i].weight * vr;
+    }
+    wsum += feet_[i].weight;
+  }
+  return wsum > 0.0 ? Vec3(v / wsum) : Vec3::Zero();
+}
+
+void StateEstimator::fuse_accelerometer(const mjData* sim, const Vec3& v_odo, bool have_odo) {
+  // Complementary filter at the IMU site: its velocity integrates the accelerometer (specific
+  // force in the site frame, rotated to the world, plus gravity) and is pulled towards the
+  // odometry's velocity of the site with the time constant τ. The base gets the same correction
+  // (a translation of every point's velocity).
+  const int nv = m_->nv;
+  const double tau = s_.estimation.velocity_time_constant;
+  if (tau <= 0.0) {
+    const Vec3 v = have_odo ? v_odo : Vec3(d_->qvel[0], d_->qvel[1], d_->qvel[2]);
+    for (int r = 0; r < 3; ++r) d_->qvel[r] = v(r);
+    return;
+  }
+  for (int r = 0; r < 3; ++r) d_->qvel[r] = v_odo(r);
+  mj_jacSite(m_, d_, jac_, nullptr, imu_site_);
+  Vec3 v_site = Vec3::Zero();
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < nv; ++c) v_site(r) += jac_[r * nv + c] * d_->qvel[c];
+  const double dt = started_ ? std::max(0.0, sim->time - last_time_) : 0.0;
+  if (!started_) {
+    imu_velocity_ = v_site;
+  } else {
+    const mjtNum* R = d_->site_xmat + 9 * imu_site_;
+    const mjtNum* f = sim->sensordata + acc_adr_;
+    for (int r = 0; r < 3; ++r)
+      imu_velocity_(r) +=
+          dt * (R[3 * r] * f[0] + R[3 * r + 1] * f[1] + R[3 * r + 2] * f[2] + m_->opt.gravity[r]);
+    if (have_odo) imu_velocity_ += (dt / (tau + dt)) * (v_site - imu_velocity_);
+  }
+  for (int r = 0; r < 3; ++r) d_->qvel[r] = v_odo(r) + imu_velocity_(r) - v_site(r);
+}
+
+void StateEstimator::fused_base(const mjData* sim) {
+  const FootWrenches fw = foot_wrench_.measure(sim);
+  const double dt = started_ ? std::max(0.0, sim->time - last_time_) : 0.0;
+  if (!started_) {  // the initial anchor (set_anchor) places the base
+    const int i = anchor_left_ ? 0 : 1;
+    base_ = feet_[i].position - site_position(i == 0 ? lsite_ : rsite_);
+  }
+  update_anchors(fw);
+  Vec3 p = Vec3::Zero();
+  double wsum = 0.0;
+  for (int i = 0; i < 2; ++i) {
+    if (feet_[i].weight <= 0.0) continue;
+    p += feet_[i].weight * (feet_[i].position - site_position(i == 0 ? lsite_ : rsite_));
+    wsum += feet_[i].weight;
+  }
+  // No sole loaded (lifted, flight): dead reckoning on the last velocity.
+  base_ = wsum > 0.0 ? Vec3(p / wsum) : Vec3(base_ + dt * base_velocity_);
+  for (int k = 0; k < 3; ++k) d_->qpos[k] = base_(k);
+  mj_kinematics(m_, d_);
+  mj_comPos(m_, d_);
+  for (int k = 0; k < 3; ++k) d_->qvel[k] = base_velocity_(k);
+  fuse_accelerometer(sim, odometry_velocity(fw), wsum > 0.0);
+  base_velocity_ = Vec3(d_->qvel[0], d_->qvel[1], d_->qvel[2]);
+  state_.left_weight = wsum > 0.0 ? feet_[0].weight / wsum : 0.0;
+  state_.right_weight = wsum > 0.0 ? feet_[1].weight / wsum : 0.0;
+  last_time_ = sim->time;
+  started_ = true;
+}
+
+void StateEstimator::com_and_feet(const mjtNum* w_pelvis) {
+  const int nv = m_->nv;
   mj_jacSubtreeCom(m_, d_, jac_, root_);
   EstimatedState& st = state_;
   for (int r = 0; r < 3; ++r) {
@@ -128,11 +266,26 @@ const EstimatedState& StateEstimator::update(const mjData* sim) {
   st.right_foot = pose(rsite_);
   st.left_foot_z = d_->site_xpos[3 * lsite_ + 2];
   st.right_foot_z = d_->site_xpos[3 * rsite_ + 2];
-  if (anchor_left_)
-    st.left_foot = anchor_;
+  if (!s_.estimation.fused) {
+    (anchor_left_ ? st.left_foot : st.right_foot) = anchor_;
+    return;
+  }
+  // Fused: an anchored sole is where it was anchored.
+  if (feet_[0].on) st.left_foot = Pose2{feet_[0].position.x(), feet_[0].position.y(), feet_[0].yaw};
+  if (feet_[1].on)
+    st.right_foot = Pose2{feet_[1].position.x(), feet_[1].position.y(), feet_[1].yaw};
+}
+
+const EstimatedState& StateEstimator::update(const mjData* sim) {
+  mjtNum w_pelvis[3];
+  load_kinematics(sim, w_pelvis);
+  if (s_.estimation.fused)
+    fused_base(sim);
   else
-    st.right_foot = anchor_;
+    anchored_base();
+  com_and_feet(w_pelvis);
   // Contacts and the measured ZMP.
+  EstimatedState& st = state_;
   st.left = foot_contact(sim, lgeom_);
   st.right = foot_contact(sim, rgeom_);
   const double ftot = st.left.normal_force + st.right.normal_force;
