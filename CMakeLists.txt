@@ -14,6 +14,7 @@ option(CPWALK_BUILD_APPS "Build the cpwalk command-line tool" ON)
 option(CPWALK_NATIVE "Optimise for this machine (-march=native)" OFF)
 option(CPWALK_WITH_MUJOCO "Build the MuJoCo adapter (full robot, IK, rendering)" ON)
 option(CPWALK_WITH_PYTHON "Build the Python bindings (pybind11, /usr/bin/python3)" ON)
+option(CPWALK_WITH_SERVE "Build `cpwalk serve` (Boost.Beast, nlohmann-json; docs/serve.md)" ON)
 option(CPWALK_SANITIZE "Build every target with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 # ---- sanitizers (the second pass of scripts/test.sh; docs/robustness.md) ----
@@ -36,6 +37,8 @@ target_include_directories(cpwalk PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(cpwalk PUBLIC Eigen3::Eigen PRIVATE yaml-cpp ${CMAKE_DL_LIBS})
+# The public headers need C++20 (defaulted operator==, concepts): consumers get it from the target.
+target_compile_features(cpwalk PUBLIC cxx_std_20)
 target_compile_options(cpwalk PRIVATE -Wall -Wextra -Wpedantic)
 if(CPWALK_NATIVE)
   target_compile_options(cpwalk PUBLIC -march=native)
@@ -47,6 +50,9 @@ target_compile_definitions(cpwalk PRIVATE
 
 if(CPWALK_WITH_MUJOCO)
   add_subdirectory(sim/mujoco)
+endif()
+if(CPWALK_WITH_SERVE)
+  add_subdirectory(serve)
 endif()
 if(CPWALK_WITH_PYTHON)
   add_subdirectory(python)
@@ -75,7 +81,7 @@ install(DIRECTORY scenarios DESTINATION ${CMAKE_INSTALL_DATADIR}/cpwalk)
 install(FILES models/icub_like/icub_like.xml models/icub_like/robot.yaml models/icub_like/README.md
   DESTINATION ${CMAKE_INSTALL_DATADIR}/cpwalk/models/icub_like)
 # the plot scripts the tool runs (found with cpwalk::find_data_file)
-install(FILES python/cpwalk/plot.py python/cpwalk/sweep_plot.py
+install(FILES python/cpwalk/plot.py python/cpwalk/columns.py python/cpwalk/sweep_plot.py
   DESTINATION ${CMAKE_INSTALL_DATADIR}/cpwalk/python/cpwalk)
 install(EXPORT cpwalkTargets NAMESPACE cpwalk:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cpwalk)
 configure_package_config_file(cmake/cpwalkConfig.cmake.in

@@ -71,7 +71,7 @@ template <class S>
 py::class_<S> bind(py::module_& m, const char* name, const std::string& summary) {
   py::class_<S> cls = bind_settings_class<S>(m, name, summary);
   if constexpr (std::is_same_v<S, qp::QpSettings>)
-    cls.def("validate", &validate_qp_settings,
+    cls.def("validate", &qp::validate_settings,
             "Raises cpwalk.ConfigError (a ValueError) naming the first bad field; None when "
             "the settings are usable.");
   if constexpr (Yaml<S>::kHas) {

@@ -25,23 +25,6 @@ void weight(std::string_view field, double v, bool zero_ok = false) {
 
 }  // namespace
 
-// The same bounds as qp::DenseQpSolver's own check (src/qp/dense_qp.cpp), so that settings that
-// validate always construct the solvers (docs/robustness.md F4).
-void validate_qp_settings(const qp::QpSettings& s) {
-  if (s.max_iterations < 1 || s.max_iterations > 100000000)
-    fail_field("max_iterations", std::to_string(s.max_iterations),
-               "an integer >= 1 and <= 100000000");
-  require_nonnegative("time_limit", s.time_limit);
-  if (!std::isfinite(s.feasibility_tolerance) || !(s.feasibility_tolerance > 0.0) ||
-      !(s.feasibility_tolerance <= 1.0))
-    fail_field("feasibility_tolerance", format_number(s.feasibility_tolerance),
-               "a number in (0, 1]");
-  if (!std::isfinite(s.dependency_tolerance) || !(s.dependency_tolerance > 0.0) ||
-      !(s.dependency_tolerance <= 1e-2))
-    fail_field("dependency_tolerance", format_number(s.dependency_tolerance),
-               "a number in (0, 1) and <= 0.01");
-}
-
 int MpcSettings::samples_per_step() const {
   return static_cast<int>(std::lround(step_duration / sampling_time));
 }
@@ -102,7 +85,7 @@ void MpcSettings::validate() const {
     fail_field("step_bounds.max_turn", format_number(b.max_turn), "a number in (0, pi/2]");
 
   require_nonnegative("cop_margin", cop_margin);
-  with_prefix("qp.", [&] { validate_qp_settings(qp); });
+  with_prefix("qp.", [&] { qp::validate_settings(qp); });
 }
 
 }  // namespace cpwalk
