@@ -9,7 +9,9 @@
 #include <cstdio>
 #include <vector>
 
+#include "../scenario/run_checks.hpp"
 #include "cpwalk/core/check.hpp"
+#include "cpwalk/io/yaml_io.hpp"
 #include "cpwalk/mujoco/mujoco_runner.hpp"
 #include "cpwalk/mujoco/state_estimator.hpp"
 
@@ -164,6 +166,25 @@ TEST(MujocoStateEstimator, SettingsValidateNameTheField) {
   s = fused();
   s.imu_acc_sensor = "nope";
   EXPECT_THROW(mujoco::StateEstimator(sim.m, s), ConfigError);
+}
+
+// The closed loop with the fused estimator (every physics step in MujocoPlant) walks
+// walk_forward, and the CoM it estimated at each cycle's start is the true one of that instant
+// (the previous row's, at the end of the previous cycle) within 3 cm (measured 19 mm at most
+// when evaluated at every physics step, docs/mujoco.md).
+TEST(MujocoStateEstimator, FusedEstimateWalksAndTracksTheTruth) {
+  Scenario sc = load_scenario_file(std::string(CPWALK_SOURCE_DIR) + "/scenarios/walk_forward.yaml");
+  sc.mujoco.estimation.fused = true;
+  const RunLog log = mujoco::run_scenario_mujoco(sc);
+  ASSERT_FALSE(log.fallen) << "fell at " << log.fall_time;
+  double worst = 0.0;
+  for (std::size_t k = 1; k < log.rows(); ++k)
+    worst = std::max(
+        worst,
+        std::hypot(testing::value(log, k, "com_est_x") - testing::value(log, k - 1, "com_x"),
+                   testing::value(log, k, "com_est_y") - testing::value(log, k - 1, "com_y")));
+  std::printf("walk_forward, fused: |CoM estimate - truth| max %.1f mm\n", 1e3 * worst);
+  EXPECT_LT(worst, 0.03);
 }
 
 }  // namespace

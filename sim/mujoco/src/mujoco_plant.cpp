@@ -54,6 +54,7 @@ constexpr double kLoadedSoleForce = 1.0;
 MujocoPlant::MujocoPlant(const Scenario& sc, const MujocoRunOptions& mo)
     : rs_(sc.mujoco), options_(mo), est_settings_(mo.estimator), noise_rng_(sc.mujoco.seed) {
   est_settings_.contact_threshold = rs_.contact_threshold;
+  est_settings_.estimation = rs_.estimation;
   m_ = load_model(model_path_of(rs_));
   try {
     robot_ = load_robot_description_file(robot_path_of(rs_));
@@ -217,7 +218,10 @@ ControllerInput MujocoPlant::blend(double t) {
 }
 
 ControllerInput MujocoPlant::measure(double t, const ControllerOutput& last) {
-  es_ = est_->update(d_);  // the estimator's state() is logged as it is
+  // The fused estimator runs at every physics step (it integrates the accelerometer): its state
+  // is already of this instant; the anchored one is evaluated here.
+  es_ = est_settings_.estimation.fused && k_ > 0 ? est_->state() : est_->update(d_);
+  es_raw_ = es_;  // logged as it is (com_est_*)
   apply_faults(t);
   ControllerInput in = blend(t);
   // The swing foot's contact as the sole forces measure it (contact-triggered touch-down).
@@ -449,6 +453,7 @@ void MujocoPlant::physics_step(int s) {
   if (s % ik_every_ == 0) ik_step(tau);
   apply_external_forces(cyc_.t + tau);
   mj_step(m_, d_);
+  if (est_settings_.estimation.fused) est_->update(d_);
   const HandWrench hw = hand_wrench_->measure(d_);
   hand_force_sum_ += hw.force;
   hand_moment_sum_ += hw.vertical_moment;
@@ -511,7 +516,7 @@ PlantStep MujocoPlant::advance(const ControllerInput& in, const ControllerOutput
 // The true state of the simulated robot (privileged, for evaluation), the estimate the
 // controller used and the measured ZMP.
 void MujocoPlant::write_log(LogRow& row) const {
-  const EstimatedState& estimate = est_->state();
+  const EstimatedState& estimate = es_raw_;  // at the cycle's start, before the faults
   row.set(Col::com_x, com_.x());
   row.set(Col::com_y, com_.y());
   row.set(Col::com_z, com_.z());

@@ -106,6 +106,7 @@ class MujocoPlant final : public Plant {
   double ik_com_height_ = 0.0, early_touchdown_window_ = 0.0;
   // the estimate, its faults and its blend with the plan
   EstimatedState es_;
+  EstimatedState es_raw_;  // the estimator's output at the cycle's start (logged)
   std::vector<Measured> delay_line_;
   int delay_head_ = 0;
   bool delay_primed_ = false;
