@@ -179,10 +179,10 @@ TEST(MujocoStateEstimator, FusedEstimateWalksAndTracksTheTruth) {
   ASSERT_FALSE(log.fallen) << "fell at " << log.fall_time;
   double worst = 0.0;
   for (std::size_t k = 1; k < log.rows(); ++k)
-    worst = std::max(
-        worst,
-        std::hypot(testing::value(log, k, "com_est_x") - testing::value(log, k - 1, "com_x"),
-                   testing::value(log, k, "com_est_y") - testing::value(log, k - 1, "com_y")));
+    worst = std::max(worst, std::hypot(cpwalk::testing::value(log, k, "com_est_x") -
+                                           cpwalk::testing::value(log, k - 1, "com_x"),
+                                       cpwalk::testing::value(log, k, "com_est_y") -
+                                           cpwalk::testing::value(log, k - 1, "com_y")));
   std::printf("walk_forward, fused: |CoM estimate - truth| max %.1f mm\n", 1e3 * worst);
   EXPECT_LT(worst, 0.03);
 }
