@@ -11,6 +11,7 @@
 #include <cmath>
 #include <functional>
 #include <memory>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,9 @@ struct PlantCase {
   /// Plant-specific properties of every run (e.g. the measured ZMP inside the support).
   std::function<void(const Scenario&, const RunLog&)> extra_checks;
 };
+
+/// How GoogleTest prints a case in test names and messages: the plant's name, not its bytes.
+inline void PrintTo(const PlantCase& c, std::ostream* os) { *os << c.name; }
 
 inline Scenario shipped_scenario(const std::string& name) {
   return load_scenario_file(std::string(CPWALK_SOURCE_DIR) + "/scenarios/" + name + ".yaml");

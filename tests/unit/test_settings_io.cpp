@@ -657,7 +657,8 @@ TEST(QpSettingsValidate, EachRule) {
   EXPECT_THAT(error_of([&] { qp::validate_settings(s); }), HasSubstr("time_limit = -1"));
   s = {};
   s.feasibility_tolerance = kNaN;
-  EXPECT_THAT(error_of([&] { qp::validate_settings(s); }), HasSubstr("feasibility_tolerance = nan"));
+  EXPECT_THAT(error_of([&] { qp::validate_settings(s); }),
+              HasSubstr("feasibility_tolerance = nan"));
 }
 
 TEST(ScenarioValidate, EachRule) {

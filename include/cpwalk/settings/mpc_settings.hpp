@@ -75,7 +75,8 @@ struct MpcSettings {
    *  sampling_time in [kMinSamplingTime, kMaxSamplingTime], steps_in_horizon in [kMinSteps,
    *  kMaxSteps], at most kMaxHorizonSamples horizon samples and kMaxHorizonDuration s, weights in
    *  [kMinWeight, kMaxWeight], positive step bounds, and the QP settings that
-   *  qp::validate_settings() accepts ("qp." prefixed). Implemented in src/settings/mpc_settings.cpp.
+   *  qp::validate_settings() accepts ("qp." prefixed). Implemented in
+   * src/settings/mpc_settings.cpp.
    */
   void validate() const;
 };
