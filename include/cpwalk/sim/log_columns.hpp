@@ -20,7 +20,8 @@ enum class ColumnPlants {
   kMujoco,    ///< the full robot only (appended after the columns of every plant)
 };
 
-// X(name, unit, plants, description): in log.csv order; the columns of every plant first.
+/// @brief The column table as an X-macro: `X(name, unit, plants, description)` for each column, in
+/// log.csv order, the columns of every plant first.
 // clang-format off
 #define CPWALK_LOG_COLUMNS(X)                                                                      \
   X(t, "s", kRequired, "time at the start of the cycle")                                           \
@@ -135,6 +136,7 @@ enum class ColumnPlants {
 
 /// @brief A column's index in a full log row (LogRow), by name: `Col::com_x`.
 enum class Col : int {
+/// @brief A row of CPWALK_LOG_COLUMNS as its enumerator (defined only here).
 #define CPWALK_COLUMN_ENUM(name, unit, plants, description) name,
   CPWALK_LOG_COLUMNS(CPWALK_COLUMN_ENUM)
 #undef CPWALK_COLUMN_ENUM
@@ -152,13 +154,14 @@ struct LogColumn {
   const char* description;  ///< meaning (Markdown)
 };
 
-/// @brief The table, in log.csv order (the columns of every plant first).
-inline constexpr std::array<LogColumn, kLogColumnCount> kLogColumns{{
+/// @brief A row of CPWALK_LOG_COLUMNS as its LogColumn (defined only for kLogColumns).
 #define CPWALK_COLUMN_ROW(name, unit, plants, description) \
   {#name, unit, ColumnPlants::plants, description},
-    CPWALK_LOG_COLUMNS(CPWALK_COLUMN_ROW)
+/// @brief The table, in log.csv order (the columns of every plant first).
+inline constexpr std::array<LogColumn, kLogColumnCount> kLogColumns{
+    {CPWALK_LOG_COLUMNS(CPWALK_COLUMN_ROW)
 #undef CPWALK_COLUMN_ROW
-}};
+    }};
 
 /// @brief Columns written by every plant (a prefix of the table).
 inline constexpr std::size_t kCommonColumnCount = static_cast<std::size_t>(Col::pelvis_z);
