@@ -1,7 +1,9 @@
 #include "cpwalk/analysis/capturability.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 
 #include "cpwalk/core/check.hpp"
 
@@ -85,6 +87,68 @@ PushBound push_bound(const WalkingControllerSettings& settings, const RobotDescr
     have = true;
   }
   best.projected_impulse = projected;
+  return best;
+}
+
+namespace {
+
+/// J_a / |u_a| per stance-frame axis a (push_bound()'s candidates); +∞ where u_a ≈ 0.
+std::array<double, 2> axis_impulses(const WalkingControllerSettings& settings,
+                                    const RobotDescription& robot, double mass,
+                                    const PushState& state, const Vec2& u, double push_duration,
+                                    int steps) {
+  const Mat2 R = rotation2(state.stance.yaw);
+  const Vec2 ul = R.transpose() * u;
+  std::array<double, 2> j{std::numeric_limits<double>::infinity(),
+                          std::numeric_limits<double>::infinity()};
+  for (int a = 0; a < 2; ++a) {
+    if (std::abs(ul(a)) < 1e-9) continue;
+    const Vec2 e = R.col(a) * (ul(a) > 0 ? 1.0 : -1.0);
+    j[a] = directional_bound(settings, robot, mass, state, e, push_duration, steps).impulse /
+           std::abs(ul(a));
+  }
+  return j;
+}
+
+}  // namespace
+
+FreeTimingBound free_timing_push_bound(const WalkingControllerSettings& settings,
+                                       const RobotDescription& robot, double mass,
+                                       const PushState& state, const Vec2& u, double push_duration,
+                                       int steps, double earliest, double latest) {
+  require_finite("direction.x", u.x());
+  require_finite("direction.y", u.y());
+  require_finite("earliest", earliest);
+  require_finite("latest", latest);
+  if (latest < earliest)
+    fail_field("latest", format_number(latest), ">= earliest (" + format_number(earliest) + ")");
+  const double t0 = std::max(0.0, state.time_left + earliest);
+  const double t1 = std::max(t0, state.time_left + latest);
+  auto at = [&](double t) {
+    PushState s = state;
+    s.time_left = t;
+    return axis_impulses(settings, robot, mass, s, u, push_duration, steps);
+  };
+  FreeTimingBound best{-std::numeric_limits<double>::infinity(), t0};
+  auto consider = [&best](double t, const std::array<double, 2>& j) {
+    const double v = std::min(j[0], j[1]);
+    if (v > best.impulse) best = {v, t};
+  };
+  const std::array<double, 2> j0 = at(t0), j1 = at(t1);
+  consider(t0, j0);
+  consider(t1, j1);
+  // The axes' bounds are monotone in Δt_1, so is their difference: one crossing at most.
+  const double g0 = j0[0] - j0[1], g1 = j1[0] - j1[1];
+  if (std::isfinite(g0) && std::isfinite(g1) && (g0 < 0) != (g1 < 0)) {
+    double lo = t0, hi = t1;
+    for (int i = 0; i < 60; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      const std::array<double, 2> j = at(mid);
+      ((j[0] - j[1] < 0) == (g0 < 0) ? lo : hi) = mid;
+    }
+    const double t = 0.5 * (lo + hi);
+    consider(t, at(t));
+  }
   return best;
 }
 

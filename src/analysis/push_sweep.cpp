@@ -153,6 +153,11 @@ CellResult evaluate_cell(const PushSweepSettings& s, const SweepCell& cell, cons
   if (ls.ok) {
     r.bound = push_bound(s.base.controller, robot, mass, ls.state, cell.direction(),
                          cell.push_duration, s.bound_steps);
+    const FreeTimingBound fb = free_timing_push_bound(
+        s.base.controller, robot, mass, ls.state, cell.direction(), cell.push_duration,
+        s.bound_steps, -s.bound_early_time, s.bound_late_time_resolved());
+    r.bound.free_impulse = fb.impulse;
+    r.bound.free_time_left = fb.time_left;
   }
   if (baseline.fallen) {
     r.status = CellStatus::kBaselineFell;
@@ -174,8 +179,10 @@ CellResult evaluate_cell(const PushSweepSettings& s, const SweepCell& cell, cons
     }
     if (!ls.ok) r.status = CellStatus::kNoSingleSupport;
   }
-  r.ratio = ls.ok && r.bound.impulse > 0.0 ? r.survived_impulse / r.bound.impulse
-                                           : std::numeric_limits<double>::quiet_NaN();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  r.ratio = ls.ok && r.bound.impulse > 0.0 ? r.survived_impulse / r.bound.impulse : nan;
+  r.free_ratio =
+      ls.ok && r.bound.free_impulse > 0.0 ? r.survived_impulse / r.bound.free_impulse : nan;
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }

@@ -1,6 +1,7 @@
 // Files of the push-recovery sweep: cells.csv and summary.json (docs/sweep.md; the settings file
 // is read by io/yaml_io like every settings file).
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -51,7 +52,10 @@ const std::vector<std::string>& sweep_csv_columns() {
                                              "limiting_axis",
                                              "bound_projected_impulse",
                                              "runs",
-                                             "wall_s"};
+                                             "wall_s",
+                                             "free_bound_impulse",
+                                             "free_ratio",
+                                             "free_time_left"};
   return c;
 }
 
@@ -77,6 +81,7 @@ std::string sweep_csv_row(const CellResult& r) {
   field(fmt(r.bound.projected_impulse));
   field(std::to_string(r.runs));
   field(fmt(r.wall_s));
+  for (double v : {r.bound.free_impulse, r.free_ratio, r.bound.free_time_left}) field(fmt(v));
   return s;
 }
 
@@ -128,65 +133,90 @@ std::vector<CellResult> read_sweep_csv(const std::string& path) {
     r.bound.projected_impulse = num(24);
     r.runs = std::stoi(f[25]);
     r.wall_s = num(26);
+    r.bound.free_impulse = num(27);
+    r.free_ratio = num(28);
+    r.bound.free_time_left = num(29);
     out.push_back(r);
   }
   return out;
 }
 
-std::string sweep_summary_json(const std::vector<CellResult>& cells) {
-  struct Acc {
-    int cells = 0, with_ratio = 0, below_06 = 0;
-    double sum = 0, min = INFINITY, max = -INFINITY, sum_survived = 0, sum_bound = 0, wall = 0;
-    std::map<int, std::pair<double, int>> by_phase;  // phase index → sum of ratios, count
-  };
-  std::map<std::string, Acc> by_sim, by_group;
-  auto add = [](Acc& a, const CellResult& r) {
-    ++a.cells;
-    a.sum_survived += r.survived_impulse;
-    a.sum_bound += r.bound.impulse;
-    a.wall += r.wall_s;
+namespace {
+
+/// Statistics of one ratio over a group of cells.
+struct RatioStats {
+  int with_ratio = 0, below_06 = 0, above_1 = 0;
+  double sum = 0, min = INFINITY, max = -INFINITY;
+  void add(double ratio) {
+    if (!std::isfinite(ratio)) return;
+    ++with_ratio;
+    sum += ratio;
+    min = std::min(min, ratio);
+    max = std::max(max, ratio);
+    if (ratio < 0.6) ++below_06;
+    if (ratio > 1.0) ++above_1;
+  }
+  /// `"<prefix>mean_ratio": …, …` (no braces).
+  std::string json(const std::string& prefix) const {
+    auto opt = [this](double v) { return with_ratio ? fmt(v) : std::string("null"); };
+    return "\"" + prefix + "cells_with_ratio\": " + std::to_string(with_ratio) + ", \"" + prefix +
+           "mean_ratio\": " + opt(with_ratio ? sum / with_ratio : 0.0) + ", \"" + prefix +
+           "min_ratio\": " + opt(min) + ", \"" + prefix + "max_ratio\": " + opt(max) + ", \"" +
+           prefix + "cells_below_0.6\": " + std::to_string(below_06) + ", \"" + prefix +
+           "cells_above_1\": " + std::to_string(above_1);
+  }
+};
+
+struct SummaryAcc {
+  int cells = 0;
+  RatioStats fixed, free;
+  double sum_survived = 0, sum_bound = 0, sum_free_bound = 0, wall = 0;
+  std::map<int, std::pair<double, int>> by_phase;  // phase index → sum of ratios, count
+  void add(const CellResult& r) {
+    ++cells;
+    sum_survived += r.survived_impulse;
+    sum_bound += r.bound.impulse;
+    sum_free_bound += r.bound.free_impulse;
+    wall += r.wall_s;
+    fixed.add(r.ratio);
+    free.add(r.free_ratio);
     if (!std::isfinite(r.ratio)) return;
-    ++a.with_ratio;
-    a.sum += r.ratio;
-    a.min = std::min(a.min, r.ratio);
-    a.max = std::max(a.max, r.ratio);
-    if (r.ratio < 0.6) ++a.below_06;
-    auto& p = a.by_phase[r.cell.phase_index];
+    auto& p = by_phase[r.cell.phase_index];
     p.first += r.ratio;
     ++p.second;
-  };
-  for (const CellResult& r : cells) {
-    add(by_sim[r.sim], r);
-    add(by_group[r.sim + "/" + r.mode], r);
   }
-  auto obj = [](const Acc& a) {
-    std::string s = "{\"cells\": " + std::to_string(a.cells) +
-                    ", \"cells_with_ratio\": " + std::to_string(a.with_ratio);
-    s += ", \"mean_ratio\": " + (a.with_ratio ? fmt(a.sum / a.with_ratio) : "null");
-    s += ", \"min_ratio\": " + (a.with_ratio ? fmt(a.min) : "null");
-    s += ", \"max_ratio\": " + (a.with_ratio ? fmt(a.max) : "null");
-    s += ", \"cells_below_0.6\": " + std::to_string(a.below_06);
-    s += ", \"mean_survived_impulse\": " + fmt(a.cells ? a.sum_survived / a.cells : 0.0);
-    s += ", \"mean_bound_impulse\": " + fmt(a.cells ? a.sum_bound / a.cells : 0.0);
-    s += ", \"cell_wall_s_total\": " + fmt(a.wall);
+  std::string json() const {
+    std::string s =
+        "{\"cells\": " + std::to_string(cells) + ", " + fixed.json("") + ", " + free.json("free_");
+    s += ", \"mean_survived_impulse\": " + fmt(cells ? sum_survived / cells : 0.0);
+    s += ", \"mean_bound_impulse\": " + fmt(cells ? sum_bound / cells : 0.0);
+    s += ", \"mean_free_bound_impulse\": " + fmt(cells ? sum_free_bound / cells : 0.0);
+    s += ", \"cell_wall_s_total\": " + fmt(wall);
     s += ", \"mean_ratio_by_phase\": [";
     bool first = true;
-    for (const auto& [k, p] : a.by_phase) {
+    for (const auto& [k, p] : by_phase) {
       s += (first ? "" : ", ") + fmt(p.first / p.second);
       first = false;
     }
     return s + "]}";
-  };
+  }
+};
+
+}  // namespace
+
+std::string sweep_summary_json(const std::vector<CellResult>& cells) {
+  std::map<std::string, SummaryAcc> by_sim, by_group;
+  for (const CellResult& r : cells) {
+    by_sim[r.sim].add(r);
+    by_group[r.sim + "/" + r.mode].add(r);
+  }
   std::string s = "{\n";
   bool first = true;
-  for (const auto& [name, a] : by_sim) {
-    s += std::string(first ? "" : ",\n") + "  \"" + name + "\": " + obj(a);
-    first = false;
-  }
-  for (const auto& [name, a] : by_group) {
-    s += std::string(first ? "" : ",\n") + "  \"" + name + "\": " + obj(a);
-    first = false;
-  }
+  for (const auto* m : {&by_sim, &by_group})
+    for (const auto& [name, a] : *m) {
+      s += std::string(first ? "" : ",\n") + "  \"" + name + "\": " + a.json();
+      first = false;
+    }
   return s + "\n}\n";
 }
 

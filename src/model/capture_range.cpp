@@ -16,6 +16,17 @@ double n_step_capture_offset(const CapturabilityInput& in) {
   return d;
 }
 
+FreeTimingOffset free_timing_capture_offset(const CapturabilityInput& in, double t_min,
+                                            double t_max) {
+  CapturabilityInput at = in;
+  at.time_left = t_min;
+  const double early = n_step_capture_offset(at);
+  at.time_left = t_max;
+  const double late = n_step_capture_offset(at);
+  if (late > early) return {late, t_max};
+  return {early, t_min};
+}
+
 LateralCaptureRange lateral_capture_range(double omega, double step_duration, double min_width,
                                           double max_width, const std::vector<Vec2>& sole_polygon,
                                           int steps) {

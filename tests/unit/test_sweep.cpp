@@ -260,6 +260,9 @@ TEST(PushSweep, CsvRoundTripAndSummary) {
   r.bound.impulse = 9.5;
   r.bound.limiting_axis = 'y';
   r.ratio = 7.25 / 9.5;
+  r.bound.free_impulse = 10.5;
+  r.bound.free_time_left = 0.3;
+  r.free_ratio = 7.25 / 10.5;
   r.runs = 10;
   const std::string path =
       (std::filesystem::temp_directory_path() / "cpwalk_test_cells.csv").string();
@@ -279,10 +282,14 @@ TEST(PushSweep, CsvRoundTripAndSummary) {
   EXPECT_DOUBLE_EQ(back[0].survived_impulse, 7.25);
   EXPECT_NEAR(back[0].ratio, r.ratio, 1e-8);
   EXPECT_EQ(back[0].bound.limiting_axis, 'y');
+  EXPECT_DOUBLE_EQ(back[0].bound.free_impulse, 10.5);
+  EXPECT_DOUBLE_EQ(back[0].bound.free_time_left, 0.3);
+  EXPECT_NEAR(back[0].free_ratio, r.free_ratio, 1e-8);
   const std::string js = sweep_summary_json(back);
   EXPECT_NE(js.find("\"lipm\": {"), std::string::npos) << js;
   EXPECT_NE(js.find("\"mean_ratio\": 0.763157895"), std::string::npos) << js;
   EXPECT_NE(js.find("\"min_ratio\""), std::string::npos) << js;
+  EXPECT_NE(js.find("\"free_mean_ratio\""), std::string::npos) << js;
 }
 
 }  // namespace

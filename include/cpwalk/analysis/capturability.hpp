@@ -57,6 +57,10 @@ struct PushBound {
   /// N·s, the 1-D bound along u itself (support functions of the sole and the step box along
   /// u): an upper bound, not reachable for oblique pushes; reported for comparison.
   double projected_impulse = 0.0;
+  /// N·s, the free-timing bound (free_timing_push_bound(); 0 until it is computed): the current
+  /// step may end anywhere in a window around its nominal end.
+  double free_impulse = 0.0;
+  double free_time_left = 0.0;  ///< s, the time left in the current step that gives free_impulse
 };
 
 /// The 1-D bound along the unit direction `e` (world frame): d_N from the support functions of
@@ -73,5 +77,24 @@ PushBound directional_bound(const WalkingControllerSettings& settings,
 PushBound push_bound(const WalkingControllerSettings& settings, const RobotDescription& robot,
                      double mass, const PushState& state, const Vec2& u, double push_duration,
                      int steps);
+
+/// The free-timing bound of a push (docs/sweep.md, "Free step timing").
+struct FreeTimingBound {
+  double impulse = 0.0;    ///< N·s, the bound
+  double time_left = 0.0;  ///< s, the time left in the current step (Δt_1) that gives it
+};
+
+/// The capturability bound of push_bound() with free timing of the current step: it may end
+/// anywhere from `earliest` to `latest` s after its nominal end (state.time_left from now;
+/// earliest ≤ latest, negative = early; Δt_1 is clamped at 0), every later step after T_sp. The
+/// two stance-frame axes share the touch-down time, so the bound is max over Δt_1 of the min over
+/// the axes of J_a(Δt_1)/|u_a|. Each J_a is c_a + b_a e^{−ωΔt_1} (model/capture_range.hpp,
+/// free_timing_capture_offset()), monotone, so the maximum is at an end of the window or where
+/// the two axes' bounds cross (found by bisection). Equals push_bound().impulse when
+/// earliest = latest = 0. Throws ConfigError naming the field for latest < earliest.
+FreeTimingBound free_timing_push_bound(const WalkingControllerSettings& settings,
+                                       const RobotDescription& robot, double mass,
+                                       const PushState& state, const Vec2& u, double push_duration,
+                                       int steps, double earliest, double latest);
 
 }  // namespace cpwalk

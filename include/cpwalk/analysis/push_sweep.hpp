@@ -64,6 +64,7 @@ struct CellResult {
   double fell_impulse = 0.0;  ///< N·s, smallest impulse found to fall (survived + ≤ tolerance)
   PushBound bound;            ///< the capturability bound and its parts
   double ratio = 0.0;         ///< survived / bound.impulse (NaN when the bound is ≤ 0)
+  double free_ratio = 0.0;    ///< survived / bound.free_impulse (NaN when that is ≤ 0)
   int runs = 0;               ///< simulations run for the cell
   double wall_s = 0.0;        ///< s of wall time for the cell
 };

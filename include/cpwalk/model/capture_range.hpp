@@ -38,6 +38,21 @@ struct CapturabilityInput {
 /// capturable_offset() checks the input); N ≤ 0 gives r.
 double n_step_capture_offset(const CapturabilityInput& in);
 
+/// @brief d_N with free timing of the first step: its Δt anywhere in [t_min, t_max] (s,
+/// 0 ≤ t_min ≤ t_max; `in.time_left` is not used), every later step T_sp as in the recursion.
+/// Only the outermost stage depends on Δt_1: d_N(Δt_1) = r + (d_{N−1} − r + ℓ_1) e^{−ω Δt_1},
+/// monotone in Δt_1 because the step reach ℓ_1 (the step bounds) does not depend on when the foot
+/// lands, so the maximum is at an end of the window: t_min when d_{N−1} − r + ℓ_1 ≥ 0 (step as
+/// early as possible), else t_max (stay on the stance foot as long as possible). Exact, closed
+/// form; N ≤ 0 gives r at t_min.
+struct FreeTimingOffset {
+  double offset = 0.0;     ///< m, the largest d_N over the window
+  double time_left = 0.0;  ///< s, the Δt_1 that gives it
+};
+/// @brief FreeTimingOffset of `in` over [t_min, t_max] (no validation; see above).
+FreeTimingOffset free_timing_capture_offset(const CapturabilityInput& in, double t_min,
+                                            double t_max);
+
 /// @brief The lateral capture range of a foot that has just landed: how far outwards (+y of a
 /// left foot, −y of a right one) and inwards of its sole centre, along its y axis, the CP may be
 /// and still be captured by the next `steps` steps of T_sp each (the first step goes inwards by at

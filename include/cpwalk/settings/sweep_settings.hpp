@@ -24,7 +24,14 @@ struct PushSweepSettings {
   double tolerance = 0.25;      ///< N·s, bisection stops when the bracket is this narrow
   double max_impulse = 64.0;    ///< N·s, upper end of the bisection bracket
   int bound_steps = 3;          ///< N of the capturability bound (steps after the push)
-  int jobs = 2;                 ///< worker threads
+  /// s, the free-timing bound's current step may end this much before its nominal end (T_min =
+  /// nominal − this). 0: the controller never ends a step early.
+  double bound_early_time = 0.0;
+  /// s, ... and this much after it (T_max = nominal + this); −1 (the default): what the
+  /// controller can use, controller.push_recovery_extend_cycles × sampling_time (0 when
+  /// push_recovery_trigger = 0: no push recovery, no extension).
+  double bound_late_time = -1.0;
+  int jobs = 2;  ///< worker threads
   /// Everything else of a run (controller, robot, lipm, mujoco sections, start_stepping); its
   /// duration, commands and pushes are replaced per cell (the file's `scenario:` key).
   Scenario base;
@@ -36,6 +43,8 @@ struct PushSweepSettings {
   void validate() const;
   /// vx of the cells' constant command: walking_speed when walking, else 0.
   double command_vx() const { return walking ? walking_speed : 0.0; }
+  /// s, bound_late_time with −1 resolved from the scenario's controller settings.
+  double bound_late_time_resolved() const;
 };
 
 /// @brief Calls `v(key, field, description)` for every key of a sweep file (YAML I/O, bindings,
@@ -52,6 +61,10 @@ void visit_fields(V& v, PushSweepSettings& s) {
   v("tolerance", s.tolerance, "N*s, bisection resolution");
   v("max_impulse", s.max_impulse, "N*s, upper end of the bisection bracket");
   v("bound_steps", s.bound_steps, "N of the capturability bound");
+  v("bound_early_time", s.bound_early_time,
+    "s, free-timing bound: the current step may end this much before its nominal end");
+  v("bound_late_time", s.bound_late_time,
+    "s, ... and this much after it; -1 = controller.push_recovery_extend_cycles * sampling_time");
   v("jobs", s.jobs, "worker threads");
   v("scenario", s.base, "the rest of every run: scenario keys but duration, commands, pushes");
 }
