@@ -5,24 +5,16 @@
 find_package(Boost 1.74 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Threads REQUIRED)
+# Both plants run through the one closed loop (ClosedLoop, cpwalk/sim/closed_loop.hpp).
 set(CPWALK_SERVE_SOURCES src/protocol.cpp src/messages.cpp src/sim_loop.cpp src/server.cpp
-                         src/controller_frame.cpp)
-# The plants through the one closed loop (ClosedLoop) once it is in the core library; until then
-# the ideal robot through an adapter of its own (live_lipm.cpp).
-if(EXISTS ${PROJECT_SOURCE_DIR}/include/cpwalk/sim/closed_loop.hpp)
-  list(APPEND CPWALK_SERVE_SOURCES src/live_closed_loop.cpp)
-  set(CPWALK_SERVE_CLOSED_LOOP ON CACHE INTERNAL "serve drives ClosedLoop")
-else()
-  list(APPEND CPWALK_SERVE_SOURCES src/live_lipm.cpp)
-  set(CPWALK_SERVE_CLOSED_LOOP OFF CACHE INTERNAL "serve drives ClosedLoop")
-endif()
+                         src/controller_frame.cpp src/live_closed_loop.cpp)
 add_library(cpwalk_serve STATIC ${CPWALK_SERVE_SOURCES})
 add_library(cpwalk::serve ALIAS cpwalk_serve)
 target_include_directories(cpwalk_serve PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(cpwalk_serve PUBLIC cpwalk::cpwalk nlohmann_json::nlohmann_json
                                           Boost::headers Threads::Threads)
 target_compile_options(cpwalk_serve PRIVATE -Wall -Wextra -Wpedantic)
-if(TARGET cpwalk_mujoco AND CPWALK_SERVE_CLOSED_LOOP)
+if(TARGET cpwalk_mujoco)
   target_sources(cpwalk_serve PRIVATE src/live_mujoco.cpp)
   target_link_libraries(cpwalk_serve PUBLIC cpwalk::mujoco)
   target_compile_definitions(cpwalk_serve PUBLIC CPWALK_SERVE_HAVE_MUJOCO=1)

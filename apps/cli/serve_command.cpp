@@ -1,10 +1,9 @@
 #include "serve_command.hpp"
 
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
-#include <iostream>
 
+#include "cli_common.hpp"
 #include "cpwalk/core/check.hpp"
 #include "cpwalk/io/data_paths.hpp"
 #include "cpwalk/io/run_output.hpp"
@@ -33,17 +32,13 @@ std::string web_root() {
   return fs::path(index).parent_path().string();
 }
 
-// `save`: the run as `cpwalk run` writes it (log.csv, summary.json, the figures).
-std::string save_run(const std::string& out_dir, RunLog log, int index) {
+// `save`: the run as `cpwalk run` writes it (log.csv, summary.json, the PNG figures).
+std::string save_run(const std::string& out_dir, const RunLog& log, int index) {
   char name[32];
   std::snprintf(name, sizeof name, "run-%03d", index);
   const std::string dir = (fs::path(out_dir) / name).string();
   write_run(log, dir);
-  const std::string script = find_data_file("python/cpwalk/plot.py");
-  if (!script.empty()) {
-    const std::string cmd = "/usr/bin/python3 '" + script + "' '" + dir + "' > /dev/null 2>&1";
-    if (std::system(cmd.c_str()) != 0) std::cerr << "cpwalk serve: plotting " << dir << " failed\n";
-  }
+  run_plot(dir, "png", true);  // a failure is reported on stderr; the log is written
   std::printf("cpwalk serve: saved %s\n", dir.c_str());
   std::fflush(stdout);
   return dir;
@@ -75,6 +70,8 @@ std::pair<CLI::App*, CLI::App*> add_serve_commands(CLI::App& app, ServeCommandOp
   s->add_option("--duration", o.duration, "Longest run in simulated s (default 1800)")
       ->check(CLI::Range(1.0, 36000.0));
   s->add_flag("--paused", o.paused, "Start paused");
+  s->add_option("--speed", o.speed, "Real-time factor at the start, 0.1-4 (default 1)")
+      ->check(CLI::Range(0.1, 4.0));
   add_network_options(s, o);
   auto* v = app.add_subcommand("view", "Replay a run directory in the browser page");
   v->add_option("dir", o.view_dir, "Run directory (log.csv, summary.json)")->required();
@@ -96,7 +93,7 @@ int run_serve_command(const ServeCommandOptions& o, bool view) {
     const serve::LiveFactory factory = make_factory(o);
     const std::string out = o.out_dir;
     loop = std::make_unique<serve::SimLoop>(
-        factory, [out](RunLog log, int i) { return save_run(out, std::move(log), i); });
+        factory, [out](RunLog log, int i) { return save_run(out, log, i); });
   }
   serve::Server server(so, loop.get());
   if (o.host != "127.0.0.1" && o.host != "::1" && o.host != "localhost")
@@ -110,7 +107,7 @@ int run_serve_command(const ServeCommandOptions& o, bool view) {
   std::printf("cpwalk %s: %s%s\n", view ? "view" : "serve", url.c_str(),
               view ? "" : "  (keys: W/S forward/back, A/D sideways, Q/E turn, space stop)");
   std::fflush(stdout);
-  if (loop) loop->start(o.paused);
+  if (loop) loop->start(o.paused, o.speed);
   server.run();
   if (loop) loop->stop();
   return 0;

@@ -16,6 +16,7 @@ struct ServeCommandOptions {
   std::string out_dir = "out/serve";  ///< `save` writes run-NNN/ here
   double duration = 1800.0;           ///< s of simulated time a run lasts at most
   bool paused = false;                ///< start paused
+  double speed = 1.0;                 ///< real-time factor at the start
   std::string view_dir;               ///< `view`: the run directory to replay
 };
 

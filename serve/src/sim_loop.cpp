@@ -32,8 +32,9 @@ SimLoop::SimLoop(LiveFactory factory, SaveFunction save)
 
 SimLoop::~SimLoop() { stop(); }
 
-void SimLoop::start(bool paused) {
+void SimLoop::start(bool paused, double speed) {
   status_.paused = paused;
+  status_.speed = speed;
   thread_ = std::thread([this] { run(); });
 }
 
@@ -122,10 +123,8 @@ void SimLoop::apply(const Op& op) {
   switch (m.type) {
     case MessageType::kCommand:
       sim_->set_command(m.command);
-      status_.cmd_seq = m.seq;
-      status_.cmd_latency_cycles = cycles_.load() - op.arrival;
-      status_.cmd_latency_ms =
-          std::chrono::duration<double, std::milli>(Clock::now() - op.arrived).count();
+      pending_command_ = op;  // reported once the cycle that uses it has run (one_cycle)
+      have_pending_command_ = true;
       break;
     case MessageType::kPush:
       sim_->push(m.impulse, m.duration);
@@ -182,6 +181,7 @@ void SimLoop::reset(bool save) {
   status_.pushes = 0;
   status_.last_push_time = -1.0;
   status_.cmd_seq = -1;
+  have_pending_command_ = false;
   history_count_ = 0;
   timing_count_ = 0;
   sim_->frame(frame_);
@@ -191,7 +191,14 @@ void SimLoop::one_cycle() {
   const auto t0 = Clock::now();
   const bool stepped = sim_->step();
   const double us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
-  if (!stepped) return;  // fallen or over: the last frame stays published
+  if (!stepped) return;         // fallen or over: the last frame stays published
+  if (have_pending_command_) {  // the command this cycle used: arrival -> this cycle's start
+    status_.cmd_seq = pending_command_.msg.seq;
+    status_.cmd_latency_cycles = cycles_.load() - pending_command_.arrival;
+    status_.cmd_latency_ms =
+        std::chrono::duration<double, std::milli>(t0 - pending_command_.arrived).count();
+    have_pending_command_ = false;
+  }
   ++cycles_;
   sim_->frame(frame_);
   update_timing(us);

@@ -6,7 +6,7 @@ import { Plot } from './plots.js';
 const $ = id => document.getElementById(id);
 const QP = ['optimal', 'infeasible', 'iteration limit', 'time limit', 'numerical failure', 'invalid input'];
 const app = window.cpwalk = { hello: null, state: null, frames: 0, rateHz: 0, errors: [], sent: 0,
-  keyLatency: null, webgl: true };
+  keyLatency: null, webgl: true, saved: null };
 
 let view;
 try { view = new View3D($('view')); } catch (e) { app.webgl = false; $('view').textContent = 'WebGL unavailable: ' + e; }
@@ -31,7 +31,7 @@ function connect() {
     if (m.type === 'hello') onHello(m);
     else if (m.type === 'state') onState(m);
     else if (m.type === 'error') { app.errors.push(m); showMessage(m.error); }
-    else if (m.type === 'saved') showMessage('saved ' + m.dir, false);
+    else if (m.type === 'saved') { app.saved = m.dir; showMessage('saved ' + m.dir, false); }
   };
   ws.onclose = () => { showMessage('disconnected; retrying…'); setTimeout(connect, 1000); };
 }

@@ -7,7 +7,7 @@ gtest_discover_tests(cpwalk_serve_tests DISCOVERY_TIMEOUT 60)
 
 if(TARGET cpwalk_cli)
   set(CPWALK_SERVE_SIMS lipm)
-  if(TARGET cpwalk_mujoco AND CPWALK_SERVE_CLOSED_LOOP)
+  if(TARGET cpwalk_mujoco)
     list(APPEND CPWALK_SERVE_SIMS mujoco)
   endif()
   foreach(sim IN LISTS CPWALK_SERVE_SIMS)

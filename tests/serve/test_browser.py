@@ -10,9 +10,15 @@ server's /api/state:
   * key press -> command applied within 2 control cycles (server's count), and the page's
     measured wall-clock latency;
   * the state stream reaches the page at >= 30 Hz;
+  * a hand pull from the page's buttons (admittance mode) adds a forward velocity to the
+    command given to the controller;
   * a push from the page's buttons appears in the state (count, impulse);
   * a screenshot of the page is not blank;
-  * the cycle time with the viewer connected against the same run without it (reported).
+  * the cycle time with the page connected against the same run before the browser started
+    (reported; both at 4x for one window of 250 cycles);
+  * "save run" writes a run directory as `cpwalk run` does (log.csv with a row per cycle,
+    summary.json naming the simulator, the figures), and `cpwalk view` of that directory plays
+    it in the page (a non-blank screenshot).
 Skips (exit 0 with a SKIPPED line, ctest SKIP_RETURN_CODE 77) only if chromium is missing.
 """
 import json
@@ -79,6 +85,53 @@ def timing(port, seconds):
     return s["loop"]["step_us_median"], s["loop"]["step_us_p99"], s["cycle_us"]
 
 
+def check_run_dir(path, sim, cycles):
+    """The saved run directory: rows of log.csv, summary.json's simulator, the figures."""
+    with open(os.path.join(path, "log.csv")) as f:
+        rows = sum(1 for _ in f) - 1
+    with open(os.path.join(path, "summary.json")) as f:
+        summary = json.load(f)
+    figures = sorted(n for n in os.listdir(path) if n.endswith(".png"))
+    return {"dir": path, "rows": rows, "cycles_at_save": cycles, "sim": summary.get("sim"),
+            "figures": figures}
+
+
+def open_page(driver, port):
+    driver.get(f"http://127.0.0.1:{port}/")
+    wait_until(lambda: driver.execute_script("return window.cpwalk && window.cpwalk.frames > 20"),
+               30, "the page to receive states")
+
+
+def set_speed(driver, factor):
+    """The page's speed selector (a `speed` message); waits until the server reports it."""
+    driver.execute_script(
+        f"const s = document.getElementById('speed'); s.value = '{factor}';"
+        "s.dispatchEvent(new Event('change'));")
+    wait_until(lambda: driver.execute_script(
+        f"return window.cpwalk.state && window.cpwalk.state.loop.speed === {factor}"), 5,
+        f"speed {factor}")
+
+
+def check_replay(driver, binary, run_dir, png):
+    """`cpwalk view RUN_DIR`: the page plays the saved run; returns the replayed time reached."""
+    port = free_port()
+    viewer = subprocess.Popen([binary, "view", run_dir, "--port", str(port)],
+                              stdout=subprocess.PIPE, text=True)
+    try:
+        assert f"http://127.0.0.1:{port}/" in viewer.stdout.readline()
+        driver.get(f"http://127.0.0.1:{port}/")
+        t = wait_until(lambda: driver.execute_script(
+            "const s = window.cpwalk && window.cpwalk.state; return s && s.t > 1 ? s.t : 0"), 20,
+            "the replay to play")
+        driver.save_screenshot(png)
+        colours, var = screenshot_not_blank(png)
+        assert colours >= 20 and var >= 20, f"replay screenshot looks blank ({colours}, {var})"
+        return t
+    finally:
+        viewer.terminate()
+        viewer.wait(timeout=10)
+
+
 def hold_key(driver, key, seconds):
     from selenium.webdriver.common.action_chains import ActionChains
     ActionChains(driver).key_down(key).perform()
@@ -92,24 +145,26 @@ def main():
         print("SKIPPED: chromium or chromedriver not installed (bash scripts/install_deps.sh)")
         return SKIP
     os.makedirs(out, exist_ok=True)
+    began = time.time()
     port = free_port()
-    server = subprocess.Popen([binary, "serve", "--sim", sim, "--port", str(port), "--out",
-                               os.path.join(out, "runs")], stdout=subprocess.PIPE, text=True)
+    server = subprocess.Popen([binary, "serve", "--sim", sim, "--port", str(port), "--speed", "4",
+                               "--out", os.path.join(out, "runs")], stdout=subprocess.PIPE,
+                              text=True)
     user_dir = tempfile.mkdtemp(prefix="cpwalk-chromium-")
     driver = None
     try:
         line = server.stdout.readline()
         assert f"http://127.0.0.1:{port}/" in line, line
         wait_until(lambda: get_state(port)["cycle"] > 10, 30, "the loop to run")
-        # Cycle timing without any viewer, after the robot has started stepping in place.
-        no_view = timing(port, 10)
+        phases = {"start": round(time.time() - began, 1)}
+        # Cycle timing without a browser, then with the page connected: each over the server's
+        # window of 250 cycles, run at 4x (--speed 4: the same cycles in a quarter of the time).
+        no_view = timing(port, 3.5)
         driver = browser(user_dir)
-        driver.get(f"http://127.0.0.1:{port}/")
-        wait_until(lambda: driver.execute_script("return window.cpwalk && window.cpwalk.frames > 20"),
-                   30, "the page to receive states")
-        with_view = timing(port, 10)  # the same window length, with the page connected
-        # Stream rate seen by the page.
-        rate = wait_until(lambda: driver.execute_script("return window.cpwalk.rateHz"), 10, "a rate")
+        open_page(driver, port)
+        with_view = timing(port, 3.5)
+        set_speed(driver, 1)
+        phases["timing"] = round(time.time() - began, 1)
         # Hold W for 5 s: the robot walks forward.
         body = driver.find_element("tag name", "body")
         body.click()
@@ -119,10 +174,18 @@ def main():
         latency = driver.execute_script("return window.cpwalk.keyLatency")
         if latency:  # the server's wall time from the key's command arriving to the cycle using it
             latency["server_ms"] = driver.execute_script("return window.cpwalk.keyServerMs")
+        phases["walk"] = round(time.time() - began, 1)
+        # Stream rate seen by the page (over its last whole second, the page connected for 5 s).
+        rate = driver.execute_script("return window.cpwalk.rateHz")
         stride_speed = s1["loop"]["velocity"][0]
         dx = s1["com"][0] - s0["com"][0]
+        # Pull the hands forward from the page (no key held: the admittance alone moves it).
+        wait_until(lambda: abs(get_state(port)["cmd"]["vx"]) < 0.02, 5, "the command back to 0")
+        driver.execute_script("document.querySelectorAll('#pull-buttons button')[1].click()")
+        pulled = wait_until(lambda: (lambda s: s if s["cmd"]["vx"] > 0.05 else None)(
+            get_state(port)), 3, "the hand pull in the command")
         # Push from the page (the "forward" button of the push grid) and see it in the state.
-        pushes0 = s1["loop"]["pushes"]
+        pushes0 = pulled["loop"]["pushes"]
         driver.execute_script(
             "document.querySelectorAll('#push-buttons button')[1].click()")
         s2 = wait_until(lambda: (lambda s: s if s["loop"]["pushes"] > pushes0 else None)(
@@ -131,16 +194,27 @@ def main():
         png = os.path.join(out, f"page_{sim}.png")
         driver.save_screenshot(png)
         colours, var = screenshot_not_blank(png)
+        phases["pull_push_screenshot"] = round(time.time() - began, 1)
+        cycles_before_save = get_state(port)["cycle"]
+        driver.execute_script("document.getElementById('btn-save').click()")
+        saved = wait_until(lambda: driver.execute_script("return window.cpwalk.saved"), 40,
+                           "the saved run")
+        run = check_run_dir(saved, sim, cycles_before_save)
+        phases["save"] = round(time.time() - began, 1)
+        replay_t = check_replay(driver, binary, saved, os.path.join(out, f"replay_{sim}.png"))
+        phases["replay"] = round(time.time() - began, 1)
         errors = driver.execute_script("return window.cpwalk.errors")
         webgl = driver.execute_script("return window.cpwalk.webgl")
         report = {
             "sim": sim, "stride_speed_mps": stride_speed, "walked_m": dx,
             "key_latency": latency, "stream_hz": rate,
+            "pull_cmd_vx": pulled["cmd"]["vx"], "saved": run, "replayed_to_s": replay_t,
             "push": {"pushes": s2["loop"]["pushes"], "impulse": s2["loop"]["last_push"]},
             "screenshot": {"path": png, "colours": colours, "variance": var, "webgl": webgl},
             "step_us_no_viewer": {"median": no_view[0], "p99": no_view[1]},
             "step_us_with_viewer": {"median": with_view[0], "p99": with_view[1]},
-            "page_errors": errors}
+            "page_errors": errors, "test_seconds": round(time.time() - began, 1),
+            "phases_s": phases}
         print(json.dumps(report, indent=1))
         with open(os.path.join(out, f"report_{sim}.json"), "w") as f:
             json.dump(report, f, indent=1)
@@ -151,6 +225,8 @@ def main():
             failures.append(f"key -> command latency {latency} > 2 control cycles")
         if rate < 30:
             failures.append(f"state stream {rate:.1f} Hz < 30 Hz")
+        if run["rows"] < 0.9 * cycles_before_save or run["sim"] != sim or not run["figures"]:
+            failures.append(f"the saved run is incomplete: {run}")
         if abs(s2["loop"]["last_push"][0]) + abs(s2["loop"]["last_push"][1]) <= 0:
             failures.append("the push is not in the state")
         if colours < 20 or var < 20:

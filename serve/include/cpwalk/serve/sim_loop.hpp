@@ -37,8 +37,8 @@ class SimLoop {
   SimLoop(const SimLoop&) = delete;
   SimLoop& operator=(const SimLoop&) = delete;
 
-  /// @brief Starts the thread (paused or not).
-  void start(bool paused = false);
+  /// @brief Starts the thread (paused or not) at real-time factor `speed`.
+  void start(bool paused = false, double speed = 1.0);
   /// @brief Stops and joins the thread (and a save in progress).
   void stop();
 
@@ -90,6 +90,8 @@ class SimLoop {
   LiveFrame frame_;
   LoopStatus status_;
   bool single_step_ = false;
+  Op pending_command_;  // the last command applied, until a cycle has used it
+  bool have_pending_command_ = false;
   int save_index_ = 0;
   std::vector<std::pair<double, Vec2>> com_history_;  // (t, com) ring over a stride
   std::size_t history_head_ = 0, history_count_ = 0;
