@@ -89,6 +89,13 @@ const char* to_string(IkStatus s) {
 WholeBodyIk::WholeBodyIk(const mjModel* model, WholeBodyIkSettings settings)
     : model_(model), settings_(std::move(settings)) {
   if (model_ == nullptr) throw ConfigError("WholeBodyIk: model = null: expected an mjModel");
+  validate_settings();
+  resolve_model_names();
+  set_up_posture_and_limits();
+  allocate_workspace();
+}
+
+void WholeBodyIk::validate_settings() const {
   const auto& s = settings_;
   require_positive("WholeBodyIkSettings::com_weight", s.com_weight);
   require_positive("WholeBodyIkSettings::foot_position_weight", s.foot_position_weight);
@@ -106,6 +113,11 @@ WholeBodyIk::WholeBodyIk(const mjModel* model, WholeBodyIkSettings settings)
   require_int_range("WholeBodyIkSettings::stall_iterations", s.stall_iterations, 1, 100000);
   require_nonnegative("WholeBodyIkSettings::joint_limit_margin", s.joint_limit_margin);
 
+  require_range("WholeBodyIkSettings::upper_body_mobility", s.upper_body_mobility, 1e-3, 1.0);
+}
+
+void WholeBodyIk::resolve_model_names() {
+  const auto& s = settings_;
   left_site_ = require_id(model_, mjOBJ_SITE, s.left_sole_site, "site", "left_sole_site");
   right_site_ = require_id(model_, mjOBJ_SITE, s.right_sole_site, "site", "right_sole_site");
   pelvis_ = require_id(model_, mjOBJ_BODY, s.pelvis_body, "body", "pelvis_body");
@@ -120,7 +132,6 @@ WholeBodyIk::WholeBodyIk(const mjModel* model, WholeBodyIkSettings settings)
                       "' (pelvis_body) must be a child of the world");
   free_qadr_ = model_->jnt_qposadr[free];
   free_vadr_ = model_->jnt_dofadr[free];
-  require_range("WholeBodyIkSettings::upper_body_mobility", s.upper_body_mobility, 1e-3, 1.0);
   mobility_.setConstant(model_->nv, s.upper_body_mobility);
   mobility_.segment<6>(free_vadr_).setOnes();
   for (const auto& name : s.leg_joints) {
@@ -137,7 +148,10 @@ WholeBodyIk::WholeBodyIk(const mjModel* model, WholeBodyIkSettings settings)
                         "' (torso_yaw_joint) must be a hinge");
     torso_yaw_qadr_ = model_->jnt_qposadr[j];
   }
+}
 
+void WholeBodyIk::set_up_posture_and_limits() {
+  const auto& s = settings_;
   nq_ = model_->nq;
   nv_ = model_->nv;
 
@@ -170,7 +184,10 @@ WholeBodyIk::WholeBodyIk(const mjModel* model, WholeBodyIkSettings settings)
   }
   clamp_to_limits(posture_.data());
   posture_target_ = posture_;
+}
 
+void WholeBodyIk::allocate_workspace() {
+  const auto& s = settings_;
   data_.reset(mj_makeData(model_));
   if (!data_) throw ConfigError("WholeBodyIk: mj_makeData failed");
 

@@ -158,6 +158,10 @@ class WholeBodyIk {
   IkTargets forward(const double* qpos);
 
  private:
+  void validate_settings() const;  // throws ConfigError naming the field
+  void resolve_model_names();      // sites, bodies, joints; the IK's mobility per DoF
+  void set_up_posture_and_limits();
+  void allocate_workspace();
   struct Deleter {
     void operator()(mjData* d) const { mj_deleteData(d); }
   };
