@@ -68,6 +68,7 @@ void Scenario::validate() const {
   with_prefix("mujoco.", [&] { mujoco.validate(); });
   with_prefix("compensator.", [&] { compensator.validate(); });
   with_prefix("admittance.", [&] { admittance.validate(); });
+  with_prefix("stabilizer.", [&] { stabilizer.validate(); });
 
   // The simulator integrates a whole number of its steps per control period (at most
   // kMaxSamplingTime / kMinLipmTimeStep = 10^5 of them: both are bounded, the ratio is finite).

@@ -13,6 +13,7 @@
 #include "cpwalk/settings/controller_settings.hpp"
 #include "cpwalk/settings/interaction_settings.hpp"
 #include "cpwalk/settings/plant_settings.hpp"
+#include "cpwalk/settings/stabilizer_settings.hpp"
 
 namespace cpwalk {
 
@@ -63,6 +64,9 @@ struct Scenario {
    *  ZMP/moment-error compensator. */
   CompensatorSettings compensator;
   AdmittanceSettings admittance;  ///< interaction: the hand-force admittance
+  /** @brief The stabilizer between the controller and the full robot's IK (docs/stabilizer.md);
+   *  off by default, ignored by the ideal robot. */
+  StabilizerSettings stabilizer;
   /** @brief Field-wise equality. */
   bool operator==(const Scenario&) const = default;
 
@@ -117,6 +121,8 @@ void visit_fields(V& v, Scenario& s) {
   v("mujoco", s.mujoco, "full-robot simulator overrides");
   v("compensator", s.compensator, "ZMP/moment-error compensator (feedback velocity)");
   v("admittance", s.admittance, "hand-force admittance (velocity command)");
+  v("stabilizer", s.stabilizer,
+    "full robot only: the stabilizer at the IK rate (docs/stabilizer.md), off by default");
 }
 
 }  // namespace cpwalk

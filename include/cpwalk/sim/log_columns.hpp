@@ -130,7 +130,34 @@ enum class ColumnPlants {
     "([interaction.md](interaction.md))")                                                          \
   X(felt_fy, "N", kMujoco, "the force the ZMP compensator reads, lateral (robot frame)")          \
   X(felt_mz, "N*m", kMujoco, "the vertical moment the ZMP compensator reads: minus the free "  \
-    "moment of the contact forces about the CoP, mean over the previous cycle")
+    "moment of the contact forces about the CoP, mean over the previous cycle")                             \
+  X(stab_status, "-", kMujoco, "stabilizer status at the cycle's last IK tick: 0 ok, 1 disabled (all `stab_*` columns 0), 2 invalid input, 3 contact lost ([stabilizer.md](stabilizer.md))")                             \
+  X(stab_zmp_d_x, "m", kMujoco, "stabilizer: desired ZMP p_d (DCM tracking, in the support polygon), world")                             \
+  X(stab_zmp_d_y, "m", kMujoco, "stabilizer: desired ZMP p_d, lateral")                             \
+  X(stab_cp_err_x, "m", kMujoco, "stabilizer: estimated minus reference capture point at the IK tick")                             \
+  X(stab_cp_err_y, "m", kMujoco, "stabilizer: capture-point error, lateral")                             \
+  X(stab_zmp_sat, "0/1", kMujoco, "stabilizer: the desired ZMP was projected onto the support polygon")                             \
+  X(stab_l_cop_d_x, "m", kMujoco, "stabilizer: desired CoP of the left sole, world")                             \
+  X(stab_l_cop_d_y, "m", kMujoco, "stabilizer: desired CoP of the left sole, world")                             \
+  X(stab_l_cop_m_x, "m", kMujoco, "stabilizer: measured CoP of the left sole (F/T sensor), world")                             \
+  X(stab_l_cop_m_y, "m", kMujoco, "stabilizer: measured CoP of the left sole, world")                             \
+  X(stab_l_fz_d, "N", kMujoco, "stabilizer: desired normal force of the left sole")                             \
+  X(stab_l_fz_m, "N", kMujoco, "stabilizer: measured normal force of the left sole (F/T sensor)")                             \
+  X(stab_l_roll, "rad", kMujoco, "stabilizer: ankle admittance's roll offset of the left sole")                             \
+  X(stab_l_pitch, "rad", kMujoco, "stabilizer: ankle admittance's pitch offset of the left sole")                             \
+  X(stab_l_dz, "m", kMujoco, "stabilizer: force difference control's height offset of the left sole")                             \
+  X(stab_r_cop_d_x, "m", kMujoco, "stabilizer: desired CoP of the right sole, world")                             \
+  X(stab_r_cop_d_y, "m", kMujoco, "stabilizer: desired CoP of the right sole, world")                             \
+  X(stab_r_cop_m_x, "m", kMujoco, "stabilizer: measured CoP of the right sole (F/T sensor), world")                             \
+  X(stab_r_cop_m_y, "m", kMujoco, "stabilizer: measured CoP of the right sole, world")                             \
+  X(stab_r_fz_d, "N", kMujoco, "stabilizer: desired normal force of the right sole")                             \
+  X(stab_r_fz_m, "N", kMujoco, "stabilizer: measured normal force of the right sole (F/T sensor)")                             \
+  X(stab_r_roll, "rad", kMujoco, "stabilizer: ankle admittance's roll offset of the right sole")                             \
+  X(stab_r_pitch, "rad", kMujoco, "stabilizer: ankle admittance's pitch offset of the right sole")                             \
+  X(stab_r_dz, "m", kMujoco, "stabilizer: force difference control's height offset of the right sole")                             \
+  X(stab_com_dx, "m", kMujoco, "stabilizer: CoM admittance's offset of the CoM target")                             \
+  X(stab_com_dy, "m", kMujoco, "stabilizer: CoM admittance's offset, lateral")                             \
+  X(stab_contact_lost, "0/1", kMujoco, "stabilizer: both soles unloaded (robot lifted)")
 // clang-format on
 
 /// @brief A column's index in a full log row (LogRow), by name: `Col::com_x`.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <mutex>
 
@@ -46,13 +47,33 @@ std::string robot_path_of(const MujocoSimSettings& rs) {
                           : rs.robot;
 }
 
+// The log column of each of the stabilizer's values (visit_log_values' names, in the column
+// table as kMujoco columns); −1 for a name the table lacks (the mujoco tests check there is none).
+int stabilizer_column(const char* name) {
+  for (std::size_t c = 0; c < kLogColumnCount; ++c)
+    if (std::strcmp(kLogColumns[c].name, name) == 0) return static_cast<int>(c);
+  return -1;
+}
+
+void write_stabilizer_log(LogRow& row, const StabilizerResult& r) {
+  auto set = [&row](const char* name, double v) {
+    const int c = stabilizer_column(name);
+    if (c >= 0) row.set(static_cast<Col>(c), v);
+  };
+  visit_log_values(set, r);
+}
+
 // N: a sole above this normal force is in contact for the log (support, foot poses).
 constexpr double kLoadedSoleForce = 1.0;
 
 }  // namespace
 
 MujocoPlant::MujocoPlant(const Scenario& sc, const MujocoRunOptions& mo)
-    : rs_(sc.mujoco), options_(mo), est_settings_(mo.estimator), noise_rng_(sc.mujoco.seed) {
+    : rs_(sc.mujoco),
+      options_(mo),
+      est_settings_(mo.estimator),
+      stab_settings_(sc.stabilizer),
+      noise_rng_(sc.mujoco.seed) {
   est_settings_.contact_threshold = rs_.contact_threshold;
   est_settings_.estimation = rs_.estimation;
   m_ = load_model(model_path_of(rs_));
@@ -70,6 +91,9 @@ MujocoPlant::MujocoPlant(const Scenario& sc, const MujocoRunOptions& mo)
 MujocoPlant::~MujocoPlant() {
   video_.reset();
   ik_.reset();
+  stab_.reset();
+  foot_wrench_.reset();
+  est_tick_.reset();
   est_.reset();
   hand_wrench_.reset();
   if (d_) mj_deleteData(d_);
@@ -140,6 +164,21 @@ void MujocoPlant::set_up(const Scenario& sc) {
   omega_ = robot_.omega();
   early_touchdown_window_ = sc.controller.early_touchdown_window;
   delay_line_.resize(rs_.delay_cycles + 1);
+  if (stab_settings_.enabled) set_up_stabilizer(robot_);
+}
+
+// The stabilizer at the IK rate, its measurements (the soles' F/T sensors; the fused estimate,
+// or a second anchored estimator updated at every IK tick) and the ankle joints it offsets.
+void MujocoPlant::set_up_stabilizer(const RobotDescription& robot) {
+  stab_ = std::make_unique<Stabilizer>(stab_settings_, robot, ik_every_ * dt_);
+  foot_wrench_ = std::make_unique<FootWrenchEstimator>(m_);
+  if (!est_settings_.estimation.fused) {
+    est_tick_ = std::make_unique<StateEstimator>(m_, est_settings_);
+    est_tick_->set_anchor(true, site_pose(id_.lsite));
+  }
+  const char* joints[4] = {"l_ankle_pitch", "l_ankle_roll", "r_ankle_pitch", "r_ankle_roll"};
+  for (int j = 0; j < 4; ++j)
+    ankle_qadr_[j] = m_->jnt_qposadr[require(m_, mjOBJ_JOINT, joints[j], "ankle joint")];
 }
 
 // Where each sustained force acts: `hands` split over both hand bodies (−1), `com` on the root
@@ -273,8 +312,10 @@ void MujocoPlant::begin_cycle(const ControllerInput& in, const ControllerOutput&
     markers_.footsteps.push_back(FootstepMarker{left_landed ? lground_ : rground_, left_landed});
   }
   if (out.step_index != prev_step_) swing_held_ = false;
-  if (out.support != prev_support_ && out.support != Support::kDouble)
+  if (out.support != prev_support_ && out.support != Support::kDouble) {
     est_->reanchor(out.support == Support::kLeft);
+    if (est_tick_) est_tick_->reanchor(out.support == Support::kLeft);
+  }
   prev_support_ = out.support;
   // Reference state at the start of the cycle (what the controller planned from); the
   // reference for the next cycle is its prediction.
@@ -305,9 +346,7 @@ void MujocoPlant::ik_step(double tau) {
   const ControllerOutput& out = *cyc_.out;
   const double ta = std::min(tau + ik_every_ * dt_, T_);  // the setpoint's target time
   IkTargets tg;
-  for (int h = 0; h < 2; ++h)
-    tg.com(h) = lipm_propagate(omega_, Vec2(cyc_.c0(h), cyc_.xi0(h)), out.zmp_ref(h), ta)(0);
-  tg.com.z() = ik_com_height_;
+  tg.com = com_target(tau, ta);
   const SwingFootState sw = out.swing_trajectory.evaluate(cyc_.t + ta);
   auto ground = [](const Pose2& p) { return SolePose{Vec3(p.x, p.y, 0.0), p.yaw}; };
   SolePose swing{sw.position, sw.yaw};
@@ -325,6 +364,10 @@ void MujocoPlant::ik_step(double tau) {
   // Late touch-down on time-driven switching: a stance sole without contact reaches down.
   if (cyc_.stance[0]) tg.left_sole.position.z() = -reach_[0];
   if (cyc_.stance[1]) tg.right_sole.position.z() = -reach_[1];
+  if (stab_apply_ && cyc_.stance[0])
+    tg.left_sole.position.z() += stab_->result().left.height_offset;
+  if (stab_apply_ && cyc_.stance[1])
+    tg.right_sole.position.z() += stab_->result().right.height_offset;
   tg.pelvis_yaw = cyc_.in_yaw + wrap_angle(out.yaw_ref - cyc_.in_yaw) * (ta / T_);
   const IkResult& ir = ik_->solve(tg, qseed_.data());
   if (ir.status == IkStatus::kInvalidInput || !ir.qpos.allFinite()) {
@@ -334,7 +377,7 @@ void MujocoPlant::ik_step(double tau) {
     for (int a = 0; a < m_->nu; ++a) {
       // A PD servo (gain kp, bias −kp q − kv q̇) tracks the setpoint's velocity too: the
       // command is q_ref + (kv / kp) q̇_ref, so the torque is kp (q_ref − q) + kv (q̇_ref − q̇).
-      const double q_ref = ir.qpos(act_qadr_[a]);
+      const double q_ref = ir.qpos(act_qadr_[a]) + ankle_offset(act_qadr_[a]);
       const double qd_ref = have_setpoint_ ? (q_ref - setpoint_[a]) / (ik_every_ * dt_) : 0.0;
       setpoint_[a] = q_ref;
       d_->ctrl[a] = q_ref + servo_lead_[a] * qd_ref;
@@ -347,6 +390,72 @@ void MujocoPlant::ik_step(double tau) {
       std::max({cyc_.ik_foot, ir.left_foot_position_error, ir.right_foot_position_error});
   cyc_.ik_us += 1e6 * ir.solve_time;
   ik_us_.push_back(1e6 * ir.solve_time);
+}
+
+// The IK's CoM target at the setpoint's time `ta`: the LIPM from the cycle's start state under
+// the MPC's ZMP; with the stabilizer, from the CoM command state under its desired ZMP over this
+// IK period, plus the CoM admittance's offset (docs/stabilizer.md, "Wired into the full robot").
+Vec3 MujocoPlant::com_target(double tau, double ta) {
+  const ControllerOutput& out = *cyc_.out;
+  Vec3 com(0.0, 0.0, ik_com_height_);
+  if (!stab_) {
+    for (int h = 0; h < 2; ++h)
+      com(h) = lipm_propagate(omega_, Vec2(cyc_.c0(h), cyc_.xi0(h)), out.zmp_ref(h), ta)(0);
+    return com;
+  }
+  if (tau == 0.0) {  // re-based on the controller's state at each cycle's start
+    c_cmd_ = cyc_.c0;
+    xi_cmd_ = cyc_.xi0;
+  }
+  const Vec2 p_d = stabilize(tau);
+  for (int h = 0; h < 2; ++h) {
+    const Vec2 x = lipm_propagate(omega_, Vec2(c_cmd_(h), xi_cmd_(h)), p_d(h), ta - tau);
+    c_cmd_(h) = x(0);
+    xi_cmd_(h) = x(1);
+    com(h) = x(0);
+  }
+  if (stab_apply_) com.head<2>() += stab_->result().com_offset;
+  return com;
+}
+
+// One stabilizer update at the IK tick `tau` into the cycle (Kajita 2010; Caron 2019): the
+// plan's ZMP and CP at this instant, the estimated CP and ZMP, the soles' F/T measurements.
+// Returns the ZMP that drives the CoM command (the MPC's when the update did not run).
+Vec2 MujocoPlant::stabilize(double tau) {
+  const ControllerOutput& out = *cyc_.out;
+  Vec2 xi_ref;
+  for (int h = 0; h < 2; ++h)
+    xi_ref(h) = lipm_propagate(omega_, Vec2(cyc_.c0(h), cyc_.xi0(h)), out.zmp_ref(h), tau)(1);
+  const EstimatedState& e = est_tick_ ? est_tick_->update(d_) : est_->state();
+  const FootWrenches fw = foot_wrench_->measure(d_);
+  StabilizerInput si;
+  si.time = cyc_.t + tau;
+  si.zmp_ref = out.zmp_ref;
+  si.cp_ref = xi_ref;
+  si.cp_ref_rate = omega_ * (xi_ref - out.zmp_ref);
+  si.cp_measured = e.com.head<2>() + e.com_velocity.head<2>() / omega_;
+  si.zmp_measured = e.zmp;
+  si.left_sole = cyc_.lfoot0;
+  si.right_sole = cyc_.rfoot0;
+  si.support = cyc_.single ? out.support : Support::kDouble;
+  si.planned_touchdown = cyc_.single ? out.swing_trajectory.t_end() : kNaN;
+  si.left = {fw.left.normal_force, fw.left.cop};
+  si.right = {fw.right.normal_force, fw.right.cop};
+  const StabilizerResult& r = stab_->update(si);
+  stab_apply_ = r.status == StabilizerStatus::kOk;
+  return stab_apply_ ? r.zmp_desired : out.zmp_ref;
+}
+
+// The stabilizer's ankle offset on the joint at `qadr` (0 when not applied). The foot's pitch
+// about +y is −ankle_pitch (axis −y); its roll about +x is +l_ankle_roll and −r_ankle_roll.
+double MujocoPlant::ankle_offset(int qadr) const {
+  if (!stab_apply_) return 0.0;
+  const StabilizerResult& r = stab_->result();
+  if (qadr == ankle_qadr_[0]) return -r.left.ankle_offset.y();
+  if (qadr == ankle_qadr_[1]) return r.left.ankle_offset.x();
+  if (qadr == ankle_qadr_[2]) return -r.right.ankle_offset.y();
+  if (qadr == ankle_qadr_[3]) return -r.right.ankle_offset.x();
+  return 0.0;
 }
 
 // External pushes (on the push body) and sustained forces (world frame) at time tn.
@@ -571,6 +680,7 @@ void MujocoPlant::write_log(LogRow& row) const {
   row.set(Col::felt_fx, mw2 * felt_error_.x());
   row.set(Col::felt_fy, mw2 * felt_error_.y());
   row.set(Col::felt_mz, felt_mz_);
+  if (stab_) write_stabilizer_log(row, stab_->result());  // else 0 (the row is cleared)
 }
 
 void MujocoPlant::summarize(RunSummary& s) const {

@@ -9,12 +9,14 @@
 #include <string>
 #include <vector>
 
+#include "cpwalk/mujoco/foot_wrench.hpp"
 #include "cpwalk/mujoco/hand_wrench.hpp"
 #include "cpwalk/mujoco/mujoco_runner.hpp"
 #include "cpwalk/mujoco/state_estimator.hpp"
 #include "cpwalk/mujoco/video_renderer.hpp"
 #include "cpwalk/mujoco/whole_body_ik.hpp"
 #include "cpwalk/sim/plant.hpp"
+#include "cpwalk/stabilizer/stabilizer.hpp"
 
 namespace cpwalk::mujoco {
 
@@ -84,6 +86,14 @@ class MujocoPlant final : public Plant {
   std::unique_ptr<StateEstimator> est_;
   std::unique_ptr<WholeBodyIk> ik_;
   std::unique_ptr<VideoRenderer> video_;
+  // the stabilizer (scenario `stabilizer.enabled`, docs/stabilizer.md): null when off
+  StabilizerSettings stab_settings_;
+  std::unique_ptr<Stabilizer> stab_;
+  std::unique_ptr<FootWrenchEstimator> foot_wrench_;
+  std::unique_ptr<StateEstimator> est_tick_;  // per-IK-tick estimate (anchored estimation only)
+  Vec2 c_cmd_{0, 0}, xi_cmd_{0, 0};           // the IK's CoM command state (LIPM)
+  int ankle_qadr_[4] = {-1, -1, -1, -1};      // qpos of l_ankle_pitch, l_ankle_roll, r_…, r_…
+  bool stab_apply_ = false;                   // the last update's outputs are applied
   Markers markers_;
   std::vector<int> act_qadr_;
   std::vector<double> qseed_, setpoint_, servo_lead_, ik_us_;
@@ -132,6 +142,10 @@ class MujocoPlant final : public Plant {
   ControllerInput blend(double t);
   void begin_cycle(const ControllerInput& in, const ControllerOutput& out, PlantStep& ps);
   void ik_step(double tau);
+  void set_up_stabilizer(const RobotDescription& robot);
+  Vec2 stabilize(double tau);
+  Vec3 com_target(double tau, double ta);
+  double ankle_offset(int qadr) const;
   void apply_external_forces(double tn);
   void read_contacts(double tau);
   void physics_step(int s);

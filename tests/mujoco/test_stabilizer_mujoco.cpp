@@ -1,0 +1,98 @@
+// The stabilizer wired into the full robot (issue 14, docs/stabilizer.md "Wired into the full
+// robot"): scenarios/stabilizer_walk.yaml (fused estimate, half the measured state fed back,
+// gains S2) walks without falling, with the measured ZMP in the support polygon and the
+// commanded stride velocity; the same run without the stabilizer falls; off, its columns are 0.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <string>
+
+#include "../scenario/run_checks.hpp"
+#include "cpwalk/io/yaml_io.hpp"
+#include "cpwalk/mujoco/mujoco_runner.hpp"
+#include "cpwalk/sim/log_columns.hpp"
+#include "cpwalk/stabilizer/stabilizer.hpp"
+
+using namespace cpwalk;
+using namespace cpwalk::testing;
+
+namespace {
+
+Scenario stabilizer_walk(double duration) {
+  Scenario sc =
+      load_scenario_file(std::string(CPWALK_SOURCE_DIR) + "/scenarios/stabilizer_walk.yaml");
+  sc.duration = duration;
+  return sc;
+}
+
+// Worst distance (m) of the measured ZMP outside the support polygon over the cycles where it is
+// valid (the soles carry load, > 1 N: the plant's bound for the row's ZMP).
+double worst_zmp_outside(const RunLog& log, int* valid) {
+  double worst = 0.0;
+  *valid = 0;
+  for (std::size_t k = 0; k < log.rows(); ++k) {
+    if (value(log, k, "lfoot_fz") + value(log, k, "rfoot_fz") <= 1.0) continue;
+    ++*valid;
+    const Polygon2 lp = place_polygon(log.sole_polygon, foot(log, k, true));
+    const Polygon2 rp = place_polygon(log.sole_polygon, foot(log, k, false));
+    const int sup = static_cast<int>(value(log, k, "support"));
+    const Polygon2 poly = sup == 0 ? lp : sup == 1 ? rp : hull_of(lp, rp);
+    worst =
+        std::max(worst, distance_to(poly, Vec2(value(log, k, "zmp_x"), value(log, k, "zmp_y"))));
+  }
+  return worst;
+}
+
+std::vector<std::string> stabilizer_columns() {
+  std::vector<std::string> names;
+  auto add = [&](const char* name, double) { names.emplace_back(name); };
+  visit_log_values(add, StabilizerResult{});
+  return names;
+}
+
+TEST(MujocoStabilizer, EveryStabilizerValueHasAFullRobotLogColumn) {
+  for (const std::string& n : stabilizer_columns()) {
+    bool found = false;
+    for (const LogColumn& c : kLogColumns)
+      if (n == c.name) found = c.plants == ColumnPlants::kMujoco;
+    EXPECT_TRUE(found) << n << " is not a kMujoco column of include/cpwalk/sim/log_columns.hpp";
+  }
+}
+
+TEST(MujocoStabilizer, ShippedScenarioWalksWithTheStabilizer) {
+  const Scenario sc = stabilizer_walk(8.0);
+  ASSERT_TRUE(sc.stabilizer.enabled);
+  ASSERT_TRUE(sc.mujoco.estimation.fused);
+  const RunLog log = mujoco::run_scenario_mujoco(sc);
+  ASSERT_FALSE(log.fallen) << "fell at " << log.fall_time;
+  int valid = 0;
+  const double outside = worst_zmp_outside(log, &valid);
+  EXPECT_GE(valid, static_cast<int>(0.95 * log.rows()));
+  EXPECT_LT(outside, 0.005) << "measured ZMP outside the support polygon (m)";
+  const SegmentError e = tracking_error(log, 0.0, sc.duration, sc.commands[0].vx, 0, 0);
+  EXPECT_GT(e.samples, 0);
+  EXPECT_LT(std::abs(e.vx), 0.03) << "stride-averaged vx error (m/s)";
+  EXPECT_LT(std::abs(e.vy), 0.03);
+  // The stabilizer ran (status 0 ok) and its outputs are logged.
+  int ok = 0;
+  double ankle = 0.0;
+  for (std::size_t k = 0; k < log.rows(); ++k) {
+    ok += value(log, k, "stab_status") == 0.0;
+    ankle = std::max(ankle, std::abs(value(log, k, "stab_l_pitch")));
+  }
+  EXPECT_GE(ok, static_cast<int>(0.95 * log.rows()));
+  EXPECT_GT(ankle, 0.0) << "the ankle admittance acted";
+}
+
+TEST(MujocoStabilizer, WithoutItTheSameRunFalls) {
+  Scenario sc = stabilizer_walk(8.0);
+  sc.stabilizer.enabled = false;
+  const RunLog log = mujoco::run_scenario_mujoco(sc);
+  EXPECT_TRUE(log.fallen) << "state_feedback_gain 0.5 with the fused estimate, no stabilizer";
+  for (const std::string& n : stabilizer_columns())
+    for (std::size_t k = 0; k < log.rows(); ++k) ASSERT_EQ(value(log, k, n), 0.0) << n;
+}
+
+}  // namespace
