@@ -144,7 +144,9 @@ def main(argv=None):
     else:
         print(f"done: outputs in {a.out}/cells.csv, {a.out}/summary.json")
         for group, s in summary.items():
-            print(f"  {group}: {s['cells']} cells, mean ratio {s['mean_ratio']}")
+            print(f"  {group}: {s['cells']} cells, mean ratio to the free-timing bound "
+                  f"{s['free_mean_ratio']} (usable timing {s['usable_mean_ratio']}, fixed "
+                  f"{s['mean_ratio']})")
     return 0
 
 

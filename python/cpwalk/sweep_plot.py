@@ -7,8 +7,9 @@ Usage::
 
 Writes one figure per push phase into OUTDIR (default: SWEEP_DIR) and prints their paths, one
 per line: ``sweep_phase<i>.<fmt>``, a polar plot of the largest survived impulse (N·s) against
-the push direction (world frame, 0° = forward, counter-clockwise) with the LIPM capturability
-bound of each cell, one pair of curves per simulator and mode found in ``cells.csv``.
+the push direction (world frame, 0° = forward, counter-clockwise) with the cell's three LIPM
+capturability bounds (free timing, the headline; the timing the controller can use; fixed
+timing), one set of curves per simulator and mode found in ``cells.csv``.
 
 A missing or malformed ``cells.csv`` exits with status 2 and a message naming the file.
 
@@ -30,7 +31,14 @@ import math
 
 FORMATS = ("png", "svg", "pdf")
 REQUIRED = ("sim", "mode", "direction_deg", "phase_index", "phase", "time_left",
-            "survived_impulse", "bound_impulse", "ratio")
+            "survived_impulse", "bound_impulse", "ratio", "usable_bound_impulse",
+            "free_bound_impulse", "free_ratio")
+NUMBERS = ("direction_deg", "phase", "time_left", "survived_impulse", "bound_impulse", "ratio",
+           "usable_bound_impulse", "free_bound_impulse", "free_ratio")
+# The three references (docs/sweep.md): column, legend, line style.
+BOUNDS = (("free_bound_impulse", "bound, free timing (headline)", "-"),
+          ("usable_bound_impulse", "bound, timing the controller can use", "--"),
+          ("bound_impulse", "bound, fixed timing", ":"))
 
 
 class SweepError(Exception):
@@ -50,8 +58,7 @@ def load_cells(sweep_dir):
         rows = []
         for i, r in enumerate(reader, start=2):
             try:
-                for k in ("direction_deg", "phase", "time_left", "survived_impulse",
-                          "bound_impulse", "ratio"):
+                for k in NUMBERS:
                     r[k] = float(r[k])
                 r["phase_index"] = int(r["phase_index"])
             except (TypeError, ValueError) as e:
@@ -85,14 +92,16 @@ def plot_sweep(sweep_dir, fmt="png", out_dir=None):
             th = [math.radians(r["direction_deg"]) for r in cells]
             th.append(th[0])
             surv = [r["survived_impulse"] for r in cells] + [cells[0]["survived_impulse"]]
-            bound = [max(0.0, r["bound_impulse"]) for r in cells]
-            bound.append(bound[0])
-            ratios = [r["ratio"] for r in cells if math.isfinite(r["ratio"])]
+            ratios = [r["free_ratio"] for r in cells if math.isfinite(r["free_ratio"])]
             mean = sum(ratios) / len(ratios) if ratios else float("nan")
             c = colours[gi % len(colours)]
             ax.plot(th, surv, "-o", color=c, ms=4,
-                    label=f"{sim} {mode}: survived (mean ratio {mean:.2f})")
-            ax.plot(th, bound, "--", color=c, lw=1.2, label=f"{sim} {mode}: LIPM bound")
+                    label=f"{sim} {mode}: survived (mean ratio to the free-timing bound "
+                          f"{mean:.2f})")
+            for column, name, style in BOUNDS:
+                bound = [max(0.0, r[column]) for r in cells]
+                bound.append(bound[0])
+                ax.plot(th, bound, style, color=c, lw=1.2, label=f"{sim} {mode}: LIPM {name}")
         if title_phase is not None:
             ax.set_title(f"push at phase {title_phase['phase']:.3f} of the step "
                          f"({title_phase['time_left']:.3f} s left), impulse in N·s", fontsize=10)

@@ -119,7 +119,11 @@ void bind_result(py::module_& m) {
       .def_property_readonly("phase_index", [](const CellResult& r) { return r.cell.phase_index; })
       .def_property_readonly("status", [](const CellResult& r) { return to_string(r.status); })
       .def_readonly("survived_impulse", &CellResult::survived_impulse)
-      .def_readonly("ratio", &CellResult::ratio)
+      .def_readonly("ratio", &CellResult::ratio, "survived / the fixed-timing bound")
+      .def_readonly("usable_ratio", &CellResult::usable_ratio,
+                    "survived / the bound with the timing the controller can use")
+      .def_readonly("free_ratio", &CellResult::free_ratio,
+                    "survived / the free-timing bound (the headline)")
       .def(py::pickle([](const CellResult& r) { return sweep_csv_row(r, 17); },
                       [](const std::string& row) {
                         std::optional<CellResult> r = parse_sweep_csv_row(row);

@@ -35,6 +35,16 @@ double step_reach(const StepBounds& b, bool stance_left, double yaw, const Vec2&
          std::max(ul.y() * ylo, ul.y() * yhi);
 }
 
+namespace {
+
+/// ωτ/(1 − e^{−ωτ}): a push spread over τ needs this much more impulse than an instantaneous one.
+double spread_factor(double omega, double push_duration) {
+  const double wt = omega * push_duration;
+  return wt > 1e-9 ? wt / (1.0 - std::exp(-wt)) : 1.0;
+}
+
+}  // namespace
+
 PushBound directional_bound(const WalkingControllerSettings& settings,
                             const RobotDescription& robot, double mass, const PushState& state,
                             const Vec2& e, double push_duration, int steps) {
@@ -59,9 +69,8 @@ PushBound directional_bound(const WalkingControllerSettings& settings,
   pb.capturable_offset = capturable_offset(in);
   // With the CoP held at r from the push on, a force J/τ over [0, τ) moves ξ(τ) as much as an
   // instantaneous impulse J (1 − e^{−ωτ})/(ωτ) at 0 would (ξ̇ = ω(ξ − r) + F/(mω)).
-  const double wt = omega * push_duration;
-  const double spread = wt > 1e-9 ? wt / (1.0 - std::exp(-wt)) : 1.0;
-  pb.impulse = mass * omega * (pb.capturable_offset - pb.cp_offset) * spread;
+  pb.impulse =
+      mass * omega * (pb.capturable_offset - pb.cp_offset) * spread_factor(omega, push_duration);
   pb.projected_impulse = pb.impulse;
   return pb;
 }
@@ -90,24 +99,120 @@ PushBound push_bound(const WalkingControllerSettings& settings, const RobotDescr
   return best;
 }
 
+std::vector<StepTimingWindow> step_timing_windows(const StepTimingLimits& limits, double time_left,
+                                                  double step_duration, int steps) {
+  const double t = std::max(0.0, time_left);
+  const double elapsed = step_duration - t;
+  std::vector<StepTimingWindow> w(static_cast<std::size_t>(std::max(0, steps)));
+  for (int k = 1; k <= steps; ++k) {
+    StepTimingWindow& wk = w[k - 1];
+    if (k > limits.free_steps) {
+      wk = k == 1 ? StepTimingWindow{t, t} : StepTimingWindow{step_duration, step_duration};
+    } else if (k == 1) {
+      wk.min = std::min(t, limits.min_duration);
+      wk.max = std::max(wk.min, limits.max_duration - elapsed);
+    } else {
+      wk = {limits.min_duration, limits.max_duration};
+    }
+  }
+  return w;
+}
+
+StepTimingLimits controller_step_timing(const WalkingControllerSettings& c, double time_left) {
+  StepTimingLimits l;
+  const double extension =
+      c.push_recovery_trigger > 0.0 ? c.push_recovery_extend_cycles * c.sampling_time : 0.0;
+  l.min_duration = c.step_duration;  // never early
+  l.max_duration = c.step_duration + extension;
+  l.free_steps = 0;
+  while (l.free_steps < 1000 && std::max(0.0, time_left) + l.free_steps * c.step_duration <=
+                                    c.push_recovery_time + c.sampling_time + 1e-9)
+    ++l.free_steps;
+  return l;
+}
+
 namespace {
 
-/// J_a / |u_a| per stance-frame axis a (push_bound()'s candidates); +∞ where u_a ≈ 0.
-std::array<double, 2> axis_impulses(const WalkingControllerSettings& settings,
-                                    const RobotDescription& robot, double mass,
-                                    const PushState& state, const Vec2& u, double push_duration,
-                                    int steps) {
+/// J_a/|u_a| of one stance-frame axis as a linear function of P_k = Π_{j≤k} e^{−ωΔt_j}:
+/// gain · (base + Σ_k reach_k P_k), base = r_a − o_a.
+struct AxisLine {
+  bool active = false;
+  double gain = 0.0, base = 0.0;
+  std::vector<double> reach;
+  double at(const std::vector<double>& p) const {
+    double s = base;
+    for (std::size_t k = 0; k < p.size(); ++k) s += reach[k] * p[k];
+    return gain * s;
+  }
+};
+
+std::array<AxisLine, 2> axis_lines(const WalkingControllerSettings& settings,
+                                   const RobotDescription& robot, double mass,
+                                   const PushState& state, const Vec2& u, double push_duration,
+                                   int steps) {
   const Mat2 R = rotation2(state.stance.yaw);
   const Vec2 ul = R.transpose() * u;
-  std::array<double, 2> j{std::numeric_limits<double>::infinity(),
-                          std::numeric_limits<double>::infinity()};
+  std::array<AxisLine, 2> lines;
+  for (AxisLine& line : lines) line.reach.assign(static_cast<std::size_t>(std::max(0, steps)), 0.0);
   for (int a = 0; a < 2; ++a) {
     if (std::abs(ul(a)) < 1e-9) continue;
     const Vec2 e = R.col(a) * (ul(a) > 0 ? 1.0 : -1.0);
-    j[a] = directional_bound(settings, robot, mass, state, e, push_duration, steps).impulse /
-           std::abs(ul(a));
+    const PushBound pb = directional_bound(settings, robot, mass, state, e, push_duration, steps);
+    CapturabilityInput in;
+    in.first_step_reach = pb.first_step_reach;
+    in.next_step_reach = pb.next_step_reach;
+    in.steps = steps;
+    lines[a] = {
+        true, mass * robot.omega() * spread_factor(robot.omega(), push_duration) / std::abs(ul(a)),
+        pb.cop_reach - pb.cp_offset, step_reaches(in)};
   }
-  return j;
+  return lines;
+}
+
+/// The products P_k of a timing vector.
+std::vector<double> products(double omega, const std::vector<double>& dt) {
+  std::vector<double> p(dt.size());
+  double acc = 1.0;
+  for (std::size_t k = 0; k < dt.size(); ++k) p[k] = acc *= std::exp(-omega * dt[k]);
+  return p;
+}
+
+/// The inner maximum of the dual: max over the timing of λ J_x + (1 − λ) J_y, and its timing.
+TimedSum combined_max(const std::array<AxisLine, 2>& l, double lambda, double omega,
+                      const std::vector<StepTimingWindow>& windows) {
+  const double cx = lambda * l[0].gain, cy = (1.0 - lambda) * l[1].gain;
+  std::vector<double> w(windows.size());
+  for (std::size_t k = 0; k < w.size(); ++k) w[k] = cx * l[0].reach[k] + cy * l[1].reach[k];
+  TimedSum t = max_timed_sum(omega, w, windows);
+  t.value += cx * l[0].base + cy * l[1].base;
+  return t;
+}
+
+/// The primal timing at the dual optimum λ*: on the segment (in P) between the inner maximisers
+/// on either side of λ*, where the two axes' bounds cross (or the better end).
+std::vector<double> primal_products(const std::array<AxisLine, 2>& l, double lambda, double omega,
+                                    const std::vector<StepTimingWindow>& windows) {
+  const std::vector<double> pa =
+      products(omega, combined_max(l, std::max(0.0, lambda - 1e-7), omega, windows).dt);
+  const std::vector<double> pb =
+      products(omega, combined_max(l, std::min(1.0, lambda + 1e-7), omega, windows).dt);
+  const double ha = l[0].at(pa) - l[1].at(pa), hb = l[0].at(pb) - l[1].at(pb);
+  double theta = std::min(l[0].at(pa), l[1].at(pa)) >= std::min(l[0].at(pb), l[1].at(pb)) ? 0 : 1;
+  if ((ha < 0) != (hb < 0) && ha != hb) theta = ha / (ha - hb);
+  std::vector<double> p(pa.size());
+  for (std::size_t k = 0; k < p.size(); ++k) p[k] = (1.0 - theta) * pa[k] + theta * pb[k];
+  return p;
+}
+
+/// The timing vector of products P (Δt_k = −ln(P_k / P_{k−1}) / ω).
+std::vector<double> timing_of(double omega, const std::vector<double>& p) {
+  std::vector<double> dt(p.size());
+  double prev = 1.0;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    dt[k] = -std::log(p[k] / prev) / omega;
+    prev = p[k];
+  }
+  return dt;
 }
 
 }  // namespace
@@ -115,41 +220,40 @@ std::array<double, 2> axis_impulses(const WalkingControllerSettings& settings,
 FreeTimingBound free_timing_push_bound(const WalkingControllerSettings& settings,
                                        const RobotDescription& robot, double mass,
                                        const PushState& state, const Vec2& u, double push_duration,
-                                       int steps, double earliest, double latest) {
+                                       int steps, const StepTimingLimits& limits) {
   require_finite("direction.x", u.x());
   require_finite("direction.y", u.y());
-  require_finite("earliest", earliest);
-  require_finite("latest", latest);
-  if (latest < earliest)
-    fail_field("latest", format_number(latest), ">= earliest (" + format_number(earliest) + ")");
-  const double t0 = std::max(0.0, state.time_left + earliest);
-  const double t1 = std::max(t0, state.time_left + latest);
-  auto at = [&](double t) {
-    PushState s = state;
-    s.time_left = t;
-    return axis_impulses(settings, robot, mass, s, u, push_duration, steps);
-  };
-  FreeTimingBound best{-std::numeric_limits<double>::infinity(), t0};
-  auto consider = [&best](double t, const std::array<double, 2>& j) {
-    const double v = std::min(j[0], j[1]);
-    if (v > best.impulse) best = {v, t};
-  };
-  const std::array<double, 2> j0 = at(t0), j1 = at(t1);
-  consider(t0, j0);
-  consider(t1, j1);
-  // The axes' bounds are monotone in Δt_1, so is their difference: one crossing at most.
-  const double g0 = j0[0] - j0[1], g1 = j1[0] - j1[1];
-  if (std::isfinite(g0) && std::isfinite(g1) && (g0 < 0) != (g1 < 0)) {
-    double lo = t0, hi = t1;
-    for (int i = 0; i < 60; ++i) {
-      const double mid = 0.5 * (lo + hi);
-      const std::array<double, 2> j = at(mid);
-      ((j[0] - j[1] < 0) == (g0 < 0) ? lo : hi) = mid;
-    }
-    const double t = 0.5 * (lo + hi);
-    consider(t, at(t));
+  require_nonnegative("min_duration", limits.min_duration);
+  require_finite("max_duration", limits.max_duration);
+  if (limits.max_duration < limits.min_duration)
+    fail_field("max_duration", format_number(limits.max_duration),
+               ">= min_duration (" + format_number(limits.min_duration) + ")");
+  require_int_range("steps", steps, 0, 1000);
+  const std::array<AxisLine, 2> l =
+      axis_lines(settings, robot, mass, state, u, push_duration, steps);
+  const std::vector<StepTimingWindow> windows =
+      step_timing_windows(limits, state.time_left, settings.step_duration, steps);
+  const double omega = robot.omega();
+  // One axis only (u along a stance-frame axis): its own greedy maximum; else the dual's λ.
+  double lo = l[1].active ? 0.0 : 1.0, hi = l[0].active ? 1.0 : 0.0;
+  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+  for (int i = 0; i < 200 && hi - lo > 1e-15; ++i) {  // golden section: φ(λ) is convex
+    const double a = hi - g * (hi - lo), b = lo + g * (hi - lo);
+    if (combined_max(l, a, omega, windows).value <= combined_max(l, b, omega, windows).value)
+      hi = b;
+    else
+      lo = a;
   }
-  return best;
+  const double lambda = 0.5 * (lo + hi);
+  FreeTimingBound fb;
+  fb.impulse = combined_max(l, lambda, omega, windows).value;
+  const bool both = l[0].active && l[1].active;
+  const std::vector<double> p = both ? primal_products(l, lambda, omega, windows)
+                                     : products(omega, combined_max(l, lambda, omega, windows).dt);
+  fb.dt = timing_of(omega, p);
+  fb.time_left = fb.dt.empty() ? std::max(0.0, state.time_left) : fb.dt[0];
+  fb.reached = std::min(l[0].active ? l[0].at(p) : INFINITY, l[1].active ? l[1].at(p) : INFINITY);
+  return fb;
 }
 
 }  // namespace cpwalk

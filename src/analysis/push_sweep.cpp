@@ -181,15 +181,24 @@ bool walks_at_command(const PushSweepSettings& s, const SweepCell& cell, const R
 
 namespace {
 
-// The fixed- and free-timing bounds of the cell from the unpushed run's state at the push time.
+// The cell's bounds from the unpushed run's state at the push time: fixed timing, the timing
+// the controller can use, and free timing in [T_min, T_max] (docs/sweep.md, "Free step timing").
 PushBound cell_bound(const PushSweepSettings& s, const SweepCell& cell, const PushState& state) {
   const RobotDescription& robot = s.base.robot;
+  const WalkingControllerSettings& c = s.base.controller;
   const double mass = robot.mass * s.base.lipm.mass_scale;
-  PushBound b = push_bound(s.base.controller, robot, mass, state, cell.direction(),
-                           cell.push_duration, s.bound_steps);
-  const FreeTimingBound fb = free_timing_push_bound(
-      s.base.controller, robot, mass, state, cell.direction(), cell.push_duration, s.bound_steps,
-      -s.bound_early_time, s.bound_late_time_resolved());
+  const Vec2 u = cell.direction();
+  PushBound b = push_bound(c, robot, mass, state, u, cell.push_duration, s.bound_steps);
+  const FreeTimingBound usable =
+      free_timing_push_bound(c, robot, mass, state, u, cell.push_duration, s.bound_steps,
+                             controller_step_timing(c, state.time_left));
+  b.usable_impulse = usable.impulse;
+  b.usable_time_left = usable.time_left;
+  StepTimingLimits free;
+  free.min_duration = s.bound_min_step_time_resolved();
+  free.max_duration = s.bound_max_step_time_resolved();
+  const FreeTimingBound fb =
+      free_timing_push_bound(c, robot, mass, state, u, cell.push_duration, s.bound_steps, free);
   b.free_impulse = fb.impulse;
   b.free_time_left = fb.time_left;
   return b;
@@ -235,9 +244,12 @@ CellResult evaluate_cell(const PushSweepSettings& s, const SweepCell& cell, cons
     if (!ls.ok) r.status = CellStatus::kNoSingleSupport;
   }
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  r.ratio = ls.ok && r.bound.impulse > 0.0 ? r.survived_impulse / r.bound.impulse : nan;
-  r.free_ratio =
-      ls.ok && r.bound.free_impulse > 0.0 ? r.survived_impulse / r.bound.free_impulse : nan;
+  const auto ratio_to = [&](double bound) {
+    return ls.ok && bound > 0.0 ? r.survived_impulse / bound : nan;
+  };
+  r.ratio = ratio_to(r.bound.impulse);
+  r.usable_ratio = ratio_to(r.bound.usable_impulse);
+  r.free_ratio = ratio_to(r.bound.free_impulse);
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }

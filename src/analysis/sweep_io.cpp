@@ -2,6 +2,7 @@
 // is read by io/yaml_io like every settings file).
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -27,37 +28,94 @@ std::string fmt(double v, int digits = 9) {
 
 }  // namespace
 
+namespace {
+
+double parse_number(const std::string& f) { return f == "nan" ? std::nan("") : std::stod(f); }
+
+/// One column of cells.csv: its name, how a result writes it and how a field reads back.
+struct SweepColumn {
+  const char* name;
+  std::string (*write)(const CellResult&, int digits);
+  void (*read)(CellResult&, const std::string&);
+};
+
+#define CPWALK_SWEEP_NUM(key, member)                                           \
+  SweepColumn {                                                                 \
+    key, [](const CellResult& r, int d) { return fmt(r.member, d); },           \
+        [](CellResult& r, const std::string& f) { r.member = parse_number(f); } \
+  }
+#define CPWALK_SWEEP_INT(key, member)                                        \
+  SweepColumn {                                                              \
+    key, [](const CellResult& r, int) { return std::to_string(r.member); },  \
+        [](CellResult& r, const std::string& f) { r.member = std::stoi(f); } \
+  }
+#define CPWALK_SWEEP_STR(key, member)                             \
+  SweepColumn {                                                   \
+    key, [](const CellResult& r, int) { return r.member; },       \
+        [](CellResult& r, const std::string& f) { r.member = f; } \
+  }
+
+/// The columns of cells.csv, in order: the one definition (docs/sweep.md lists them).
+const std::vector<SweepColumn>& sweep_column_table() {
+  static const std::vector<SweepColumn> t = {
+      CPWALK_SWEEP_STR("sim", sim),
+      CPWALK_SWEEP_STR("mode", mode),
+      CPWALK_SWEEP_INT("direction_index", cell.direction_index),
+      CPWALK_SWEEP_INT("phase_index", cell.phase_index),
+      CPWALK_SWEEP_NUM("direction_deg", cell.direction_deg),
+      CPWALK_SWEEP_NUM("phase", cell.phase),
+      CPWALK_SWEEP_NUM("vx", cell.vx),
+      CPWALK_SWEEP_NUM("vy", cell.vy),
+      CPWALK_SWEEP_NUM("wz", cell.wz),
+      CPWALK_SWEEP_NUM("duration_s", cell.duration_s),
+      CPWALK_SWEEP_NUM("push_time", cell.push_time),
+      CPWALK_SWEEP_NUM("push_duration", cell.push_duration),
+      CPWALK_SWEEP_NUM("survived_impulse", survived_impulse),
+      CPWALK_SWEEP_NUM("fell_impulse", fell_impulse),
+      CPWALK_SWEEP_NUM("bound_impulse", bound.impulse),
+      CPWALK_SWEEP_NUM("ratio", ratio),
+      SweepColumn{"status",
+                  [](const CellResult& r, int) { return std::string(to_string(r.status)); },
+                  [](CellResult& r, const std::string& f) {
+                    for (CellStatus st : kCellStatuses)
+                      if (f == to_string(st)) r.status = st;
+                  }},
+      CPWALK_SWEEP_NUM("cop_reach", bound.cop_reach),
+      CPWALK_SWEEP_NUM("step_reach_1", bound.first_step_reach),
+      CPWALK_SWEEP_NUM("step_reach_2", bound.next_step_reach),
+      CPWALK_SWEEP_NUM("time_left", bound.time_left),
+      CPWALK_SWEEP_NUM("cp_offset", bound.cp_offset),
+      CPWALK_SWEEP_NUM("capturable_offset", bound.capturable_offset),
+      SweepColumn{"limiting_axis",
+                  [](const CellResult& r, int) { return std::string(1, r.bound.limiting_axis); },
+                  [](CellResult& r, const std::string& f) {
+                    r.bound.limiting_axis = f.empty() ? 'x' : f[0];
+                  }},
+      CPWALK_SWEEP_NUM("bound_projected_impulse", bound.projected_impulse),
+      CPWALK_SWEEP_INT("runs", runs),
+      CPWALK_SWEEP_NUM("wall_s", wall_s),
+      CPWALK_SWEEP_NUM("usable_bound_impulse", bound.usable_impulse),
+      CPWALK_SWEEP_NUM("usable_ratio", usable_ratio),
+      CPWALK_SWEEP_NUM("usable_time_left", bound.usable_time_left),
+      CPWALK_SWEEP_NUM("free_bound_impulse", bound.free_impulse),
+      CPWALK_SWEEP_NUM("free_ratio", free_ratio),
+      CPWALK_SWEEP_NUM("free_time_left", bound.free_time_left),
+  };
+  return t;
+}
+
+#undef CPWALK_SWEEP_NUM
+#undef CPWALK_SWEEP_INT
+#undef CPWALK_SWEEP_STR
+
+}  // namespace
+
 const std::vector<std::string>& sweep_csv_columns() {
-  static const std::vector<std::string> c = {"sim",
-                                             "mode",
-                                             "direction_index",
-                                             "phase_index",
-                                             "direction_deg",
-                                             "phase",
-                                             "vx",
-                                             "vy",
-                                             "wz",
-                                             "duration_s",
-                                             "push_time",
-                                             "push_duration",
-                                             "survived_impulse",
-                                             "fell_impulse",
-                                             "bound_impulse",
-                                             "ratio",
-                                             "status",
-                                             "cop_reach",
-                                             "step_reach_1",
-                                             "step_reach_2",
-                                             "time_left",
-                                             "cp_offset",
-                                             "capturable_offset",
-                                             "limiting_axis",
-                                             "bound_projected_impulse",
-                                             "runs",
-                                             "wall_s",
-                                             "free_bound_impulse",
-                                             "free_ratio",
-                                             "free_time_left"};
+  static const std::vector<std::string> c = [] {
+    std::vector<std::string> names;
+    for (const SweepColumn& col : sweep_column_table()) names.emplace_back(col.name);
+    return names;
+  }();
   return c;
 }
 
@@ -68,29 +126,11 @@ std::string sweep_csv_header() {
 }
 
 std::string sweep_csv_row(const CellResult& r, int digits) {
-  const SweepCell& c = r.cell;
-  const auto fmt = [digits](double v) { return cpwalk::fmt(v, digits); };
   std::string s;
-  auto field = [&s](std::string_view v) {
+  for (const SweepColumn& col : sweep_column_table()) {
     if (!s.empty()) s.push_back(',');
-    s.append(v);
-  };
-  field(r.sim);
-  field(r.mode);
-  field(std::to_string(c.direction_index));
-  field(std::to_string(c.phase_index));
-  for (double v : {c.direction_deg, c.phase, c.vx, c.vy, c.wz, c.duration_s, c.push_time,
-                   c.push_duration, r.survived_impulse, r.fell_impulse, r.bound.impulse, r.ratio})
-    field(fmt(v));
-  field(to_string(r.status));
-  for (double v : {r.bound.cop_reach, r.bound.first_step_reach, r.bound.next_step_reach,
-                   r.bound.time_left, r.bound.cp_offset, r.bound.capturable_offset})
-    field(fmt(v));
-  field(std::string(1, r.bound.limiting_axis));
-  field(fmt(r.bound.projected_impulse));
-  field(std::to_string(r.runs));
-  field(fmt(r.wall_s));
-  for (double v : {r.bound.free_impulse, r.free_ratio, r.bound.free_time_left}) field(fmt(v));
+    s += col.write(r, digits);
+  }
   return s;
 }
 
@@ -99,38 +139,10 @@ std::optional<CellResult> parse_sweep_csv_row(const std::string& line) {
   std::stringstream ss(line);
   std::string x;
   while (std::getline(ss, x, ',')) f.push_back(x);
-  if (f.size() != sweep_csv_columns().size()) return std::nullopt;
-  auto num = [&](int i) { return f[i] == "nan" ? std::nan("") : std::stod(f[i]); };
+  const std::vector<SweepColumn>& table = sweep_column_table();
+  if (f.size() != table.size()) return std::nullopt;
   CellResult r;
-  r.sim = f[0];
-  r.mode = f[1];
-  r.cell.direction_index = std::stoi(f[2]);
-  r.cell.phase_index = std::stoi(f[3]);
-  double* cell[] = {&r.cell.direction_deg,
-                    &r.cell.phase,
-                    &r.cell.vx,
-                    &r.cell.vy,
-                    &r.cell.wz,
-                    &r.cell.duration_s,
-                    &r.cell.push_time,
-                    &r.cell.push_duration,
-                    &r.survived_impulse,
-                    &r.fell_impulse,
-                    &r.bound.impulse,
-                    &r.ratio};
-  for (int k = 0; k < 12; ++k) *cell[k] = num(4 + k);
-  for (CellStatus st : kCellStatuses)
-    if (f[16] == to_string(st)) r.status = st;
-  double* bound[] = {&r.bound.cop_reach, &r.bound.first_step_reach, &r.bound.next_step_reach,
-                     &r.bound.time_left, &r.bound.cp_offset,        &r.bound.capturable_offset};
-  for (int k = 0; k < 6; ++k) *bound[k] = num(17 + k);
-  r.bound.limiting_axis = f[23].empty() ? 'x' : f[23][0];
-  r.bound.projected_impulse = num(24);
-  r.runs = std::stoi(f[25]);
-  r.wall_s = num(26);
-  r.bound.free_impulse = num(27);
-  r.free_ratio = num(28);
-  r.bound.free_time_left = num(29);
+  for (std::size_t i = 0; i < table.size(); ++i) table[i].read(r, f[i]);
   return r;
 }
 
@@ -170,7 +182,8 @@ namespace {
 struct RatioStats {
   int with_ratio = 0, below_06 = 0, above_1 = 0;
   double sum = 0, min = INFINITY, max = -INFINITY;
-  void add(double ratio) {
+  std::map<int, std::pair<double, int>> by_phase;  // phase index → sum of ratios, count
+  void add(double ratio, int phase_index) {
     if (!std::isfinite(ratio)) return;
     ++with_ratio;
     sum += ratio;
@@ -178,50 +191,62 @@ struct RatioStats {
     max = std::max(max, ratio);
     if (ratio < 0.6) ++below_06;
     if (ratio > 1.0) ++above_1;
-  }
-  /// `"<prefix>mean_ratio": …, …` (no braces).
-  std::string json(const std::string& prefix) const {
-    auto opt = [this](double v) { return with_ratio ? fmt(v) : std::string("null"); };
-    return "\"" + prefix + "cells_with_ratio\": " + std::to_string(with_ratio) + ", \"" + prefix +
-           "mean_ratio\": " + opt(with_ratio ? sum / with_ratio : 0.0) + ", \"" + prefix +
-           "min_ratio\": " + opt(min) + ", \"" + prefix + "max_ratio\": " + opt(max) + ", \"" +
-           prefix + "cells_below_0.6\": " + std::to_string(below_06) + ", \"" + prefix +
-           "cells_above_1\": " + std::to_string(above_1);
-  }
-};
-
-struct SummaryAcc {
-  int cells = 0;
-  RatioStats fixed, free;
-  double sum_survived = 0, sum_bound = 0, sum_free_bound = 0, wall = 0;
-  std::map<int, std::pair<double, int>> by_phase;  // phase index → sum of ratios, count
-  void add(const CellResult& r) {
-    ++cells;
-    sum_survived += r.survived_impulse;
-    sum_bound += r.bound.impulse;
-    sum_free_bound += r.bound.free_impulse;
-    wall += r.wall_s;
-    fixed.add(r.ratio);
-    free.add(r.free_ratio);
-    if (!std::isfinite(r.ratio)) return;
-    auto& p = by_phase[r.cell.phase_index];
-    p.first += r.ratio;
+    auto& p = by_phase[phase_index];
+    p.first += ratio;
     ++p.second;
   }
-  std::string json() const {
-    std::string s =
-        "{\"cells\": " + std::to_string(cells) + ", " + fixed.json("") + ", " + free.json("free_");
-    s += ", \"mean_survived_impulse\": " + fmt(cells ? sum_survived / cells : 0.0);
-    s += ", \"mean_bound_impulse\": " + fmt(cells ? sum_bound / cells : 0.0);
-    s += ", \"mean_free_bound_impulse\": " + fmt(cells ? sum_free_bound / cells : 0.0);
-    s += ", \"cell_wall_s_total\": " + fmt(wall);
-    s += ", \"mean_ratio_by_phase\": [";
+  /// `"<prefix>mean_ratio": …, …, "<prefix>mean_ratio_by_phase": […]` (no braces).
+  std::string json(const std::string& prefix) const {
+    auto opt = [this](double v) { return with_ratio ? fmt(v) : std::string("null"); };
+    std::string s = "\"" + prefix + "cells_with_ratio\": " + std::to_string(with_ratio) + ", \"" +
+                    prefix + "mean_ratio\": " + opt(with_ratio ? sum / with_ratio : 0.0) + ", \"" +
+                    prefix + "min_ratio\": " + opt(min) + ", \"" + prefix +
+                    "max_ratio\": " + opt(max) + ", \"" + prefix +
+                    "cells_below_0.6\": " + std::to_string(below_06) + ", \"" + prefix +
+                    "cells_above_1\": " + std::to_string(above_1) + ", \"" + prefix +
+                    "mean_ratio_by_phase\": [";
     bool first = true;
     for (const auto& [k, p] : by_phase) {
       s += (first ? "" : ", ") + fmt(p.first / p.second);
       first = false;
     }
-    return s + "]}";
+    return s + "]";
+  }
+};
+
+/// The three references of a cell's ratio, in summary.json's order (prefix, ratio, bound).
+struct SummaryRef {
+  const char* prefix;
+  double CellResult::*ratio;
+  double PushBound::*bound;
+};
+constexpr SummaryRef kSummaryRefs[] = {
+    {"", &CellResult::ratio, &PushBound::impulse},
+    {"usable_", &CellResult::usable_ratio, &PushBound::usable_impulse},
+    {"free_", &CellResult::free_ratio, &PushBound::free_impulse}};
+
+struct SummaryAcc {
+  int cells = 0;
+  std::array<RatioStats, 3> stats;
+  std::array<double, 3> sum_bound{};
+  double sum_survived = 0, wall = 0;
+  void add(const CellResult& r) {
+    ++cells;
+    sum_survived += r.survived_impulse;
+    wall += r.wall_s;
+    for (std::size_t i = 0; i < 3; ++i) {
+      sum_bound[i] += r.bound.*kSummaryRefs[i].bound;
+      stats[i].add(r.*kSummaryRefs[i].ratio, r.cell.phase_index);
+    }
+  }
+  std::string json() const {
+    std::string s = "{\"cells\": " + std::to_string(cells);
+    for (std::size_t i = 0; i < 3; ++i) s += ", " + stats[i].json(kSummaryRefs[i].prefix);
+    s += ", \"mean_survived_impulse\": " + fmt(cells ? sum_survived / cells : 0.0);
+    for (std::size_t i = 0; i < 3; ++i)
+      s += ", \"mean_" + std::string(kSummaryRefs[i].prefix) +
+           "bound_impulse\": " + fmt(cells ? sum_bound[i] / cells : 0.0);
+    return s + ", \"cell_wall_s_total\": " + fmt(wall) + "}";
   }
 };
 

@@ -16,15 +16,42 @@ double n_step_capture_offset(const CapturabilityInput& in) {
   return d;
 }
 
-FreeTimingOffset free_timing_capture_offset(const CapturabilityInput& in, double t_min,
-                                            double t_max) {
-  CapturabilityInput at = in;
-  at.time_left = t_min;
-  const double early = n_step_capture_offset(at);
-  at.time_left = t_max;
-  const double late = n_step_capture_offset(at);
-  if (late > early) return {late, t_max};
-  return {early, t_min};
+TimedSum max_timed_sum(double omega, const std::vector<double>& weights,
+                       const std::vector<StepTimingWindow>& windows) {
+  TimedSum out;
+  const std::size_t n = std::min(weights.size(), windows.size());
+  out.dt.assign(n, 0.0);
+  double v = 0.0;  // V_{k+1}
+  for (std::size_t i = n; i-- > 0;) {
+    const double a = weights[i] + v;
+    out.dt[i] = a >= 0.0 ? windows[i].min : windows[i].max;
+    v = a * std::exp(-omega * out.dt[i]);
+  }
+  out.value = v;
+  return out;
+}
+
+double n_step_capture_offset(const CapturabilityInput& in, const std::vector<double>& dt) {
+  const double r = in.cop_reach;
+  double d = r;
+  for (int k = in.steps; k >= 1; --k) {
+    const double l = (k % 2 == 1) ? in.first_step_reach : in.next_step_reach;
+    d = r + (d - r + l) * std::exp(-in.omega * dt[k - 1]);
+  }
+  return d;
+}
+
+std::vector<double> step_reaches(const CapturabilityInput& in) {
+  std::vector<double> l(static_cast<std::size_t>(std::max(0, in.steps)));
+  for (std::size_t i = 0; i < l.size(); ++i)
+    l[i] = i % 2 == 0 ? in.first_step_reach : in.next_step_reach;
+  return l;
+}
+
+FreeTimingOffset free_timing_capture_offset(const CapturabilityInput& in,
+                                            const std::vector<StepTimingWindow>& windows) {
+  const TimedSum t = max_timed_sum(in.omega, step_reaches(in), windows);
+  return {in.cop_reach + t.value, t.dt};
 }
 
 LateralCaptureRange lateral_capture_range(double omega, double step_duration, double min_width,

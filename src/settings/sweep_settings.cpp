@@ -2,6 +2,9 @@
 
 #include "cpwalk/settings/sweep_settings.hpp"
 
+#include <algorithm>
+#include <utility>
+
 #include "cpwalk/core/check.hpp"
 
 namespace cpwalk {
@@ -20,14 +23,19 @@ void PushSweepSettings::validate() const {
     fail_field("sweep.max_impulse", format_number(max_impulse),
                "a number >= sweep.tolerance (" + format_number(tolerance) + ")");
   require_int_range("sweep.bound_steps", bound_steps, 0, 100);
-  require_range("sweep.bound_early_time", bound_early_time, 0.0, 10.0);
-  if (bound_late_time != -1.0 && !(bound_late_time >= 0.0 && bound_late_time <= 10.0))
-    fail_field("sweep.bound_late_time", format_number(bound_late_time),
-               "-1 (the controller's step extension) or a number in [0, 10]");
+  for (const auto& [key, value] : {std::pair{"sweep.bound_min_step_time", bound_min_step_time},
+                                   std::pair{"sweep.bound_max_step_time", bound_max_step_time}})
+    if (value != -1.0 && !(value >= 0.0 && value <= 10.0))
+      fail_field(key, format_number(value),
+                 "-1 (from the controller settings) or a number in [0, 10]");
   require_positive("sweep.speed_tolerance", speed_tolerance);
   require_int_range("sweep.jobs", jobs, 1, 256);
   with_prefix("sweep.scenario.", [&] { base.validate(); });
   validate_recovery_time();
+  if (bound_max_step_time_resolved() < bound_min_step_time_resolved())
+    fail_field("sweep.bound_max_step_time", format_number(bound_max_step_time_resolved()),
+               "a step time >= sweep.bound_min_step_time (" +
+                   format_number(bound_min_step_time_resolved()) + " s)");
   const double T = base.controller.step_duration;
   if (push_duration >= T / phases)
     fail_field("sweep.push_duration", format_number(push_duration),
@@ -45,10 +53,22 @@ void PushSweepSettings::validate_recovery_time() const {
                    "that long");
 }
 
-double PushSweepSettings::bound_late_time_resolved() const {
-  if (bound_late_time != -1.0) return bound_late_time;
+double PushSweepSettings::bound_min_step_time_resolved() const {
+  if (bound_min_step_time != -1.0) return bound_min_step_time;
+  const WalkingControllerSettings& c = base.controller;
+  const StepBounds& b = c.step_bounds;
+  // The swing foot lifts off where the previous step put it (anywhere in the mirrored box) and
+  // may land anywhere in the box: per axis at most this far, at most swing_max_speed (the
+  // controller's reach box, docs/formulation.md).
+  const double travel = std::max(b.max_forward + b.max_backward, b.max_width - b.min_width);
+  return std::min(c.step_duration, travel / c.swing_max_speed);
+}
+
+double PushSweepSettings::bound_max_step_time_resolved() const {
+  if (bound_max_step_time != -1.0) return bound_max_step_time;
   const WalkingControllerSettings& c = base.controller;  // no push recovery: no extension
-  return c.push_recovery_trigger > 0.0 ? c.push_recovery_extend_cycles * c.sampling_time : 0.0;
+  return c.step_duration +
+         (c.push_recovery_trigger > 0.0 ? c.push_recovery_extend_cycles * c.sampling_time : 0.0);
 }
 
 }  // namespace cpwalk

@@ -1,13 +1,16 @@
-// The free-timing capturability bound (model/capture_range.hpp free_timing_capture_offset,
-// analysis/capturability.hpp free_timing_push_bound; docs/sweep.md "Free step timing"): the N = 1
-// closed form by hand, equal to the fixed-timing bound for an empty window, monotone in the
-// window, the maximum over the touch-down time against a fine grid, and the sweep's window
-// settings.
+// The free-timing capturability bound (model/capture_range.hpp max_timed_sum and
+// free_timing_capture_offset, analysis/capturability.hpp free_timing_push_bound; docs/sweep.md
+// "Free step timing"): the one-axis greedy against brute force, an N = 2 case with both timings
+// free by hand, equal to the fixed-timing bound when T_min = T_max = T_sp, monotone in the
+// window, the oblique (two-axis) bound against brute force over timing vectors, the controller's
+// usable timing, and the sweep's settings and their errors.
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "cpwalk/analysis/capturability.hpp"
 #include "cpwalk/core/check.hpp"
@@ -16,128 +19,273 @@
 namespace cpwalk {
 namespace {
 
-CapturabilityInput one_step(double reach) {
+CapturabilityInput axis_input(double l1, double l2, int steps) {
   CapturabilityInput in;
   in.omega = 4.0;
   in.cop_reach = 0.05;
-  in.first_step_reach = reach;
-  in.next_step_reach = 0.2;
-  in.step_duration = 0.6;
-  in.steps = 1;
+  in.first_step_reach = l1;
+  in.next_step_reach = l2;
+  in.steps = steps;
   return in;
 }
 
-TEST(FreeTimingBound, OneStepByHand) {
-  // N = 1: d_1(t) = r + ℓ e^{−ωt}. A step that reaches outwards (ℓ > 0) is best taken early,
-  // one that must land on the far side (ℓ < 0) as late as possible.
-  const FreeTimingOffset out = free_timing_capture_offset(one_step(0.1), 0.2, 0.44);
-  EXPECT_NEAR(out.offset, 0.05 + 0.1 * std::exp(-4.0 * 0.2), 1e-15);
-  EXPECT_DOUBLE_EQ(out.time_left, 0.2);
-  const FreeTimingOffset in = free_timing_capture_offset(one_step(-0.155), 0.2, 0.44);
-  EXPECT_NEAR(in.offset, 0.05 - 0.155 * std::exp(-4.0 * 0.44), 1e-15);
-  EXPECT_DOUBLE_EQ(in.time_left, 0.44);
-  CapturabilityInput none = one_step(0.1);
-  none.steps = 0;
-  EXPECT_DOUBLE_EQ(free_timing_capture_offset(none, 0.2, 0.44).offset, 0.05);
+// Every vertex of the timing box (each Δt_k at an end of its window): d_N is multilinear in the
+// e^{−ωΔt_k}, so its maximum over the box is at a vertex.
+double vertex_maximum(const CapturabilityInput& in, const std::vector<StepTimingWindow>& w) {
+  double best = -INFINITY;
+  const int n = static_cast<int>(w.size());
+  for (int mask = 0; mask < (1 << n); ++mask) {
+    std::vector<double> dt(w.size());
+    for (int k = 0; k < n; ++k) dt[k] = (mask >> k) & 1 ? w[k].max : w[k].min;
+    best = std::max(best, n_step_capture_offset(in, dt));
+  }
+  return best;
 }
 
-TEST(FreeTimingBound, EmptyWindowIsTheFixedTimingBound) {
-  for (double reach : {-0.155, 0.0, 0.1}) {
-    CapturabilityInput in = one_step(reach);
-    in.steps = 3;
-    in.time_left = 0.17;
-    EXPECT_DOUBLE_EQ(free_timing_capture_offset(in, 0.17, 0.17).offset, n_step_capture_offset(in));
-  }
-  const WalkingControllerSettings s;
-  const RobotDescription robot;
-  PushState st;
-  st.stance = {0.1, 0.075, 0.3};
-  st.cp = {0.11, 0.06};
-  st.time_left = 0.23;
-  for (int k = 0; k < 16; ++k) {
-    const double a = 2 * M_PI * k / 16;
-    const Vec2 u{std::cos(a), std::sin(a)};
-    const double fixed = push_bound(s, robot, robot.mass, st, u, 0.05, 3).impulse;
-    const FreeTimingBound fb =
-        free_timing_push_bound(s, robot, robot.mass, st, u, 0.05, 3, 0.0, 0.0);
-    EXPECT_NEAR(fb.impulse, fixed, 1e-12) << "direction " << k;
-    EXPECT_DOUBLE_EQ(fb.time_left, st.time_left);
-  }
+TEST(FreeTimingBound, OneAxisGreedyEqualsBruteForce) {
+  for (int n = 1; n <= 6; ++n)
+    for (double l1 : {-0.155, -0.05, 0.0, 0.1, 0.2})
+      for (double l2 : {-0.155, 0.03, 0.2}) {
+        const CapturabilityInput in = axis_input(l1, l2, n);
+        std::vector<StepTimingWindow> w;
+        for (int k = 0; k < n; ++k) w.push_back({0.05 + 0.03 * k, 0.3 + 0.1 * k});
+        const FreeTimingOffset g = free_timing_capture_offset(in, w);
+        SCOPED_TRACE("N " + std::to_string(n) + " l1 " + std::to_string(l1));
+        EXPECT_NEAR(g.offset, vertex_maximum(in, w), 1e-15);
+        EXPECT_NEAR(n_step_capture_offset(in, g.dt), g.offset, 1e-15);  // its own timing
+        if (n != 3) continue;
+        // And a grid of interior timing vectors never does better.
+        for (int a = 0; a <= 10; ++a)
+          for (int b = 0; b <= 10; ++b)
+            for (int c = 0; c <= 10; ++c) {
+              const std::vector<double> dt = {w[0].min + (w[0].max - w[0].min) * a / 10,
+                                              w[1].min + (w[1].max - w[1].min) * b / 10,
+                                              w[2].min + (w[2].max - w[2].min) * c / 10};
+              EXPECT_LE(n_step_capture_offset(in, dt), g.offset + 1e-15);
+            }
+      }
 }
 
-TEST(FreeTimingBound, MonotoneInTheWindowAndTheGridMaximum) {
-  const WalkingControllerSettings s;
-  const RobotDescription robot;
-  PushState st;
-  st.stance = {0.1, 0.075, 0.0};
-  st.cp = {0.11, 0.06};
-  st.time_left = 0.2;
-  const double m = robot.mass;
-  for (int k = 0; k < 24; ++k) {
-    const double a = 2 * M_PI * k / 24;
-    const Vec2 u{std::cos(a), std::sin(a)};
-    double prev = -INFINITY;
-    // Nested windows: widening either end never lowers the bound.
-    for (double w = 0.0; w <= 0.24 + 1e-12; w += 0.04) {
-      const double j = free_timing_push_bound(s, robot, m, st, u, 0.05, 3, -w / 2, w).impulse;
-      EXPECT_GE(j, prev - 1e-12) << "direction " << k << " window " << w;
-      prev = j;
-    }
-    // What the robot can do: the best touch-down time on a 0.1 ms grid, the min over the axes
-    // at each (push_bound with that time left), is the bound (it is at an end of the window or
-    // where the axes' bounds cross).
-    double grid = -INFINITY;
-    for (int i = 0; i <= 2400; ++i) {
-      PushState at = st;
-      at.time_left = st.time_left + 1e-4 * i;
-      grid = std::max(grid, push_bound(s, robot, m, at, u, 0.05, 3).impulse);
-    }
-    const FreeTimingBound fb = free_timing_push_bound(s, robot, m, st, u, 0.05, 3, 0.0, 0.24);
-    EXPECT_GE(fb.impulse, grid - 1e-12) << "direction " << k;
-    EXPECT_NEAR(fb.impulse, grid, 1e-3) << "direction " << k;
-    EXPECT_GE(fb.time_left, st.time_left);
-    EXPECT_LE(fb.time_left, st.time_left + 0.24 + 1e-12);
-  }
-}
+TEST(FreeTimingBound, TwoStepsBothFreeByHand) {
+  // d_2 = r + (ℓ_1 + ℓ_2 e^{−ωΔt_2}) e^{−ωΔt_1}, ω = 4, r = 0.05, Δt_1 ∈ [0.1, 0.3],
+  // Δt_2 ∈ [0.2, 0.6]. Innermost first: ℓ_2 = 0.2 > 0, so Δt_2 = 0.2 (as early as possible);
+  // then ℓ_1 + 0.2 e^{−0.8} = −0.155 + 0.0899 < 0, so Δt_1 = 0.3 (as late as possible).
+  const std::vector<StepTimingWindow> w = {{0.1, 0.3}, {0.2, 0.6}};
+  FreeTimingOffset f = free_timing_capture_offset(axis_input(-0.155, 0.2, 2), w);
+  EXPECT_NEAR(f.offset, 0.05 + (-0.155 + 0.2 * std::exp(-0.8)) * std::exp(-1.2), 1e-15);
+  EXPECT_EQ(f.dt, (std::vector<double>{0.3, 0.2}));
+  // ℓ_1 = −0.05: −0.05 + 0.0899 > 0, the first step as early as possible too.
+  f = free_timing_capture_offset(axis_input(-0.05, 0.2, 2), w);
+  EXPECT_NEAR(f.offset, 0.05 + (-0.05 + 0.2 * std::exp(-0.8)) * std::exp(-0.4), 1e-15);
+  EXPECT_EQ(f.dt, (std::vector<double>{0.1, 0.2}));
+  // ℓ_2 = −0.155 (the second step lands on the far side): as late as possible, 0.6; then
+  // 0.2 − 0.155 e^{−2.4} > 0: the first as early as possible.
+  f = free_timing_capture_offset(axis_input(0.2, -0.155, 2), w);
+  EXPECT_NEAR(f.offset, 0.05 + (0.2 - 0.155 * std::exp(-2.4)) * std::exp(-0.4), 1e-15);
+  EXPECT_EQ(f.dt, (std::vector<double>{0.1, 0.6}));
+  CapturabilityInput none = axis_input(0.1, 0.1, 0);
+  EXPECT_DOUBLE_EQ(free_timing_capture_offset(none, {}).offset, 0.05);
 
-TEST(FreeTimingBound, StayingOnTheStanceFootHelpsPushesTowardsIt) {
-  // A push towards the stance side (left of a left foot): the first step lands on the far side,
-  // so waiting on the stance foot raises the bound; a forward push gains nothing from waiting.
+  // The same as a push bound: a forward push on a left stance foot, N = 2, both steps free in
+  // [T_min, T_max] = [0.2, 0.88] s with 0.3 s left of a 0.64 s step: ℓ = 0.15 m > 0 in both
+  // steps, so both as early as possible: Δt_1 = min(0.3, 0.2), Δt_2 = 0.2.
   const WalkingControllerSettings s;
   const RobotDescription robot;
   PushState st;
   st.stance = {0.0, 0.075, 0.0};
-  st.cp = {0.0, 0.07};
-  st.time_left = 0.1;
-  const double m = robot.mass;
-  const double fixed_in = push_bound(s, robot, m, st, {0, 1}, 0.05, 3).impulse;
-  const FreeTimingBound in = free_timing_push_bound(s, robot, m, st, {0, 1}, 0.05, 3, 0.0, 0.24);
-  EXPECT_GT(in.impulse, fixed_in + 1e-3);
-  EXPECT_DOUBLE_EQ(in.time_left, 0.34);
-  const double fixed_fw = push_bound(s, robot, m, st, {1, 0}, 0.05, 3).impulse;
-  const FreeTimingBound fw = free_timing_push_bound(s, robot, m, st, {1, 0}, 0.05, 3, 0.0, 0.24);
-  EXPECT_DOUBLE_EQ(fw.impulse, fixed_fw);
-  EXPECT_THROW(free_timing_push_bound(s, robot, m, st, {1, 0}, 0.05, 3, 0.1, 0.0), ConfigError);
+  st.cp = {0.02, 0.06};
+  st.time_left = 0.3;
+  const StepTimingLimits lim{0.2, 0.88, 1000};
+  const FreeTimingBound fb = free_timing_push_bound(s, robot, robot.mass, st, {1, 0}, 0.0, 2, lim);
+  const double w0 = robot.omega(), r = cop_reach(robot.sole_polygon, 0.0, {1, 0});
+  const double d = r + 0.15 * std::exp(-w0 * 0.2) + 0.15 * std::exp(-w0 * 0.4);
+  EXPECT_NEAR(fb.impulse, robot.mass * w0 * (d - 0.02), 1e-12);
+  ASSERT_EQ(fb.dt.size(), 2u);
+  EXPECT_NEAR(fb.dt[0], 0.2, 1e-12);
+  EXPECT_NEAR(fb.dt[1], 0.2, 1e-12);
 }
 
-TEST(FreeTimingBound, SweepWindowDefaultsToTheControllersStepExtension) {
+TEST(FreeTimingBound, EqualToTheFixedTimingBoundWhenTminEqualsTmax) {
+  const WalkingControllerSettings s;
+  const RobotDescription robot;
+  const double T = s.step_duration;
+  const StepTimingLimits fixed_limits{T, T, 1000};
+  for (double left : {0.0, 0.05, 0.23, T}) {
+    CapturabilityInput in = axis_input(-0.155, 0.2, 3);
+    in.time_left = left;
+    in.step_duration = T;
+    // Equal up to rounding (the sum form against the nested recursion).
+    EXPECT_NEAR(
+        free_timing_capture_offset(in, step_timing_windows(fixed_limits, left, T, 3)).offset,
+        n_step_capture_offset(in), 1e-15);
+    PushState st;
+    st.stance = {0.1, 0.075, 0.3};
+    st.cp = {0.11, 0.06};
+    st.time_left = left;
+    for (int k = 0; k < 16; ++k) {
+      const double a = 2 * M_PI * k / 16;
+      const Vec2 u{std::cos(a), std::sin(a)};
+      const double fixed = push_bound(s, robot, robot.mass, st, u, 0.05, 3).impulse;
+      const FreeTimingBound fb =
+          free_timing_push_bound(s, robot, robot.mass, st, u, 0.05, 3, fixed_limits);
+      EXPECT_NEAR(fb.impulse, fixed, 1e-9 * std::abs(fixed)) << "direction " << k;
+      EXPECT_NEAR(fb.time_left, left, 1e-9);
+    }
+  }
+}
+
+TEST(FreeTimingBound, MonotoneInTheWindow) {
+  const WalkingControllerSettings s;
+  const RobotDescription robot;
+  const double T = s.step_duration;
+  for (double left : {0.05, 0.3, 0.59}) {
+    PushState st;
+    st.stance = {0.1, 0.075, 0.0};
+    st.cp = {0.11, 0.06};
+    st.time_left = left;
+    for (int k = 0; k < 24; ++k) {
+      const double a = 2 * M_PI * k / 24;
+      const Vec2 u{std::cos(a), std::sin(a)};
+      double prev = -INFINITY;
+      // Nested windows, from T_sp alone to [0.1, T_sp + 0.4], then more steps free.
+      for (int i = 0; i <= 10; ++i) {
+        const StepTimingLimits lim{T - (T - 0.1) * i / 10, T + 0.04 * i, i < 10 ? 1 + i / 4 : 9};
+        const double j = free_timing_push_bound(s, robot, robot.mass, st, u, 0.05, 3, lim).impulse;
+        EXPECT_GE(j, prev - 1e-9) << "left " << left << " direction " << k << " window " << i;
+        prev = j;
+      }
+    }
+  }
+}
+
+// J_a/|u_a| of each stance-frame axis at a timing vector, straight from the recursion.
+double min_over_axes(const WalkingControllerSettings& s, const RobotDescription& robot,
+                     const PushState& st, const Vec2& u, const std::vector<double>& dt) {
+  const double w = robot.omega(), tau = 0.05;
+  const double spread = w * tau / (1.0 - std::exp(-w * tau));
+  double best = INFINITY;
+  for (int a = 0; a < 2; ++a) {
+    const double ua = a == 0 ? u.x() : u.y();  // stance yaw 0: the stance frame is the world's
+    if (std::abs(ua) < 1e-9) continue;
+    const Vec2 e = a == 0 ? Vec2(ua > 0 ? 1 : -1, 0) : Vec2(0, ua > 0 ? 1 : -1);
+    const PushBound pb = directional_bound(s, robot, robot.mass, st, e, tau, 3);
+    CapturabilityInput in;
+    in.omega = w;
+    in.cop_reach = pb.cop_reach;
+    in.first_step_reach = pb.first_step_reach;
+    in.next_step_reach = pb.next_step_reach;
+    in.steps = 3;
+    const double d = n_step_capture_offset(in, dt);
+    best = std::min(best, robot.mass * w * (d - pb.cp_offset) * spread / std::abs(ua));
+  }
+  return best;
+}
+
+TEST(FreeTimingBound, ObliqueBoundEqualsBruteForceOverTimingVectors) {
+  // The axes share every touch-down time: the bound is max over the timing of min over the axes.
+  // Checked against (i) a 21³ grid of timing vectors over the whole box, which may not exceed it
+  // (it is a maximum), and (ii) a 20001-point grid along each of the box's 12 edges, where the
+  // maximum of the linear programme lies (docs/sweep.md): within 5e-3 N·s of the bound, the
+  // grid's resolution (slopes up to ~150 N·s/s times half a grid step, 1.7e-5 s). The timing it
+  // reports reaches it (the primal–dual gap < 1e-9).
+  const WalkingControllerSettings s;
+  const RobotDescription robot;
+  const StepTimingLimits lim{0.2, 0.88, 1000};
+  for (double left : {0.05, 0.3}) {
+    PushState st;
+    st.stance = {0.0, -0.075, 0.0};
+    st.stance_left = false;
+    st.cp = {0.005, -0.06};
+    st.time_left = left;
+    const std::vector<StepTimingWindow> w = step_timing_windows(lim, left, s.step_duration, 3);
+    for (int k = 0; k < 16; ++k) {
+      const double a = 2 * M_PI * (k + 0.5) / 16;
+      const Vec2 u{std::cos(a), std::sin(a)};
+      const FreeTimingBound fb = free_timing_push_bound(s, robot, robot.mass, st, u, 0.05, 3, lim);
+      SCOPED_TRACE("left " + std::to_string(left) + " direction " + std::to_string(k));
+      EXPECT_NEAR(fb.reached, fb.impulse, 1e-9 * std::max(1.0, std::abs(fb.impulse)));
+      EXPECT_NEAR(min_over_axes(s, robot, st, u, fb.dt), fb.impulse, 1e-9);
+      for (int i = 0; i < 3; ++i) {
+        EXPECT_GE(fb.dt[i], w[i].min - 1e-12);
+        EXPECT_LE(fb.dt[i], w[i].max + 1e-12);
+      }
+      auto at = [&](int i, double f) { return w[i].min + (w[i].max - w[i].min) * f; };
+      double grid = -INFINITY;
+      for (int x = 0; x <= 20; ++x)
+        for (int y = 0; y <= 20; ++y)
+          for (int z = 0; z <= 20; ++z)
+            grid =
+                std::max(grid, min_over_axes(s, robot, st, u,
+                                             {at(0, x / 20.0), at(1, y / 20.0), at(2, z / 20.0)}));
+      EXPECT_LE(grid, fb.impulse + 1e-9);
+      double edges = -INFINITY;
+      for (int free = 0; free < 3; ++free)
+        for (int mask = 0; mask < 4; ++mask)
+          for (int j = 0; j <= 20000; ++j) {
+            std::vector<double> dt(3);
+            for (int i = 0, bit = 0; i < 3; ++i)
+              dt[i] = i == free ? at(i, j / 20000.0) : at(i, (mask >> bit++) & 1);
+            edges = std::max(edges, min_over_axes(s, robot, st, u, dt));
+          }
+      EXPECT_LE(edges, fb.impulse + 1e-9);
+      EXPECT_GE(edges, fb.impulse - 5e-3);
+    }
+  }
+}
+
+TEST(FreeTimingBound, TheTimingTheControllerCanUse) {
+  WalkingControllerSettings c;
+  const double T = c.step_duration;
+  StepTimingLimits l = controller_step_timing(c, 0.3);
+  EXPECT_DOUBLE_EQ(l.min_duration, T);  // it never ends a step early
+  EXPECT_NEAR(l.max_duration, T + c.push_recovery_extend_cycles * c.sampling_time, 1e-15);
+  EXPECT_EQ(l.free_steps, 2);  // 0.3 + 0.64 ≤ 1.28 + 0.04 < 0.3 + 1.28
+  const std::vector<StepTimingWindow> w = step_timing_windows(l, 0.3, T, 3);
+  EXPECT_DOUBLE_EQ(w[0].min, 0.3);
+  EXPECT_NEAR(w[0].max, 0.3 + 0.24, 1e-12);
+  EXPECT_DOUBLE_EQ(w[1].min, T);
+  EXPECT_NEAR(w[1].max, T + 0.24, 1e-12);
+  EXPECT_DOUBLE_EQ(w[2].min, T);
+  EXPECT_DOUBLE_EQ(w[2].max, T);
+  c.push_recovery_trigger = 0.0;  // no push recovery: no extension, the fixed timing
+  l = controller_step_timing(c, 0.3);
+  EXPECT_DOUBLE_EQ(l.max_duration, T);
+}
+
+TEST(FreeTimingBound, SweepSettingsAndErrorsNameTheField) {
   PushSweepSettings sw;
   const WalkingControllerSettings& c = sw.base.controller;
-  EXPECT_DOUBLE_EQ(sw.bound_early_time, 0.0);
-  EXPECT_NEAR(sw.bound_late_time_resolved(), c.push_recovery_extend_cycles * c.sampling_time,
-              1e-15);
-  sw.base.controller.push_recovery_trigger = 0.0;  // no push recovery: no extension
-  EXPECT_DOUBLE_EQ(sw.bound_late_time_resolved(), 0.0);
-  sw.bound_late_time = 0.1;
-  EXPECT_DOUBLE_EQ(sw.bound_late_time_resolved(), 0.1);
+  EXPECT_NEAR(sw.bound_min_step_time_resolved(), 0.30 / c.swing_max_speed, 1e-15);  // 0.2 s
+  EXPECT_NEAR(sw.bound_max_step_time_resolved(),
+              c.step_duration + c.push_recovery_extend_cycles * c.sampling_time, 1e-15);
   sw.validate();
-  sw.bound_late_time = -0.5;
+  auto message = [](const PushSweepSettings& s) {
+    try {
+      s.validate();
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  PushSweepSettings bad = sw;
+  bad.bound_min_step_time = -0.5;
+  EXPECT_NE(message(bad).find("sweep.bound_min_step_time = -0.5"), std::string::npos)
+      << message(bad);
+  bad = sw;
+  bad.bound_max_step_time = 0.1;  // below T_min = 0.2 s
+  EXPECT_NE(message(bad).find("sweep.bound_max_step_time = 0.1"), std::string::npos)
+      << message(bad);
+  const RobotDescription robot;
+  PushState st;
+  st.time_left = 0.1;
   try {
-    sw.validate();
+    free_timing_push_bound(c, robot, robot.mass, st, {1, 0}, 0.05, 3, {0.5, 0.4, 1000});
     FAIL() << "no error";
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("sweep.bound_late_time"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("max_duration"), std::string::npos) << e.what();
   }
+  EXPECT_THROW(free_timing_push_bound(c, robot, robot.mass, st, {1, 0}, 0.05, 3, {-0.1, 0.4, 3}),
+               ConfigError);
 }
 
 }  // namespace

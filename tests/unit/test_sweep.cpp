@@ -189,6 +189,33 @@ TEST(PushSweep, TinyLipmSweepGivesSaneCellsThatReplay) {
   }
 }
 
+// The ideal robot with push recovery's step extension (the defaults) beats the fixed-timing
+// bound towards the stance side, but never the free-timing bound, nor the bound with the timing
+// the controller can use, by more than the bisection's resolution (docs/sweep.md, "Free step
+// timing": the headline's claim).
+TEST(PushSweep, NoCellExceedsTheFreeTimingBound) {
+  PushSweepSettings s;
+  s.directions = 4;  // forward, left (swing side), backward, right (the stance side)
+  s.phases = 2;
+  s.settle_time = 2.0;
+  const std::vector<CellResult> cells = run_sweep(s, run_lipm, {});
+  ASSERT_EQ(cells.size(), 8u);
+  int above_fixed = 0;
+  for (const CellResult& r : cells) {
+    SCOPED_TRACE(std::to_string(r.cell.direction_deg) + " deg, phase " +
+                 std::to_string(r.cell.phase));
+    ASSERT_EQ(r.status, CellStatus::kOk);
+    EXPECT_LE(r.survived_impulse, r.bound.free_impulse + s.tolerance);
+    EXPECT_LE(r.survived_impulse, r.bound.usable_impulse + s.tolerance);
+    // The nested windows: fixed ⊂ usable ⊂ free.
+    EXPECT_LE(r.bound.impulse, r.bound.usable_impulse + 1e-9);
+    EXPECT_LE(r.bound.usable_impulse, r.bound.free_impulse + 1e-9);
+    EXPECT_NEAR(r.free_ratio, r.survived_impulse / r.bound.free_impulse, 1e-12);
+    if (r.survived_impulse > r.bound.impulse + s.tolerance) ++above_fixed;
+  }
+  EXPECT_GE(above_fixed, 1);  // the fixed-timing bound would fail this check
+}
+
 TEST(PushSweep, StopsWhenAskedAndSkipsDoneCells) {
   PushSweepSettings s;
   s.directions = 4;
@@ -262,6 +289,9 @@ TEST(PushSweep, CsvRoundTripAndSummary) {
   r.bound.impulse = 9.5;
   r.bound.limiting_axis = 'y';
   r.ratio = 7.25 / 9.5;
+  r.bound.usable_impulse = 10.0;
+  r.bound.usable_time_left = 0.25;
+  r.usable_ratio = 7.25 / 10.0;
   r.bound.free_impulse = 10.5;
   r.bound.free_time_left = 0.3;
   r.free_ratio = 7.25 / 10.5;
@@ -287,11 +317,18 @@ TEST(PushSweep, CsvRoundTripAndSummary) {
   EXPECT_DOUBLE_EQ(back[0].bound.free_impulse, 10.5);
   EXPECT_DOUBLE_EQ(back[0].bound.free_time_left, 0.3);
   EXPECT_NEAR(back[0].free_ratio, r.free_ratio, 1e-8);
+  EXPECT_DOUBLE_EQ(back[0].bound.usable_impulse, 10.0);
+  EXPECT_DOUBLE_EQ(back[0].bound.usable_time_left, 0.25);
+  EXPECT_NEAR(back[0].usable_ratio, r.usable_ratio, 1e-8);
+  EXPECT_EQ(sweep_csv_row(back[0]), sweep_csv_row(r));
   const std::string js = sweep_summary_json(back);
   EXPECT_NE(js.find("\"lipm\": {"), std::string::npos) << js;
   EXPECT_NE(js.find("\"mean_ratio\": 0.763157895"), std::string::npos) << js;
   EXPECT_NE(js.find("\"min_ratio\""), std::string::npos) << js;
-  EXPECT_NE(js.find("\"free_mean_ratio\""), std::string::npos) << js;
+  for (const char* key : {"\"free_mean_ratio\": 0.69047619", "\"usable_mean_ratio\": 0.725",
+                          "\"free_cells_above_1\"", "\"usable_mean_ratio_by_phase\": [0.725]",
+                          "\"mean_free_bound_impulse\": 10.5", "\"mean_usable_bound_impulse\": 10"})
+    EXPECT_NE(js.find(key), std::string::npos) << key << " in " << js;
 }
 
 // A result sent between processes (the Dask driver) as a 17-digit row comes back bit-identical,

@@ -57,10 +57,13 @@ struct PushBound {
   /// N·s, the 1-D bound along u itself (support functions of the sole and the step box along
   /// u): an upper bound, not reachable for oblique pushes; reported for comparison.
   double projected_impulse = 0.0;
-  /// N·s, the free-timing bound (free_timing_push_bound(); 0 until it is computed): the current
-  /// step may end anywhere in a window around its nominal end.
+  /// N·s, the bound with the step timing the controller can use (controller_step_timing(),
+  /// free_timing_push_bound(); 0 until it is computed).
+  double usable_impulse = 0.0;
+  double usable_time_left = 0.0;  ///< s, the time to the touch-down that gives usable_impulse
+  /// N·s, the free-timing bound (every step's duration in [T_min, T_max]; the headline's).
   double free_impulse = 0.0;
-  double free_time_left = 0.0;  ///< s, the time left in the current step that gives free_impulse
+  double free_time_left = 0.0;  ///< s, the time to the touch-down that gives free_impulse
 };
 
 /// The 1-D bound along the unit direction `e` (world frame): d_N from the support functions of
@@ -78,23 +81,57 @@ PushBound push_bound(const WalkingControllerSettings& settings, const RobotDescr
                      double mass, const PushState& state, const Vec2& u, double push_duration,
                      int steps);
 
-/// The free-timing bound of a push (docs/sweep.md, "Free step timing").
-struct FreeTimingBound {
-  double impulse = 0.0;    ///< N·s, the bound
-  double time_left = 0.0;  ///< s, the time left in the current step (Δt_1) that gives it
+/// Step-timing limits of a bound (docs/sweep.md, "Free step timing"): every step lasts from
+/// `min_duration` to `max_duration` (touch-down to touch-down), the first `free_steps` steps from
+/// the current one; later steps take T_sp. T_min = T_max = T_sp is the fixed-timing bound.
+struct StepTimingLimits {
+  double min_duration = 0.0;  ///< s, T_min
+  double max_duration = 0.0;  ///< s, T_max (≥ T_min)
+  int free_steps = 1000;      ///< steps whose timing is free (counted from the current one)
 };
 
-/// The capturability bound of push_bound() with free timing of the current step: it may end
-/// anywhere from `earliest` to `latest` s after its nominal end (state.time_left from now;
-/// earliest ≤ latest, negative = early; Δt_1 is clamped at 0), every later step after T_sp. The
-/// two stance-frame axes share the touch-down time, so the bound is max over Δt_1 of the min over
-/// the axes of J_a(Δt_1)/|u_a|. Each J_a is c_a + b_a e^{−ωΔt_1} (model/capture_range.hpp,
-/// free_timing_capture_offset()), monotone, so the maximum is at an end of the window or where
-/// the two axes' bounds cross (found by bisection). Equals push_bound().impulse when
-/// earliest = latest = 0. Throws ConfigError naming the field for latest < earliest.
+/// The windows of Δt_1 … Δt_N for a push with `time_left` s to the nominal end of the current
+/// step of T_sp = `step_duration` s (elapsed e = T_sp − time_left). Current step:
+/// [min(time_left, T_min), max(that, T_max − e)] — a touch-down no later than T_max after
+/// lift-off, and no earlier than the nominal end or T_min after the push, whichever comes first
+/// (T_min is long enough for the swing foot to reach any landing from wherever it is, and the
+/// nominal end keeps the fixed bound's assumption). Later steps: [T_min, T_max]. Steps beyond
+/// `free_steps`: T_sp. Nested limits give nested windows.
+std::vector<StepTimingWindow> step_timing_windows(const StepTimingLimits& limits, double time_left,
+                                                  double step_duration, int steps);
+
+/// The step timing today's controller can use after a push (docs/formulation.md, "Step
+/// extension"): it never ends a step early (T_min = T_sp) and waits at most
+/// push_recovery_extend_cycles × sampling_time longer (T_max; none when push_recovery_trigger
+/// is 0), in every step that ends while recovery lasts: the steps k ≥ 1 with time_left +
+/// (k − 1) T_sp ≤ push_recovery_time + sampling_time (detected at the next cycle at the latest).
+/// Issue 17's controller-side T_min/T_max replace these two lines.
+StepTimingLimits controller_step_timing(const WalkingControllerSettings& settings,
+                                        double time_left);
+
+/// The free-timing bound of a push (docs/sweep.md, "Free step timing").
+struct FreeTimingBound {
+  double impulse = 0.0;    ///< N·s, the bound (max over the timing of min over the axes)
+  double time_left = 0.0;  ///< s, Δt_1 of a timing that reaches it (touch-down after the push)
+  std::vector<double> dt;  ///< s, that timing: dt[k − 1] = Δt_k
+  /// N·s, min over the axes at that timing: ≤ impulse, equal up to rounding (the duality gap)
+  double reached = 0.0;
+};
+
+/// The capturability bound of push_bound() with free timing of every step: Δt_k in
+/// step_timing_windows(limits, state.time_left, T_sp, steps). Per stance-frame axis a,
+/// J_a/|u_a| = K_a (r_a − o_a + Σ_k ℓ_{a,k} P_k) with P_k = Π_{j≤k} e^{−ωΔt_j}; the axes share the
+/// timing, so the bound is max over the timing of min over the axes. In P the windows are linear
+/// constraints (lo_k P_{k−1} ≤ P_k ≤ hi_k P_{k−1}, a convex polytope) and each J_a is linear,
+/// so the max-min is a linear programme; by its duality it is min over λ ∈ [0, 1] of
+/// max over the timing of λ J_x + (1 − λ) J_y, each inner max exact by max_timed_sum() and the
+/// outer function convex in λ (golden-section search, ~1e-12 relative). The timing of the
+/// optimum is the crossing of the two axes on the segment between the inner maximisers on either
+/// side of λ*. Equals push_bound().impulse when T_min = T_max = T_sp. Throws ConfigError naming
+/// the field for T_max < T_min or a negative T_min.
 FreeTimingBound free_timing_push_bound(const WalkingControllerSettings& settings,
                                        const RobotDescription& robot, double mass,
                                        const PushState& state, const Vec2& u, double push_duration,
-                                       int steps, double earliest, double latest);
+                                       int steps, const StepTimingLimits& limits);
 
 }  // namespace cpwalk

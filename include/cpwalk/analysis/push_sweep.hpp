@@ -69,8 +69,9 @@ struct CellResult {
   double survived_impulse = 0.0;        ///< N·s, largest impulse survived
   double fell_impulse = 0.0;  ///< N·s, smallest impulse found to fall (survived + ≤ tolerance)
   PushBound bound;            ///< the capturability bound and its parts
-  double ratio = 0.0;         ///< survived / bound.impulse (NaN when the bound is ≤ 0)
-  double free_ratio = 0.0;    ///< survived / bound.free_impulse (NaN when that is ≤ 0)
+  double ratio = 0.0;         ///< survived / bound.impulse, fixed timing (NaN when it is ≤ 0)
+  double usable_ratio = 0.0;  ///< survived / bound.usable_impulse (NaN when that is ≤ 0)
+  double free_ratio = 0.0;    ///< survived / bound.free_impulse, the headline (NaN when ≤ 0)
   int runs = 0;               ///< simulations run for the cell
   double wall_s = 0.0;        ///< s of wall time for the cell
 };

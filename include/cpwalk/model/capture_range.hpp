@@ -38,20 +38,46 @@ struct CapturabilityInput {
 /// capturable_offset() checks the input); N ≤ 0 gives r.
 double n_step_capture_offset(const CapturabilityInput& in);
 
-/// @brief d_N with free timing of the first step: its Δt anywhere in [t_min, t_max] (s,
-/// 0 ≤ t_min ≤ t_max; `in.time_left` is not used), every later step T_sp as in the recursion.
-/// Only the outermost stage depends on Δt_1: d_N(Δt_1) = r + (d_{N−1} − r + ℓ_1) e^{−ω Δt_1},
-/// monotone in Δt_1 because the step reach ℓ_1 (the step bounds) does not depend on when the foot
-/// lands, so the maximum is at an end of the window: t_min when d_{N−1} − r + ℓ_1 ≥ 0 (step as
-/// early as possible), else t_max (stay on the stance foot as long as possible). Exact, closed
-/// form; N ≤ 0 gives r at t_min.
-struct FreeTimingOffset {
-  double offset = 0.0;     ///< m, the largest d_N over the window
-  double time_left = 0.0;  ///< s, the Δt_1 that gives it
+/// @brief The window of one step's Δt_k, s: for the current step (k = 1) the time from now to its
+/// touch-down, for a later one its duration (touch-down to touch-down, no double support).
+struct StepTimingWindow {
+  double min = 0.0;  ///< s, earliest
+  double max = 0.0;  ///< s, latest (≥ min)
 };
-/// @brief FreeTimingOffset of `in` over [t_min, t_max] (no validation; see above).
-FreeTimingOffset free_timing_capture_offset(const CapturabilityInput& in, double t_min,
-                                            double t_max);
+
+/// @brief The best timing of a weighted sum of the recursion's products (see max_timed_sum()).
+struct TimedSum {
+  double value = 0.0;      ///< the largest Σ_k w_k Π_{j≤k} e^{−ω Δt_j} over the windows
+  std::vector<double> dt;  ///< s, a maximiser: dt[k − 1] = Δt_k
+};
+
+/// @brief max over Δt_k ∈ windows[k − 1] (k = 1 … K, K = windows.size() = weights.size()) of
+/// S = Σ_k w_k Π_{j≤k} e^{−ω Δt_j}. Unrolled, the recursion is d_N = r + Σ_k ℓ_k Π_{j≤k} e^{−ωΔt_j}
+/// (w_k = ℓ_k), so this is the free-timing d_N − r. Exact, from the innermost step outwards:
+/// V_{K+1} = 0, V_k = max over Δt_k of e^{−ωΔt_k} (w_k + V_{k+1}), the earliest Δt_k when
+/// w_k + V_{k+1} ≥ 0 (the stage's offset is positive: step as early as possible), else the latest
+/// (stay on the stance foot as long as possible); each stage is increasing in V_{k+1}, so
+/// maximising the inner stages first is optimal. No validation (ω > 0, min ≤ max assumed).
+TimedSum max_timed_sum(double omega, const std::vector<double>& weights,
+                       const std::vector<StepTimingWindow>& windows);
+
+/// @brief d_N of the recursion with the timing vector dt (dt[k − 1] = Δt_k, dt.size() ≥ in.steps;
+/// `in.time_left` and `in.step_duration` are not used). No validation.
+double n_step_capture_offset(const CapturabilityInput& in, const std::vector<double>& dt);
+
+/// @brief The step reaches ℓ_1 … ℓ_N of `in` (alternating first_step_reach, next_step_reach).
+std::vector<double> step_reaches(const CapturabilityInput& in);
+
+/// @brief d_N with free timing of every step: Δt_k anywhere in windows[k − 1] (windows.size() =
+/// in.steps; `in.time_left` and `in.step_duration` are not used): r + max_timed_sum() of the
+/// step reaches. Exact, closed form; N ≤ 0 gives r.
+struct FreeTimingOffset {
+  double offset = 0.0;     ///< m, the largest d_N over the windows
+  std::vector<double> dt;  ///< s, the Δt_k that give it (dt[0] = Δt_1, the time left)
+};
+/// @brief FreeTimingOffset of `in` over `windows` (no validation; see above).
+FreeTimingOffset free_timing_capture_offset(const CapturabilityInput& in,
+                                            const std::vector<StepTimingWindow>& windows);
 
 /// @brief The lateral capture range of a foot that has just landed: how far outwards (+y of a
 /// left foot, −y of a right one) and inwards of its sole centre, along its y axis, the CP may be

@@ -24,13 +24,15 @@ struct PushSweepSettings {
   double tolerance = 0.25;      ///< N·s, bisection stops when the bracket is this narrow
   double max_impulse = 64.0;    ///< N·s, upper end of the bisection bracket
   int bound_steps = 3;          ///< N of the capturability bound (steps after the push)
-  /// s, the free-timing bound's current step may end this much before its nominal end (T_min =
-  /// nominal − this). 0: the controller never ends a step early.
-  double bound_early_time = 0.0;
-  /// s, ... and this much after it (T_max = nominal + this); −1 (the default): what the
-  /// controller can use, controller.push_recovery_extend_cycles × sampling_time (0 when
-  /// push_recovery_trigger = 0: no push recovery, no extension).
-  double bound_late_time = -1.0;
+  /// s, T_min of the free-timing bound (the headline's; docs/sweep.md "Free step timing"): the
+  /// shortest step (touch-down to touch-down) it allows; −1 (the default): the swing foot's own
+  /// limit, the longest per-axis swing travel of the step bounds, max(max_forward + max_backward,
+  /// max_width − min_width), at controller.swing_max_speed (0.2 s), at most step_duration.
+  double bound_min_step_time = -1.0;
+  /// s, T_max of the free-timing bound: the longest step; −1 (the default): step_duration plus
+  /// the controller's step extension, push_recovery_extend_cycles × sampling_time (0.88 s; no
+  /// extension when push_recovery_trigger = 0).
+  double bound_max_step_time = -1.0;
   /// s, the walking push campaign (issue 18 §2, docs/sweep.md): a pushed run passes only when
   /// it also walks at the commanded velocity again this long after the end of the push: the CoM
   /// velocity averaged over the stride (2 step_duration) ending then, in the robot's frame,
@@ -51,8 +53,10 @@ struct PushSweepSettings {
   double command_vx() const { return walking ? walking_speed : 0.0; }
   /// Throws ConfigError unless recovery_time is 0 or in [2 step_duration, settle_time].
   void validate_recovery_time() const;
-  /// s, bound_late_time with −1 resolved from the scenario's controller settings.
-  double bound_late_time_resolved() const;
+  /// s, bound_min_step_time with −1 resolved from the scenario's controller settings.
+  double bound_min_step_time_resolved() const;
+  /// s, bound_max_step_time with −1 resolved from the scenario's controller settings.
+  double bound_max_step_time_resolved() const;
 };
 
 /// @brief Calls `v(key, field, description)` for every key of a sweep file (YAML I/O, bindings,
@@ -69,10 +73,12 @@ void visit_fields(V& v, PushSweepSettings& s) {
   v("tolerance", s.tolerance, "N*s, bisection resolution");
   v("max_impulse", s.max_impulse, "N*s, upper end of the bisection bracket");
   v("bound_steps", s.bound_steps, "N of the capturability bound");
-  v("bound_early_time", s.bound_early_time,
-    "s, free-timing bound: the current step may end this much before its nominal end");
-  v("bound_late_time", s.bound_late_time,
-    "s, ... and this much after it; -1 = controller.push_recovery_extend_cycles * sampling_time");
+  v("bound_min_step_time", s.bound_min_step_time,
+    "s, free-timing bound: shortest step; -1 = the step bounds' longest swing travel at "
+    "controller.swing_max_speed (at most step_duration)");
+  v("bound_max_step_time", s.bound_max_step_time,
+    "s, free-timing bound: longest step; -1 = step_duration + push_recovery_extend_cycles * "
+    "sampling_time");
   v("recovery_time", s.recovery_time,
     "s, campaign: pass = no fall and the stride-averaged velocity within speed_tolerance of the "
     "command this long after the push; 0 = no fall only");
