@@ -1,5 +1,6 @@
 #include "cpwalk/controller/controller_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace cpwalk {
@@ -24,6 +25,13 @@ ControllerModel::ControllerModel(const WalkingControllerSettings& s, const Robot
       // sides within the step bounds (docs/sweep.md).
       capture(lateral_capture_range(r.omega(), s.step_duration, s.step_bounds.min_width,
                                     s.step_bounds.max_width, r.sole_polygon,
-                                    kPushRecoveryCaptureSteps)) {}
+                                    kPushRecoveryCaptureSteps)) {
+  // The swing path's keep-out (eq. S2): the sole (at most Polygon2::kMaxVertices vertices, checked
+  // by RobotDescription::validate) and the margin; the stance pose is set every cycle.
+  swing_keep_out.count =
+      static_cast<int>(std::min<std::size_t>(r.sole_polygon.size(), SwingKeepOut::kMaxVertices));
+  for (int i = 0; i < swing_keep_out.count; ++i) swing_keep_out.sole[i] = r.sole_polygon[i];
+  swing_keep_out.margin = s.step_bounds.sole_clearance;
+}
 
 }  // namespace cpwalk

@@ -389,7 +389,9 @@ void WalkingController::finish_stepping_cycle(const ControllerInput& in,
   }
   out_.extended_cycles = clock_.extend_wait();
   if (!c.ds) {
-    continuity_.swing.replan(in.time, continuity_.landing);
+    SwingKeepOut keep_out = model_.swing_keep_out;
+    keep_out.stance = c.stance;
+    continuity_.swing.replan(in.time, continuity_.landing, &keep_out);
     out_.swing = continuity_.swing.evaluate(in.time);
   } else {
     const Pose2& next_swing =

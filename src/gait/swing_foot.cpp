@@ -4,6 +4,58 @@
 #include <cmath>
 
 namespace cpwalk {
+namespace {
+
+constexpr int kClearanceSamples = 12;  // interior samples of the remaining path (eq. S2)
+constexpr int kDetourIterations = 4;   // amplitude corrections of the detour
+constexpr double kMaxDetour = 0.1;     // m, the largest lateral detour
+constexpr double kMinBump = 0.25;      // floor of b(s) in the amplitude correction
+
+double point_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
+  const Vec2 e = b - a;
+  const double l2 = e.squaredNorm();
+  const double u = l2 > 0.0 ? std::clamp((p - a).dot(e) / l2, 0.0, 1.0) : 0.0;
+  return (p - a - u * e).norm();
+}
+
+// Largest separation of q's vertices beyond p's edge lines (outward normals of CCW p).
+double max_separation(const Vec2* p, int np, const Vec2* q, int nq) {
+  double best = -kInf;
+  for (int i = 0; i < np; ++i) {
+    const Vec2 e = p[(i + 1) % np] - p[i];
+    const double len = e.norm();
+    if (!(len > 0.0)) continue;
+    const Vec2 n(e.y() / len, -e.x() / len);
+    double sep = kInf;
+    for (int k = 0; k < nq; ++k) sep = std::min(sep, n.dot(q[k] - p[i]));
+    best = std::max(best, sep);
+  }
+  return best;
+}
+
+}  // namespace
+
+double convex_distance(const Vec2* a, int na, const Vec2* b, int nb) {
+  const double sep = std::max(max_separation(a, na, b, nb), max_separation(b, nb, a, na));
+  if (!(sep > 0.0)) return sep;
+  double d = kInf;  // disjoint: the nearest vertex–edge pair
+  for (int i = 0; i < na; ++i)
+    for (int k = 0; k < nb; ++k) {
+      d = std::min(d, point_segment(a[i], b[k], b[(k + 1) % nb]));
+      d = std::min(d, point_segment(b[k], a[i], a[(i + 1) % na]));
+    }
+  return d;
+}
+
+double sole_clearance(const SwingKeepOut& k, const Pose2& swing) {
+  std::array<Vec2, SwingKeepOut::kMaxVertices> st, sw;
+  const Mat2 Rs = rotation2(k.stance.yaw), Rw = rotation2(swing.yaw);
+  for (int i = 0; i < k.count; ++i) {
+    st[i] = k.stance.position() + Rs * k.sole[i];
+    sw[i] = swing.position() + Rw * k.sole[i];
+  }
+  return convex_distance(st.data(), k.count, sw.data(), k.count);
+}
 
 Vec3 Quintic::evaluate(double t) const {
   t = std::clamp(t, 0.0, std::max(duration, 0.0));
@@ -43,15 +95,21 @@ void SwingFootTrajectory::start(const Pose2& lift_off, double step_duration, dou
   landing_ = lift_off;
   t_descent_ = kInf;
   profile_duration_ = step_duration;
+  detour_ = 0.0;
   x_ = Quintic::between(lift_off.x, 0, 0, lift_off.x, 0, 0, step_duration);
   y_ = Quintic::between(lift_off.y, 0, 0, lift_off.y, 0, 0, step_duration);
   yaw_ = Quintic::between(lift_off.yaw, 0, 0, lift_off.yaw, 0, 0, step_duration);
 }
 
-void SwingFootTrajectory::replan(double t, const Pose2& landing) {
+void SwingFootTrajectory::replan(double t, const Pose2& landing, const SwingKeepOut* keep_out) {
   const double left = t_end() - t;
-  const Vec3 sx = x_.evaluate(t - t_plan_), sy = y_.evaluate(t - t_plan_),
-             sa = yaw_.evaluate(t - t_plan_);
+  Vec3 sx = x_.evaluate(t - t_plan_), sy = y_.evaluate(t - t_plan_);
+  const Vec3 sa = yaw_.evaluate(t - t_plan_);
+  if (detour_ != 0.0) {  // the state includes the current detour: the new path continues it
+    const Vec3 b = detour_ * bump(t);
+    sx += detour_dir_.x() * b;
+    sy += detour_dir_.y() * b;
+  }
   // Unwrap the target yaw next to the current one.
   const double target_yaw = sa(0) + wrap_angle(landing.yaw - sa(0));
   x_ = Quintic::between(sx(0), sx(1), sx(2), landing.x, 0, 0, left);
@@ -59,6 +117,54 @@ void SwingFootTrajectory::replan(double t, const Pose2& landing) {
   yaw_ = Quintic::between(sa(0), sa(1), sa(2), target_yaw, 0, 0, left);
   t_plan_ = t;
   landing_ = landing;
+  detour_ = 0.0;
+  if (keep_out != nullptr) plan_detour(t, *keep_out);
+}
+
+Vec3 SwingFootTrajectory::bump(double t) const {
+  // b(s) = 64 s³(1−s)³, s = (t − t_detour) / D (eq. S2), and its time derivatives.
+  const double D = detour_duration_;
+  const double u = D > 0.0 ? (t - t_detour_) / D : 0.0;
+  if (!(u > 0.0 && u < 1.0)) return Vec3::Zero();
+  const double v = 1.0 - u;
+  return {64.0 * u * u * u * v * v * v, 192.0 * u * u * v * v * (v - u) / D,
+          384.0 * u * v * ((v - u) * (v - u) - u * v) / (D * D)};
+}
+
+double SwingFootTrajectory::min_clearance(const SwingKeepOut& k, int& worst) const {
+  double best = kInf;
+  worst = 0;
+  for (int j = 0; j < kClearanceSamples; ++j) {
+    const double t = t_detour_ + detour_duration_ * (j + 1.0) / (kClearanceSamples + 1.0);
+    const SwingFootState s = evaluate(t);
+    const double c = sole_clearance(k, Pose2{s.position.x(), s.position.y(), s.yaw});
+    if (c < best) {
+      best = c;
+      worst = j;
+    }
+  }
+  return best;
+}
+
+void SwingFootTrajectory::plan_detour(double t, const SwingKeepOut& k) {
+  // Eq. (S2): the smallest d (few corrections, capped) for which the sampled path keeps the
+  // margin; n points from the stance sole towards the landing's side of it.
+  t_detour_ = t;
+  detour_duration_ = t_end() - t;
+  if (!(detour_duration_ > 1e-9) || k.count < 3 || k.count > SwingKeepOut::kMaxVertices) return;
+  const Mat2 R = rotation2(k.stance.yaw);
+  const Vec2 rel = R.transpose() * (landing_.position() - k.stance.position());
+  detour_dir_ = R * Vec2(0.0, rel.y() >= 0.0 ? 1.0 : -1.0);
+  double d = 0.0;
+  for (int it = 0; it < kDetourIterations; ++it) {
+    int j = 0;
+    const double c = min_clearance(k, j);
+    if (!(c < k.margin) || !std::isfinite(c)) break;
+    const double u = (j + 1.0) / (kClearanceSamples + 1.0);
+    const double b = 64.0 * std::pow(u * (1.0 - u), 3);
+    d = std::min(d + (k.margin - c) / std::max(b, kMinBump), kMaxDetour);
+    detour_ = d;
+  }
 }
 
 Vec3 SwingFootTrajectory::height_profile(double tau, double Tsp, double apex) {
@@ -96,6 +202,12 @@ SwingFootState SwingFootTrajectory::evaluate(double t) const {
   s.position = {sx(0), sy(0), sz(0)};
   s.velocity = {sx(1), sy(1), sz(1)};
   s.acceleration = {sx(2), sy(2), sz(2)};
+  if (detour_ != 0.0) {  // eq. (S2)
+    const Vec3 b = detour_ * bump(t);
+    s.position.head<2>() += b(0) * detour_dir_;
+    s.velocity.head<2>() += b(1) * detour_dir_;
+    s.acceleration.head<2>() += b(2) * detour_dir_;
+  }
   s.yaw = sa(0);
   s.yaw_rate = sa(1);
   s.yaw_acc = sa(2);

@@ -95,6 +95,40 @@ Vec2 centroid(const Polygon2& poly) {
   return poly.count > 0 ? Vec2(c / poly.count) : c;
 }
 
+double lateral_keep_out(const std::vector<Vec2>& sole, double theta, double margin,
+                        bool landing_left) {
+  // Eq. (27a): the stance sole's lateral extent plus the rotated landing sole's, plus the margin.
+  const double c = std::cos(theta), s = std::sin(theta);
+  double stance_lo = kInf, stance_hi = -kInf, land_lo = kInf, land_hi = -kInf;
+  for (const Vec2& v : sole) {
+    stance_lo = std::min(stance_lo, v.y());
+    stance_hi = std::max(stance_hi, v.y());
+    const double y = s * v.x() + c * v.y();
+    land_lo = std::min(land_lo, y);
+    land_hi = std::max(land_hi, y);
+  }
+  return (landing_left ? stance_hi - land_lo : land_hi - stance_lo) + margin;
+}
+
+double max_lateral_keep_out(const std::vector<Vec2>& sole, double max_turn, double margin) {
+  constexpr double kPiRad = 3.14159265358979323846;
+  double h = -kInf;
+  const auto at = [&](double th) {
+    if (!(std::abs(th) <= max_turn)) return;
+    h = std::max(
+        {h, lateral_keep_out(sole, th, margin, true), lateral_keep_out(sole, th, margin, false)});
+  };
+  at(max_turn);
+  at(-max_turn);
+  at(0.0);
+  // (R(θ)v)_y = sinθ v_x + cosθ v_y is stationary where tanθ = v_x / v_y (mod π).
+  for (const Vec2& v : sole) {
+    const double th = std::atan2(v.x(), v.y());
+    for (double k : {-2.0, -1.0, 0.0, 1.0, 2.0}) at(th + k * kPiRad);
+  }
+  return h;
+}
+
 std::vector<Vec2> narrowed_sole(const std::vector<Vec2>& sole, double width_error,
                                 const char* field) {
   double lo = kInf, hi = -kInf;

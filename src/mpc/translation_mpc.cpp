@@ -356,9 +356,18 @@ void TranslationMpc::build_bounds(const TranslationMpcInput& in) {
     lb_(ix) = -sb.max_backward;
     ub_(ix) = sb.max_forward;
     const bool left = in.feet[q] == Support::kLeft;
-    const double scale = in.feet[q - 1] == Support::kDouble ? 0.5 : 1.0;
-    lb_(ix + 1) = left ? scale * sb.min_width : -scale * sb.max_width;
-    ub_(ix + 1) = left ? scale * sb.max_width : -scale * sb.min_width;
+    const bool from_double = in.feet[q - 1] == Support::kDouble;
+    const double scale = from_double ? 0.5 : 1.0;
+    // Eq. (27a): the keep-out h(θ) of the stance sole at the step's relative yaw (from the
+    // orientation QP) raises l_y,min where it is larger; not from the double-support mid pose.
+    const double wmin =
+        from_double
+            ? sb.min_width
+            : std::max(sb.min_width, lateral_keep_out(robot_.sole_polygon,
+                                                      wrap_angle(in.yaws[q] - in.yaws[q - 1]),
+                                                      sb.sole_clearance, left));
+    lb_(ix + 1) = left ? scale * wmin : -scale * sb.max_width;
+    ub_(ix + 1) = left ? scale * sb.max_width : -scale * wmin;
   }
   lb_.segment(2 * N + nw - 2, 2).setConstant(-kInf);
   ub_.segment(2 * N + nw - 2, 2).setConstant(kInf);

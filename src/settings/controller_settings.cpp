@@ -88,6 +88,18 @@ void validate_controller_setup(const WalkingControllerSettings& s, const RobotDe
                    ") / robot.com_height): omega * T is " + format_number(wT) + ", omega * T * N " +
                    format_number(wTN));
 
+  // The lateral keep-out of eq. (27a) at the largest relative yaw the orientation QP allows
+  // (eq. 28) must leave room below max_width.
+  const StepBounds& b = s.step_bounds;
+  const double h = max_lateral_keep_out(robot.sole_polygon, b.max_turn, b.sole_clearance);
+  if (!(h < b.max_width))
+    fail_field("controller.step_bounds.sole_clearance", format_number(b.sole_clearance),
+               "a margin for which the keep-out bound h of eq. (27a) at |yaw| <= "
+               "step_bounds.max_turn (" +
+                   format_number(h) +
+                   " m with robot.sole_polygon) stays < step_bounds.max_width (" +
+                   format_number(b.max_width) + ")");
+
   // The ZMP region of the sole (TranslationMpc): the polygon must make one, and the margin must
   // leave it non-empty.
   const Polygon2 sole = place_polygon(robot.sole_polygon, Pose2{});

@@ -81,6 +81,7 @@ void MpcSettings::validate() const {
   if (!(b.min_width < b.max_width))
     fail_field("step_bounds.max_width", format_number(b.max_width),
                "a number > step_bounds.min_width (" + format_number(b.min_width) + ")");
+  require_nonnegative("step_bounds.sole_clearance", b.sole_clearance);
   if (!std::isfinite(b.max_turn) || !(b.max_turn > 0.0) || !(b.max_turn <= kPi / 2))
     fail_field("step_bounds.max_turn", format_number(b.max_turn), "a number in (0, pi/2]");
 

@@ -1,8 +1,9 @@
 // The control cycle allocates no heap memory (issue 2 §7, style practice 2). malloc and operator
 // new are replaced by counting versions (tests/common/counting_allocator.cpp); the counters must
 // not move across WalkingController::step() once it has run its first cycle, through standing, gait
-// initiation, walking and turning, a push, invalid input and QP failures (fallback paths), and
-// over 10^6 cycles of varied walking with pushes (issue 6 §3).
+// initiation, walking and turning, a push, invalid input and QP failures (fallback paths), the
+// footstep keep-out and the swing detour (issue 17 §3), and over 10^6 cycles of varied walking with
+// pushes (issue 6 §3).
 
 #include <gtest/gtest.h>
 
@@ -99,6 +100,48 @@ TEST(ControllerAllocation, NoHeapInPushRecoveryAndStepExtension) {
   EXPECT_GT(st.recovering, 0);
   EXPECT_GT(st.extended, 0);
   EXPECT_EQ(st.allocations, 0);
+}
+
+// The keep-out of eq. (27a) binding (a stance narrower than two soles when turning,
+// min_width 0.09 m) and the swing detour of eq. (S2): the stance sole is measured 3 cm closer to
+// the swing foot than it is in the middle third of each swing (a slipping stance foot), so the
+// re-planned path passes within the margin and detours. No heap either way.
+TEST(ControllerAllocation, NoHeapInTheKeepOutAndTheSwingDetour) {
+  WalkingControllerSettings cs;
+  cs.step_bounds.min_width = 0.09;
+  const RobotDescription robot;
+  WalkingController ctrl(cs, robot);
+  LipmSimulator sim(robot, LipmSimSettings{});
+  long allocations = 0;
+  int detoured = 0, cycles = 0;
+  Support support = Support::kDouble;
+  double phase = 0.0;
+  for (int k = 0; k < 300; ++k) {
+    const double t = k * cs.sampling_time;
+    ControllerInput in = sim.measure();
+    in.time = t;
+    in.walk = t >= 0.4;
+    in.command = VelocityCommand{0.0, t < 6 ? 0.03 : -0.03, t < 3 || t > 9 ? 0.3 : -0.3};
+    if (support != Support::kDouble && phase > 0.3 && phase < 0.6) {
+      const bool left = support == Support::kLeft;
+      Pose2& st = left ? in.left_foot : in.right_foot;
+      const Vec2 n = rotation2(st.yaw).col(1) * (left ? -0.03 : 0.03);
+      st.x += n.x();
+      st.y += n.y();
+    }
+    const long before = allocation_count();
+    const ControllerOutput& out = ctrl.step(in);
+    if (k > 0) allocations += allocation_count() - before;
+    if (out.swing_trajectory.detour() > 0.0) ++detoured;
+    support = out.support;
+    phase = out.phase;
+    sim.advance(out, cs.sampling_time);
+    ++cycles;
+    if (sim.state().fallen) break;
+  }
+  EXPECT_GT(cycles, 150);
+  EXPECT_GT(detoured, 0) << "no swing detoured: the test does not cover the path";
+  EXPECT_EQ(allocations, 0);
 }
 
 TEST(ControllerAllocation, OtherHorizons) {

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <memory>
 #include <ostream>
@@ -30,6 +31,7 @@ struct PlantCase {
   double at_rest = 0.02;   ///< m/s: stride speed allowed when stepping in place
   std::string guidance = "guidance";  ///< the compensator's guidance scenario for this plant
   double short_duration = 4.0;        ///< s, of the cycle-by-cycle equivalence runs
+  double sweep_segment = 2.0;         ///< s, each command of the swing-clearance sweep
   /// Plant-specific properties of every run (e.g. the measured ZMP inside the support).
   std::function<void(const Scenario&, const RunLog&)> extra_checks;
 };
@@ -46,6 +48,9 @@ class PlantClosedLoop : public ::testing::TestWithParam<PlantCase> {
   RunLog run(const Scenario& sc) const { return ClosedLoop(sc, GetParam().make(sc)).run(); }
   void common_checks(const Scenario& sc, const RunLog& log) const {
     EXPECT_EQ(overlapping_cycles(log), 0);
+    const SwingClearanceCheck sw = swing_clearance(log);
+    EXPECT_GE(sw.min, 0.01) << sc.name
+                            << ": swing sole within 1 cm of the stance sole at t = " << sw.t;
     for (double v : log.data) ASSERT_TRUE(std::isfinite(v)) << "non-finite log value";
     if (GetParam().extra_checks) GetParam().extra_checks(sc, log);
   }
@@ -147,6 +152,37 @@ TEST_P(PlantClosedLoop, CompensatorGuidanceFollowsThePulls) {
         tracking_error(log, t_end - 2 * sc.controller.step_duration - 0.2, t_end, 0, 0, 0, 0.0);
     EXPECT_LT(std::abs(forward ? after.vx : after.vy), 0.5 * std::abs(speed)) << "at " << f.t;
   }
+}
+
+// Safe swing paths (issue 17 §3): sideways and turning commands at the limits, combined, and
+// their sign changes (each segment `seg` s; the command limiter's rates shape the changes). Along
+// every swing the swing sole (the controller's reference that the full robot's IK follows) stays
+// at least 1 cm from the stance sole in the ground plane, and no two footprints overlap.
+inline Scenario swing_sweep_scenario(const WalkingControllerSettings& cs, double seg) {
+  const double vy = cs.velocity_limits.vy, wz = cs.velocity_limits.wz;
+  Scenario sc;
+  sc.name = "swing_sweep";
+  sc.controller = cs;
+  const double cmds[][3] = {{0, vy, 0},   {0, -vy, 0},  {0, 0, wz},  {0, 0, -wz},
+                            {0, vy, -wz}, {0, -vy, wz}, {0.1, 0, wz}};
+  double t = 0.0;
+  for (const auto& c : cmds) {
+    sc.commands.push_back(CommandSegment{t, c[0], c[1], c[2]});
+    t += seg;
+  }
+  sc.duration = t;
+  return sc;
+}
+
+TEST_P(PlantClosedLoop, SwingClearsTheStanceSoleSidewaysAndTurning) {
+  const Scenario sc = swing_sweep_scenario(WalkingControllerSettings{}, GetParam().sweep_segment);
+  const RunLog log = run(sc);
+  ASSERT_FALSE(log.fallen) << "fell at " << log.fall_time;
+  common_checks(sc, log);  // the clearance and overlap checks
+  const SwingClearanceCheck sw = swing_clearance(log);
+  EXPECT_GE(sw.swings, static_cast<int>(0.8 * sc.duration / sc.controller.step_duration));
+  std::printf("[ swing    ] %s: min clearance %.4f m at t = %.2f s over %d swings\n",
+              GetParam().name.c_str(), sw.min, sw.t, sw.swings);
 }
 
 // ClosedLoop driven from outside, one cycle at a time, with the command changed and a push added

@@ -2,6 +2,7 @@
 // Test-side analysis of a run log, as the issues define tracking, ZMP-in-polygon, step bounds and
 // footprint overlap. Independent of the controller's internals (uses only the log columns).
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -103,6 +104,66 @@ inline int overlapping_cycles(const RunLog& log) {
                 place_polygon(log.sole_polygon, foot(log, k, false))))
       ++bad;
   return bad;
+}
+
+/// Euclidean distance between two convex polygons, 0 when they overlap (separating-axis test).
+inline double polygon_distance(const Polygon2& a, const Polygon2& b) {
+  if (overlap(a, b)) return 0.0;
+  const auto seg = [](const Vec2& p, const Vec2& u, const Vec2& v) {
+    const Vec2 e = v - u;
+    const double l2 = e.squaredNorm();
+    const double s = l2 > 0 ? std::clamp((p - u).dot(e) / l2, 0.0, 1.0) : 0.0;
+    return (p - u - s * e).norm();
+  };
+  double d = 1e300;
+  for (int i = 0; i < a.count; ++i)
+    for (int k = 0; k < b.count; ++k) {
+      d = std::min(d, seg(a.v[i], b.v[k], b.v[(k + 1) % b.count]));
+      d = std::min(d, seg(b.v[k], a.v[i], a.v[(i + 1) % a.count]));
+    }
+  return d;
+}
+
+/// The smallest ground-plane distance between the swing sole (swing_x, swing_y, swing_yaw) and the
+/// stance sole over every swing of the log, each cycle and `sub` poses interpolated between
+/// consecutive cycles of the same step. The stance is the controller's (planned_support when
+/// logged, else support).
+struct SwingClearanceCheck {
+  double min = 1e300;  ///< m
+  double t = 0.0;      ///< s, where
+  int swings = 0;      ///< steps with a swing sample
+  int samples = 0;
+};
+inline SwingClearanceCheck swing_clearance(const RunLog& log, int sub = 4) {
+  SwingClearanceCheck c;
+  const std::string sup = log.column_index("planned_support") >= 0 ? "planned_support" : "support";
+  const auto swing = [&](std::size_t k) {
+    return Pose2{value(log, k, "swing_x"), value(log, k, "swing_y"), value(log, k, "swing_yaw")};
+  };
+  double last_step = -1;
+  for (std::size_t k = 0; k < log.rows(); ++k) {
+    const int st = static_cast<int>(value(log, k, sup));
+    if (value(log, k, "mode") != 1.0 || (st != 0 && st != 1)) continue;
+    const Polygon2 stance = place_polygon(log.sole_polygon, foot(log, k, st == 0));
+    const bool next_same = k + 1 < log.rows() &&
+                           value(log, k + 1, "step") == value(log, k, "step") &&
+                           static_cast<int>(value(log, k + 1, sup)) == st;
+    const Pose2 a = swing(k), b = next_same ? swing(k + 1) : a;
+    for (int j = 0; j < (next_same ? sub : 1); ++j) {
+      const double u = static_cast<double>(j) / sub;
+      const Pose2 p{a.x + u * (b.x - a.x), a.y + u * (b.y - a.y),
+                    a.yaw + u * std::remainder(b.yaw - a.yaw, 2 * M_PI)};
+      const double d = polygon_distance(stance, place_polygon(log.sole_polygon, p));
+      ++c.samples;
+      if (d < c.min) {
+        c.min = d;
+        c.t = value(log, k, "t");
+      }
+    }
+    if (value(log, k, "step") != last_step) ++c.swings;
+    last_step = value(log, k, "step");
+  }
+  return c;
 }
 
 /// Every placed step (a change of a foot's pose) relative to the other foot, in that foot's

@@ -24,6 +24,7 @@ void expect_basic(const RunLog& log, const Scenario& sc) {
   for (double v : log.data) ASSERT_TRUE(std::isfinite(v)) << sc.name << ": non-finite log value";
   EXPECT_LE(worst_outside(log, "zmp_ref"), 1e-6) << sc.name;
   EXPECT_EQ(overlapping_cycles(log), 0) << sc.name;
+  EXPECT_GE(swing_clearance(log).min, 0.01) << sc.name << ": a swing within 1 cm of the stance";
   const StepBounds& b = sc.controller.step_bounds;
   const StepBoundsCheck sbc =
       check_step_bounds(log, b.max_forward, b.max_backward, b.min_width, b.max_width, b.max_turn);

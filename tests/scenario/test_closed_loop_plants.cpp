@@ -15,6 +15,7 @@ PlantCase lipm_case() {
   pc.tracking = 0.01;
   pc.at_rest = 0.02;
   pc.guidance = "guidance";
+  pc.sweep_segment = 2.5;
   pc.extra_checks = [](const Scenario&, const RunLog& log) {
     EXPECT_LE(worst_outside(log, "zmp_ref"), 1e-6);
     EXPECT_EQ(log.fallback_cycles, 0);
@@ -24,6 +25,41 @@ PlantCase lipm_case() {
 
 INSTANTIATE_TEST_SUITE_P(Ideal, PlantClosedLoop, ::testing::Values(lipm_case()),
                          [](const auto& info) { return info.param.name; });
+
+// Where the keep-out binds (issue 17 §3): a stance narrower than two soles side by side
+// (min_width 0.09 m < 0.072 m + the rotated sole's extent + the margin when turning). The landing
+// steps respect |Δy| >= h(θ) of eq. (27a) and the swing paths detour: no sample of any swing
+// within 1 cm of the stance sole, and no footprint overlap.
+TEST(SafeSwing, NarrowStanceKeepsTheSolesApart) {
+  WalkingControllerSettings cs;
+  cs.step_bounds.min_width = 0.09;
+  const Scenario sc = swing_sweep_scenario(cs, 2.5);
+  const RunLog log = run_scenario(sc);
+  ASSERT_FALSE(log.fallen) << "fell at " << log.fall_time;
+  EXPECT_EQ(overlapping_cycles(log), 0);
+  const SwingClearanceCheck sw = swing_clearance(log);
+  EXPECT_GE(sw.min, 0.01) << "at t = " << sw.t;
+  const StepBounds& b = cs.step_bounds;
+  int bound = 0, steps = 0;
+  for (std::size_t k = 1; k < log.rows(); ++k)
+    for (bool left : {true, false}) {
+      const Pose2 a = foot(log, k - 1, left), f = foot(log, k, left), s = foot(log, k, !left);
+      if (std::abs(a.x - f.x) + std::abs(a.y - f.y) + std::abs(a.yaw - f.yaw) < 1e-12) continue;
+      const double th = std::remainder(f.yaw - s.yaw, 2 * M_PI);
+      const Vec2 d = rotation2(s.yaw).transpose() * (f.position() - s.position());
+      const double h = lateral_keep_out(log.sole_polygon, th, b.sole_clearance, left);
+      EXPECT_GE(left ? d.y() : -d.y(), std::max(b.min_width, h) - 1e-6)
+          << "t " << value(log, k, "t");
+      ++steps;
+      if (h > b.min_width) ++bound;
+    }
+  EXPECT_GT(steps, 20);
+  EXPECT_GT(bound, 5) << "the keep-out never bound: the test does not test it";
+  std::printf(
+      "[ swing    ] narrow stance: min clearance %.4f m, keep-out above min_width on %d "
+      "of %d steps\n",
+      sw.min, bound, steps);
+}
 
 // run_scenario is the thin wrapper of the same loop.
 TEST(ClosedLoopWrapper, RunScenarioIsTheClosedLoopOnLipmPlant) {

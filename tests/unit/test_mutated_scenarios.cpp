@@ -11,8 +11,9 @@
 //     line:column, empty document, several documents, top level not a map); or
 //   * load, read back identically through to_yaml(), and run in closed loop on the ideal robot
 //     (cpwalk::run_scenario, duration clamped to kRunSeconds) without any other exception, with
-//     every number of the log and of the summary finite, and within kHangSeconds (a watchdog
-//     aborts the process naming the file otherwise).
+//     every number of the log and of the summary finite, no two footprints overlapping in any
+//     cycle unless the robot fell (issue 17 §3), and within kHangSeconds (a watchdog aborts the
+//     process naming the file otherwise).
 // Any other outcome fails the test; the offending file is kept in
 // CPWALK_BINARY_DIR/mutated_scenarios/ to replay it (`cpwalk check FILE`, `cpwalk run FILE`).
 //
@@ -42,6 +43,8 @@
 #include "cpwalk/core/check.hpp"
 #include "cpwalk/io/yaml_io.hpp"
 #include "cpwalk/sim/scenario_runner.hpp"
+
+#include "../scenario/run_checks.hpp"
 
 namespace fs = std::filesystem;
 using namespace cpwalk;
@@ -623,6 +626,8 @@ TEST_P(MutatedScenarios, RejectedWithFileAndKeyOrRunWithoutNaN) {
                  std::to_string(k / nc));
           } else if (!finite_summary(log)) {
             fail("non-finite value in the summary");
+          } else if (const int n = cpwalk::testing::overlapping_cycles(log); !log.fallen && n > 0) {
+            fail("the footprints overlap in " + std::to_string(n) + " cycles");
           }
         }
       }

@@ -516,6 +516,8 @@ TEST(ControllerSettingsValidate, EachRule) {
       {"step_bounds.max_width = 0.15: expected a number > step_bounds.min_width (0.155)",
        [](W& s) { s.step_bounds.max_width = 0.15; }},
       {"step_bounds.max_turn = 0: expected", [](W& s) { s.step_bounds.max_turn = 0; }},
+      {"step_bounds.sole_clearance = -0.01: expected",
+       [](W& s) { s.step_bounds.sole_clearance = -0.01; }},
       {"step_bounds.max_turn = 1.6: expected a number in (0, pi/2]",
        [](W& s) { s.step_bounds.max_turn = 1.6; }},
       {"velocity_limits.vx = -0.1: expected", [](W& s) { s.velocity_limits.vx = -0.1; }},

@@ -292,3 +292,41 @@ TEST(support_polygon, NarrowedSoleKeepsLengthAndMiddle) {
   EXPECT_THROW(cpwalk::narrowed_sole(sole, -0.01), cpwalk::ConfigError);
   EXPECT_THROW(cpwalk::narrowed_sole({}, 0.01), cpwalk::ConfigError);
 }
+
+// ---------------------------------------------------------------- lateral keep-out, eq. (27a)
+
+// For the rectangular sole the bound is the closed form 0.036 + 0.08|sin θ| + 0.036 cos θ + c; a
+// landing sole at exactly Δy = h(θ), any Δx, is at least c from the stance sole (vertex test
+// along the stance y axis: every landing vertex is at y ≥ stance top + c).
+TEST(lateral_keep_out, ClosedFormAndSeparation) {
+  const std::vector<Vec2> sole{{0.08, -0.036}, {0.08, 0.036}, {-0.08, 0.036}, {-0.08, -0.036}};
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> th(-1.5, 1.5), dx(-0.3, 0.3);
+  for (int i = 0; i < 200; ++i) {
+    const double t = th(rng), c = 0.01, x = dx(rng);
+    const double want = 0.036 + 0.08 * std::abs(std::sin(t)) + 0.036 * std::cos(t) + c;
+    for (bool left : {true, false}) {
+      const double h = cpwalk::lateral_keep_out(sole, t, c, left);
+      EXPECT_NEAR(h, want, 1e-12);
+      const Polygon2 p = cpwalk::place_polygon(sole, Pose2{x, left ? h : -h, t});
+      for (int k = 0; k < p.count; ++k)
+        EXPECT_GE(left ? p.v[k].y() : -p.v[k].y(), 0.036 + c - 1e-12);
+    }
+  }
+}
+
+// The exact maximum over |θ| ≤ l_θ equals a dense sampling of it, for an asymmetric sole too.
+TEST(lateral_keep_out, MaximumOverTheTurnRange) {
+  const std::vector<Vec2> asym{{0.1, -0.03}, {0.06, 0.05}, {-0.07, 0.04}, {-0.09, -0.04}};
+  for (double lt : {0.1, 0.55, 1.2, 1.5707963267948966}) {
+    double dense = -1e9;
+    for (int i = 0; i <= 20000; ++i) {
+      const double t = -lt + 2 * lt * i / 20000.0;
+      for (bool left : {true, false})
+        dense = std::max(dense, cpwalk::lateral_keep_out(asym, t, 0.01, left));
+    }
+    const double h = cpwalk::max_lateral_keep_out(asym, lt, 0.01);
+    EXPECT_GE(h, dense - 1e-12) << lt;
+    EXPECT_NEAR(h, dense, 1e-6) << lt;
+  }
+}

@@ -4,8 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <tuple>
+#include <vector>
 
 #include "cpwalk/gait/swing_foot.hpp"
 
@@ -197,4 +200,138 @@ TEST(swing_foot, ExtendedSwingLandsLaterAndStaysContinuous) {
   const double e = sw.t_end();
   sw.extend(e + 0.01, T);
   EXPECT_EQ(sw.t_end(), e);
+}
+
+// ---------------------------------------------------------------- safe swing paths (eq. S2)
+
+namespace {
+using cpwalk::SwingKeepOut;
+using cpwalk::Vec2;
+
+SwingKeepOut sole_keep_out(const Pose2& stance, double margin) {
+  SwingKeepOut k;
+  const Vec2 v[4] = {{0.08, -0.036}, {0.08, 0.036}, {-0.08, 0.036}, {-0.08, -0.036}};
+  for (int i = 0; i < 4; ++i) k.sole[i] = v[i];
+  k.count = 4;
+  k.stance = stance;
+  k.margin = margin;
+  return k;
+}
+
+// Brute force: the smallest distance between points sampled densely on the two boundaries (an
+// upper bound within the sample spacing), 0 when a vertex of one is inside the other.
+double brute_distance(const Vec2* a, int na, const Vec2* b, int nb, double& spacing) {
+  const auto inside = [](const Vec2& p, const Vec2* q, int n) {
+    for (int i = 0; i < n; ++i) {
+      const Vec2 e = q[(i + 1) % n] - q[i], r = p - q[i];
+      if (e.x() * r.y() - e.y() * r.x() < 0) return false;
+    }
+    return true;
+  };
+  for (int i = 0; i < na; ++i)
+    if (inside(a[i], b, nb)) return 0.0;
+  for (int i = 0; i < nb; ++i)
+    if (inside(b[i], a, na)) return 0.0;
+  const int S = 100;
+  std::vector<Vec2> pa, pb;
+  spacing = 0.0;
+  for (auto [p, n, out] : {std::tuple{a, na, &pa}, std::tuple{b, nb, &pb}})
+    for (int i = 0; i < n; ++i) {
+      const Vec2 e = p[(i + 1) % n] - p[i];
+      spacing = std::max(spacing, e.norm() / S);
+      for (int s = 0; s < S; ++s) out->push_back(p[i] + (s / double(S)) * e);
+    }
+  double d = 1e300;
+  for (const Vec2& p : pa)
+    for (const Vec2& q : pb) d = std::min(d, (p - q).norm());
+  return d;
+}
+}  // namespace
+
+TEST(swing_foot, ConvexDistanceMatchesBruteForce) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-0.2, 0.2), yaw(-kPi, kPi);
+  const SwingKeepOut k0 = sole_keep_out(Pose2{}, 0.0);
+  int disjoint = 0, overlapping = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const SwingKeepOut k = sole_keep_out(Pose2{u(rng), u(rng), yaw(rng)}, 0.0);
+    const Pose2 p{u(rng), u(rng), yaw(rng)};
+    Vec2 a[4], b[4];
+    for (int i = 0; i < 4; ++i) {
+      a[i] = k.stance.position() + cpwalk::rotation2(k.stance.yaw) * k0.sole[i];
+      b[i] = p.position() + cpwalk::rotation2(p.yaw) * k0.sole[i];
+    }
+    double spacing = 0.0;
+    const double want = brute_distance(a, 4, b, 4, spacing);
+    const double got = cpwalk::sole_clearance(k, p);
+    EXPECT_NEAR(got, cpwalk::convex_distance(a, 4, b, 4), 1e-15);
+    if (got > 0.0) {
+      ++disjoint;
+      EXPECT_LE(got, want + 1e-12) << trial;
+      EXPECT_GE(got, want - spacing) << trial;
+    } else {
+      ++overlapping;
+      EXPECT_LE(want, spacing) << trial << ": overlap reported for disjoint soles";
+    }
+  }
+  EXPECT_GT(disjoint, 30);
+  EXPECT_GT(overlapping, 15);
+}
+
+// A swing that would pass over the stance sole's inner edge (the straight path comes within
+// 2 mm of it, turning): re-planned every cycle with the keep-out, the path detours outwards and
+// keeps the margin at every 5 ms sample, stays C² across re-plans and lands on the target.
+TEST(swing_foot, DetourKeepsTheMarginAndStaysSmooth) {
+  const double Tsp = 0.64, t0 = 1.0, T = 0.04, margin = 0.015;
+  const SwingKeepOut k = sole_keep_out(Pose2{0.0, -0.038, 0.0}, margin);
+  SwingFootTrajectory sw;
+  const Pose2 lift{-0.2, 0.04, 0.5}, target{0.2, 0.04, -0.5};
+  sw.start(lift, Tsp, 0.028, t0);
+  SwingFootTrajectory plain = sw;
+  plain.replan(t0, target);
+  double straight = 1e9;
+  for (double t = t0; t <= t0 + Tsp; t += 0.005) {
+    const SwingFootState s = plain.evaluate(t);
+    straight = std::min(straight, sole_clearance(k, Pose2{s.position.x(), s.position.y(), s.yaw}));
+  }
+  ASSERT_LT(straight, 0.5 * margin) << "the test path does not need a detour";
+  for (int c = 0; c < 16; ++c) {
+    const double t = t0 + c * T;
+    const SwingFootState before = sw.evaluate(t);
+    sw.replan(t, target, &k);
+    const SwingFootState after = sw.evaluate(t);
+    EXPECT_NEAR((before.position - after.position).norm(), 0.0, kTol) << c;
+    EXPECT_NEAR((before.velocity - after.velocity).norm(), 0.0, kTol) << c;
+    EXPECT_NEAR((before.acceleration - after.acceleration).norm(), 0.0, 1e-7) << c;
+    if (c == 0) EXPECT_GT(sw.detour(), 0.0);
+    for (double tt = t; tt <= t + T; tt += 0.005) {
+      const SwingFootState s = sw.evaluate(tt);
+      EXPECT_GE(sole_clearance(k, Pose2{s.position.x(), s.position.y(), s.yaw}), 0.95 * margin)
+          << "cycle " << c << " t " << tt;
+    }
+  }
+  const SwingFootState e = sw.evaluate(sw.t_end());
+  EXPECT_NEAR(e.position.x(), target.x, kTol);
+  EXPECT_NEAR(e.position.y(), target.y, kTol);
+  EXPECT_NEAR(e.velocity.norm() + e.acceleration.norm(), 0.0, 1e-6);
+}
+
+// Where the path is clear by the margin, the keep-out changes nothing (bit for bit).
+TEST(swing_foot, ClearPathIsUnchangedByTheKeepOut) {
+  const SwingKeepOut k = sole_keep_out(Pose2{0.0, -0.08, 0.1}, 0.015);
+  SwingFootTrajectory a, b;
+  a.start(Pose2{-0.1, 0.08, 0.0}, 0.64, 0.028, 0.0);
+  b = a;
+  for (int c = 0; c < 16; ++c) {
+    const Pose2 target{0.1 + 0.001 * c, 0.075, 0.2};
+    a.replan(c * 0.04, target);
+    b.replan(c * 0.04, target, &k);
+    EXPECT_EQ(b.detour(), 0.0);
+    for (double t = c * 0.04; t < (c + 1) * 0.04; t += 0.01) {
+      const SwingFootState sa = a.evaluate(t), sb = b.evaluate(t);
+      EXPECT_EQ(sa.position, sb.position);
+      EXPECT_EQ(sa.velocity, sb.velocity);
+      EXPECT_EQ(sa.yaw, sb.yaw);
+    }
+  }
 }

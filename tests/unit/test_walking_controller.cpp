@@ -65,6 +65,15 @@ TEST(WalkingController, ConstructorNamesTheBadField) {
   s = {};
   s.step_bounds.min_width = 0.3;  // above max_width
   EXPECT_NE(error_of(s).find("width"), std::string::npos);
+  s = {};
+  // The keep-out of eq. (27a) at the largest relative yaw must stay below max_width: with a
+  // 0.1 m clearance it is 0.1085 + 0.1 m > 0.2 m.
+  s.step_bounds.sole_clearance = 0.1;
+  EXPECT_NE(error_of(s).find("controller.step_bounds.sole_clearance = 0.1: expected a margin"),
+            std::string::npos)
+      << error_of(s);
+  s.step_bounds.sole_clearance = 0.09;  // 0.1985 < 0.2: satisfiable
+  EXPECT_EQ(error_of(s), "");
   RobotDescription r;
   r.com_height = 0.0;
   EXPECT_NE(error_of({}, r).find("com_height"), std::string::npos);

@@ -5,6 +5,7 @@
 /// push_recovery.hpp, delay_line.hpp, fallback_plan.hpp and command_limiter.hpp change every
 /// cycle; the MPCs keep their own per-phase factorizations and workspaces).
 
+#include "cpwalk/gait/swing_foot.hpp"
 #include "cpwalk/model/capture_range.hpp"
 #include "cpwalk/model/lipm.hpp"
 #include "cpwalk/model/robot_description.hpp"
@@ -33,6 +34,9 @@ struct ControllerModel {
   /** @brief Push recovery's step extension: the CP offsets from a foot that has just landed that
    *  the kPushRecoveryCaptureSteps steps after it can still capture (model/capture_range.hpp). */
   LateralCaptureRange capture;
+  /** @brief The swing path's keep-out (gait/swing_foot.hpp, eq. S2): the sole polygon and
+   *  `step_bounds.sole_clearance`; the controller sets the stance pose every cycle. */
+  SwingKeepOut swing_keep_out;
 };
 
 }  // namespace cpwalk

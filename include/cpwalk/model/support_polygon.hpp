@@ -40,6 +40,18 @@ Vec2 centroid(const Polygon2& poly);
 std::vector<Vec2> narrowed_sole(const std::vector<Vec2>& sole, double width_error,
                                 const char* field = "sole_width_error");
 
+/// @brief Lateral keep-out bound h(θ) of eq. (27a) (docs/formulation.md, "Safe swing paths"): a
+/// landing sole yawed by θ (rad) relative to the stance sole, its centre at Δy (m) along the
+/// stance sole's y axis, is at least `margin` m from the stance sole (both `sole`, sole frame)
+/// when Δy ≥ h(θ) (landing on the left, `landing_left`) or Δy ≤ −h(θ) (on the right), whatever
+/// Δx: h(θ) = max_u u_y − min_v (R(θ)v)_y + margin on the left, max_v (R(θ)v)_y − min_u u_y +
+/// margin on the right. Allocates nothing.
+double lateral_keep_out(const std::vector<Vec2>& sole, double theta, double margin,
+                        bool landing_left);
+/// @brief The largest h(θ) over |θ| ≤ max_turn and both sides, exact: the extremes of the
+/// sinusoids (R(θ)v)_y are at the interval's ends or at their stationary angles.
+double max_lateral_keep_out(const std::vector<Vec2>& sole, double max_turn, double margin);
+
 /// @brief A convex region as up to kMax slabs lo_d ≤ n_dᵀ(p − origin) ≤ hi_d.
 ///
 /// lo may be −inf when the polygon has no edge parallel and opposite. Offsets are relative to the

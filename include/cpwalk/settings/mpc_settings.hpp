@@ -50,6 +50,10 @@ struct StepBounds {
   double min_width = 0.155;    ///< m, l_y,min ≤ |Δf_y| (sign fixed by the swinging foot)
   double max_width = 0.20;     ///< m, |Δf_y| ≤ l_y0
   double max_turn = 0.55;      ///< rad, l_θ: |θ_{s+1} − θ_s| ≤ max_turn
+  /** @brief m, c: the landing sole is kept this far from the stance sole by the lateral keep-out
+   *  bound |Δf_y| ≥ h(θ) of eq. (27a), and the swing path by the swing's lateral detour
+   *  (docs/formulation.md, "Safe swing paths"). */
+  double sole_clearance = 0.015;
   /** @brief Field-wise equality. */
   bool operator==(const StepBounds&) const = default;
 };
@@ -101,6 +105,8 @@ void visit_fields(V& v, StepBounds& s) {
   v("min_width", s.min_width, "m, l_y,min (eq. 27)");
   v("max_width", s.max_width, "m, l_y0 (eq. 27)");
   v("max_turn", s.max_turn, "rad, l_theta (eq. 28)");
+  v("sole_clearance", s.sole_clearance,
+    "m, landing sole and swing path kept this far from the stance sole (eq. 27a, swing detour)");
 }
 
 /// @brief Calls `v(key, field, description)` for every field of `s`, nested settings as one
