@@ -2,8 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 #include <string>
+#include <vector>
 
 #include "cpwalk/io/yaml_io.hpp"
 #include "cpwalk/sim/scenario_runner.hpp"
@@ -31,6 +34,59 @@ void expect_basic(const RunLog& log, const Scenario& sc) {
   EXPECT_GT(sbc.steps, 5);
   EXPECT_LE(sbc.worst, 1e-6) << sc.name << ": a step beyond the bounds of eqs. (26)-(28)";
   EXPECT_EQ(log.fallback_cycles, 0);
+}
+
+// The test-side polygon distance (run_checks.hpp) against a brute-force oracle: random convex
+// polygons (hulls of 3-8 random points, random poses), the smallest distance between points
+// sampled on the two boundaries (an upper bound within the sample spacing), 0 when a vertex of
+// one lies inside the other.
+TEST(RunChecks, PolygonDistanceMatchesBruteForce) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-0.1, 0.1), off(-0.25, 0.25);
+  std::uniform_int_distribution<int> count(3, 8);
+  const auto random_polygon = [&] {
+    Vec2 pts[8];
+    const int n = count(rng);
+    const Vec2 c(off(rng), off(rng));
+    for (int i = 0; i < n; ++i) pts[i] = c + Vec2(u(rng), u(rng));
+    return convex_hull(pts, n);
+  };
+  const auto inside = [](const Vec2& p, const Polygon2& q) {
+    for (int i = 0; i < q.count; ++i) {
+      const Vec2 e = q.v[(i + 1) % q.count] - q.v[i], r = p - q.v[i];
+      if (e.x() * r.y() - e.y() * r.x() < 0) return false;
+    }
+    return true;
+  };
+  const auto boundary = [](const Polygon2& p, int S, double& spacing) {
+    std::vector<Vec2> out;
+    for (int i = 0; i < p.count; ++i) {
+      const Vec2 e = p.v[(i + 1) % p.count] - p.v[i];
+      spacing = std::max(spacing, e.norm() / S);
+      for (int s = 0; s < S; ++s) out.push_back(p.v[i] + (s / double(S)) * e);
+    }
+    return out;
+  };
+  int apart = 0, touching = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const Polygon2 a = random_polygon(), b = random_polygon();
+    if (a.count < 3 || b.count < 3) continue;
+    double spacing = 0.0, oracle = 1e300;
+    bool in = false;
+    for (int i = 0; i < a.count; ++i) in = in || inside(a.v[i], b);
+    for (int i = 0; i < b.count; ++i) in = in || inside(b.v[i], a);
+    const std::vector<Vec2> pa = boundary(a, 60, spacing), pb = boundary(b, 60, spacing);
+    for (const Vec2& p : pa)
+      for (const Vec2& q : pb) oracle = std::min(oracle, (p - q).norm());
+    if (in) oracle = 0.0;
+    const double d = polygon_distance(a, b);
+    EXPECT_LE(d, oracle + 1e-12) << trial;
+    EXPECT_GE(d, oracle - spacing) << trial;
+    EXPECT_EQ(d == 0.0, overlap(a, b)) << trial;
+    (d > 0.0 ? apart : touching) += 1;
+  }
+  EXPECT_GT(apart, 50);
+  EXPECT_GT(touching, 20);
 }
 
 // Table I tracking, stop-and-go, pushes and guidance on both plants: test_closed_loop_plants.cpp.
