@@ -33,6 +33,23 @@ double max_separation(const Vec2* p, int np, const Vec2* q, int nq) {
   return best;
 }
 
+// A lower bound of the clearance: the gap between the two soles' extents along the stance
+// sole's axes (a separating-axis test along x and y), cheap to evaluate for every sample.
+double axis_gap(const SwingKeepOut& k, const Pose2& swing) {
+  const Mat2 Rt = rotation2(k.stance.yaw).transpose();
+  const Vec2 rel = Rt * (swing.position() - k.stance.position());
+  const Mat2 R = rotation2(swing.yaw - k.stance.yaw);
+  Vec2 slo(kInf, kInf), shi(-kInf, -kInf), wlo(kInf, kInf), whi(-kInf, -kInf);
+  for (int i = 0; i < k.count; ++i) {
+    const Vec2 w = rel + R * k.sole[i];
+    slo = slo.cwiseMin(k.sole[i]);
+    shi = shi.cwiseMax(k.sole[i]);
+    wlo = wlo.cwiseMin(w);
+    whi = whi.cwiseMax(w);
+  }
+  return std::max({wlo.x() - shi.x(), slo.x() - whi.x(), wlo.y() - shi.y(), slo.y() - whi.y()});
+}
+
 }  // namespace
 
 double convex_distance(const Vec2* a, int na, const Vec2* b, int nb) {
@@ -137,7 +154,10 @@ double SwingFootTrajectory::min_clearance(const SwingKeepOut& k, int& worst) con
   for (int j = 0; j < kClearanceSamples; ++j) {
     const double t = t_detour_ + detour_duration_ * (j + 1.0) / (kClearanceSamples + 1.0);
     const SwingFootState s = evaluate(t);
-    const double c = sole_clearance(k, Pose2{s.position.x(), s.position.y(), s.yaw});
+    const Pose2 p{s.position.x(), s.position.y(), s.yaw};
+    // Exact (S1) only where the cheap lower bound does not already show the margin.
+    const double gap = axis_gap(k, p);
+    const double c = gap >= k.margin ? gap : sole_clearance(k, p);
     if (c < best) {
       best = c;
       worst = j;
