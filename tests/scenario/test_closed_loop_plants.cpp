@@ -28,8 +28,8 @@ INSTANTIATE_TEST_SUITE_P(Ideal, PlantClosedLoop, ::testing::Values(lipm_case()),
 
 // Where the keep-out binds (issue 17 §3): a stance narrower than two soles side by side
 // (min_width 0.09 m < 0.072 m + the rotated sole's extent + the margin when turning). The landing
-// steps respect |Δy| >= h(θ) of eq. (27a) and the swing paths detour: no sample of any swing
-// within 1 cm of the stance sole, and no footprint overlap.
+// steps respect |Δy| >= h(θ) of eq. (27a) (with the swing detour of eq. S2 where a path would
+// still pass closer): no sample of any swing within 1 cm of the stance sole, no footprint overlap.
 TEST(SafeSwing, NarrowStanceKeepsTheSolesApart) {
   WalkingControllerSettings cs;
   cs.step_bounds.min_width = 0.09;
