@@ -26,6 +26,8 @@ PACKAGES=(
   # the full robot: MuJoCo 2.2.2 (its CMake target needs qhull's headers), headless rendering
   # (EGL on Mesa's llvmpipe) and video encoding
   libmujoco-dev libqhull-dev libegl-dev libopengl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri ffmpeg
+  # `cpwalk robot import` (docs/porting.md): edits the MJCF with tinyxml2
+  libtinyxml2-dev
   # `cpwalk serve` (docs/serve.md): Boost.Beast for HTTP + WebSocket, nlohmann's JSON for the
   # message protocol, three.js for the page; its end-to-end test drives headless Chromium
   libboost-dev nlohmann-json3-dev libjs-three chromium chromium-driver python3-selenium

@@ -13,6 +13,9 @@
 #include "cpwalk/io/yaml_io.hpp"
 #include "cpwalk/sim/log_columns.hpp"
 #include "run_command.hpp"
+#ifdef CPWALK_HAVE_MUJOCO
+#include "robot_command.hpp"
+#endif
 #include "sweep_command.hpp"
 #ifdef CPWALK_HAVE_SERVE
 #include "serve_command.hpp"
@@ -31,11 +34,14 @@ struct Options {
 #ifdef CPWALK_HAVE_SERVE
   cli::ServeCommandOptions serve;
 #endif
+#ifdef CPWALK_HAVE_MUJOCO
+  cli::RobotCommandOptions robot;
+#endif
 };
 
 struct Commands {
   CLI::App *run, *bench, *plot, *check, *sweep, *columns;
-  CLI::App *serve = nullptr, *view = nullptr;
+  CLI::App *serve = nullptr, *view = nullptr, *robot = nullptr;
 };
 
 Commands add_commands(CLI::App& app, Options& o) {
@@ -57,6 +63,9 @@ Commands add_commands(CLI::App& app, Options& o) {
   c.columns->add_flag("--summary", o.summary_markdown, "The Markdown table of summary.json's keys");
 #ifdef CPWALK_HAVE_SERVE
   std::tie(c.serve, c.view) = cli::add_serve_commands(app, o.serve);
+#endif
+#ifdef CPWALK_HAVE_MUJOCO
+  c.robot = cli::add_robot_command(app, o.robot);
 #endif
   return c;
 }
@@ -84,6 +93,9 @@ int dispatch(const Commands& c, const Options& o) {
   }
   if (*c.bench) return cli::run_bench_command(o.bench);
   if (*c.columns) return print_columns(o);
+#ifdef CPWALK_HAVE_MUJOCO
+  if (*c.robot) return cli::run_robot_command(o.robot);
+#endif
 #ifdef CPWALK_HAVE_SERVE
   if (*c.serve || *c.view) return cli::run_serve_command(o.serve, c.view->parsed());
 #endif

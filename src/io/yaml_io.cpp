@@ -615,6 +615,14 @@ RobotDescription load_robot_description_file(const std::string& path) {
 }
 std::string to_yaml(const RobotDescription& s) { return emit(s); }
 
+RobotImportSettings parse_robot_import(std::string_view yaml, std::string_view source_name) {
+  return parse_settings<RobotImportSettings>(yaml, source_name,
+                                             [](const RobotImportSettings& s) { s.validate(); });
+}
+RobotImportSettings load_robot_import_file(const std::string& path) {
+  return parse_robot_import(read_file(path), path);
+}
+
 LipmSimSettings parse_lipm_settings(std::string_view yaml, std::string_view source_name) {
   return parse_settings<LipmSimSettings>(yaml, source_name,
                                          [](const LipmSimSettings& s) { s.validate(); });

@@ -35,6 +35,7 @@
 #include "cpwalk/qp/dense_qp.hpp"
 #include "cpwalk/settings/controller_settings.hpp"
 #include "cpwalk/settings/plant_settings.hpp"
+#include "cpwalk/settings/robot_import_settings.hpp"
 #include "cpwalk/settings/scenario.hpp"
 #include "cpwalk/settings/sweep_settings.hpp"
 
@@ -68,6 +69,14 @@ RobotDescription parse_robot_description(std::string_view yaml,
                                          std::string_view source_name = "<string>");
 /// @brief Every field of the robot description as YAML.
 std::string to_yaml(const RobotDescription& s);
+
+// ---- Robot import config (`cpwalk robot import --config`, docs/porting.md) ----
+
+/// @brief Reads and validates an import config file (errors name the file, the line and the key).
+RobotImportSettings load_robot_import_file(const std::string& path);
+/// @brief Same from YAML text; `source_name` stands for the file name in messages.
+RobotImportSettings parse_robot_import(std::string_view yaml,
+                                       std::string_view source_name = "<string>");
 
 // ---- Ideal-robot simulator settings (the keys of a scenario's `lipm:` section) ----
 
