@@ -4,6 +4,7 @@
 // configs fail with errors naming the element.
 
 #include <mujoco/mujoco.h>
+#include <unistd.h>
 
 #include <gtest/gtest.h>
 
@@ -11,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "../scenario/run_checks.hpp"
 #include "cpwalk/core/check.hpp"
@@ -26,11 +28,22 @@ namespace {
 
 const std::string kModels = std::string(CPWALK_SOURCE_DIR) + "/models/icub_like/";
 
+// The tests' directories, removed when the test program ends.
+struct TempDirs {
+  std::vector<fs::path> dirs;
+  ~TempDirs() {
+    std::error_code ec;
+    for (const fs::path& d : dirs) fs::remove_all(d, ec);
+  }
+};
+
 fs::path temp_dir(const std::string& name) {
+  static TempDirs made;
   const fs::path p =
       fs::temp_directory_path() / ("cpwalk_import_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(p);
   fs::create_directories(p);
+  made.dirs.push_back(p);
   return p;
 }
 
@@ -106,6 +119,15 @@ TEST(RobotImport, ImportedIcubLikeStandsAndStepsInPlace) {
   EXPECT_GE(step.steps, 6);
   const SegmentError e = tracking_error(step, 2.0, 5.0, 0, 0, 0);
   EXPECT_LT(std::hypot(e.vx, e.vy), 0.03) << "stepping in place drifts";
+  // The same run on the shipped model: the imported one moves the same way (MuJoCo's saved XML
+  // keeps 6 significant digits, hence not bit for bit).
+  sc.mujoco.model.clear();
+  const RunLog shipped = mujoco::run_scenario_mujoco(sc);
+  ASSERT_EQ(shipped.rows(), step.rows());
+  for (const char* c : {"com_x", "com_y", "lfoot_x", "rfoot_y"}) {
+    const std::vector<double> a = step.column(c), b = shipped.column(c);
+    for (std::size_t i = 0; i < a.size(); ++i) ASSERT_NEAR(a[i], b[i], 1e-3) << c << " row " << i;
+  }
 }
 
 // ---------------------------------------------------------------- a small URDF biped
@@ -130,8 +152,9 @@ std::string box(const std::string& xyz, const std::string& size) {
          "\"/></geometry></collision>";
 }
 
-// 0.6 m tall biped: thigh and shank 0.25 m, foot 0.05 m below the ankle; feet are links joined
-// by a fixed joint to the ankle roll link, their sole a collision box.
+// 0.6 m tall biped: thigh and shank 0.25 m, foot 0.05 m below the ankle; the soles are links
+// joined by a fixed joint to the ankle roll link, without collision geometry (as a URDF whose
+// feet are meshes, dropped): the config adds the sole boxes.
 std::string biped_urdf() {
   std::string u = "<robot name=\"biped\">\n" +
                   urdf_link("base", 6.0, box("0 0 0", "0.12 0.2 0.1")) +
@@ -144,7 +167,7 @@ std::string biped_urdf() {
          urdf_link(s + "_thigh", 1.5, box("0 0 -0.12", "0.06 0.06 0.2")) +
          urdf_link(s + "_shank", 1.0, box("0 0 -0.12", "0.05 0.05 0.2")) +
          urdf_link(s + "_ankle", 0.1, "") + urdf_link(s + "_foot_link", 0.4, "") +
-         urdf_link(s + "_sole_link", 0.05, box("0.02 0 -0.04", "0.16 0.08 0.02"));
+         urdf_link(s + "_sole_link", 0.05, "");
     u += urdf_joint(s + "_hp", "base", s + "_hip1", "0 " + y + " -0.05", "0 1 0", "-1.5 1.5") +
          urdf_joint(s + "_hr", s + "_hip1", s + "_hip2", "0 0 0", "1 0 0", "-0.5 0.5") +
          urdf_joint(s + "_hy", s + "_hip2", s + "_thigh", "0 0 0", "0 0 1", "-0.5 0.5") +
@@ -207,6 +230,31 @@ TEST(RobotImport, SmallUrdfBipedImportsWithAddedSoleBoxes) {
   EXPECT_LT(d.com_height, r.derived.straight_com_height - 0.01);
   const mujoco::RobotCheck c = mujoco::check_robot(fs::path(r.model_path).parent_path().string());
   for (const std::string& w : c.warnings) EXPECT_EQ(w.find("missing"), std::string::npos) << w;
+}
+
+TEST(RobotImport, SmallUrdfBipedStandsAndStepsInPlaceWithTheDerivedSettings) {
+  const mujoco::ImportResult r = import_biped("biped_walk", biped_urdf(), biped_config());
+  Scenario sc = load_scenario_file(r.controller_path);
+  sc.mujoco.model = r.model_path;
+  sc.duration = 4.0;
+  const RunLog step = mujoco::run_scenario_mujoco(sc);
+  EXPECT_FALSE(step.fallen) << "fell at " << step.fall_time;
+  EXPECT_GE(step.steps, 5);
+}
+
+TEST(RobotImport, CheckWarnsAboutAGeomOtherThanTheSolesOnTheFloor) {
+  std::string urdf = biped_urdf();
+  const std::string sole = "<link name=\"l_sole_link\"><inertial><mass value=\"0.05\"/>";
+  const std::size_t at = urdf.find(sole);
+  ASSERT_NE(at, std::string::npos);
+  const std::size_t end = urdf.find("</link>", at);
+  urdf.insert(end, box("0.02 0 -0.04", "0.16 0.08 0.02"));  // a second box where the sole is
+  const mujoco::ImportResult r = import_biped("floor_geom", urdf, biped_config());
+  const mujoco::RobotCheck c = mujoco::check_robot(fs::path(r.model_path).parent_path().string());
+  bool warned = false;
+  for (const std::string& w : c.warnings)
+    warned |= w.find("of body l_foot reaches the floor") != std::string::npos;
+  EXPECT_TRUE(warned) << mujoco::format_check(c);
 }
 
 TEST(RobotImport, MissingSoleNamesTheField) {

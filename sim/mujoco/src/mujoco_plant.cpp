@@ -77,6 +77,25 @@ Vec2 measured_zmp(const FootMeasurement& l, const FootMeasurement& r, const Vec2
   return f > 0.0 ? Vec2(m / f) : fallback;
 }
 
+// A robot without hands (an imported one, docs/porting.md) measures no hand wrench; one with a
+// hand must have both.
+bool has_hands(const mjModel* m, const HandWrenchSettings& h) {
+  if (mj_name2id(m, mjOBJ_BODY, h.left_hand_body.c_str()) < 0 &&
+      mj_name2id(m, mjOBJ_BODY, h.right_hand_body.c_str()) < 0)
+    return false;
+  require(m, mjOBJ_BODY, h.left_hand_body, "hand body");
+  require(m, mjOBJ_BODY, h.right_hand_body, "hand body");
+  return true;
+}
+
+// The default torso yaw joint is optional (an imported robot may have none, docs/porting.md).
+WholeBodyIkSettings ik_settings_for(const mjModel* m, WholeBodyIkSettings s) {
+  if (s.torso_yaw_joint == WholeBodyIkSettings{}.torso_yaw_joint &&
+      mj_name2id(m, mjOBJ_JOINT, s.torso_yaw_joint.c_str()) < 0)
+    s.torso_yaw_joint.clear();
+  return s;
+}
+
 // N: a sole above this normal force is in contact for the log (support, foot poses).
 constexpr double kLoadedSoleForce = 1.0;
 
@@ -139,15 +158,16 @@ void MujocoPlant::set_up(const Scenario& sc) {
             require(m_, mjOBJ_GEOM, est_settings_.floor_geom, "floor_geom"),
             require(m_, mjOBJ_SITE, est_settings_.left_sole_site, "left_sole_site"),
             require(m_, mjOBJ_SITE, est_settings_.right_sole_site, "right_sole_site"),
-            require(m_, mjOBJ_BODY, hand_settings.left_hand_body, "hand body"),
-            require(m_, mjOBJ_BODY, hand_settings.right_hand_body, "hand body")};
+            mj_name2id(m_, mjOBJ_BODY, hand_settings.left_hand_body.c_str()),
+            mj_name2id(m_, mjOBJ_BODY, hand_settings.right_hand_body.c_str())};
+  const bool hands = has_hands(m_, hand_settings);
   for (const ExternalForce& f : sc.forces) add_force(f);
   pushes_ = sc.pushes;
   // Interaction: the hands' external wrench from the wrist sensors drives the admittance.
-  hand_wrench_ = std::make_unique<HandWrenchEstimator>(m_, hand_settings);
+  if (hands) hand_wrench_ = std::make_unique<HandWrenchEstimator>(m_, hand_settings);
   est_ = std::make_unique<StateEstimator>(m_, est_settings_);
   if (rs_.imu.any()) set_up_imu_noise();
-  ik_ = std::make_unique<WholeBodyIk>(m_, options_.ik);
+  ik_ = std::make_unique<WholeBodyIk>(m_, ik_settings_for(m_, options_.ik));
   est_->set_anchor(true, site_pose(id_.lsite));
   // Actuator → qpos address of its joint; kv/kp of each PD servo (gain kp, bias −kp q − kv q̇),
   // 0 for a plain position servo.
@@ -250,6 +270,9 @@ void MujocoPlant::set_up_stabilizer(const RobotDescription& robot) {
 // body, any other target on the body of that name.
 int MujocoPlant::force_body(const ExternalForce& f, std::size_t i) const {
   if (f.target == "com") return id_.root;
+  if (f.target == "hands" && id_.lhand < 0)
+    fail_field("forces[" + std::to_string(i) + "].target", "\"hands\"",
+               "\"com\" or a body name: the robot model has no hands");
   if (f.target == "hands") return -1;
   const int b = mj_name2id(m_, mjOBJ_BODY, f.target.c_str());
   if (b < 0)
@@ -687,9 +710,11 @@ void MujocoPlant::physics_step(int s) {
   mj_step(m_, d_);
   if (imu_noise_) imu_noise_->apply(d_, dt_);
   if (est_settings_.estimation.fused) est_->update(d_);
-  const HandWrench hw = hand_wrench_->measure(d_);
-  hand_force_sum_ += hw.force;
-  hand_moment_sum_ += hw.vertical_moment;
+  if (hand_wrench_) {
+    const HandWrench hw = hand_wrench_->measure(d_);
+    hand_force_sum_ += hw.force;
+    hand_moment_sum_ += hw.vertical_moment;
+  }
   for (int a = 0; a < m_->nu; ++a)
     if (m_->actuator_forcelimited[a] && m_->actuator_forcerange[2 * a + 1] > 0) {
       const double r = std::abs(d_->actuator_force[a]) / m_->actuator_forcerange[2 * a + 1];

@@ -74,6 +74,40 @@ double static_torque(const mjModel* m, const mjData* d, int j, int sole, double 
   return std::abs(mju_dot3(d->xaxis + 3 * j, t1) + mju_dot3(d->xaxis + 3 * j, t2));
 }
 
+// The lowest point of geom g (boxes, spheres and capsules exactly, others by bounding sphere).
+double lowest_point(const mjModel* m, const mjData* d, int g) {
+  const double* R = d->geom_xmat + 9 * g;
+  const double* s = m->geom_size + 3 * g;
+  const double z = d->geom_xpos[3 * g + 2];
+  switch (m->geom_type[g]) {
+    case mjGEOM_BOX:
+      return z - std::abs(R[6]) * s[0] - std::abs(R[7]) * s[1] - std::abs(R[8]) * s[2];
+    case mjGEOM_SPHERE:
+      return z - s[0];
+    case mjGEOM_CAPSULE:
+      return z - std::abs(R[8]) * s[1] - s[0];
+    default:
+      return z - m->geom_rbound[g];
+  }
+}
+
+// At walk_ready only the soles may reach the floor (any other floor contact is a fall).
+void check_contacts(const mjModel* m, std::vector<std::string>& w) {
+  mjData* d = mj_makeData(m);
+  mj_resetDataKeyframe(m, d, mj_name2id(m, mjOBJ_KEY, "walk_ready"));
+  mj_fwdPosition(m, d);
+  const int soles[2] = {mj_name2id(m, mjOBJ_GEOM, "l_sole_geom"),
+                        mj_name2id(m, mjOBJ_GEOM, "r_sole_geom")};
+  const double floor = std::min(lowest_point(m, d, soles[0]), lowest_point(m, d, soles[1]));
+  for (int g = 0; g < m->ngeom; ++g)
+    if (m->geom_bodyid[g] != 0 && g != soles[0] && g != soles[1] && m->geom_contype[g] != 0 &&
+        lowest_point(m, d, g) < floor + 0.002)
+      w.push_back("geom " + std::to_string(g) + " of body " +
+                  (m->names + m->name_bodyadr[m->geom_bodyid[g]]) +
+                  " reaches the floor at walk_ready (only the soles may: a fall)");
+  mj_deleteData(d);
+}
+
 std::vector<JointLoad> leg_loads(const mjModel* m) {
   mjData* d = mj_makeData(m);
   mj_resetDataKeyframe(m, d, mj_name2id(m, mjOBJ_KEY, "walk_ready"));
@@ -125,6 +159,7 @@ RobotCheck check_robot(const std::string& dir) {
   check_limits(m.get(), c.warnings);
   c.derived = derive_settings(m.get(), "");
   c.loads = leg_loads(m.get());
+  check_contacts(m.get(), c.warnings);
   const std::string robot = (fs::path(dir) / "robot.yaml").string();
   if (fs::exists(robot)) {
     c.written = load_robot_description_file(robot);

@@ -61,6 +61,10 @@ ImportResult import_robot(const std::string& source, const RobotImportSettings& 
   add_instruments(doc, m.get(), config);
   m = compile(doc, r.model_path);
   add_keyframe(doc, solve_standing(m.get(), config));
+  doc.InsertFirstChild(
+      doc.NewComment((" Written by `cpwalk robot import` from " + fs::absolute(source).string() +
+                      " (docs/porting.md): import again rather than edit this file. ")
+                         .c_str()));
   m = compile(doc, r.model_path);
   r.derived = derive_settings(m.get(), config.name);
   r.robot_path = (out / "robot.yaml").string();
