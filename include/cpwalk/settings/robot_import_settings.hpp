@@ -16,13 +16,19 @@ namespace cpwalk {
 
 /// @brief One leg of the source model: its six joints (hip to ankle), the foot and its sole.
 struct ImportLeg {
-  std::string hip_pitch, hip_roll, hip_yaw, knee, ankle_pitch, ankle_roll;  ///< joint names
-  std::string foot;       ///< the body that carries the sole (the ankle roll joint's body)
-  std::string sole_geom;  ///< the sole's box geom in `foot`; empty: `sole_box` is added
+  std::string hip_pitch;    ///< hip pitch joint (axis along y with every joint at 0)
+  std::string hip_roll;     ///< hip roll joint
+  std::string hip_yaw;      ///< hip yaw joint
+  std::string knee;         ///< knee joint (axis along y)
+  std::string ankle_pitch;  ///< ankle pitch joint (axis along y)
+  std::string ankle_roll;   ///< ankle roll joint
+  std::string foot;         ///< the body that carries the sole (the ankle roll joint's body)
+  std::string sole_geom;    ///< the sole's box geom in `foot`; empty: `sole_box` is added
   /** @brief m, full sizes (x, y, z) of a collision box added to `foot` as its sole when
    *  `sole_geom` is empty (a URDF whose feet are meshes). */
   std::array<double, 3> sole_box{0.0, 0.0, 0.0};
   std::array<double, 3> sole_box_pos{0.0, 0.0, 0.0};  ///< m, that box's centre in `foot`'s frame
+  /** @brief Field-wise equality. */
   bool operator==(const ImportLeg&) const = default;
 };
 
@@ -35,6 +41,7 @@ struct ServoGroup {
   double torque_limit = 0.0;  ///< N·m, the actuator's force range (> 0)
   double damping = 0.0;       ///< N·m·s/rad, the joint's passive damping
   double armature = 0.0;      ///< kg·m², the joint's armature (reflected rotor inertia)
+  /** @brief Field-wise equality. */
   bool operator==(const ServoGroup&) const = default;
 };
 
@@ -42,6 +49,7 @@ struct ServoGroup {
 struct PostureJoint {
   std::string joint;   ///< joint name
   double value = 0.0;  ///< rad
+  /** @brief Field-wise equality. */
   bool operator==(const PostureJoint&) const = default;
 };
 
@@ -54,7 +62,8 @@ struct RobotImportSettings {
   std::string left_hand;   ///< the left hand's body (wrist sensors); empty: no hands
   std::string right_hand;  ///< the right hand's body; both hands or none
   std::array<double, 3> imu_pos{0.0, 0.0, 0.0};  ///< m, the IMU site in the root body's frame
-  ImportLeg left_leg, right_leg;                 ///< the legs
+  ImportLeg left_leg;                            ///< the left leg
+  ImportLeg right_leg;                           ///< the right leg
   std::vector<ServoGroup> servos;                ///< servo of every hinge joint
   std::vector<PostureJoint> posture;             ///< keyframe values of non-leg joints
   /** @brief rad, knee bend of the standing keyframe: the CoM height follows from it and the leg
@@ -63,6 +72,7 @@ struct RobotImportSettings {
   double com_height = 0.0;  ///< m, the keyframe's CoM height above the soles; 0: from knee_bend
   double friction = 0.9;    ///< sliding friction of every robot geom and the floor
   double timestep = 0.001;  ///< s, MuJoCo's time step
+  /** @brief Field-wise equality. */
   bool operator==(const RobotImportSettings&) const = default;
   /// @brief Throws ConfigError naming the field (a missing name, a non-positive gain, …).
   void validate() const;
