@@ -29,7 +29,7 @@ void validate_servos(const std::vector<ServoGroup>& servos) {
     const std::string f = "servos[" + std::to_string(i) + "].";
     require_positive(f + "kp", servos[i].kp);
     require_nonnegative(f + "kv", servos[i].kv);
-    require_positive(f + "torque_limit", servos[i].torque_limit);
+    require_nonnegative(f + "torque_limit", servos[i].torque_limit);
     require_nonnegative(f + "damping", servos[i].damping);
     require_nonnegative(f + "armature", servos[i].armature);
   }

@@ -257,6 +257,28 @@ TEST(RobotImport, CheckWarnsAboutAGeomOtherThanTheSolesOnTheFloor) {
   EXPECT_TRUE(warned) << mujoco::format_check(c);
 }
 
+TEST(RobotImport, ZeroTorqueLimitTakesTheUrdfEffort) {
+  const mujoco::ImportResult r = import_biped(
+      "effort", biped_urdf(), replaced(biped_config(), "torque_limit: 50", "torque_limit: 0"));
+  char err[1000] = "";
+  mjModel* m = mj_loadXML(r.model_path.c_str(), nullptr, err, sizeof err);
+  ASSERT_NE(m, nullptr) << err;
+  ASSERT_EQ(m->nu, 12);
+  for (int a = 0; a < m->nu; ++a) EXPECT_DOUBLE_EQ(m->actuator_forcerange[2 * a + 1], 50.0);
+  mj_deleteModel(m);
+  // An MJCF has no effort limits: 0 is then an error naming the group and the joint.
+  RobotImportSettings c = load_robot_import_file(kModels + "import.yaml");
+  c.servos[0].torque_limit = 0.0;
+  try {
+    mujoco::import_robot(kModels + "icub_like_source.xml", c, temp_dir("no_effort").string());
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("servos[0].torque_limit = 0"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("hip_pitch"), std::string::npos) << e.what();
+  }
+}
+
 TEST(RobotImport, MissingSoleNamesTheField) {
   const std::string e = import_error(
       biped_urdf(), replaced(biped_config(), "sole_geom: ''\n  sole_box: [0.16, 0.08, 0.02]",

@@ -38,7 +38,7 @@ struct ServoGroup {
   std::string match;          ///< substring of the joint names of this group
   double kp = 3000.0;         ///< N·m/rad, position gain
   double kv = 30.0;           ///< N·m·s/rad, velocity gain
-  double torque_limit = 0.0;  ///< N·m, the actuator's force range (> 0)
+  double torque_limit = 0.0;  ///< N·m, the actuator's force range; 0: each joint's URDF `effort`
   double damping = 0.0;       ///< N·m·s/rad, the joint's passive damping
   double armature = 0.0;      ///< kg·m², the joint's armature (reflected rotor inertia)
   /** @brief Field-wise equality. */
@@ -99,7 +99,7 @@ void visit_fields(V& v, ServoGroup& s) {
   v("match", s.match, "substring of the joint names, \"\" = all");
   v("kp", s.kp, "N*m/rad, position gain");
   v("kv", s.kv, "N*m*s/rad, velocity gain");
-  v("torque_limit", s.torque_limit, "N*m, actuator force range");
+  v("torque_limit", s.torque_limit, "N*m, actuator force range, 0 = the URDF joint's effort");
   v("damping", s.damping, "N*m*s/rad, joint damping");
   v("armature", s.armature, "kg*m^2, joint armature");
 }

@@ -48,7 +48,7 @@ ImportResult import_robot(const std::string& source, const RobotImportSettings& 
   fs::create_directories(out_dir);
   const fs::path out(out_dir);
   const std::string plain = (out / "source.xml").string();
-  source_to_mjcf(source, out_dir, plain);
+  const EffortLimits efforts = source_to_mjcf(source, out_dir, plain);
   tinyxml2::XMLDocument doc;
   load_xml(doc, plain);
   fs::remove(plain);
@@ -58,7 +58,7 @@ ImportResult import_robot(const std::string& source, const RobotImportSettings& 
   r.model_path = (out / "model.xml").string();
   ModelPtr m = compile(doc, r.model_path);
   check_masses(m.get());
-  add_instruments(doc, m.get(), config);
+  add_instruments(doc, m.get(), config, efforts);
   m = compile(doc, r.model_path);
   add_keyframe(doc, solve_standing(m.get(), config));
   doc.InsertFirstChild(

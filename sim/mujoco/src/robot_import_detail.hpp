@@ -6,6 +6,7 @@
 #include <tinyxml2.h>
 
 #include <array>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -23,8 +24,12 @@ std::string leg_joint_name(char side, int i);
 /// path) and MuJoCo's message.
 mjModel* load_with_mujoco(const std::string& path, const std::string& what,
                           const std::string& shown = "");
-/// The source (URDF or MJCF) checked (masses > 0), loaded by MuJoCo and saved as MJCF at `out`.
-void source_to_mjcf(const std::string& source, const std::string& work_dir, const std::string& out);
+/// A URDF's joint `effort` limits by joint name (N·m; empty for an MJCF).
+using EffortLimits = std::map<std::string, double>;
+/// The source (URDF or MJCF) checked (masses > 0), loaded by MuJoCo and saved as MJCF at `out`;
+/// returns the URDF's effort limits (MuJoCo's URDF reader drops them).
+EffortLimits source_to_mjcf(const std::string& source, const std::string& work_dir,
+                            const std::string& out);
 
 /// Loads an XML file; throws ConfigError naming the file.
 void load_xml(tinyxml2::XMLDocument& doc, const std::string& path);
@@ -36,7 +41,7 @@ void save_xml(tinyxml2::XMLDocument& doc, const std::string& path);
 void prepare_model(tinyxml2::XMLDocument& doc, const RobotImportSettings& config);
 /// Step 2, with the compiled step-1 model: sole, IMU and hand sites, servos, sensors, camera.
 void add_instruments(tinyxml2::XMLDocument& doc, const mjModel* m,
-                     const RobotImportSettings& config);
+                     const RobotImportSettings& config, const EffortLimits& efforts);
 
 /// The standing keyframe: joint values and root pose, and the servo targets.
 struct StandingPose {

@@ -91,9 +91,20 @@ std::string source_name(const RobotImportSettings& c, const std::string& name) {
   return name == "torso_yaw" && !c.torso_yaw.empty() ? c.torso_yaw : name;
 }
 
-const ServoGroup& servo_of(const RobotImportSettings& c, const std::string& source) {
-  for (const ServoGroup& g : c.servos)
-    if (source.find(g.match) != std::string::npos) return g;
+// The joint's servo group, its torque limit the URDF's effort when the group's is 0.
+ServoGroup servo_of(const RobotImportSettings& c, const std::string& source,
+                    const EffortLimits& efforts) {
+  for (std::size_t i = 0; i < c.servos.size(); ++i) {
+    ServoGroup g = c.servos[i];
+    if (source.find(g.match) == std::string::npos) continue;
+    if (g.torque_limit > 0.0) return g;
+    const auto effort = efforts.find(source);
+    if (effort == efforts.end())
+      fail_field("servos[" + std::to_string(i) + "].torque_limit", "0",
+                 "> 0: joint \"" + source + "\" has no URDF effort limit to take");
+    g.torque_limit = effort->second;
+    return g;
+  }
   fail_field("servos", "no group matching joint \"" + source + "\"",
              "a servo group for every joint (match = a part of its name, \"\" matches all)");
 }
@@ -159,14 +170,14 @@ void add_camera(tinyxml2::XMLDocument& doc) {
 }  // namespace
 
 void add_instruments(tinyxml2::XMLDocument& doc, const mjModel* m,
-                     const RobotImportSettings& config) {
+                     const RobotImportSettings& config, const EffortLimits& efforts) {
   add_sites(doc, m, config);
   add_camera(doc);
   XMLElement* act = doc.RootElement()->InsertEndChild(doc.NewElement("actuator"))->ToElement();
   for (int j = 0; j < m->njnt; ++j)
     if (m->jnt_type[j] == mjJNT_HINGE || m->jnt_type[j] == mjJNT_SLIDE)
       add_servo(doc, act, m, j,
-                servo_of(config, source_name(config, m->names + m->name_jntadr[j])));
+                servo_of(config, source_name(config, m->names + m->name_jntadr[j]), efforts));
   add_sensors(doc, doc.RootElement()->InsertEndChild(doc.NewElement("sensor"))->ToElement(),
               !config.left_hand.empty());
 }

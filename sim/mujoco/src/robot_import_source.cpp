@@ -39,6 +39,17 @@ void check_masses(const XMLElement* e, bool urdf) {
   }
 }
 
+EffortLimits urdf_efforts(const tinyxml2::XMLDocument& doc) {
+  EffortLimits e;
+  for (const XMLElement* j = doc.RootElement()->FirstChildElement("joint"); j;
+       j = j->NextSiblingElement("joint")) {
+    const XMLElement* limit = j->FirstChildElement("limit");
+    if (j->Attribute("name") && limit && limit->DoubleAttribute("effort") > 0.0)
+      e[j->Attribute("name")] = limit->DoubleAttribute("effort");
+  }
+  return e;
+}
+
 // MuJoCo's URDF reader fuses links joined by fixed joints (feet, hands, sole links would
 // vanish) and needs mesh files for visual geoms: keep every link, drop the visuals.
 void set_urdf_compiler(tinyxml2::XMLDocument& doc, const fs::path& source_dir) {
@@ -102,8 +113,8 @@ mjModel* load_with_mujoco(const std::string& path, const std::string& what,
   return m;
 }
 
-void source_to_mjcf(const std::string& source, const std::string& work_dir,
-                    const std::string& out) {
+EffortLimits source_to_mjcf(const std::string& source, const std::string& work_dir,
+                            const std::string& out) {
   if (!fs::exists(source)) fail_field("source", quoted(source), "an existing URDF or MJCF file");
   const fs::path source_dir = fs::absolute(source).parent_path();
   tinyxml2::XMLDocument doc;
@@ -111,6 +122,7 @@ void source_to_mjcf(const std::string& source, const std::string& work_dir,
   const bool urdf = is_urdf(doc);
   check_masses(doc.RootElement()->FirstChildElement(), urdf);
   std::string to_load = source;
+  const EffortLimits efforts = urdf ? urdf_efforts(doc) : EffortLimits{};
   if (urdf) {
     set_urdf_compiler(doc, source_dir);
     to_load = (fs::path(work_dir) / "source.urdf").string();
@@ -132,6 +144,7 @@ void source_to_mjcf(const std::string& source, const std::string& work_dir,
   load_xml(saved, out);
   absolute_asset_dirs(saved, source_dir);
   save_xml(saved, out);
+  return efforts;
 }
 
 }  // namespace cpwalk::mujoco::import_detail
