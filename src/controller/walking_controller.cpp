@@ -332,6 +332,7 @@ const TranslationMpcResult* WalkingController::solve_translation(const Controlle
   tin.trunk_yaw = orr.trunk_yaw.data();
   tin.velocity_ref = Vec2(out_.command.vx, out_.command.vy);
   tin.full_sole = out_.push_recovery;
+  tin.max_width = out_.push_recovery ? model_.settings.push_recovery_max_width : 0.0;
   const TranslationMpcResult& tr = translation_.solve(tin);
   out_.translation_us = us_since(tt);
   out_.translation_status = tr.status;

@@ -351,14 +351,15 @@ void TranslationMpc::build_bounds(const TranslationMpcInput& in) {
   lb_.head(2 * N).setConstant(-kInf);
   ub_.head(2 * N).setConstant(kInf);
   const StepBounds& sb = s_.step_bounds;
+  const double max_width = std::max(sb.max_width, in.max_width);
   for (int q = 1; q < m_; ++q) {
     const int ix = 2 * N + 2 * (q - 1);
     lb_(ix) = -sb.max_backward;
     ub_(ix) = sb.max_forward;
     const bool left = in.feet[q] == Support::kLeft;
     const double scale = in.feet[q - 1] == Support::kDouble ? 0.5 : 1.0;
-    lb_(ix + 1) = left ? scale * sb.min_width : -scale * sb.max_width;
-    ub_(ix + 1) = left ? scale * sb.max_width : -scale * sb.min_width;
+    lb_(ix + 1) = left ? scale * sb.min_width : -scale * max_width;
+    ub_(ix + 1) = left ? scale * max_width : -scale * sb.min_width;
   }
   lb_.segment(2 * N + nw - 2, 2).setConstant(-kInf);
   ub_.segment(2 * N + nw - 2, 2).setConstant(kInf);

@@ -64,6 +64,7 @@ void WalkingControllerSettings::validate() const {
   require_nonnegative("push_recovery_time", push_recovery_time);
   require_int_range("push_recovery_extend_cycles", push_recovery_extend_cycles, 0,
                     kMaxPushExtendCycles);
+  require_range("push_recovery_max_width", push_recovery_max_width, 0.0, 1.0);
   require_positive("standing_cp_gain", standing_cp_gain);
   require_int_range("measurement_delay_cycles", measurement_delay_cycles, 0, kMaxDelayCompensation);
 }

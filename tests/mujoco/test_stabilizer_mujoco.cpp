@@ -3,7 +3,8 @@
 // gains S2) walks without falling, with the measured ZMP in the support polygon and the
 // commanded stride velocity; the same run without the stabilizer falls; off, its columns are 0.
 // scenarios/measured_walk.yaml (the whole measured state fed back, L = 1) walks with touch-down
-// from measured contact and falls without it.
+// from measured contact and falls without it. push_forward at those settings survives with the
+// swing clearance and falls without it.
 
 #include <gtest/gtest.h>
 
@@ -130,6 +131,52 @@ TEST(MujocoStabilizer, TheMeasuredStateFallsWithTimeDrivenTouchdown) {
   const RunLog log = mujoco::run_scenario_mujoco(sc);
   EXPECT_TRUE(log.fallen) << "L = 1, stabilizer S3, the support switching on time";
   for (std::size_t k = 0; k < log.rows(); ++k) ASSERT_EQ(value(log, k, "contact_switch"), 0.0);
+}
+
+// A shipped scenario with measured_walk.yaml's settings (L = 1, the fused estimate, gains S3,
+// touch-down from measured contact).
+Scenario measured(const char* name, double duration) {
+  Scenario sc = shipped(name, duration);
+  const Scenario m = shipped("measured_walk", duration);
+  sc.controller.contact_switch_window = m.controller.contact_switch_window;
+  sc.mujoco.state_feedback_gain = m.mujoco.state_feedback_gain;
+  sc.mujoco.estimation = m.mujoco.estimation;
+  sc.stabilizer = m.stabilizer;
+  return sc;
+}
+
+// How far (m) the first foot to land after `t_push` landed from the landing the controller
+// planned in the cycle before (the soles' true poses at the next cycle); NaN if none.
+double landing_shortfall(const RunLog& log, double t_push) {
+  for (std::size_t k = 1; k + 1 < log.rows(); ++k) {
+    if (value(log, k, "t") <= t_push || value(log, k, "step") == value(log, k - 1, "step"))
+      continue;
+    const bool left = value(log, k - 1, "planned_support") == 1.0;  // right stance: left swung
+    const Pose2 f = foot(log, k + 1, left);
+    return std::hypot(f.x - value(log, k - 1, "next_x"), f.y - value(log, k - 1, "next_y"));
+  }
+  return kNaN;
+}
+
+// mujoco.swing_clearance_slope (docs/stabilizer.md, "Early landings after a push"): pushed
+// forward at L = 1, the swing foot whose landing is re-planned late keeps its height until it
+// is near the new landing; without it the foot comes down short and the robot falls.
+TEST(MujocoStabilizer, SwingClearanceLandsThePushedStepWhereItWasPlanned) {
+  Scenario sc = measured("push_forward", 6.0);
+  ASSERT_EQ(sc.mujoco.swing_clearance_slope, 0.0) << "off by default";
+  const double t_push = sc.pushes.at(0).t;
+  const RunLog without = mujoco::run_scenario_mujoco(sc);
+  sc.mujoco.swing_clearance_slope = 0.3;
+  const RunLog with = mujoco::run_scenario_mujoco(sc);
+  EXPECT_TRUE(without.fallen) << "L = 1, S3, no swing clearance";
+  ASSERT_FALSE(with.fallen) << "fell at " << with.fall_time;
+  const double short_without = landing_shortfall(without, t_push);
+  const double short_with = landing_shortfall(with, t_push);
+  EXPECT_GT(short_without, 0.05) << "the foot lands short of the re-planned landing (m)";
+  EXPECT_LT(short_with, 0.05) << "m";
+  int valid = 0;
+  EXPECT_LT(worst_zmp_outside(with, &valid), 0.005) << "measured ZMP outside the polygon (m)";
+  EXPECT_EQ(overlapping_cycles(with), 0);
 }
 
 }  // namespace

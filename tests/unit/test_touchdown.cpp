@@ -199,6 +199,15 @@ TEST(Touchdown, MujocoTouchdownSettingsNameTheBadField) {
               s.touchdown_load_fraction = std::numeric_limits<double>::quiet_NaN();
             }).find("touchdown_load_fraction = nan"),
             std::string::npos);
+  EXPECT_NE(error([](MujocoSimSettings& s) {
+              s.swing_clearance_slope = -0.3;
+            }).find("swing_clearance_slope = -0.3"),
+            std::string::npos);
+  EXPECT_NE(error([](MujocoSimSettings& s) {
+              s.swing_clearance_slope = std::numeric_limits<double>::quiet_NaN();
+            }).find("swing_clearance_slope = nan"),
+            std::string::npos);
+  EXPECT_EQ(error([](MujocoSimSettings& s) { s.swing_clearance_slope = 0.3; }), "no error");
   EXPECT_EQ(error([](MujocoSimSettings&) {}), "no error");
 }
 
@@ -216,6 +225,25 @@ TEST(Touchdown, ContactSwitchWindowIsValidated) {
   }
   s.contact_switch_window = 0.12;
   EXPECT_NO_THROW(s.validate());
+}
+
+// controller.push_recovery_max_width: in [0, 1] (up to step_bounds.max_width: no change).
+TEST(Touchdown, PushRecoveryMaxWidthIsValidated) {
+  WalkingControllerSettings s;
+  for (double w : {-0.1, 1.5, std::numeric_limits<double>::quiet_NaN()}) {
+    s.push_recovery_max_width = w;
+    try {
+      s.validate();
+      ADD_FAILURE() << w;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("push_recovery_max_width = "), std::string::npos)
+          << e.what();
+    }
+  }
+  for (double w : {0.0, 0.1, s.step_bounds.max_width + 0.06}) {
+    s.push_recovery_max_width = w;
+    EXPECT_NO_THROW(s.validate()) << w;
+  }
 }
 
 }  // namespace

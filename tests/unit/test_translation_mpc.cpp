@@ -393,6 +393,7 @@ struct Walker {
   SwingFootTrajectory swing;
   Vec2 vcmd{0, 0};
   double wz = 0;
+  double max_width = 0;  // TranslationMpcInput::max_width (0: the step bound)
   OrientationMpcInput oin;
   TranslationMpcInput tin;
   SupportRegion sole_region;
@@ -449,6 +450,7 @@ struct Walker {
     tin.region0 = rotated(sole_region, stance.yaw);
     tin.trunk_yaw = orr.trunk_yaw.data();
     tin.velocity_ref = vcmd;
+    tin.max_width = max_width;
     const TranslationMpcResult& tr = tm.solve(tin);
     return tr.status == qp::QpStatus::kOptimal;
   }
@@ -723,4 +725,37 @@ TEST(translation_mpc, DoubleSupportStepMatchesOracle) {
       for (int q = 0; q < m; ++q) EXPECT_LT((o.footsteps[q] - tr.footsteps[q]).norm(), 1e-5);
     }
   }
+}
+
+// TranslationMpcInput::max_width (push recovery's step-width bound, controller
+// push_recovery_max_width): a sideways command that asks for steps wider than
+// step_bounds.max_width gets them up to the wider bound, and never beyond it; a value up to
+// max_width (0 by default) keeps the bound.
+TEST(translation_mpc, PushRecoveryWidthWidensTheStepWidthBound) {
+  const RobotDescription rb;
+  const WalkingControllerSettings s;
+  const double w0 = s.step_bounds.max_width, w1 = w0 + 0.06;
+  auto widest = [&](double max_width) {
+    Walker W(s, rb);
+    W.vcmd = Vec2(0.0, 0.3);  // 0.384 m per stride: a left step wider than max_width
+    W.max_width = max_width;
+    double widest = 0.0;
+    for (int k = 0; k < 32; ++k) {
+      EXPECT_TRUE(W.solve()) << k;
+      const TranslationMpcResult& tr = W.tm.result();
+      for (int q = 1; q < W.m; ++q) {
+        const Vec2 d = rot(W.tin.yaws[q - 1]).transpose() * (tr.footsteps[q] - tr.footsteps[q - 1]);
+        const double sign = W.tin.feet[q] == Support::kLeft ? 1.0 : -1.0;
+        EXPECT_GE(sign * d.y(), s.step_bounds.min_width - 1e-9) << k << " " << q;
+        widest = std::max(widest, sign * d.y());
+      }
+      W.advance();
+    }
+    return widest;
+  };
+  EXPECT_NEAR(widest(0.0), w0, 1e-6) << "held by step_bounds.max_width";
+  EXPECT_NEAR(widest(0.5 * w0), w0, 1e-6) << "narrower than the step bound: no change";
+  const double wide = widest(w1);
+  EXPECT_GT(wide, w0 + 0.01);
+  EXPECT_LE(wide, w1 + 1e-9);
 }

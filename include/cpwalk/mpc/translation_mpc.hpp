@@ -59,6 +59,9 @@ struct TranslationMpcInput {
   /** @brief The future footsteps' ZMP region is the whole sole, without cop_margin (push
    *  recovery, WalkingControllerSettings::push_recovery_trigger). */
   bool full_sole = false;
+  /** @brief m, the step-width bound of this solve is |Δf_y| ≤ max(StepBounds::max_width, this)
+   *  (push recovery, WalkingControllerSettings::push_recovery_max_width). */
+  double max_width = 0.0;
 };
 
 /// @brief What bounds a component of Δf_1 at the optimum (TranslationMpcResult::step1_bound).

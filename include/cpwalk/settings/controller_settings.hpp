@@ -65,6 +65,11 @@ struct WalkingControllerSettings : MpcSettings {
   /** @brief Cycles the end of a step may wait, at most, during push recovery while the swing foot
    *  cannot reach the landing the QP wants (the reach box of swing_max_speed binds); 0 = never. */
   int push_recovery_extend_cycles = 6;
+  /** @brief m. During push recovery the step-width bound |Δf_y| ≤ max(step_bounds.max_width,
+   *  this) (eq. 27): a wider step catches a capture point that a push carried to the side
+   *  (docs/stabilizer.md, "Early landings after a push"); 0 (or any value up to max_width): no
+   *  change. */
+  double push_recovery_max_width = 0.0;
   double standing_cp_gain = 2.0;  ///< standing: p = ξ + k(ξ − ξ_d), dimensionless
   /** @brief Control cycles by which the measured CoM state is late (0: none). The controller
    *  predicts it forward through the LIPM (eq. 3) with its own ZMP references of those cycles
@@ -130,6 +135,8 @@ void visit_fields(V& v, WalkingControllerSettings& s) {
   v("push_recovery_time", s.push_recovery_time, "s, push recovery lasts this long after a trigger");
   v("push_recovery_extend_cycles", s.push_recovery_extend_cycles,
     "cycles a step may wait for a swing foot that cannot reach in push recovery, 0 = none");
+  v("push_recovery_max_width", s.push_recovery_max_width,
+    "m, step-width bound in push recovery if wider than step_bounds.max_width, in [0, 1]");
   v("standing_cp_gain", s.standing_cp_gain, "standing balance CP gain");
   v("measurement_delay_cycles", s.measurement_delay_cycles,
     "cycles of measurement delay to predict forward, 0 = none");

@@ -209,6 +209,11 @@ struct MujocoSimSettings : MeasurementFaults, ModelErrors {
   /** @brief The swing foot has touched down (early touch-down, controller.early_touchdown_window)
    *  when it carries more than this fraction of the total normal force. */
   double touchdown_load_fraction = 0.5;
+  /** @brief Swing clearance (docs/stabilizer.md, "Early landings after a push"): in the second
+   *  half of a swing the swing sole's height target is kept at least this many metres per metre
+   *  of horizontal distance between its target and the planned landing (at most the swing apex),
+   *  so that a landing re-planned far late in the swing is not touched down short of. 0: off. */
+  double swing_clearance_slope = 0.0;
   std::string push_body = "chest";  ///< body that receives pushes and `com` forces
   /** @brief Sliding friction coefficient between the soles and the floor (both geoms'; MuJoCo
    *  takes the larger of a pair's), 0: the model's own (0.9). */
@@ -275,6 +280,8 @@ void visit_fields(V& v, MujocoSimSettings& s) {
   v("touchdown_max_depth", s.touchdown_max_depth, "m, down to this depth, in [0, 0.05]");
   v("touchdown_load_fraction", s.touchdown_load_fraction,
     "share of the normal force that makes a swing foot landed, in [0, 1]");
+  v("swing_clearance_slope", s.swing_clearance_slope,
+    "m/m, late in a swing the sole stays this high per metre from its landing, 0 = off, in [0, 5]");
   v("push_body", s.push_body, "body receiving pushes and com forces");
   v("friction", s.friction, "sole-floor sliding friction, 0 = the model's, in [0, 5]");
   v("estimation", s.estimation, "the state estimator's method and constants");

@@ -180,6 +180,7 @@ void MujocoPlant::set_up(const Scenario& sc) {
                                                        d_->site_xpos[3 * id_.rsite + 2]));
   omega_ = robot_.omega();
   early_touchdown_window_ = sc.controller.early_touchdown_window;
+  swing_apex_ = sc.controller.swing_apex;
   delay_line_.resize(rs_.delay_cycles + 1);
   if (stab_settings_.enabled || rs_.contact_hold.enabled)
     foot_wrench_ = std::make_unique<FootWrenchEstimator>(m_);
@@ -500,6 +501,7 @@ IkTargets MujocoPlant::targets(double tau, double ta) {
     if (cyc_.single && out.late_cycles > 0 && late > 0)
       swing.position.z() = -std::min(rs_.touchdown_max_depth, rs_.touchdown_descent_speed * late);
   }
+  if (!swing_held_ && cyc_.single) swing.position.z() = swing_clearance(out, sw, ta);
   last_swing_target_ = swing;
   tg.left_sole = cyc_.stance[0] ? ground(cyc_.lfoot0) : swing;
   tg.right_sole = cyc_.stance[1] ? ground(cyc_.rfoot0) : swing;
@@ -512,6 +514,23 @@ IkTargets MujocoPlant::targets(double tau, double ta) {
     tg.right_sole.position.z() += stab_->result().right.height_offset;
   tg.pelvis_yaw = cyc_.in_yaw + wrap_angle(out.yaw_ref - cyc_.in_yaw) * (ta / T_);
   return tg;
+}
+
+// The swing sole's height target with the swing clearance (mujoco.swing_clearance_slope;
+// docs/stabilizer.md, "Early landings after a push"): in the swing's second half at least the
+// slope times the horizontal distance of the target from the planned landing, at most the apex,
+// until the planned touch-down.
+// A landing re-planned far late in a swing (after a push) is then reached before the foot comes
+// down; a foot already over its landing descends as planned.
+double MujocoPlant::swing_clearance(const ControllerOutput& out, const SwingFootState& sw,
+                                    double ta) const {
+  const double z = sw.position.z();
+  const SwingFootTrajectory& tr = out.swing_trajectory;
+  const double t = cyc_.t + ta;
+  if (rs_.swing_clearance_slope <= 0 || t < 0.5 * (tr.t_start() + tr.t_end()) || t >= tr.t_end())
+    return z;  // off, the first half, or late (reaching down for the ground)
+  const double d = (sw.position.head<2>() - tr.landing().position()).norm();
+  return std::max(z, std::min(swing_apex_, rs_.swing_clearance_slope * d));
 }
 
 // The IK's CoM target at the setpoint's time `ta`: the LIPM from the cycle's start state under

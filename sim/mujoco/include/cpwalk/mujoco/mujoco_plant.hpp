@@ -128,6 +128,7 @@ class MujocoPlant final : public Plant {
   SolePose swing_hold_{Vec3::Zero(), 0.0}, last_swing_target_{Vec3::Zero(), 0.0};
   double reach_[2] = {0.0, 0.0};  // m, how far below the ground each stance sole is sent
   double ik_com_height_ = 0.0, early_touchdown_window_ = 0.0;
+  double swing_apex_ = 0.028;  // m, the controller's swing apex (the clearance's cap)
   // the estimate, its faults and its blend with the plan
   EstimatedState es_;
   EstimatedState es_raw_;  // the estimator's output at the cycle's start (logged)
@@ -157,6 +158,7 @@ class MujocoPlant final : public Plant {
   void begin_cycle(const ControllerInput& in, const ControllerOutput& out, PlantStep& ps);
   void ik_step(double tau);
   IkTargets targets(double tau, double ta);
+  double swing_clearance(const ControllerOutput& out, const SwingFootState& sw, double ta) const;
   IkTargets held_targets();
   void update_hold();
   void begin_hold();
