@@ -351,6 +351,7 @@ void TranslationMpc::build_bounds(const TranslationMpcInput& in) {
   lb_.head(2 * N).setConstant(-kInf);
   ub_.head(2 * N).setConstant(kInf);
   const StepBounds& sb = s_.step_bounds;
+  const double max_width = std::max(sb.max_width, in.max_width);
   for (int q = 1; q < m_; ++q) {
     const int ix = 2 * N + 2 * (q - 1);
     lb_(ix) = -sb.max_backward;
@@ -366,8 +367,8 @@ void TranslationMpc::build_bounds(const TranslationMpcInput& in) {
             : std::max(sb.min_width, lateral_keep_out(robot_.sole_polygon,
                                                       wrap_angle(in.yaws[q] - in.yaws[q - 1]),
                                                       sb.sole_clearance, left));
-    lb_(ix + 1) = left ? scale * wmin : -scale * sb.max_width;
-    ub_(ix + 1) = left ? scale * sb.max_width : -scale * wmin;
+    lb_(ix + 1) = left ? scale * wmin : -scale * max_width;
+    ub_(ix + 1) = left ? scale * max_width : -scale * wmin;
   }
   lb_.segment(2 * N + nw - 2, 2).setConstant(-kInf);
   ub_.segment(2 * N + nw - 2, 2).setConstant(kInf);
