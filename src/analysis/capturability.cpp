@@ -109,7 +109,7 @@ std::vector<StepTimingWindow> step_timing_windows(const StepTimingLimits& limits
     if (k > limits.free_steps) {
       wk = k == 1 ? StepTimingWindow{t, t} : StepTimingWindow{step_duration, step_duration};
     } else if (k == 1) {
-      wk.min = std::min(t, limits.min_duration);
+      wk.min = std::max(0.0, limits.min_duration - elapsed);
       wk.max = std::max(wk.min, limits.max_duration - elapsed);
     } else {
       wk = {limits.min_duration, limits.max_duration};
@@ -133,15 +133,25 @@ StepTimingLimits controller_step_timing(const WalkingControllerSettings& c, doub
 
 namespace {
 
-/// J_a/|u_a| of one stance-frame axis as a linear function of P_k = Π_{j≤k} e^{−ωΔt_j}:
-/// gain · (base + Σ_k reach_k P_k), base = r_a − o_a.
+/// J_a/|u_a| of one stance-frame axis as a function of P_k = Π_{j≤k} e^{−ωΔt_j}:
+/// gain · (base + Σ_k ℓ_k P_k), base = r_a − o_a; linear, except that with the swing reach ℓ_1
+/// depends on Δt_1 (first_reach()).
 struct AxisLine {
   bool active = false;
   double gain = 0.0, base = 0.0;
   std::vector<double> reach;
+  bool swing = false;         ///< ℓ_1(Δt_1) = min(reach[0], offset + speed (Δt_1 + age))
+  double swing_offset = 0.0;  ///< m, s_a
+  double speed = 0.0, age = 0.0, omega = 1.0;
+  double first_reach(double dt1) const {
+    return swing ? std::min(reach[0], swing_offset + speed * (dt1 + age)) : reach[0];
+  }
+  /// s, the Δt_1 after which the step box limits ℓ_1 instead of the swing foot's reach
+  double kink() const { return swing ? (reach[0] - swing_offset) / speed - age : -INFINITY; }
   double at(const std::vector<double>& p) const {
     double s = base;
-    for (std::size_t k = 0; k < p.size(); ++k) s += reach[k] * p[k];
+    for (std::size_t k = 0; k < p.size(); ++k)
+      s += (k == 0 ? first_reach(-std::log(p[0]) / omega) : reach[k]) * p[k];
     return gain * s;
   }
 };
@@ -169,6 +179,25 @@ std::array<AxisLine, 2> axis_lines(const WalkingControllerSettings& settings,
   return lines;
 }
 
+/// The swing foot's reach on the current step's landing (the header's "Swing reach").
+void add_swing_reach(std::array<AxisLine, 2>& l, const WalkingControllerSettings& settings,
+                     const RobotDescription& robot, const PushState& state, const Vec2& u) {
+  require_finite("swing.x", state.swing.x());
+  require_finite("swing.y", state.swing.y());
+  require_nonnegative("swing_age", state.swing_age);
+  const Mat2 R = rotation2(state.stance.yaw);
+  const Vec2 ul = R.transpose() * u;
+  const Vec2 rel = R.transpose() * (state.swing - state.stance.position());
+  for (int a = 0; a < 2; ++a) {
+    l[a].omega = robot.omega();
+    if (!l[a].active) continue;
+    l[a].swing = true;
+    l[a].swing_offset = ul(a) > 0 ? rel(a) : -rel(a);
+    l[a].speed = settings.swing_max_speed;
+    l[a].age = state.swing_age;
+  }
+}
+
 /// The products P_k of a timing vector.
 std::vector<double> products(double omega, const std::vector<double>& dt) {
   std::vector<double> p(dt.size());
@@ -177,13 +206,51 @@ std::vector<double> products(double omega, const std::vector<double>& dt) {
   return p;
 }
 
+/// max over Δt_1 ∈ w1 of e^{−ωΔt_1} (W(Δt_1) + v2), W = cx ℓ_{x,1} + cy ℓ_{y,1}: concave and
+/// piecewise linear (kinks where each axis's swing reach meets its step box), so on each linear
+/// piece W = W(a) + B (t − a) the function's derivative e^{−ωt}(B − ω(W + v2)) changes sign once:
+/// the maximum is at the piece's ends or at t = a + (B/ω − W(a) − v2)/B, clamped. Exact.
+double best_first_step(const std::array<AxisLine, 2>& l, double cx, double cy, double v2,
+                       double omega, const StepTimingWindow& w1) {
+  auto weight = [&](double t) { return cx * l[0].first_reach(t) + cy * l[1].first_reach(t); };
+  auto value = [&](double t) { return std::exp(-omega * t) * (weight(t) + v2); };
+  std::array<double, 4> cuts{w1.min, std::clamp(l[0].kink(), w1.min, w1.max),
+                             std::clamp(l[1].kink(), w1.min, w1.max), w1.max};
+  std::sort(cuts.begin(), cuts.end());
+  double best_t = w1.min, best = value(w1.min);
+  for (std::size_t i = 0; i + 1 < cuts.size(); ++i) {
+    const double a = cuts[i], b = cuts[i + 1];
+    double t = b;
+    if (b > a) {
+      const double slope = (weight(b) - weight(a)) / (b - a);
+      if (slope > 0.0) t = std::clamp(a + (slope / omega - weight(a) - v2) / slope, a, b);
+    }
+    for (double c : {t, b})
+      if (value(c) > best) best = value(c), best_t = c;
+  }
+  return best_t;
+}
+
 /// The inner maximum of the dual: max over the timing of λ J_x + (1 − λ) J_y, and its timing.
+/// Stages k ≥ 2 by max_timed_sum(); the first by best_first_step() when the swing reach applies.
 TimedSum combined_max(const std::array<AxisLine, 2>& l, double lambda, double omega,
                       const std::vector<StepTimingWindow>& windows) {
   const double cx = lambda * l[0].gain, cy = (1.0 - lambda) * l[1].gain;
   std::vector<double> w(windows.size());
   for (std::size_t k = 0; k < w.size(); ++k) w[k] = cx * l[0].reach[k] + cy * l[1].reach[k];
-  TimedSum t = max_timed_sum(omega, w, windows);
+  TimedSum t;
+  if (w.empty() || !(l[0].swing || l[1].swing)) {
+    t = max_timed_sum(omega, w, windows);
+  } else {
+    const TimedSum tail =
+        max_timed_sum(omega, std::vector<double>(w.begin() + 1, w.end()),
+                      std::vector<StepTimingWindow>(windows.begin() + 1, windows.end()));
+    const double dt1 = best_first_step(l, cx, cy, tail.value, omega, windows[0]);
+    t.dt.assign(1, dt1);
+    t.dt.insert(t.dt.end(), tail.dt.begin(), tail.dt.end());
+    t.value = std::exp(-omega * dt1) *
+              (cx * l[0].first_reach(dt1) + cy * l[1].first_reach(dt1) + tail.value);
+  }
   t.value += cx * l[0].base + cy * l[1].base;
   return t;
 }
@@ -229,8 +296,8 @@ FreeTimingBound free_timing_push_bound(const WalkingControllerSettings& settings
     fail_field("max_duration", format_number(limits.max_duration),
                ">= min_duration (" + format_number(limits.min_duration) + ")");
   require_int_range("steps", steps, 0, 1000);
-  const std::array<AxisLine, 2> l =
-      axis_lines(settings, robot, mass, state, u, push_duration, steps);
+  std::array<AxisLine, 2> l = axis_lines(settings, robot, mass, state, u, push_duration, steps);
+  if (state.swing_known && steps >= 1) add_swing_reach(l, settings, robot, state, u);
   const std::vector<StepTimingWindow> windows =
       step_timing_windows(limits, state.time_left, settings.step_duration, steps);
   const double omega = robot.omega();

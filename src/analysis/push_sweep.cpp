@@ -113,6 +113,13 @@ LoggedState state_at(const RunLog& log, double t, double omega) {
   out.state.stance = out.state.stance_left ? Pose2{row[ilx], row[ily], row[ilw]}
                                            : Pose2{row[irx], row[iry], row[irw]};
   out.state.time_left = (1.0 - row[iph]) * step_duration - dt;
+  // The controller's swing-foot reference at the row (both plants log it): the swing foot's reach.
+  const int isx = log.column_index("swing_x"), isy = log.column_index("swing_y");
+  if (isx >= 0 && isy >= 0 && std::isfinite(row[isx]) && std::isfinite(row[isy])) {
+    out.state.swing_known = true;
+    out.state.swing = {row[isx], row[isy]};
+    out.state.swing_age = std::max(0.0, dt);
+  }
   out.ok = out.state.time_left > 0.0;
   return out;
 }

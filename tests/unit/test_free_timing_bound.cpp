@@ -2,8 +2,9 @@
 // free_timing_capture_offset, analysis/capturability.hpp free_timing_push_bound; docs/sweep.md
 // "Free step timing"): the one-axis greedy against brute force, an N = 2 case with both timings
 // free by hand, equal to the fixed-timing bound when T_min = T_max = T_sp, monotone in the
-// window, the oblique (two-axis) bound against brute force over timing vectors, the controller's
-// usable timing, and the sweep's settings and their errors.
+// window, the oblique (two-axis) bound against brute force over timing vectors, with and without
+// the swing foot's reach on the current landing, the controller's usable timing, and the sweep's
+// settings and their errors.
 
 #include <gtest/gtest.h>
 
@@ -87,21 +88,21 @@ TEST(FreeTimingBound, TwoStepsBothFreeByHand) {
   EXPECT_DOUBLE_EQ(free_timing_capture_offset(none, {}).offset, 0.05);
 
   // The same as a push bound: a forward push on a left stance foot, N = 2, both steps free in
-  // [T_min, T_max] = [0.2, 0.88] s with 0.3 s left of a 0.64 s step: ℓ = 0.15 m > 0 in both
-  // steps, so both as early as possible: Δt_1 = min(0.3, 0.2), Δt_2 = 0.2.
+  // [T_min, T_max] = [0.2, 0.88] s with 0.5 s left of a 0.64 s step (0.14 s elapsed): ℓ = 0.15 m
+  // > 0 in both steps, so both as early as possible: Δt_1 = T_min − 0.14 = 0.06, Δt_2 = 0.2.
   const WalkingControllerSettings s;
   const RobotDescription robot;
   PushState st;
   st.stance = {0.0, 0.075, 0.0};
   st.cp = {0.02, 0.06};
-  st.time_left = 0.3;
+  st.time_left = 0.5;
   const StepTimingLimits lim{0.2, 0.88, 1000};
   const FreeTimingBound fb = free_timing_push_bound(s, robot, robot.mass, st, {1, 0}, 0.0, 2, lim);
   const double w0 = robot.omega(), r = cop_reach(robot.sole_polygon, 0.0, {1, 0});
-  const double d = r + 0.15 * std::exp(-w0 * 0.2) + 0.15 * std::exp(-w0 * 0.4);
+  const double d = r + 0.15 * std::exp(-w0 * 0.06) + 0.15 * std::exp(-w0 * 0.26);
   EXPECT_NEAR(fb.impulse, robot.mass * w0 * (d - 0.02), 1e-12);
   ASSERT_EQ(fb.dt.size(), 2u);
-  EXPECT_NEAR(fb.dt[0], 0.2, 1e-12);
+  EXPECT_NEAR(fb.dt[0], 0.06, 1e-12);
   EXPECT_NEAR(fb.dt[1], 0.2, 1e-12);
 }
 
@@ -231,6 +232,108 @@ TEST(FreeTimingBound, ObliqueBoundEqualsBruteForceOverTimingVectors) {
       EXPECT_GE(edges, fb.impulse - 5e-3);
     }
   }
+}
+
+// J_a/|u_a| per axis at a timing vector with the swing reach on the first landing, straight from
+// the recursion d = r + (d − r + ℓ_k) e^{−ωΔt_k} (stance yaw 0), min over the axes.
+double min_over_axes_swing(const WalkingControllerSettings& s, const RobotDescription& robot,
+                           const PushState& st, const Vec2& u, const std::vector<double>& dt) {
+  const double w = robot.omega(), tau = 0.05;
+  const double spread = w * tau / (1.0 - std::exp(-w * tau));
+  double best = INFINITY;
+  for (int a = 0; a < 2; ++a) {
+    const double ua = a == 0 ? u.x() : u.y();
+    if (std::abs(ua) < 1e-9) continue;
+    const Vec2 e = a == 0 ? Vec2(ua > 0 ? 1 : -1, 0) : Vec2(0, ua > 0 ? 1 : -1);
+    const PushBound pb = directional_bound(s, robot, robot.mass, st, e, tau, 3);
+    const double reach1 =
+        std::min(pb.first_step_reach, e.dot(st.swing - st.stance.position()) +
+                                          s.swing_max_speed * (dt[0] + st.swing_age));
+    double d = pb.cop_reach;
+    for (int k = 3; k >= 1; --k) {
+      const double l = k == 1 ? reach1 : k == 3 ? pb.first_step_reach : pb.next_step_reach;
+      d = pb.cop_reach + (d - pb.cop_reach + l) * std::exp(-w * dt[k - 1]);
+    }
+    best = std::min(best, robot.mass * w * (d - pb.cp_offset) * spread / std::abs(ua));
+  }
+  return best;
+}
+
+TEST(FreeTimingBound, SwingReachAgainstBruteForceOverTimingVectors) {
+  // With the swing foot known, the current step's landing is limited to what it reaches by the
+  // touch-down (ℓ_1(Δt_1) = min(box, s + v (Δt_1 + age))). Weak duality: no timing vector of a
+  // 201 × 21 × 21 grid beats the bound; the timing it reports reaches it (a feasible timing at
+  // the dual's value is optimal, so the bound is exact), and the grid comes within its resolution.
+  const WalkingControllerSettings s;
+  const RobotDescription robot;
+  const StepTimingLimits lim{0.2, 0.88, 1000};
+  for (double left : {0.04, 0.16, 0.4}) {
+    PushState st;
+    st.stance = {0.0, -0.075, 0.0};
+    st.stance_left = false;
+    st.cp = {0.005, -0.06};
+    st.time_left = left;
+    st.swing_known = true;
+    st.swing = {-0.06, 0.03};  // behind and inside the step box: its reach binds early on
+    st.swing_age = 0.01;
+    const std::vector<StepTimingWindow> w = step_timing_windows(lim, left, s.step_duration, 3);
+    auto at = [&](int i, double f) { return w[i].min + (w[i].max - w[i].min) * f; };
+    for (int k = 0; k < 8; ++k) {
+      const double a = 2 * M_PI * (k + 0.5) / 8;
+      const Vec2 u{std::cos(a), std::sin(a)};
+      const FreeTimingBound fb = free_timing_push_bound(s, robot, robot.mass, st, u, 0.05, 3, lim);
+      SCOPED_TRACE("left " + std::to_string(left) + " direction " + std::to_string(k));
+      ASSERT_EQ(fb.dt.size(), 3u);
+      for (int i = 0; i < 3; ++i) {
+        EXPECT_GE(fb.dt[i], w[i].min - 1e-12);
+        EXPECT_LE(fb.dt[i], w[i].max + 1e-12);
+      }
+      EXPECT_NEAR(min_over_axes_swing(s, robot, st, u, fb.dt), fb.impulse, 1e-8);
+      EXPECT_NEAR(fb.reached, fb.impulse, 1e-8);
+      double grid = -INFINITY;
+      for (int x = 0; x <= 200; ++x)
+        for (int y = 0; y <= 20; ++y)
+          for (int z = 0; z <= 20; ++z)
+            grid = std::max(
+                grid, min_over_axes_swing(s, robot, st, u,
+                                          {at(0, x / 200.0), at(1, y / 20.0), at(2, z / 20.0)}));
+      EXPECT_LE(grid, fb.impulse + 1e-9);
+      EXPECT_GE(grid, fb.impulse - 0.005 * std::max(1.0, std::abs(fb.impulse)));
+      // Never above the bound with the swing foot unknown (a landing anywhere in the box).
+      PushState unknown = st;
+      unknown.swing_known = false;
+      EXPECT_LE(
+          fb.impulse,
+          free_timing_push_bound(s, robot, robot.mass, unknown, u, 0.05, 3, lim).impulse + 1e-9);
+    }
+  }
+}
+
+TEST(FreeTimingBound, SwingReachBindsOnlyWhenTheFootCannotReachTheBox) {
+  // A forward push on a right stance foot with 0.3 s left: a swing foot already at the box's
+  // front edge reaches everything the box allows at any touch-down: the bound is the unknown
+  // foot's; one 0.3 m behind (0.2 s at 1.5 m/s to the front edge) gives less.
+  const WalkingControllerSettings s;
+  const RobotDescription robot;
+  const StepTimingLimits lim{0.2, 0.88, 1000};
+  PushState st;
+  st.stance = {0.0, -0.075, 0.0};
+  st.stance_left = false;
+  st.cp = {0.01, -0.06};
+  st.time_left = 0.3;
+  const double open =
+      free_timing_push_bound(s, robot, robot.mass, st, {1, 0}, 0.05, 3, lim).impulse;
+  st.swing_known = true;
+  st.swing = {s.step_bounds.max_forward, 0.1};
+  EXPECT_NEAR(free_timing_push_bound(s, robot, robot.mass, st, {1, 0}, 0.05, 3, lim).impulse, open,
+              1e-9);
+  st.swing = {s.step_bounds.max_forward - 0.3, 0.1};
+  const FreeTimingBound far =
+      free_timing_push_bound(s, robot, robot.mass, st, {1, 0}, 0.05, 3, lim);
+  EXPECT_LT(far.impulse, open - 1.0);
+  EXPECT_GT(far.dt[0], 0.0);  // it waits for the foot to travel
+  st.swing = {NAN, 0.1};
+  EXPECT_THROW(free_timing_push_bound(s, robot, robot.mass, st, {1, 0}, 0.05, 3, lim), ConfigError);
 }
 
 TEST(FreeTimingBound, TheTimingTheControllerCanUse) {

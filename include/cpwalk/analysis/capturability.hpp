@@ -37,6 +37,13 @@ struct PushState {
   Pose2 stance;             ///< sole centre and yaw of the stance foot
   bool stance_left = true;  ///< the stance foot is the left one
   double time_left = 0.0;   ///< s, until the end of the current step
+  /// The swing foot's horizontal position (world), taken `swing_age` s before the push: with it
+  /// the free-timing bounds limit the current step's landing to what the foot can reach by its
+  /// touch-down (free_timing_push_bound()); without it the landing may be anywhere in the step box
+  /// at any time (a looser bound).
+  bool swing_known = false;
+  Vec2 swing{0, 0};
+  double swing_age = 0.0;  ///< s, ≥ 0
 };
 
 /// The bound of one push direction, with its parts (for the CSV and the docs).
@@ -92,10 +99,9 @@ struct StepTimingLimits {
 
 /// The windows of Δt_1 … Δt_N for a push with `time_left` s to the nominal end of the current
 /// step of T_sp = `step_duration` s (elapsed e = T_sp − time_left). Current step:
-/// [min(time_left, T_min), max(that, T_max − e)] — a touch-down no later than T_max after
-/// lift-off, and no earlier than the nominal end or T_min after the push, whichever comes first
-/// (T_min is long enough for the swing foot to reach any landing from wherever it is, and the
-/// nominal end keeps the fixed bound's assumption). Later steps: [T_min, T_max]. Steps beyond
+/// [max(0, T_min − e), max(that, T_max − e)] — the step lasts from T_min to T_max after its
+/// lift-off, as every later step (where the swing foot can be by then is the reach limit of
+/// free_timing_push_bound(), not the window's). Later steps: [T_min, T_max]. Steps beyond
 /// `free_steps`: T_sp. Nested limits give nested windows.
 std::vector<StepTimingWindow> step_timing_windows(const StepTimingLimits& limits, double time_left,
                                                   double step_duration, int steps);
@@ -127,8 +133,18 @@ struct FreeTimingBound {
 /// max over the timing of λ J_x + (1 − λ) J_y, each inner max exact by max_timed_sum() and the
 /// outer function convex in λ (golden-section search, ~1e-12 relative). The timing of the
 /// optimum is the crossing of the two axes on the segment between the inner maximisers on either
-/// side of λ*. Equals push_bound().impulse when T_min = T_max = T_sp. Throws ConfigError naming
-/// the field for T_max < T_min or a negative T_min.
+/// side of λ*. Equals push_bound().impulse when T_min = T_max = T_sp and the swing foot is
+/// unknown.
+///
+/// **Swing reach** (state.swing_known): the current step's landing is also limited by the swing
+/// foot's reach, the controller's own reach box (docs/formulation.md): a touch-down Δt_1 after
+/// the push lands within ± settings.swing_max_speed (Δt_1 + swing_age) of the swing foot per
+/// stance-frame axis, so ℓ_{a,1}(Δt_1) = min(ℓ_{a,1}, s_a + v (Δt_1 + swing_age)) (s_a: the swing
+/// foot along the axis from the stance sole centre). ℓ_{a,1} P_1 is then concave in P_1
+/// (min(ℓ P, (c − (v/ω) ln P) P)), so each J_a is concave, the max-min a convex programme and the
+/// duality still exact; the inner maximum's first stage is solved in closed form on each linear
+/// piece of ℓ_1(Δt_1) (best_first_step() in the source). Throws ConfigError naming the field for
+/// T_max < T_min, a negative T_min or swing_age, or a non-finite swing position.
 FreeTimingBound free_timing_push_bound(const WalkingControllerSettings& settings,
                                        const RobotDescription& robot, double mass,
                                        const PushState& state, const Vec2& u, double push_duration,
