@@ -159,24 +159,28 @@ TEST(FreeTimingBound, MonotoneInTheWindow) {
   }
 }
 
-// J_a/|u_a| of each stance-frame axis at a timing vector, straight from the recursion.
+// J_a/|u_a| per axis at a timing vector, straight from the recursion d = r + (d − r + ℓ_k)
+// e^{−ωΔt_k} (stance yaw 0), min over the axes; with the swing foot known, the first landing's
+// reach at its own Δt_1.
 double min_over_axes(const WalkingControllerSettings& s, const RobotDescription& robot,
                      const PushState& st, const Vec2& u, const std::vector<double>& dt) {
   const double w = robot.omega(), tau = 0.05;
   const double spread = w * tau / (1.0 - std::exp(-w * tau));
   double best = INFINITY;
   for (int a = 0; a < 2; ++a) {
-    const double ua = a == 0 ? u.x() : u.y();  // stance yaw 0: the stance frame is the world's
+    const double ua = a == 0 ? u.x() : u.y();
     if (std::abs(ua) < 1e-9) continue;
     const Vec2 e = a == 0 ? Vec2(ua > 0 ? 1 : -1, 0) : Vec2(0, ua > 0 ? 1 : -1);
     const PushBound pb = directional_bound(s, robot, robot.mass, st, e, tau, 3);
-    CapturabilityInput in;
-    in.omega = w;
-    in.cop_reach = pb.cop_reach;
-    in.first_step_reach = pb.first_step_reach;
-    in.next_step_reach = pb.next_step_reach;
-    in.steps = 3;
-    const double d = n_step_capture_offset(in, dt);
+    const double reach =
+        e.dot(st.swing - st.stance.position()) + s.swing_max_speed * (dt[0] + st.swing_age);
+    const double reach1 =
+        st.swing_known ? std::min(pb.first_step_reach, reach) : pb.first_step_reach;
+    double d = pb.cop_reach;
+    for (int k = 3; k >= 1; --k) {
+      const double l = k == 1 ? reach1 : k == 3 ? pb.first_step_reach : pb.next_step_reach;
+      d = pb.cop_reach + (d - pb.cop_reach + l) * std::exp(-w * dt[k - 1]);
+    }
     best = std::min(best, robot.mass * w * (d - pb.cp_offset) * spread / std::abs(ua));
   }
   return best;
@@ -234,31 +238,6 @@ TEST(FreeTimingBound, ObliqueBoundEqualsBruteForceOverTimingVectors) {
   }
 }
 
-// J_a/|u_a| per axis at a timing vector with the swing reach on the first landing, straight from
-// the recursion d = r + (d − r + ℓ_k) e^{−ωΔt_k} (stance yaw 0), min over the axes.
-double min_over_axes_swing(const WalkingControllerSettings& s, const RobotDescription& robot,
-                           const PushState& st, const Vec2& u, const std::vector<double>& dt) {
-  const double w = robot.omega(), tau = 0.05;
-  const double spread = w * tau / (1.0 - std::exp(-w * tau));
-  double best = INFINITY;
-  for (int a = 0; a < 2; ++a) {
-    const double ua = a == 0 ? u.x() : u.y();
-    if (std::abs(ua) < 1e-9) continue;
-    const Vec2 e = a == 0 ? Vec2(ua > 0 ? 1 : -1, 0) : Vec2(0, ua > 0 ? 1 : -1);
-    const PushBound pb = directional_bound(s, robot, robot.mass, st, e, tau, 3);
-    const double reach1 =
-        std::min(pb.first_step_reach, e.dot(st.swing - st.stance.position()) +
-                                          s.swing_max_speed * (dt[0] + st.swing_age));
-    double d = pb.cop_reach;
-    for (int k = 3; k >= 1; --k) {
-      const double l = k == 1 ? reach1 : k == 3 ? pb.first_step_reach : pb.next_step_reach;
-      d = pb.cop_reach + (d - pb.cop_reach + l) * std::exp(-w * dt[k - 1]);
-    }
-    best = std::min(best, robot.mass * w * (d - pb.cp_offset) * spread / std::abs(ua));
-  }
-  return best;
-}
-
 TEST(FreeTimingBound, SwingReachAgainstBruteForceOverTimingVectors) {
   // With the swing foot known, the current step's landing is limited to what it reaches by the
   // touch-down (ℓ_1(Δt_1) = min(box, s + v (Δt_1 + age))). Weak duality: no timing vector of a
@@ -288,15 +267,15 @@ TEST(FreeTimingBound, SwingReachAgainstBruteForceOverTimingVectors) {
         EXPECT_GE(fb.dt[i], w[i].min - 1e-12);
         EXPECT_LE(fb.dt[i], w[i].max + 1e-12);
       }
-      EXPECT_NEAR(min_over_axes_swing(s, robot, st, u, fb.dt), fb.impulse, 1e-8);
+      EXPECT_NEAR(min_over_axes(s, robot, st, u, fb.dt), fb.impulse, 1e-8);
       EXPECT_NEAR(fb.reached, fb.impulse, 1e-8);
       double grid = -INFINITY;
       for (int x = 0; x <= 200; ++x)
         for (int y = 0; y <= 20; ++y)
           for (int z = 0; z <= 20; ++z)
-            grid = std::max(
-                grid, min_over_axes_swing(s, robot, st, u,
-                                          {at(0, x / 200.0), at(1, y / 20.0), at(2, z / 20.0)}));
+            grid =
+                std::max(grid, min_over_axes(s, robot, st, u,
+                                             {at(0, x / 200.0), at(1, y / 20.0), at(2, z / 20.0)}));
       EXPECT_LE(grid, fb.impulse + 1e-9);
       EXPECT_GE(grid, fb.impulse - 0.005 * std::max(1.0, std::abs(fb.impulse)));
       // Never above the bound with the swing foot unknown (a landing anywhere in the box).
