@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "../scenario/run_checks.hpp"
 #include "cpwalk/analysis/capturability.hpp"
 #include "cpwalk/analysis/push_sweep.hpp"
 #include "cpwalk/analysis/sweep_output.hpp"
@@ -198,8 +199,19 @@ TEST(PushSweep, NoCellExceedsTheFreeTimingBound) {
   s.directions = 4;  // forward, left (swing side), backward, right (the stance side)
   s.phases = 2;
   s.settle_time = 2.0;
-  const std::vector<CellResult> cells = run_sweep(s, run_lipm, {});
+  // Every run of every bisection that does not fall keeps the soles apart (issue 17: no footprint
+  // overlap in any sweep cell), checked with the tests' own separating-axis test on the log.
+  std::atomic<int> runs{0}, overlapping{0};
+  const RunFunction checked = [&](const Scenario& sc) {
+    RunLog log = run_lipm(sc);
+    ++runs;
+    if (!log.fallen && testing::overlapping_cycles(log) > 0) ++overlapping;
+    return log;
+  };
+  const std::vector<CellResult> cells = run_sweep(s, checked, {});
   ASSERT_EQ(cells.size(), 8u);
+  EXPECT_GT(runs.load(), 8 * 5);
+  EXPECT_EQ(overlapping.load(), 0);
   int above_fixed = 0;
   for (const CellResult& r : cells) {
     SCOPED_TRACE(std::to_string(r.cell.direction_deg) + " deg, phase " +
@@ -207,7 +219,9 @@ TEST(PushSweep, NoCellExceedsTheFreeTimingBound) {
     ASSERT_EQ(r.status, CellStatus::kOk);
     EXPECT_LE(r.survived_impulse, r.bound.free_impulse + s.tolerance);
     EXPECT_LE(r.survived_impulse, r.bound.usable_impulse + s.tolerance);
-    // The nested windows: fixed ⊂ usable ⊂ free.
+    // The nested windows: usable ⊂ free (both with the swing reach). The fixed-timing bound has
+    // no swing reach: below the usable one except where the swing foot cannot reach the step box
+    // by the nominal touch-down (the last phase, docs/sweep.md), not in this grid's phases.
     EXPECT_LE(r.bound.impulse, r.bound.usable_impulse + 1e-9);
     EXPECT_LE(r.bound.usable_impulse, r.bound.free_impulse + 1e-9);
     EXPECT_NEAR(r.free_ratio, r.survived_impulse / r.bound.free_impulse, 1e-12);
