@@ -37,11 +37,11 @@ struct PushState {
   Pose2 stance;             ///< sole centre and yaw of the stance foot
   bool stance_left = true;  ///< the stance foot is the left one
   double time_left = 0.0;   ///< s, until the end of the current step
-  /// The swing foot's horizontal position (world), taken `swing_age` s before the push: with it
-  /// the free-timing bounds limit the current step's landing to what the foot can reach by its
-  /// touch-down (free_timing_push_bound()); without it the landing may be anywhere in the step box
-  /// at any time (a looser bound).
+  /// `swing` is known: the free-timing bounds limit the current step's landing to what the swing
+  /// foot can reach by its touch-down (free_timing_push_bound()); otherwise the landing may be
+  /// anywhere in the step box at any time (a looser bound).
   bool swing_known = false;
+  /// m, the swing foot's horizontal position (world), `swing_age` s before the push
   Vec2 swing{0, 0};
   double swing_age = 0.0;  ///< s, ≥ 0
 };
