@@ -17,6 +17,8 @@ void validate_leg(const std::string& side, const ImportLeg& leg) {
   for (int i = 0; i < 6; ++i) require_name(side + "." + kJoints[i], names[i]);
   require_name(side + ".foot", leg.foot);
   if (!leg.sole_geom.empty()) return;
+  // No sole_box (all zeros): the foot body's one box geom is the sole (checked at import).
+  if (leg.sole_box == std::array<double, 3>{0.0, 0.0, 0.0}) return;
   for (int i = 0; i < 3; ++i)
     if (!(leg.sole_box[i] > 0.0))
       fail_field(side + ".sole_geom", "\"\"",

@@ -257,6 +257,42 @@ TEST(RobotImport, CheckWarnsAboutAGeomOtherThanTheSolesOnTheFloor) {
   EXPECT_TRUE(warned) << mujoco::format_check(c);
 }
 
+// `s` with every occurrence of `from` replaced by `to`.
+std::string replaced_all(std::string s, const std::string& from, const std::string& to) {
+  for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size()))
+    s.replace(at, from.size(), to);
+  return s;
+}
+
+// The biped with a collision box in each sole link (a URDF's feet boxes, as icub-models'), and
+// `boxes` of them in the left one.
+std::string biped_urdf_with_foot_boxes(int boxes) {
+  std::string urdf = biped_urdf();
+  for (const std::string side : {"l", "r"}) {
+    const std::string sole = "<link name=\"" + side + "_sole_link\"><inertial>";
+    const std::size_t at = urdf.find(sole);
+    const std::size_t end = urdf.find("</link>", at);
+    for (int i = 0; i < (side == "l" ? boxes : 1); ++i)
+      urdf.insert(end, box("0.02 0 -0.04", "0.16 0.08 0.02"));
+  }
+  return urdf;
+}
+
+TEST(RobotImport, FootsOnlyBoxIsTheSoleWithoutASoleBox) {
+  const std::string config =
+      replaced_all(replaced_all(biped_config(), "  sole_box: [0.16, 0.08, 0.02]\n", ""),
+                   "  sole_box_pos: [0.02, 0, -0.04]\n", "");
+  const mujoco::ImportResult r = import_biped("foot_box", biped_urdf_with_foot_boxes(1), config);
+  const RobotDescription d = load_robot_description_file(r.robot_path);
+  EXPECT_NEAR(d.sole_polygon[1].x(), 0.08, 1e-6);
+  EXPECT_NEAR(d.sole_polygon[1].y(), 0.04, 1e-6);
+  const mujoco::RobotCheck c = mujoco::check_robot(fs::path(r.model_path).parent_path().string());
+  for (const std::string& w : c.warnings) EXPECT_EQ(w.find("floor"), std::string::npos) << w;
+  const std::string two = import_error(biped_urdf_with_foot_boxes(2), config);
+  EXPECT_NE(two.find("left_leg.sole_geom"), std::string::npos) << two;
+  EXPECT_NE(two.find("(it has 2)"), std::string::npos) << two;
+}
+
 TEST(RobotImport, ZeroTorqueLimitTakesTheUrdfEffort) {
   const mujoco::ImportResult r = import_biped(
       "effort", biped_urdf(), replaced(biped_config(), "torque_limit: 50", "torque_limit: 0"));

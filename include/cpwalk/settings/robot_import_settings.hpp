@@ -23,7 +23,9 @@ struct ImportLeg {
   std::string ankle_pitch;  ///< ankle pitch joint (axis along y)
   std::string ankle_roll;   ///< ankle roll joint
   std::string foot;         ///< the body that carries the sole (the ankle roll joint's body)
-  std::string sole_geom;    ///< the sole's box geom in `foot`; empty: `sole_box` is added
+  /** @brief the sole's box geom in `foot`; empty: `sole_box` is added, or without a sole_box
+   *  the foot body's one box geom is the sole (a URDF's collision boxes have no names). */
+  std::string sole_geom;
   /** @brief m, full sizes (x, y, z) of a collision box added to `foot` as its sole when
    *  `sole_geom` is empty (a URDF whose feet are meshes). */
   std::array<double, 3> sole_box{0.0, 0.0, 0.0};
@@ -88,7 +90,7 @@ void visit_fields(V& v, ImportLeg& s) {
   v("ankle_pitch", s.ankle_pitch, "ankle pitch joint");
   v("ankle_roll", s.ankle_roll, "ankle roll joint");
   v("foot", s.foot, "body carrying the sole");
-  v("sole_geom", s.sole_geom, "the sole's box geom; empty = add sole_box");
+  v("sole_geom", s.sole_geom, "the sole's box geom; empty = add sole_box, or the foot's one box");
   v("sole_box", s.sole_box, "m, full sizes of a sole box added when sole_geom is empty");
   v("sole_box_pos", s.sole_box_pos, "m, that box's centre in the foot frame");
 }

@@ -62,7 +62,7 @@ ImportResult import_robot(const std::string& source, const RobotImportSettings& 
   m = compile(doc, r.model_path);
   add_keyframe(doc, solve_standing(m.get(), config));
   doc.InsertFirstChild(
-      doc.NewComment((" Written by `cpwalk robot import` from " + fs::absolute(source).string() +
+      doc.NewComment((" Written by `cpwalk robot import` from " + fs::path(source).string() +
                       " (docs/porting.md): import again rather than edit this file. ")
                          .c_str()));
   m = compile(doc, r.model_path);

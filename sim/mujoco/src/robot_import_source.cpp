@@ -64,10 +64,16 @@ void set_urdf_compiler(tinyxml2::XMLDocument& doc, const fs::path& source_dir) {
   compiler->SetAttribute("meshdir", (source_dir / (meshdir ? meshdir : "")).string().c_str());
 }
 
-// The saved MJCF lives in the output directory: asset directories made absolute.
-void absolute_asset_dirs(tinyxml2::XMLDocument& doc, const fs::path& source_dir) {
+// The saved MJCF lives in the output directory: asset directories made absolute; a model with
+// no mesh or texture files keeps none (no machine's paths in a shipped model).
+void absolute_asset_dirs(tinyxml2::XMLDocument& doc, const fs::path& source_dir, bool assets) {
   XMLElement* compiler = doc.RootElement()->FirstChildElement("compiler");
   if (!compiler) return;
+  if (!assets) {
+    compiler->DeleteAttribute("meshdir");
+    compiler->DeleteAttribute("texturedir");
+    return;
+  }
   for (const char* a : {"meshdir", "texturedir"}) {
     const char* dir = compiler->Attribute(a);
     if (dir && !fs::path(dir).is_absolute())
@@ -137,12 +143,13 @@ EffortLimits source_to_mjcf(const std::string& source, const std::string& work_d
   }
   char err[1000] = "";
   const int ok = mj_saveLastXML(out.c_str(), m, err, sizeof err);
+  const bool assets = m->nmesh > 0 || m->ntex > 0;
   mj_deleteModel(m);
   if (!ok)
     fail_field("source", quoted(source), std::string("a model MuJoCo can save (") + err + ")");
   tinyxml2::XMLDocument saved;
   load_xml(saved, out);
-  absolute_asset_dirs(saved, source_dir);
+  absolute_asset_dirs(saved, source_dir, assets);
   save_xml(saved, out);
   return efforts;
 }

@@ -71,6 +71,24 @@ bool is_below(const XMLElement* e, const XMLElement* ancestor) {
   return false;
 }
 
+// Neither a sole geom nor a sole_box in the config: the foot body's only box geom (a URDF's
+// collision boxes have no names in MuJoCo) becomes the sole.
+XMLElement* foot_box(XMLElement* foot, const std::string& field) {
+  XMLElement* box = nullptr;
+  int boxes = 0;
+  for (XMLElement* g = foot->FirstChildElement("geom"); g; g = g->NextSiblingElement("geom"))
+    if (g->Attribute("type") && std::string(g->Attribute("type")) == "box") {
+      box = g;
+      ++boxes;
+    }
+  if (boxes != 1)
+    fail_field(field, "\"\"",
+               "the sole's box geom, or a sole_box, or exactly one box geom in the foot body (it "
+               "has " +
+                   std::to_string(boxes) + ")");
+  return box;
+}
+
 void rename_leg(tinyxml2::XMLDocument& doc, const ImportLeg& leg, char side) {
   const std::string f = side == 'l' ? "left_leg." : "right_leg.";
   const std::array<std::string, 6> joints = leg_joints(leg);
@@ -81,6 +99,10 @@ void rename_leg(tinyxml2::XMLDocument& doc, const ImportLeg& leg, char side) {
   XMLElement* foot = rename(doc, kBody, f + "foot", leg.foot, s + "_foot");
   if (!is_below(foot, roll->Parent()->ToElement()))
     fail_field(f + "foot", quoted(leg.foot), "the body of " + f + "ankle_roll or a body below it");
+  if (leg.sole_geom.empty() && leg.sole_box == std::array<double, 3>{0.0, 0.0, 0.0}) {
+    foot_box(foot, f + "sole_geom")->SetAttribute("name", (s + "_sole_geom").c_str());
+    return;
+  }
   if (leg.sole_geom.empty()) {
     XMLElement* g = foot->InsertEndChild(doc.NewElement("geom"))->ToElement();
     const double half[3] = {leg.sole_box[0] / 2, leg.sole_box[1] / 2, leg.sole_box[2] / 2};
