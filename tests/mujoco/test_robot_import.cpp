@@ -130,6 +130,44 @@ TEST(RobotImport, ImportedIcubLikeStandsAndStepsInPlace) {
   }
 }
 
+// ---------------------------------------------------------------- the iCub (models/icub)
+
+std::string text_of(const std::string& path) {
+  std::ifstream in(path);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// The text after the first comment (`cpwalk robot import` names the source's absolute path there).
+std::string after_first_comment(const std::string& xml) {
+  const std::size_t end = xml.find("-->");
+  return end == std::string::npos ? xml : xml.substr(end + 3);
+}
+
+// models/icub ships what the import writes from icub.urdf and import.yaml: importing again
+// gives the same model.xml, robot.yaml and controller.yaml.
+TEST(RobotImport, IcubImportReproducesTheShippedFiles) {
+  const std::string icub = std::string(CPWALK_SOURCE_DIR) + "/models/icub/";
+  const mujoco::ImportResult r = mujoco::import_robot(
+      icub + "icub.urdf", load_robot_import_file(icub + "import.yaml"), temp_dir("icub").string());
+  EXPECT_EQ(after_first_comment(text_of(r.model_path)),
+            after_first_comment(text_of(icub + "model.xml")));
+  EXPECT_EQ(text_of(r.model_path).find("meshdir"), std::string::npos) << "no meshes, no paths";
+  EXPECT_EQ(text_of(r.robot_path), text_of(icub + "robot.yaml"));
+  EXPECT_EQ(text_of(r.controller_path), text_of(icub + "controller.yaml"));
+  // iCub 2.5: 32 joints, 33.06 kg, 0.16 x 0.072 m soles.
+  EXPECT_NEAR(r.derived.robot.mass, 33.06, 0.005);
+  EXPECT_NEAR(r.derived.robot.sole_polygon[1].x() - r.derived.robot.sole_polygon[2].x(), 0.16,
+              1e-6);
+  EXPECT_NEAR(r.derived.robot.sole_polygon[1].y() - r.derived.robot.sole_polygon[0].y(), 0.072,
+              1e-6);
+  char err[1000] = "";
+  mjModel* m = mj_loadXML(r.model_path.c_str(), nullptr, err, sizeof err);
+  ASSERT_NE(m, nullptr) << err;
+  EXPECT_EQ(m->njnt, 33);  // the free joint and the 32 hinges
+  EXPECT_EQ(m->nu, 32);
+  mj_deleteModel(m);
+}
+
 // ---------------------------------------------------------------- a small URDF biped
 
 std::string urdf_link(const std::string& name, double mass, const std::string& geom) {
