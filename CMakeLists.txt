@@ -80,6 +80,10 @@ install(DIRECTORY include/cpwalk DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY scenarios DESTINATION ${CMAKE_INSTALL_DATADIR}/cpwalk)
 install(FILES models/icub_like/icub_like.xml models/icub_like/robot.yaml models/icub_like/README.md
   DESTINATION ${CMAKE_INSTALL_DATADIR}/cpwalk/models/icub_like)
+# the shipped robots' list (models/robots.yaml) and the imported iCub (models/icub)
+install(FILES models/robots.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/cpwalk/models)
+install(FILES models/icub/model.xml models/icub/robot.yaml models/icub/controller.yaml
+  models/icub/README.md DESTINATION ${CMAKE_INSTALL_DATADIR}/cpwalk/models/icub)
 # the plot scripts the tool runs (found with cpwalk::find_data_file)
 install(FILES python/cpwalk/plot.py python/cpwalk/columns.py python/cpwalk/sweep_plot.py
   DESTINATION ${CMAKE_INSTALL_DATADIR}/cpwalk/python/cpwalk)

@@ -2,6 +2,7 @@
 
 #include <iostream>
 
+#include "cpwalk/io/robots.hpp"
 #include "cpwalk/io/yaml_io.hpp"
 #include "cpwalk/mujoco/robot_import.hpp"
 
@@ -17,10 +18,15 @@ CLI::App* add_robot_command(CLI::App& app, RobotCommandOptions& o) {
   o.import->add_option("--out", o.out_dir, "Output directory")->required();
   o.check = robot->add_subcommand("check", "Print an imported robot's derived settings, warnings");
   o.check->add_option("dir", o.out_dir, "Import directory (model.xml, robot.yaml)")->required();
+  o.list = robot->add_subcommand("list", "Print the shipped robots (models/robots.yaml)");
   return robot;
 }
 
 int run_robot_command(const RobotCommandOptions& o) {
+  if (o.list->parsed()) {
+    for (const ShippedRobot& r : shipped_robots()) std::cout << r.name << "  " << r.model << "\n";
+    return 0;
+  }
   if (o.import->parsed()) {
     const mujoco::ImportResult r =
         mujoco::import_robot(o.source, load_robot_import_file(o.config), o.out_dir);

@@ -1,6 +1,7 @@
 #pragma once
-// `cpwalk robot import` and `cpwalk robot check` (docs/porting.md): a humanoid's URDF or MJCF
-// made into a model cpwalk simulates, with the controller's settings derived from it.
+// `cpwalk robot import`, `cpwalk robot check` and `cpwalk robot list` (docs/porting.md): a
+// humanoid's URDF or MJCF made into a model cpwalk simulates, with the controller's settings
+// derived from it.
 
 #include <CLI/CLI.hpp>
 #include <string>
@@ -14,6 +15,7 @@ struct RobotCommandOptions {
   std::string out_dir;  ///< import: output directory; check: the directory to check
   CLI::App* import = nullptr;
   CLI::App* check = nullptr;
+  CLI::App* list = nullptr;
 };
 
 /// Adds the `robot` subcommand (with `import` and `check`) to `app`, its options stored in `o`.

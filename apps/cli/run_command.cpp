@@ -8,7 +8,9 @@
 #include <unistd.h>  // isatty
 
 #include "cli_common.hpp"
+#include "cpwalk/analysis/robot_scaling.hpp"
 #include "cpwalk/core/check.hpp"
+#include "cpwalk/io/robots.hpp"
 #include "cpwalk/io/run_output.hpp"
 #include "cpwalk/io/yaml_io.hpp"
 #include "cpwalk/qp/qp_io.hpp"
@@ -28,6 +30,9 @@ CLI::App* add_run_command(CLI::App& app, RunCommandOptions& o) {
   run->add_option("--video", o.video_path,
                   "With --sim mujoco: render an MP4 (and a contact sheet)");
   run->add_option("--model", o.model_path, "With --sim mujoco: MJCF model (default: icub_like)");
+  run->add_option("--robot", o.robot,
+                  "With --sim mujoco: a shipped robot (cpwalk robot list) or an import directory: "
+                  "its model, derived settings and overrides, speeds and pushes scaled to it");
   o.cam_d = run->add_option("--camera-distance", o.camera_distance,
                             "With --video: camera distance in m (default 2.5)")
                 ->check(CLI::Range(0.3, 50.0));
@@ -105,6 +110,11 @@ int run_run_command(RunCommandOptions o) {
   if (o.sim != "mujoco" && (!o.video_path.empty() || !o.model_path.empty()))
     fail_field("--video/--model", o.video_path + o.model_path, "used with --sim mujoco only");
   if (!o.model_path.empty()) sc.mujoco.model = o.model_path;
+  if (!o.robot.empty()) {
+    if (o.sim != "mujoco" || !o.model_path.empty())
+      fail_field("--robot", o.robot, "used with --sim mujoco and without --model");
+    sc = scenario_for_robot(sc, find_robot(o.robot).model);
+  }
   auto reporter = std::make_shared<CycleReporter>();
   if (!o.dump_dir.empty()) reporter->open_dumps(o.dump_dir);
   reporter->progress = !o.quiet && isatty(STDERR_FILENO);

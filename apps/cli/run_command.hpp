@@ -10,6 +10,7 @@ namespace cpwalk::cli {
 struct RunCommandOptions {
   std::string scenario_path, out_dir, sim = "lipm", dump_dir, format = "png";
   std::string video_path, model_path;
+  std::string robot;  ///< --robot: a shipped robot or an import directory
   bool no_plot = false, quiet = false;
   /**@{*/
   double camera_distance = 0, camera_azimuth = 0, camera_elevation = 0;

@@ -17,6 +17,7 @@
 #include "cpwalk/analysis/sweep_output.hpp"
 #include "cpwalk/core/check.hpp"
 #include "cpwalk/io/data_paths.hpp"
+#include "cpwalk/io/robots.hpp"
 #include "cpwalk/io/yaml_io.hpp"
 #include "cpwalk/sim/closed_loop.hpp"
 #ifdef CPWALK_HAVE_MUJOCO
@@ -64,6 +65,9 @@ CLI::App* add_sweep_command(CLI::App& app, SweepCommandOptions& o) {
   sw->add_option("--format", o.format, "Figure format: png, svg or pdf")
       ->check(CLI::IsMember({"png", "svg", "pdf"}));
   sw->add_flag("-q,--quiet", o.quiet, "Print only the output directory");
+  sw->add_option("--robot", o.robot,
+                 "With --sim mujoco: a shipped robot (cpwalk robot list) or an import directory: "
+                 "its model, derived settings and overrides");
   sw->add_option("--scheduler", o.scheduler,
                  "Run the cells on a Dask distributed scheduler (tcp://HOST:PORT) through "
                  "python3 -m cpwalk.sweep (docs/sweep.md)");
@@ -85,6 +89,9 @@ PushSweepSettings sweep_settings(const SweepCommandOptions& o) {
   }
   s.validate();
 #ifdef CPWALK_HAVE_MUJOCO
+  if (!o.robot.empty() && o.sim != "mujoco")
+    fail_field("--robot", o.robot, "used with --sim mujoco");
+  if (!o.robot.empty()) s.base = for_robot(s.base, find_robot(o.robot).model);
   if (o.sim == "mujoco") {
     // The full robot's controller uses the model's robot description (robot.yaml next to the
     // model, z_c = 0.56 m for the shipped one), so the bound must too.

@@ -22,6 +22,7 @@ struct SweepCommandOptions {
   bool quiet = false;
   std::string format = "png";
   std::string scheduler;  ///< Dask scheduler address: run through python3 -m cpwalk.sweep
+  std::string robot;      ///< --robot: a shipped robot or an import directory (--sim mujoco)
 };
 
 /// Adds the `sweep` subcommand to `app`, its options stored in `o`.

@@ -76,19 +76,8 @@ void expect_measured_zmp_inside(const RunLog& log, double tol, double fraction) 
   EXPECT_GE(inside, fraction * log.rows()) << "worst " << worst << " m outside";
 }
 
-TEST(MujocoClosedLoop, StandsAndStepsInPlace) {
-  const RunLog stand = mujoco::run_scenario_mujoco(scenario("duration: 3\nstart_stepping: 100\n"));
-  EXPECT_FALSE(stand.fallen);
-  expect_measured_zmp_inside(stand, 1e-3, 1.0);
-  const RunLog step = mujoco::run_scenario_mujoco(scenario("duration: 10\n"));
-  EXPECT_FALSE(step.fallen) << "fell at " << step.fall_time;
-  EXPECT_GE(step.steps, 13);
-  EXPECT_EQ(overlapping_cycles(step), 0);
-  expect_measured_zmp_inside(step, 1e-3, 0.95);
-  const SegmentError e = tracking_error(step, 2.0, 10.0, 0, 0, 0);
-  EXPECT_LT(std::hypot(e.vx, e.vy), 0.02) << "stepping in place drifts";
-  EXPECT_GT(step.real_time_factor, 1.0);
-}
+// Standing, stepping and turning in place: tests/mujoco/test_shipped_robots.cpp, over every
+// shipped robot.
 
 Scenario shipped(const std::string& name) {
   return load_scenario_file(std::string(CPWALK_SOURCE_DIR) + "/scenarios/" + name + ".yaml");
@@ -116,18 +105,6 @@ PlantCase mujoco_case() {
 
 INSTANTIATE_TEST_SUITE_P(Full, PlantClosedLoop, ::testing::Values(mujoco_case()),
                          [](const auto& info) { return info.param.name; });
-
-TEST(MujocoClosedLoop, TurnsInPlaceFor20s) {
-  const Scenario sc = shipped("turn_in_place");
-  ASSERT_GE(sc.duration, 20.0);
-  const RunLog log = mujoco::run_scenario_mujoco(sc);
-  ASSERT_FALSE(log.fallen) << "fell at " << log.fall_time;
-  const SegmentError e = tracking_error(log, 0.0, sc.duration, 0, 0, sc.commands[0].wz);
-  EXPECT_LT(std::abs(e.wz), 0.02);
-  EXPECT_EQ(overlapping_cycles(log), 0);
-  expect_measured_zmp_inside(log, 1e-3, 0.95);
-  expect_measured_zmp_inside(log, 0.01, 1.0);
-}
 
 TEST(MujocoClosedLoop, WalksForwardAtTheFastestSpeedFor20s) {
   // 0.22 m/s: the velocity limit, just under what the step bound allows (0.15 m per 0.64 s).

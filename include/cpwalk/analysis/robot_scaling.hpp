@@ -1,0 +1,38 @@
+#pragma once
+/// @file
+/// @brief A shipped scenario made for another robot (docs/robot_model.md, "Shipped robots"):
+/// its model, derived settings and overrides (io/robots.hpp), its speeds scaled to the robot's
+/// step bounds, its pushes scaled to the robot's capturability bound (docs/sweep.md).
+
+#include <string>
+
+#include "cpwalk/model/robot_description.hpp"
+#include "cpwalk/settings/scenario.hpp"
+
+namespace cpwalk {
+
+/// @brief The LIPM capturability bound (N·s, 3 steps, docs/sweep.md) of a push of `duration` s
+/// along the unit direction `u`, at a representative state: the capture point over the stance
+/// sole centre with half a step left, averaged over the two stance feet. Only its ratio between
+/// two robots is used.
+double representative_push_bound(const WalkingControllerSettings& settings,
+                                 const RobotDescription& robot, const Vec2& u, double duration);
+
+/// @brief The pushes of `sc` (written for `reference` with `reference_robot`) scaled to `sc`'s
+/// robot `robot`: each impulse times the ratio of the two representative bounds along its
+/// direction, its time and the scenario's duration stretched by the ratio of the step durations
+/// (the same step and phase of the step).
+void scale_pushes(Scenario& sc, const RobotDescription& robot,
+                  const WalkingControllerSettings& reference,
+                  const RobotDescription& reference_robot);
+
+/// @brief The robot description a MuJoCo scenario uses: `mujoco.robot`, or robot.yaml next to
+/// `mujoco.model` (the shipped icub_like's when empty).
+RobotDescription mujoco_robot_description(const Scenario& sc);
+
+/// @brief `sc` for the robot whose MJCF is `model`: for_robot(), then scale_speeds() and
+/// scale_pushes() against `sc`'s own settings and robot. For the robot `sc` was written for, the
+/// scenario is unchanged (but for `mujoco.model` naming its model).
+Scenario scenario_for_robot(const Scenario& sc, const std::string& model);
+
+}  // namespace cpwalk

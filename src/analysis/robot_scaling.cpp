@@ -1,0 +1,63 @@
+// A shipped scenario made for another robot: settings, speeds and pushes (docs/robot_model.md,
+// "Shipped robots").
+
+#include "cpwalk/analysis/robot_scaling.hpp"
+
+#include <filesystem>
+
+#include "cpwalk/analysis/capturability.hpp"
+#include "cpwalk/core/check.hpp"
+#include "cpwalk/io/data_paths.hpp"
+#include "cpwalk/io/robots.hpp"
+#include "cpwalk/io/yaml_io.hpp"
+
+namespace cpwalk {
+
+namespace fs = std::filesystem;
+
+double representative_push_bound(const WalkingControllerSettings& settings,
+                                 const RobotDescription& robot, const Vec2& u, double duration) {
+  double sum = 0.0;
+  for (const bool left : {true, false}) {
+    PushState state;
+    state.stance = Pose2{0.0, (left ? 0.5 : -0.5) * robot.foot_separation, 0.0};
+    state.cp = Vec2(state.stance.x, state.stance.y);
+    state.stance_left = left;
+    state.time_left = 0.5 * settings.step_duration;
+    sum += push_bound(settings, robot, robot.mass, state, u, duration, 3).impulse;
+  }
+  return 0.5 * sum;
+}
+
+void scale_pushes(Scenario& sc, const RobotDescription& robot,
+                  const WalkingControllerSettings& reference,
+                  const RobotDescription& reference_robot) {
+  const double stretch = sc.controller.step_duration / reference.step_duration;
+  for (Push& p : sc.pushes) {
+    const Vec2 j(p.impulse[0], p.impulse[1]);
+    if (j.norm() > 0.0) {
+      const Vec2 u = j.normalized();
+      const double k = representative_push_bound(sc.controller, robot, u, p.duration) /
+                       representative_push_bound(reference, reference_robot, u, p.duration);
+      for (double& c : p.impulse) c *= k;
+    }
+    p.t *= stretch;
+  }
+  if (!sc.pushes.empty()) sc.duration *= stretch;
+}
+
+RobotDescription mujoco_robot_description(const Scenario& sc) {
+  if (!sc.mujoco.robot.empty()) return load_robot_description_file(sc.mujoco.robot);
+  const std::string model =
+      sc.mujoco.model.empty() ? find_data_file("models/icub_like/icub_like.xml") : sc.mujoco.model;
+  return load_robot_description_file((fs::path(model).parent_path() / "robot.yaml").string());
+}
+
+Scenario scenario_for_robot(const Scenario& sc, const std::string& model) {
+  Scenario out = for_robot(sc, model);
+  scale_speeds(out, sc.controller);
+  scale_pushes(out, mujoco_robot_description(out), sc.controller, mujoco_robot_description(sc));
+  return out;
+}
+
+}  // namespace cpwalk
