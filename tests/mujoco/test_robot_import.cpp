@@ -130,6 +130,44 @@ TEST(RobotImport, ImportedIcubLikeStandsAndStepsInPlace) {
   }
 }
 
+// ---------------------------------------------------------------- the iCub (models/icub)
+
+std::string text_of(const std::string& path) {
+  std::ifstream in(path);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// The text after the first comment (`cpwalk robot import` names the source's absolute path there).
+std::string after_first_comment(const std::string& xml) {
+  const std::size_t end = xml.find("-->");
+  return end == std::string::npos ? xml : xml.substr(end + 3);
+}
+
+// models/icub ships what the import writes from icub.urdf and import.yaml: importing again
+// gives the same model.xml, robot.yaml and controller.yaml.
+TEST(RobotImport, IcubImportReproducesTheShippedFiles) {
+  const std::string icub = std::string(CPWALK_SOURCE_DIR) + "/models/icub/";
+  const mujoco::ImportResult r = mujoco::import_robot(
+      icub + "icub.urdf", load_robot_import_file(icub + "import.yaml"), temp_dir("icub").string());
+  EXPECT_EQ(after_first_comment(text_of(r.model_path)),
+            after_first_comment(text_of(icub + "model.xml")));
+  EXPECT_EQ(text_of(r.model_path).find("meshdir"), std::string::npos) << "no meshes, no paths";
+  EXPECT_EQ(text_of(r.robot_path), text_of(icub + "robot.yaml"));
+  EXPECT_EQ(text_of(r.controller_path), text_of(icub + "controller.yaml"));
+  // iCub 2.5: 32 joints, 33.06 kg, 0.16 x 0.072 m soles.
+  EXPECT_NEAR(r.derived.robot.mass, 33.06, 0.005);
+  EXPECT_NEAR(r.derived.robot.sole_polygon[1].x() - r.derived.robot.sole_polygon[2].x(), 0.16,
+              1e-6);
+  EXPECT_NEAR(r.derived.robot.sole_polygon[1].y() - r.derived.robot.sole_polygon[0].y(), 0.072,
+              1e-6);
+  char err[1000] = "";
+  mjModel* m = mj_loadXML(r.model_path.c_str(), nullptr, err, sizeof err);
+  ASSERT_NE(m, nullptr) << err;
+  EXPECT_EQ(m->njnt, 33);  // the free joint and the 32 hinges
+  EXPECT_EQ(m->nu, 32);
+  mj_deleteModel(m);
+}
+
 // ---------------------------------------------------------------- a small URDF biped
 
 std::string urdf_link(const std::string& name, double mass, const std::string& geom) {
@@ -255,6 +293,42 @@ TEST(RobotImport, CheckWarnsAboutAGeomOtherThanTheSolesOnTheFloor) {
   for (const std::string& w : c.warnings)
     warned |= w.find("of body l_foot reaches the floor") != std::string::npos;
   EXPECT_TRUE(warned) << mujoco::format_check(c);
+}
+
+// `s` with every occurrence of `from` replaced by `to`.
+std::string replaced_all(std::string s, const std::string& from, const std::string& to) {
+  for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size()))
+    s.replace(at, from.size(), to);
+  return s;
+}
+
+// The biped with a collision box in each sole link (a URDF's feet boxes, as icub-models'), and
+// `boxes` of them in the left one.
+std::string biped_urdf_with_foot_boxes(int boxes) {
+  std::string urdf = biped_urdf();
+  for (const std::string side : {"l", "r"}) {
+    const std::string sole = "<link name=\"" + side + "_sole_link\"><inertial>";
+    const std::size_t at = urdf.find(sole);
+    const std::size_t end = urdf.find("</link>", at);
+    for (int i = 0; i < (side == "l" ? boxes : 1); ++i)
+      urdf.insert(end, box("0.02 0 -0.04", "0.16 0.08 0.02"));
+  }
+  return urdf;
+}
+
+TEST(RobotImport, FootsOnlyBoxIsTheSoleWithoutASoleBox) {
+  const std::string config =
+      replaced_all(replaced_all(biped_config(), "  sole_box: [0.16, 0.08, 0.02]\n", ""),
+                   "  sole_box_pos: [0.02, 0, -0.04]\n", "");
+  const mujoco::ImportResult r = import_biped("foot_box", biped_urdf_with_foot_boxes(1), config);
+  const RobotDescription d = load_robot_description_file(r.robot_path);
+  EXPECT_NEAR(d.sole_polygon[1].x(), 0.08, 1e-6);
+  EXPECT_NEAR(d.sole_polygon[1].y(), 0.04, 1e-6);
+  const mujoco::RobotCheck c = mujoco::check_robot(fs::path(r.model_path).parent_path().string());
+  for (const std::string& w : c.warnings) EXPECT_EQ(w.find("floor"), std::string::npos) << w;
+  const std::string two = import_error(biped_urdf_with_foot_boxes(2), config);
+  EXPECT_NE(two.find("left_leg.sole_geom"), std::string::npos) << two;
+  EXPECT_NE(two.find("(it has 2)"), std::string::npos) << two;
 }
 
 TEST(RobotImport, ZeroTorqueLimitTakesTheUrdfEffort) {
