@@ -86,6 +86,18 @@ void derive_gait(const mjModel* m, DerivedSettings& out) {
                    : 0.55;
 }
 
+// The default velocity limits, lowered where the derived step bounds cannot reach them (the
+// validation of WalkingControllerSettings): rounded down to 0.01.
+void derive_velocity_limits(DerivedSettings& out) {
+  const StepBounds& b = out.step_bounds;
+  const double t = out.step_duration;
+  VelocityLimits& l = out.velocity_limits;
+  auto floor_to = [](double v) { return std::floor(v * 100.0 + 1e-9) / 100.0; };
+  l.vx = std::min(l.vx, floor_to(std::min(b.max_forward, b.max_backward) / t));
+  l.vy = std::min(l.vy, floor_to((b.max_width - b.min_width) / (2.0 * t)));
+  l.wz = std::min(l.wz, floor_to(b.max_turn / t));
+}
+
 }  // namespace
 
 DerivedSettings derive_settings(const mjModel* m, const std::string& name) {
@@ -109,6 +121,7 @@ DerivedSettings derive_settings(const mjModel* m, const std::string& name) {
   out.reach =
       std::sqrt(std::max(0.0, out.leg_length * out.leg_length - out.hip_height * out.hip_height));
   derive_gait(m, out);
+  derive_velocity_limits(out);
   return out;
 }
 
@@ -141,6 +154,23 @@ std::string derived_robot_yaml(const DerivedSettings& d) {
   return s;
 }
 
+namespace {
+
+// The velocity limits that differ from the defaults (lowered to the step bounds), if any.
+std::string derived_velocity_limits_yaml(const DerivedSettings& d) {
+  const VelocityLimits def, &v = d.velocity_limits;
+  std::string s;
+  auto add = [&](const char* k, double value, double dflt, const char* why) {
+    if (value != dflt) s += "    " + line(k, value, why);
+  };
+  add("vx", v.vx, def.vx, "m/s, the default lowered to min(max_forward, max_backward) / T_sp");
+  add("vy", v.vy, def.vy, "m/s, the default lowered to (max_width - min_width) / (2 T_sp)");
+  add("wz", v.wz, def.wz, "rad/s, the default lowered to max_turn / T_sp");
+  return s.empty() ? s : "  velocity_limits:\n" + s;
+}
+
+}  // namespace
+
 std::string derived_controller_yaml(const DerivedSettings& d) {
   const double tau = 1.0 / d.omega;
   const StepBounds& b = d.step_bounds;
@@ -163,7 +193,7 @@ std::string derived_controller_yaml(const DerivedSettings& d) {
   s += "  " + l("min_width", b.min_width, "m, the standing foot separation + 5 mm");
   s += "  " + l("max_width", b.max_width, "m, foot separation + 0.45 reach (rounded to 5 mm)");
   s += "  " + l("max_turn", b.max_turn, "rad, 0.4 x the hip yaw range, at most 0.55");
-  return s;
+  return s + derived_velocity_limits_yaml(d);
 }
 
 }  // namespace cpwalk::mujoco

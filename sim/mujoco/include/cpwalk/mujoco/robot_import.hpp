@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "cpwalk/model/robot_description.hpp"
+#include "cpwalk/settings/controller_settings.hpp"
 #include "cpwalk/settings/mpc_settings.hpp"
 #include "cpwalk/settings/robot_import_settings.hpp"
 
@@ -28,6 +29,10 @@ struct DerivedSettings {
   double straight_com_height = 0.0;  ///< m, CoM above the soles with straight legs
   double knee_bend = 0.0;            ///< rad, |knee| at the keyframe
   double omega = 0.0;                ///< 1/s, √(g / z_c)
+  /** @brief The default command limits, each lowered (to 0.01 m/s or rad/s) where the step
+   *  bounds above cannot reach it, so that controller.yaml loads (`vx · T_sp ≤ max_forward`,
+   *  `vy · 2 T_sp ≤ max_width − min_width`, `wz · T_sp ≤ max_turn`). */
+  VelocityLimits velocity_limits;
 };
 
 /// @brief What `import_robot` wrote.
