@@ -183,12 +183,16 @@ TEST(RobotH12Like, WalksTableIScaledToItsStepBounds) {
     c.vy *= k;
     c.wz *= kw;
   }
-  const RunLog log = run(sc, 20.0);
+  sc.duration = 20.0;
+  const RunLog log = run(sc, sc.duration);
   ASSERT_FALSE(log.fallen) << "fell at " << log.fall_time;
   for (std::size_t s = 0; s < sc.commands.size(); ++s) {
     const CommandSegment& c = sc.commands[s];
     const double t1 = s + 1 < sc.commands.size() ? sc.commands[s + 1].t : sc.duration;
     const SegmentError e = tracking_error(log, c.t, t1, c.vx, c.vy, c.wz);
+    std::printf("segment %zu (%g, %g, %g): errors %g m/s, %g m/s, %g rad/s\n", s, c.vx, c.vy, c.wz,
+                e.vx, e.vy, e.wz);
+    ASSERT_GT(e.samples, 10);
     EXPECT_LE(std::abs(e.vx), 0.02) << "segment " << s;
     EXPECT_LE(std::abs(e.vy), 0.02) << "segment " << s;
     EXPECT_LE(std::abs(e.wz), 0.02) << "segment " << s;
