@@ -210,17 +210,17 @@ TEST(RobotH12Like, TurnsInPlace) {
   EXPECT_LT(std::hypot(e.vx, e.vy), 0.02);
 }
 
-// The four shipped pushes (8, 6, 3, 3 N·s on icub_like) scaled to this robot's free-timing LIPM
-// capturability bound in each direction in the middle of single support (README.md "Pushes":
-// x2.47 forward and backward, x1.70 left, x2.98 right) are 19.7, 14.8, 5.1 and 8.9 N·s; left and
-// right are survived, forward and backward fall and are tested at the 12 N·s survived (measured).
-// Each is survived, a planned landing moves toward it, and the robot steps in place again.
+// The four shipped pushes (8, 6, 3, 3 N·s forward, backward, left, right on icub_like) scaled to
+// this robot's free-timing LIPM capturability bound in each direction in the middle of a
+// right-foot single support (README.md "Pushes": x2.02 forward and backward, x1.14 left, x2.98
+// right): 16.2, 12.1, 3.4 and 8.9 N·s. Each is survived, a planned landing moves toward it (the
+// 3.4 N·s one, 0.05 m/s, is absorbed by the CoP), and the robot steps in place again.
 TEST(RobotH12Like, SurvivesPushesScaledToItsCapturabilityBound) {
   Scenario calm = walking_base();
   const RunLog ref = run(calm, 8.0);
   ASSERT_FALSE(ref.fallen);
   const double t = 3.225;  // the 0.05 s push centred in step 6's single support (3.0-3.5 s)
-  for (const Vec2 j : {Vec2(12.0, 0.0), Vec2(-12.0, 0.0), Vec2(0.0, 5.1), Vec2(0.0, -8.9)}) {
+  for (const Vec2 j : {Vec2(16.2, 0.0), Vec2(-12.1, 0.0), Vec2(0.0, 3.4), Vec2(0.0, -8.9)}) {
     Scenario sc = calm;
     sc.pushes = {Push{t, {j.x(), j.y(), 0.0}, 0.05}};
     const RunLog log = run(sc, 8.0);
@@ -236,7 +236,6 @@ TEST(RobotH12Like, SurvivesPushesScaledToItsCapturabilityBound) {
                        j.normalized().dot(Vec2(value(log, k, "next_x") - value(ref, k, "next_x"),
                                                value(log, k, "next_y") - value(ref, k, "next_y"))));
     std::printf("push %g %g N*s: landing shift %g m\n", j.x(), j.y(), shift);
-    // The left push (0.08 m/s) is absorbed by the CoP: its footsteps need not move much.
     EXPECT_GT(shift, j.norm() > 6.0 ? 0.01 : 0.0)
         << j.transpose() << ": no footstep moved toward it";
   }
