@@ -6,3 +6,4 @@
 # of `cpwalk run` and `cpwalk sweep` selects one. Adding a robot is adding its line.
 - models/icub_like/icub_like.xml
 - models/icub/model.xml
+- models/h1_2_like/h1_2_like.xml
