@@ -2,8 +2,9 @@
 // kinematics, masses and torque limits (models/h1_2_like/README.md), imported from its URDF by
 // `cpwalk robot import`. A re-import reproduces the committed model and settings; the derived
 // controller settings load; with them and the model's two overrides (step_duration, lateral
-// speed limit; models/h1_2_like/sweep.yaml) it stands, steps in place, walks Table I scaled to
-// its step bounds, turns in place and survives pushes (README.md, "Measured").
+// speed limit; models/h1_2_like/sweep.yaml) it survives pushes scaled to its free-timing
+// capturability bound (README.md, "Measured"); it stands, steps, walks Table I and turns in
+// tests/mujoco/test_shipped_robots.cpp, as every shipped robot.
 
 #include <mujoco/mujoco.h>
 #include <unistd.h>
@@ -152,63 +153,8 @@ RunLog run(Scenario sc, double duration) {
   return mujoco::run_scenario_mujoco(sc);
 }
 
-TEST(RobotH12Like, StandsAndStepsInPlace) {
-  Scenario sc = walking_base();
-  sc.start_stepping = 100.0;
-  const RunLog stand = run(sc, 2.0);
-  EXPECT_FALSE(stand.fallen) << "fell at " << stand.fall_time;
-  EXPECT_EQ(stand.steps, 0);
-  sc.start_stepping = 0.0;
-  const RunLog step = run(sc, 6.0);
-  ASSERT_FALSE(step.fallen) << "fell at " << step.fall_time;
-  EXPECT_GE(step.steps, 10);
-  const SegmentError e = tracking_error(step, 0.0, 6.0, 0, 0, 0);
-  EXPECT_LT(std::hypot(e.vx, e.vy), 0.02) << "stepping in place drifts";
-}
-
-// The paper's Table I scaled to the robot: each speed times the ratio of the speeds its step
-// bounds allow, max_forward / step_duration (linear) and max_turn / step_duration (yaw), to the
-// shipped defaults' (icub_like: 0.15 m and 0.55 rad per 0.64 s step): x2.82 and x0.396.
-TEST(RobotH12Like, WalksTableIScaledToItsStepBounds) {
-  Scenario sc = walking_base();
-  const WalkingControllerSettings def;
-  const StepBounds &b = sc.controller.step_bounds, &d = def.step_bounds;
-  const double k =
-      (b.max_forward / sc.controller.step_duration) / (d.max_forward / def.step_duration);
-  const double kw = (b.max_turn / sc.controller.step_duration) / (d.max_turn / def.step_duration);
-  sc.commands =
-      load_scenario_file(std::string(CPWALK_SOURCE_DIR) + "/scenarios/table1.yaml").commands;
-  for (CommandSegment& c : sc.commands) {
-    c.vx *= k;
-    c.vy *= k;
-    c.wz *= kw;
-  }
-  sc.duration = 20.0;
-  const RunLog log = run(sc, sc.duration);
-  ASSERT_FALSE(log.fallen) << "fell at " << log.fall_time;
-  for (std::size_t s = 0; s < sc.commands.size(); ++s) {
-    const CommandSegment& c = sc.commands[s];
-    const double t1 = s + 1 < sc.commands.size() ? sc.commands[s + 1].t : sc.duration;
-    const SegmentError e = tracking_error(log, c.t, t1, c.vx, c.vy, c.wz);
-    std::printf("segment %zu (%g, %g, %g): errors %g m/s, %g m/s, %g rad/s\n", s, c.vx, c.vy, c.wz,
-                e.vx, e.vy, e.wz);
-    ASSERT_GT(e.samples, 10);
-    EXPECT_LE(std::abs(e.vx), 0.02) << "segment " << s;
-    EXPECT_LE(std::abs(e.vy), 0.02) << "segment " << s;
-    EXPECT_LE(std::abs(e.wz), 0.02) << "segment " << s;
-  }
-}
-
-// The shipped turn in place (0.1 rad/s: 0.05 rad per step, within the 0.17 rad bound).
-TEST(RobotH12Like, TurnsInPlace) {
-  Scenario sc = walking_base();
-  sc.commands = {CommandSegment{0.0, 0.0, 0.0, 0.1}};
-  const RunLog log = run(sc, 10.0);
-  ASSERT_FALSE(log.fallen) << "fell at " << log.fall_time;
-  const SegmentError e = tracking_error(log, 0.0, 10.0, 0.0, 0.0, 0.1);
-  EXPECT_LE(std::abs(e.wz), 0.02);
-  EXPECT_LT(std::hypot(e.vx, e.vy), 0.02);
-}
+// Standing, stepping in place, Table I scaled and turning in place run for every shipped robot
+// (tests/mujoco/test_shipped_robots.cpp, models/robots.yaml).
 
 // The four shipped pushes (8, 6, 3, 3 N·s forward, backward, left, right on icub_like) scaled to
 // this robot's free-timing LIPM capturability bound in each direction in the middle of a
