@@ -238,6 +238,14 @@ COLUMNS = (
      "pelvis position (true state of the simulated robot)"),
     ("pelvis_y", "m", "mujoco",
      "pelvis position, lateral (true state)"),
+    ("swing_z_target", "m", "mujoco",
+     "the IK's height target of the swing sole at the cycle's last IK tick (0 in double support)"),
+    ("swing_z_est", "m", "mujoco",
+     "the swing sole's estimated height (encoders, IMU) at the cycle's end (0 in double support)"),
+    ("swing_z_true", "m", "mujoco",
+     "the swing sole's true height (simulator) at the cycle's end (0 in double support)"),
+    ("stance_z_true", "m", "mujoco",
+     "the stance sole's true height at the cycle's end, the lower sole's in double support (below 0: sunk into the soft floor contact)"),
 )
 
 #: Names, in log.csv order.

@@ -4,7 +4,9 @@
 // commanded stride velocity; the same run without the stabilizer falls; off, its columns are 0.
 // scenarios/measured_walk.yaml (the whole measured state fed back, L = 1) walks with touch-down
 // from measured contact and falls without it. push_forward at those settings survives with the
-// swing clearance and falls without it.
+// swing clearance and falls without it. Stepping in place at L = 1 the swing landing speed
+// lands every step on time (no early contact switch, the capture point over the new stance
+// sole at the switch) and survives a sideways push that falls without it.
 
 #include <gtest/gtest.h>
 
@@ -174,6 +176,53 @@ TEST(MujocoStabilizer, SwingClearanceLandsThePushedStepWhereItWasPlanned) {
   const double short_with = landing_shortfall(with, t_push);
   EXPECT_GT(short_without, 0.05) << "the foot lands short of the re-planned landing (m)";
   EXPECT_LT(short_with, 0.05) << "m";
+  int valid = 0;
+  EXPECT_LT(worst_zmp_outside(with, &valid), 0.005) << "measured ZMP outside the polygon (m)";
+  EXPECT_EQ(overlapping_cycles(with), 0);
+}
+
+// Over the steps that start before `t_end`: the number switched at a measured contact (early) and
+// the largest lateral distance (m) of the true capture point from the new stance sole's centre
+// in the first cycle of a single-support step.
+struct StepStarts {
+  int contact_switches = 0;
+  double worst_cp_offset = 0.0;
+};
+
+StepStarts step_starts(const RunLog& log, double t_end) {
+  StepStarts s;
+  for (std::size_t k = 1; k < log.rows() && value(log, k, "t") < t_end; ++k) {
+    if (value(log, k, "step") == value(log, k - 1, "step")) continue;
+    if (value(log, k, "contact_switch") == 1.0) ++s.contact_switches;
+    const double sup = value(log, k, "planned_support");
+    if (sup == 2.0) continue;
+    const Pose2 f = foot(log, k, sup == 0.0);
+    s.worst_cp_offset = std::max(s.worst_cp_offset, std::abs(value(log, k, "cp_y") - f.y));
+  }
+  return s;
+}
+
+// mujoco.swing_landing_speed (docs/stabilizer.md, "Sideways pushes at L = 1"): stepping in place
+// at L = 1 (S4), the swing sole skims the floor for the last tenth of its profile and lands early;
+// the support then switches at the contact with the capture point short of the new stance sole,
+// and a 3.5 N·s push to the swing side falls. With the landing speed each step lasts its planned
+// duration, the capture point is over the new stance sole at the switch, and the push is survived.
+TEST(MujocoStabilizer, SwingLandingSpeedLandsEachStepOnTime) {
+  Scenario sc = measured("push_left", 8.0);
+  ASSERT_EQ(sc.mujoco.swing_landing_speed, 0.0) << "off by default";
+  sc.mujoco.swing_clearance_slope = 0.32;  // S4
+  sc.pushes.at(0).t = 4.0;
+  sc.pushes.at(0).impulse = {0.0, 3.5, 0.0};
+  const RunLog without = mujoco::run_scenario_mujoco(sc);
+  sc.mujoco.swing_landing_speed = 0.1;
+  const RunLog with = mujoco::run_scenario_mujoco(sc);
+  const StepStarts s_without = step_starts(without, 3.9), s_with = step_starts(with, 3.9);
+  EXPECT_GT(s_without.contact_switches, 0) << "early landings before the push";
+  EXPECT_GT(s_without.worst_cp_offset, 0.025) << "m, the CP short of the new stance sole";
+  EXPECT_EQ(s_with.contact_switches, 0) << "every step lasts its planned duration";
+  EXPECT_LT(s_with.worst_cp_offset, 0.02) << "m";
+  EXPECT_TRUE(without.fallen) << "the 3.5 N·s push to the swing side, without";
+  ASSERT_FALSE(with.fallen) << "fell at " << with.fall_time;
   int valid = 0;
   EXPECT_LT(worst_zmp_outside(with, &valid), 0.005) << "measured ZMP outside the polygon (m)";
   EXPECT_EQ(overlapping_cycles(with), 0);

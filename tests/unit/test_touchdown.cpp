@@ -208,6 +208,19 @@ TEST(Touchdown, MujocoTouchdownSettingsNameTheBadField) {
             }).find("swing_clearance_slope = nan"),
             std::string::npos);
   EXPECT_EQ(error([](MujocoSimSettings& s) { s.swing_clearance_slope = 0.3; }), "no error");
+  EXPECT_NE(error([](MujocoSimSettings& s) {
+              s.swing_landing_speed = -0.1;
+            }).find("swing_landing_speed = -0.1"),
+            std::string::npos);
+  EXPECT_NE(error([](MujocoSimSettings& s) {
+              s.swing_landing_speed = std::numeric_limits<double>::quiet_NaN();
+            }).find("swing_landing_speed = nan"),
+            std::string::npos);
+  EXPECT_NE(error([](MujocoSimSettings& s) {
+              s.swing_landing_speed = 3.0;
+            }).find("swing_landing_speed = 3"),
+            std::string::npos);
+  EXPECT_EQ(error([](MujocoSimSettings& s) { s.swing_landing_speed = 0.1; }), "no error");
   EXPECT_EQ(error([](MujocoSimSettings&) {}), "no error");
 }
 

@@ -214,6 +214,12 @@ struct MujocoSimSettings : MeasurementFaults, ModelErrors {
    *  of horizontal distance between its target and the planned landing (at most the swing apex),
    *  so that a landing re-planned far late in the swing is not touched down short of. 0: off. */
   double swing_clearance_slope = 0.0;
+  /** @brief m/s: swing landing speed (docs/stabilizer.md, "Sideways pushes at L = 1"): in the
+   *  second half of a swing and until its planned touch-down, the swing sole's height target is
+   *  at least this speed times the time left (at most the swing apex), so that the sole comes
+   *  down at about this speed at the planned touch-down instead of skimming the floor for the
+   *  last tenth of the step (and landing early). 0: off. */
+  double swing_landing_speed = 0.0;
   std::string push_body = "chest";  ///< body that receives pushes and `com` forces
   /** @brief Sliding friction coefficient between the soles and the floor (both geoms'; MuJoCo
    *  takes the larger of a pair's), 0: the model's own (0.9). */
@@ -282,6 +288,9 @@ void visit_fields(V& v, MujocoSimSettings& s) {
     "share of the normal force that makes a swing foot landed, in [0, 1]");
   v("swing_clearance_slope", s.swing_clearance_slope,
     "m/m, late in a swing the sole stays this high per metre from its landing, 0 = off, in [0, 5]");
+  v("swing_landing_speed", s.swing_landing_speed,
+    "m/s, late in a swing the sole stays this high per second before its planned touch-down, "
+    "0 = off, in [0, 2]");
   v("push_body", s.push_body, "body receiving pushes and com forces");
   v("friction", s.friction, "sole-floor sliding friction, 0 = the model's, in [0, 5]");
   v("estimation", s.estimation, "the state estimator's method and constants");

@@ -167,7 +167,15 @@ enum class ColumnPlants {
   X(lift_fz, "N", kMujoco, "vertical force of the scenario's lift on the pelvis at the cycle's "   \
     "end (`lifts`)")                                                                               \
   X(pelvis_x, "m", kMujoco, "pelvis position (true state of the simulated robot)")                \
-  X(pelvis_y, "m", kMujoco, "pelvis position, lateral (true state)")
+  X(pelvis_y, "m", kMujoco, "pelvis position, lateral (true state)")                           \
+  X(swing_z_target, "m", kMujoco, "the IK's height target of the swing sole at the cycle's last " \
+    "IK tick (0 in double support)")                                                              \
+  X(swing_z_est, "m", kMujoco, "the swing sole's estimated height (encoders, IMU) at the cycle's " \
+    "end (0 in double support)")                                                                  \
+  X(swing_z_true, "m", kMujoco, "the swing sole's true height (simulator) at the cycle's end (0 in " \
+    "double support)")                                                                            \
+  X(stance_z_true, "m", kMujoco, "the stance sole's true height at the cycle's end, the lower " \
+    "sole's in double support (below 0: sunk into the soft floor contact)")
 // clang-format on
 
 /// @brief A column's index in a full log row (LogRow), by name: `Col::com_x`.

@@ -526,6 +526,7 @@ IkTargets MujocoPlant::targets(double tau, double ta) {
   }
   if (!swing_held_ && cyc_.single) swing.position.z() = swing_clearance(out, sw, ta);
   last_swing_target_ = swing;
+  last_swing_foot_ = cyc_.single ? swing_foot() : -1;
   tg.left_sole = cyc_.stance[0] ? ground(cyc_.lfoot0) : swing;
   tg.right_sole = cyc_.stance[1] ? ground(cyc_.rfoot0) : swing;
   // Late touch-down on time-driven switching: a stance sole without contact reaches down.
@@ -539,10 +540,14 @@ IkTargets MujocoPlant::targets(double tau, double ta) {
   return tg;
 }
 
+// The sole that swings in this cycle (single support): 0 left, 1 right.
+int MujocoPlant::swing_foot() const { return cyc_.stance[0] ? 1 : 0; }
+
 // The swing sole's height target with the swing clearance (mujoco.swing_clearance_slope;
-// docs/stabilizer.md, "Early landings after a push"): in the swing's second half at least the
-// slope times the horizontal distance of the target from the planned landing, at most the apex,
-// until the planned touch-down.
+// docs/stabilizer.md, "Early landings after a push") and the landing speed
+// (mujoco.swing_landing_speed; "Sideways pushes at L = 1"): in the swing's second half at least
+// the slope times the horizontal distance of the target from the planned landing and the speed
+// times the time left, at most the apex, until the planned touch-down.
 // A landing re-planned far late in a swing (after a push) is then reached before the foot comes
 // down; a foot already over its landing descends as planned.
 double MujocoPlant::swing_clearance(const ControllerOutput& out, const SwingFootState& sw,
@@ -550,10 +555,13 @@ double MujocoPlant::swing_clearance(const ControllerOutput& out, const SwingFoot
   const double z = sw.position.z();
   const SwingFootTrajectory& tr = out.swing_trajectory;
   const double t = cyc_.t + ta;
-  if (rs_.swing_clearance_slope <= 0 || t < 0.5 * (tr.t_start() + tr.t_end()) || t >= tr.t_end())
-    return z;  // off, the first half, or late (reaching down for the ground)
+  if (t < 0.5 * (tr.t_start() + tr.t_end()) || t >= tr.t_end())
+    return z;  // the first half, or late (reaching down for the ground)
   const double d = (sw.position.head<2>() - tr.landing().position()).norm();
-  return std::max(z, std::min(swing_apex_, rs_.swing_clearance_slope * d));
+  // The landing speed: at least v (t_end − t) above the ground until the planned touch-down.
+  const double floor =
+      std::max(rs_.swing_clearance_slope * d, rs_.swing_landing_speed * (tr.t_end() - t));
+  return floor > 0 ? std::max(z, std::min(swing_apex_, floor)) : z;
 }
 
 // The IK's CoM target at the setpoint's time `ta`: the LIPM from the cycle's start state under
@@ -855,6 +863,14 @@ void MujocoPlant::write_log(LogRow& row) const {
   row.set(Col::lift_fz, lift_fz_);
   row.set(Col::pelvis_x, d_->xpos[3 * id_.root]);
   row.set(Col::pelvis_y, d_->xpos[3 * id_.root + 1]);
+  const int f = cyc_.single ? swing_foot() : -1;
+  row.set(Col::swing_z_target,
+          f >= 0 && last_swing_foot_ == f ? last_swing_target_.position.z() : 0.0);
+  const EstimatedState& e = est_->state();
+  row.set(Col::swing_z_est, f < 0 ? 0.0 : f == 0 ? e.left_foot_z : e.right_foot_z);
+  const double zl = d_->site_xpos[3 * id_.lsite + 2], zr = d_->site_xpos[3 * id_.rsite + 2];
+  row.set(Col::swing_z_true, f < 0 ? 0.0 : f == 0 ? zl : zr);
+  row.set(Col::stance_z_true, f < 0 ? std::min(zl, zr) : f == 0 ? zr : zl);
 }
 
 void MujocoPlant::summarize(RunSummary& s) const {

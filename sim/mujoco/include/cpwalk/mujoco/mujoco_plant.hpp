@@ -127,6 +127,7 @@ class MujocoPlant final : public Plant {
   bool swing_held_ = false;      // it landed early: held where it touched down until the switch
   SolePose swing_hold_{Vec3::Zero(), 0.0}, last_swing_target_{Vec3::Zero(), 0.0};
   double reach_[2] = {0.0, 0.0};  // m, how far below the ground each stance sole is sent
+  int last_swing_foot_ = -1;      // 0 left, 1 right: the sole of last_swing_target_ (−1: none)
   double ik_com_height_ = 0.0, early_touchdown_window_ = 0.0;
   double swing_apex_ = 0.028;  // m, the controller's swing apex (the clearance's cap)
   // the estimate, its faults and its blend with the plan
@@ -159,6 +160,7 @@ class MujocoPlant final : public Plant {
   void ik_step(double tau);
   IkTargets targets(double tau, double ta);
   double swing_clearance(const ControllerOutput& out, const SwingFootState& sw, double ta) const;
+  int swing_foot() const;
   IkTargets held_targets();
   void update_hold();
   void begin_hold();
