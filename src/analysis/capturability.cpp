@@ -298,8 +298,10 @@ FreeTimingBound free_timing_push_bound(const WalkingControllerSettings& settings
   require_int_range("steps", steps, 0, 1000);
   std::array<AxisLine, 2> l = axis_lines(settings, robot, mass, state, u, push_duration, steps);
   if (state.swing_known && steps >= 1) add_swing_reach(l, settings, robot, state, u);
-  const std::vector<StepTimingWindow> windows =
+  std::vector<StepTimingWindow> windows =
       step_timing_windows(limits, state.time_left, settings.step_duration, steps);
+  if (state.swing_known && limits.current_step_by_reach && limits.free_steps >= 1 && steps >= 1)
+    windows[0].min = 0.0;
   const double omega = robot.omega();
   // One axis only (u along a stance-frame axis): its own greedy maximum; else the dual's λ.
   double lo = l[1].active ? 0.0 : 1.0, hi = l[0].active ? 1.0 : 0.0;

@@ -204,6 +204,7 @@ PushBound cell_bound(const PushSweepSettings& s, const SweepCell& cell, const Pu
   StepTimingLimits free;
   free.min_duration = s.bound_min_step_time_resolved();
   free.max_duration = s.bound_max_step_time_resolved();
+  free.current_step_by_reach = true;
   const FreeTimingBound fb =
       free_timing_push_bound(c, robot, mass, state, u, cell.push_duration, s.bound_steps, free);
   b.free_impulse = fb.impulse;

@@ -243,47 +243,58 @@ TEST(FreeTimingBound, SwingReachAgainstBruteForceOverTimingVectors) {
   // touch-down (ℓ_1(Δt_1) = min(box, s + v (Δt_1 + age))). Weak duality: no timing vector of a
   // 201 × 21 × 21 grid beats the bound; the timing it reports reaches it (a feasible timing at
   // the dual's value is optimal, so the bound is exact), and the grid comes within its resolution.
+  // Both settings of the current step's earliest touch-down: T_min after its lift-off, or any time
+  // (current_step_by_reach, the sweep's free bound).
   const WalkingControllerSettings s;
   const RobotDescription robot;
-  const StepTimingLimits lim{0.2, 0.88, 1000};
-  for (double left : {0.04, 0.16, 0.4}) {
-    PushState st;
-    st.stance = {0.0, -0.075, 0.0};
-    st.stance_left = false;
-    st.cp = {0.005, -0.06};
-    st.time_left = left;
-    st.swing_known = true;
-    st.swing = {-0.06, 0.03};  // behind and inside the step box: its reach binds early on
-    st.swing_age = 0.01;
-    const std::vector<StepTimingWindow> w = step_timing_windows(lim, left, s.step_duration, 3);
-    auto at = [&](int i, double f) { return w[i].min + (w[i].max - w[i].min) * f; };
-    for (int k = 0; k < 8; ++k) {
-      const double a = 2 * M_PI * (k + 0.5) / 8;
-      const Vec2 u{std::cos(a), std::sin(a)};
-      const FreeTimingBound fb = free_timing_push_bound(s, robot, robot.mass, st, u, 0.05, 3, lim);
-      SCOPED_TRACE("left " + std::to_string(left) + " direction " + std::to_string(k));
-      ASSERT_EQ(fb.dt.size(), 3u);
-      for (int i = 0; i < 3; ++i) {
-        EXPECT_GE(fb.dt[i], w[i].min - 1e-12);
-        EXPECT_LE(fb.dt[i], w[i].max + 1e-12);
+  for (bool by_reach : {false, true}) {
+    StepTimingLimits lim{0.2, 0.88, 1000};
+    lim.current_step_by_reach = by_reach;
+    for (double left : {0.04, 0.16, 0.4}) {
+      PushState st;
+      st.stance = {0.0, -0.075, 0.0};
+      st.stance_left = false;
+      st.cp = {0.005, -0.06};
+      st.time_left = left;
+      st.swing_known = true;
+      st.swing = {-0.06, 0.03};  // behind and inside the step box: its reach binds early on
+      st.swing_age = 0.01;
+      std::vector<StepTimingWindow> w = step_timing_windows(lim, left, s.step_duration, 3);
+      if (by_reach) w[0].min = 0.0;
+      auto at = [&](int i, double f) { return w[i].min + (w[i].max - w[i].min) * f; };
+      for (int k = 0; k < 8; ++k) {
+        const double a = 2 * M_PI * (k + 0.5) / 8;
+        const Vec2 u{std::cos(a), std::sin(a)};
+        const FreeTimingBound fb =
+            free_timing_push_bound(s, robot, robot.mass, st, u, 0.05, 3, lim);
+        SCOPED_TRACE("left " + std::to_string(left) + " direction " + std::to_string(k) +
+                     (by_reach ? " by reach" : ""));
+        ASSERT_EQ(fb.dt.size(), 3u);
+        for (int i = 0; i < 3; ++i) {
+          EXPECT_GE(fb.dt[i], w[i].min - 1e-12);
+          EXPECT_LE(fb.dt[i], w[i].max + 1e-12);
+        }
+        EXPECT_NEAR(min_over_axes(s, robot, st, u, fb.dt), fb.impulse, 1e-8);
+        EXPECT_NEAR(fb.reached, fb.impulse, 1e-8);
+        double grid = -INFINITY;
+        for (int x = 0; x <= 200; ++x)
+          for (int y = 0; y <= 20; ++y)
+            for (int z = 0; z <= 20; ++z)
+              grid = std::max(grid,
+                              min_over_axes(s, robot, st, u,
+                                            {at(0, x / 200.0), at(1, y / 20.0), at(2, z / 20.0)}));
+        EXPECT_LE(grid, fb.impulse + 1e-9);
+        EXPECT_GE(grid, fb.impulse - 0.005 * std::max(1.0, std::abs(fb.impulse)));
+        // Never above the bound with the swing foot unknown (a landing anywhere in the box) and the
+        // current step as early as it: that one allows every timing and landing this one does.
+        PushState unknown = st;
+        unknown.swing_known = false;
+        StepTimingLimits open = lim;
+        if (by_reach) open.min_duration = 0.0;
+        EXPECT_LE(
+            fb.impulse,
+            free_timing_push_bound(s, robot, robot.mass, unknown, u, 0.05, 3, open).impulse + 1e-9);
       }
-      EXPECT_NEAR(min_over_axes(s, robot, st, u, fb.dt), fb.impulse, 1e-8);
-      EXPECT_NEAR(fb.reached, fb.impulse, 1e-8);
-      double grid = -INFINITY;
-      for (int x = 0; x <= 200; ++x)
-        for (int y = 0; y <= 20; ++y)
-          for (int z = 0; z <= 20; ++z)
-            grid =
-                std::max(grid, min_over_axes(s, robot, st, u,
-                                             {at(0, x / 200.0), at(1, y / 20.0), at(2, z / 20.0)}));
-      EXPECT_LE(grid, fb.impulse + 1e-9);
-      EXPECT_GE(grid, fb.impulse - 0.005 * std::max(1.0, std::abs(fb.impulse)));
-      // Never above the bound with the swing foot unknown (a landing anywhere in the box).
-      PushState unknown = st;
-      unknown.swing_known = false;
-      EXPECT_LE(
-          fb.impulse,
-          free_timing_push_bound(s, robot, robot.mass, unknown, u, 0.05, 3, lim).impulse + 1e-9);
     }
   }
 }

@@ -95,6 +95,11 @@ struct StepTimingLimits {
   double min_duration = 0.0;  ///< s, T_min
   double max_duration = 0.0;  ///< s, T_max (≥ T_min)
   int free_steps = 1000;      ///< steps whose timing is free (counted from the current one)
+  /// With the swing foot known (PushState::swing_known), the current step may touch down at any
+  /// time from the push, where the swing foot reaches by then, rather than no earlier than
+  /// min_duration after its lift-off (T_min is the time to reach any landing of the box from a
+  /// lift-off; the current swing foot's reach is modelled exactly). The free-timing bound's.
+  bool current_step_by_reach = false;
 };
 
 /// The windows of Δt_1 … Δt_N for a push with `time_left` s to the nominal end of the current
