@@ -130,6 +130,8 @@ COLUMNS = (
      "push recovery on: `cp_error` exceeded `controller.push_recovery_trigger` within the last `push_recovery_time`"),
     ("step_extended", "-", "all",
      "cycles the current step's touch-down has been moved later in push recovery"),
+    ("step_time_left", "s", "all",
+     "planned time from the cycle's start to the current step's touch-down (step timing, [formulation.md](formulation.md#step-timing))"),
     ("pelvis_z", "m", "mujoco",
      "pelvis height"),
     ("ik_com_error", "m", "mujoco",

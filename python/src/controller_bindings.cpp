@@ -257,7 +257,9 @@ void bind_controller(py::module_& m) {
                     "m, measured CP minus the CP the last cycle predicted for now")
       .def_readonly("push_recovery", &ControllerOutput::push_recovery)
       .def_readonly("extended_cycles", &ControllerOutput::extended_cycles,
-                    "cycles the step's touch-down has waited in push recovery")
+                    "cycles the step lasts beyond step_duration (extension or timing adaptation)")
+      .def_readonly("step_time_left", &ControllerOutput::step_time_left,
+                    "s, to the current step's planned touch-down (step timing)")
       .def_readonly("zmp_ref", &ControllerOutput::zmp_ref, "m, (2,)")
       .def_readonly("com_ref", &ControllerOutput::com_ref, "m, (3,)")
       .def_readonly("com_velocity_ref", &ControllerOutput::com_velocity_ref, "m/s, (2,)")

@@ -119,11 +119,18 @@ std::vector<StepTimingWindow> step_timing_windows(const StepTimingLimits& limits
 }
 
 StepTimingLimits controller_step_timing(const WalkingControllerSettings& c, double time_left) {
+  // The controller's step timing (docs/formulation.md, "Step timing"): with the adaptation every
+  // step lasts from T_min to T_max; without it, never early, and up to T_max in the steps that end
+  // while push recovery lasts (the step extension; none without push recovery).
+  const StepTimeCycles cycles = step_time_cycles(c);
   StepTimingLimits l;
-  const double extension =
-      c.push_recovery_trigger > 0.0 ? c.push_recovery_extend_cycles * c.sampling_time : 0.0;
+  if (c.step_timing_adaptation) {
+    l.min_duration = cycles.min * c.sampling_time;
+    l.max_duration = cycles.max * c.sampling_time;
+    return l;  // free_steps: every step
+  }
   l.min_duration = c.step_duration;  // never early
-  l.max_duration = c.step_duration + extension;
+  l.max_duration = c.push_recovery_trigger > 0.0 ? cycles.max * c.sampling_time : c.step_duration;
   l.free_steps = 0;
   while (l.free_steps < 1000 && std::max(0.0, time_left) + l.free_steps * c.step_duration <=
                                     c.push_recovery_time + c.sampling_time + 1e-9)

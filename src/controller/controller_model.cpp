@@ -17,6 +17,7 @@ ControllerModel::ControllerModel(const WalkingControllerSettings& s, const Robot
     : settings(validated(s, r)),
       robot(r),
       samples_per_step(s.samples_per_step()),
+      step_cycles(step_time_cycles(s)),
       steps(s.steps_in_horizon),
       omega(r.omega()),
       lipm(discretize_lipm(r.omega(), s.sampling_time)),

@@ -6,6 +6,7 @@ void GaitClock::start_stepping(bool left_swings_first) {
   mode_ = GaitMode::kStepping;
   step0_ = Support::kDouble;
   j_ = 0;
+  elapsed_ = 0;
   ++step_id_;
   first_stance_ = left_swings_first ? Support::kRight : Support::kLeft;
 }
@@ -16,6 +17,7 @@ void GaitClock::stop() {
   j_ = 0;
   late_wait_ = 0;
   extend_wait_ = 0;
+  elapsed_ = 0;
 }
 
 bool GaitClock::apply_contact(SwingContact contact, double T, double early_window,
@@ -48,6 +50,7 @@ void GaitClock::switch_support() {
   extend_wait_ = 0;
   step0_ = next_support();
   j_ = 0;
+  elapsed_ = 0;
   ++step_id_;
 }
 

@@ -217,16 +217,93 @@ void WalkingController::stepping_cycle(const ControllerInput& in) {
   lap(prof_, CycleStage::kSwing);
   if (!set_up_stance(in, c)) return fail_stepping_cycle(in, CycleStatus::kInvalidInput);
   lap(prof_, CycleStage::kRest);
-  constrain_step1(in, c);  // the reach box of the swing foot
-  lap(prof_, CycleStage::kSwing);
-  const OrientationMpcResult* orr = solve_orientation(in, c);
-  if (!orr) return fail_stepping_cycle(in, CycleStatus::kFallbackPreviousPlan);
-  const TranslationMpcResult* tr = solve_translation(in, *orr, c);
-  if (!tr) return fail_stepping_cycle(in, CycleStatus::kFallbackPreviousPlan);
+  const OrientationMpcResult* orr = nullptr;
+  const TranslationMpcResult* tr = nullptr;
+  if (timing_search_applies(c))
+    search_timing(in, c, orr, tr);
+  else
+    plan(in, c, orr, tr);
+  if (!orr || !tr) return fail_stepping_cycle(in, CycleStatus::kFallbackPreviousPlan);
   solved_last_ = true;
   write_references(*tr, *orr, c);
   lap(prof_, CycleStage::kRest);
   finish_stepping_cycle(in, *tr, c);
+}
+
+void WalkingController::plan(const ControllerInput& in, SteppingCycle& c,
+                             const OrientationMpcResult*& orr, const TranslationMpcResult*& tr) {
+  // Both QPs over the horizon layout c.layout (paper §II-E: the orientation QP first).
+  c.tin.step1_fixed = c.oin.step1_fixed = false;
+  c.tin.step1_lo = Vec2(-kInf, -kInf);
+  c.tin.step1_hi = Vec2(kInf, kInf);
+  constrain_step1(in, c);  // the reach box of the swing foot
+  lap(prof_, CycleStage::kSwing);
+  tr = nullptr;
+  orr = solve_orientation(in, c);
+  if (orr) tr = solve_translation(in, *orr, c);
+}
+
+bool WalkingController::timing_search_applies(const SteppingCycle& c) const {
+  // Step timing adaptation (docs/formulation.md, "Step timing"): in single support, while the
+  // landing is still a decision (not landed, not frozen) and no late contact is awaited.
+  const WalkingControllerSettings& s = model_.settings;
+  if (!s.step_timing_adaptation || c.ds || c.landed_early || clock_.late_wait() > 0) return false;
+  const double time_left = clock_.cycles_left() * s.sampling_time;
+  const bool frozen =
+      continuity_.have_landing && !out_.push_recovery && time_left <= s.landing_freeze_time + 1e-9;
+  return !frozen;
+}
+
+double WalkingController::timing_cost(const ControllerInput& in, SteppingCycle& c, int cycles,
+                                      const OrientationMpcResult*& orr,
+                                      const TranslationMpcResult*& tr) {
+  // One candidate: the current step ends after `cycles` cycles (the horizon of phase n_s −
+  // cycles); its cost is the translation QP's optimum plus the weight on the step's duration.
+  const WalkingControllerSettings& s = model_.settings;
+  c.layout = HorizonLayout{model_.samples_per_step, model_.steps, model_.samples_per_step - cycles,
+                           s.sampling_time};
+  plan(in, c, orr, tr);
+  if (!orr || !tr) return kInf;
+  const double dT = (clock_.elapsed() + cycles) * s.sampling_time - s.step_duration;
+  return tr->cost + s.step_timing_weight * dT * dT;
+}
+
+void WalkingController::search_timing(const ControllerInput& in, SteppingCycle& c,
+                                      const OrientationMpcResult*& orr,
+                                      const TranslationMpcResult*& tr) {
+  // The cycles left in the current step, r ∈ [lo, hi] (T_min ≤ (elapsed + r) T ≤ T_max,
+  // 1 ≤ r ≤ n_s): from the last decision r0, probe r0 − 1 and r0 + 1, then go on in the
+  // direction that lowers the cost with doubling strides while it does (docs/formulation.md,
+  // "Step timing"). Each candidate solves both QPs (warm-started); the best one is kept.
+  const int ns = model_.samples_per_step, e = clock_.elapsed();
+  const int hi = std::clamp(model_.step_cycles.max - e, 1, ns);
+  const int lo = std::clamp(model_.step_cycles.min - e, 1, hi);
+  const int r0 = std::clamp(clock_.cycles_left(), lo, hi);
+  int best = r0, last = r0;
+  double best_cost = kInf;
+  const auto probe = [&](int r) {
+    const double J = timing_cost(in, c, r, orr, tr);
+    last = r;
+    if (J < best_cost) {
+      best_cost = J;
+      best = r;
+      return true;
+    }
+    return false;
+  };
+  const double Jm = r0 > lo ? timing_cost(in, c, r0 - 1, orr, tr) : kInf;
+  const double Jp = r0 < hi ? timing_cost(in, c, r0 + 1, orr, tr) : kInf;
+  probe(r0);
+  const int dir = Jm < best_cost && Jm <= Jp ? -1 : (Jp < best_cost ? 1 : 0);
+  if (dir != 0) {
+    best = r0 + dir;
+    best_cost = std::min(Jm, Jp);
+    for (int stride = 2; dir < 0 ? r0 - stride / 2 > lo : r0 + stride / 2 < hi; stride *= 2)
+      if (!probe(std::clamp(r0 + dir * stride, lo, hi))) break;
+  }
+  if (last != best) timing_cost(in, c, best, orr, tr);  // the kept plan is the best's
+  clock_.set_cycles_left(best);
+  continuity_.swing.retime(in.time, in.time + best * model_.settings.sampling_time);
 }
 
 void WalkingController::fail_stepping_cycle(const ControllerInput& in, CycleStatus why) {
@@ -273,7 +350,7 @@ void WalkingController::constrain_step1(const ControllerInput& in, SteppingCycle
   // swing foot can reach in the time left.
   const WalkingControllerSettings& s = model_.settings;
   const Vec2 f0 = c.stance.position();
-  const double time_left = (clock_.samples_per_step() - clock_.sample()) * s.sampling_time;
+  const double time_left = c.layout.intervals_in_step(0) * s.sampling_time;
   const Mat2 R0t = rotation2(c.stance.yaw).transpose();
   const Pose2* known = nullptr;
   if (c.ds) known = clock_.first_stance() == Support::kLeft ? &in.left_foot : &in.right_foot;
@@ -367,7 +444,8 @@ bool WalkingController::decide_extension(const TranslationMpcResult& tr,
   // next step must go back to the other side: the step bounds forbid crossing) — provided that
   // waiting takes the CP no farther outside that range.
   if (c.ds || !out_.push_recovery || !clock_.touchdown_at_cycle_end() ||
-      clock_.extend_wait() >= model_.settings.push_recovery_extend_cycles || c.tin.step1_fixed)
+      model_.settings.step_timing_adaptation || c.tin.step1_fixed ||
+      clock_.extend_wait() >= model_.step_cycles.max - model_.samples_per_step)
     return false;
   StepExtensionQuery q;
   q.zmp = out_.zmp_ref;
@@ -388,7 +466,11 @@ void WalkingController::finish_stepping_cycle(const ControllerInput& in,
     clock_.extend_step();  // the last sample of the step again next cycle
     continuity_.swing.extend(in.time, model_.settings.sampling_time);
   }
-  out_.extended_cycles = clock_.extend_wait();
+  out_.extended_cycles =
+      model_.settings.step_timing_adaptation
+          ? std::max(0, clock_.elapsed() + clock_.cycles_left() - clock_.samples_per_step())
+          : clock_.extend_wait();
+  out_.step_time_left = c.ds ? 0.0 : clock_.cycles_left() * model_.settings.sampling_time;
   if (!c.ds) {
     SwingKeepOut keep_out = model_.swing_keep_out;
     keep_out.stance = c.stance;

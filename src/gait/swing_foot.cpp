@@ -111,6 +111,7 @@ void SwingFootTrajectory::start(const Pose2& lift_off, double step_duration, dou
   apex_ = apex;
   landing_ = lift_off;
   t_descent_ = kInf;
+  t_warp_ = kInf;
   profile_duration_ = step_duration;
   detour_ = 0.0;
   x_ = Quintic::between(lift_off.x, 0, 0, lift_off.x, 0, 0, step_duration);
@@ -204,12 +205,27 @@ void SwingFootTrajectory::extend(double t, double extra) {
   t_descent_ = t;
 }
 
+void SwingFootTrajectory::retime(double t, double t_end_new) {
+  if (!(t < t_end()) || !(t_end_new > t) || std::abs(t_end_new - t_end()) < 1e-12) return;
+  const double tau = std::clamp(
+      t >= t_warp_ ? tau_warp_ + (t - t_warp_) * warp_rate_ : t - t_start_, 0.0, profile_duration_);
+  t_warp_ = t;
+  tau_warp_ = tau;
+  warp_rate_ = (profile_duration_ - tau) / (t_end_new - t);
+  step_duration_ = t_end_new - t_start_;
+}
+
 Vec3 SwingFootTrajectory::height(double t) const {
   if (t >= t_descent_) {
     // The descent from a foot already on its way down undershoots the ground slightly (by about
     // 0.03 mm for one cycle from 0.04 s before touch-down): the foot skims the ground instead.
     const Vec3 z = t >= t_end() ? Vec3::Zero() : z_descent_.evaluate(t - t_descent_);
     return z(0) > 0.0 ? z : Vec3::Zero();
+  }
+  if (t >= t_warp_) {  // retime(): the profile at the rate that ends it at t_end()
+    const double k = warp_rate_;
+    const Vec3 z = height_profile(tau_warp_ + (t - t_warp_) * k, profile_duration_, apex_);
+    return {z(0), z(1) * k, z(2) * k * k};
   }
   return height_profile(t - t_start_, profile_duration_, apex_);
 }

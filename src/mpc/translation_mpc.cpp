@@ -305,6 +305,7 @@ void TranslationMpc::build_gradient(const TranslationMpcInput& in) {
   const int R = std::max(N - 2 * ns_ + 1, 0);
   const MatX& Sc = pred_.S_c();
   const MatX& Uc = pred_.U_c();
+  constant_ = 0.0;               // the cost's constant (result_.cost)
   for (int r = 0; r < R; ++r) {  // the stride-averaged trunk yaw of each row of eq. (4)
     const double th = 0.5 * (in.trunk_yaw[r] + in.trunk_yaw[r + 2 * ns_]);
     cos_th_(r) = std::cos(th);
@@ -328,6 +329,8 @@ void TranslationMpc::build_gradient(const TranslationMpcInput& in) {
     }
     if (R > 0)
       gh.noalias() += w.com_velocity * EG_max_.topLeftCorner(R, N).transpose() * tmp_.head(R);
+    constant_ += 0.5 * w.com_velocity * tmp_.head(R).squaredNorm() +
+                 0.5 * w.zmp_variation * (d0 * d0 + d1 * d1);
   }
   // w gradient of the relative ZMP variation: −κ B_hᵀ δ_h (δ_h is non-zero in rows 0 and 1 only).
   g_.segment(2 * N, nw).setZero();
@@ -530,6 +533,7 @@ const TranslationMpcResult& TranslationMpc::solve(const TranslationMpcInput& in)
   result_.iterations = qr.iterations;
   result_.samples = N_;
   result_.active = qr.active_count;
+  result_.cost = qr.objective + constant_;
   if (qr.status != qp::QpStatus::kOptimal) {
     remembered_count_ = 0;
     result_.step1_bound = {};

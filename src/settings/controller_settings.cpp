@@ -2,6 +2,7 @@
 
 #include "cpwalk/settings/controller_settings.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <string_view>
@@ -62,11 +63,21 @@ void WalkingControllerSettings::validate() const {
                     kMaxLateTouchdownCycles);
   require_nonnegative("push_recovery_trigger", push_recovery_trigger);
   require_nonnegative("push_recovery_time", push_recovery_time);
-  require_int_range("push_recovery_extend_cycles", push_recovery_extend_cycles, 0,
-                    kMaxPushExtendCycles);
+  require_range("step_extension_max", step_extension_max, 0.0, kMaxStepExtension);
+  require_range("step_time_min", step_time_min, 0.0, 10.0);
+  require_nonnegative("step_timing_weight", step_timing_weight);
   require_range("push_recovery_max_width", push_recovery_max_width, 0.0, 1.0);
   require_positive("standing_cp_gain", standing_cp_gain);
   require_int_range("measurement_delay_cycles", measurement_delay_cycles, 0, kMaxDelayCompensation);
+}
+
+StepTimeCycles step_time_cycles(const WalkingControllerSettings& s) {
+  const int ns = s.samples_per_step();
+  const double T = s.sampling_time;
+  StepTimeCycles c;
+  c.min = std::clamp(static_cast<int>(std::ceil(s.step_time_min / T - 1e-9)), 1, ns);
+  c.max = ns + static_cast<int>(std::floor(s.step_extension_max / T + 1e-9));
+  return c;
 }
 
 void validate_controller_setup(const WalkingControllerSettings& s, const RobotDescription& robot) {

@@ -66,9 +66,10 @@ double PushSweepSettings::bound_min_step_time_resolved() const {
 
 double PushSweepSettings::bound_max_step_time_resolved() const {
   if (bound_max_step_time != -1.0) return bound_max_step_time;
-  const WalkingControllerSettings& c = base.controller;  // no push recovery: no extension
-  return c.step_duration +
-         (c.push_recovery_trigger > 0.0 ? c.push_recovery_extend_cycles * c.sampling_time : 0.0);
+  // The controller's longest step (no push recovery and no adaptation: no extension).
+  const WalkingControllerSettings& c = base.controller;
+  const bool longer = c.push_recovery_trigger > 0.0 || c.step_timing_adaptation;
+  return longer ? step_time_cycles(c).max * c.sampling_time : c.step_duration;
 }
 
 }  // namespace cpwalk

@@ -171,6 +171,7 @@ void ClosedLoop::write_row(const CommandSegment& cmd, const VelocityCommand& fb,
   r.set(Col::cp_error, out.cp_error);
   r.set(Col::push_recovery, out.push_recovery ? 1.0 : 0.0);
   r.set(Col::step_extended, out.extended_cycles);
+  r.set(Col::step_time_left, out.step_time_left);
   plant_->write_log(r);
   r.make_finite();  // never NaN in the log; a non-finite state is a fall
   log_.data.insert(log_.data.end(), r.data(), r.data() + log_.columns.size());

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -29,6 +30,7 @@ struct LoopStats {
   long allocations = 0;
   long cycles = 0;
   int fallbacks = 0, invalid = 0, extended = 0, recovering = 0;
+  int shortest = 1000, longest = 0;  // cycles of the single-support steps after the first
 };
 
 LoopStats closed_loop(const WalkingControllerSettings& cs, int cycles, bool hostile,
@@ -38,6 +40,7 @@ LoopStats closed_loop(const WalkingControllerSettings& cs, int cycles, bool host
   LipmSimulator sim(robot, LipmSimSettings{});
   sim.add_impulse(push_t, push);
   LoopStats st;
+  int step_cycles = 0, touchdowns = 0;
   for (int k = 0; k < cycles; ++k) {
     const double t = k * cs.sampling_time;
     ControllerInput in = sim.measure();
@@ -58,6 +61,14 @@ LoopStats closed_loop(const WalkingControllerSettings& cs, int cycles, bool host
     if (out.status == CycleStatus::kInvalidInput) ++st.invalid;
     if (out.extended_cycles > 0) ++st.extended;
     if (out.push_recovery) ++st.recovering;
+    if (out.support != Support::kDouble) ++step_cycles;
+    if (out.touchdown_at_cycle_end) {
+      if (++touchdowns > 1) {
+        st.shortest = std::min(st.shortest, step_cycles);
+        st.longest = std::max(st.longest, step_cycles);
+      }
+      step_cycles = 0;
+    }
     sim.advance(out, cs.sampling_time);
     ++st.cycles;
     if (sim.state().fallen) break;
@@ -100,6 +111,30 @@ TEST(ControllerAllocation, NoHeapInPushRecoveryAndStepExtension) {
   EXPECT_GT(st.recovering, 0);
   EXPECT_GT(st.extended, 0);
   EXPECT_EQ(st.allocations, 0);
+}
+
+TEST(ControllerAllocation, NoHeapInStepTimingAdaptation) {
+  // Step timing adaptation (docs/formulation.md, "Step timing"): the candidate timings' QPs,
+  // the swing foot's retiming; a forward push early in a step (an earlier touch-down) and a push
+  // towards the stance side late in a step (a later one).
+  WalkingControllerSettings cs;
+  cs.step_timing_adaptation = true;
+  cs.step_timing_weight = 0.0;
+  const double step6 = 1.04 + 6 * 0.64;
+  const int ns = cs.samples_per_step();
+  const LoopStats fwd = closed_loop(cs, 300, false, step6 + 0.1, Vec2(10.0, 0.0));
+  EXPECT_EQ(fwd.cycles, 300);
+  EXPECT_LT(fwd.shortest, ns);
+  EXPECT_EQ(fwd.allocations, 0);
+  const LoopStats side = closed_loop(cs, 300, false, step6 + 0.45, Vec2(0.0, 4.0));
+  const LoopStats other = closed_loop(cs, 300, false, step6 + 0.45, Vec2(0.0, -4.0));
+  EXPECT_EQ(side.cycles + other.cycles, 600);
+  EXPECT_GT(std::max(side.longest, other.longest), ns);
+  EXPECT_EQ(side.allocations + other.allocations, 0);
+  std::printf("[ alloc ] step cycles %d-%d, %d-%d, %d-%d\n", fwd.shortest, fwd.longest,
+              side.shortest, side.longest, other.shortest, other.longest);
+  const LoopStats hostile = closed_loop(cs, 400, true);
+  EXPECT_EQ(hostile.allocations, 0);
 }
 
 // The keep-out of eq. (27a) binding (a stance narrower than two soles when turning,

@@ -74,7 +74,7 @@ def python_loop(sc):
             "qp_iterations": out.translation_iterations,
             "active_constraints": out.active_constraints,
             "cp_error": out.cp_error, "push_recovery": float(out.push_recovery),
-            "step_extended": out.extended_cycles,
+            "step_extended": out.extended_cycles, "step_time_left": out.step_time_left,
         })
         if after.fallen:
             break

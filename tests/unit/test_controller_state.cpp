@@ -240,6 +240,37 @@ TEST(GaitClock, AnExtendedStepRepeatsItsLastSample) {
   EXPECT_EQ(clock.extend_wait(), 0);
 }
 
+TEST(GaitClock, TimingAdaptationSetsTheCyclesLeft) {
+  // docs/formulation.md, "Step timing": the step ends after the chosen cycles, the horizon's
+  // layout is that of phase n_s − cycles, and elapsed() counts the cycles since lift-off.
+  const int ns = 8;
+  GaitClock clock(ns);
+  clock.start_stepping(false);
+  for (int k = 0; k < ns; ++k) clock.advance();
+  clock.switch_support();
+  EXPECT_EQ(clock.elapsed(), 0);
+  EXPECT_EQ(clock.cycles_left(), ns);
+  clock.advance();
+  clock.set_cycles_left(3);  // earlier: the step lasts 1 + 3 cycles
+  EXPECT_EQ(clock.layout(4, 0.04).elapsed, ns - 3);
+  EXPECT_EQ(clock.elapsed(), 1);
+  int cycles = 0;
+  while (!clock.touchdown_at_cycle_end()) {
+    clock.advance();
+    ++cycles;
+  }
+  EXPECT_EQ(cycles, 2);
+  clock.set_cycles_left(2);  // later, at what was the last cycle
+  EXPECT_FALSE(clock.touchdown_at_cycle_end());
+  clock.advance();
+  EXPECT_TRUE(clock.touchdown_at_cycle_end());
+  EXPECT_EQ(clock.elapsed(), 4);
+  clock.advance();
+  EXPECT_TRUE(clock.switch_due());
+  clock.switch_support();
+  EXPECT_EQ(clock.elapsed(), 0);
+}
+
 // ------------------------------------------------------------------------------------------
 // DelayLine
 

@@ -238,7 +238,7 @@ TEST(FreeTimingBound, TheTimingTheControllerCanUse) {
   const double T = c.step_duration;
   StepTimingLimits l = controller_step_timing(c, 0.3);
   EXPECT_DOUBLE_EQ(l.min_duration, T);  // it never ends a step early
-  EXPECT_NEAR(l.max_duration, T + c.push_recovery_extend_cycles * c.sampling_time, 1e-15);
+  EXPECT_NEAR(l.max_duration, T + c.step_extension_max, 1e-12);
   EXPECT_EQ(l.free_steps, 2);  // 0.3 + 0.64 ≤ 1.28 + 0.04 < 0.3 + 1.28
   const std::vector<StepTimingWindow> w = step_timing_windows(l, 0.3, T, 3);
   EXPECT_DOUBLE_EQ(w[0].min, 0.3);
@@ -250,14 +250,23 @@ TEST(FreeTimingBound, TheTimingTheControllerCanUse) {
   c.push_recovery_trigger = 0.0;  // no push recovery: no extension, the fixed timing
   l = controller_step_timing(c, 0.3);
   EXPECT_DOUBLE_EQ(l.max_duration, T);
+  // Step timing adaptation: every step in [T_min, T_max], whatever push recovery does.
+  c.step_timing_adaptation = true;
+  l = controller_step_timing(c, 0.3);
+  EXPECT_NEAR(l.min_duration, c.step_time_min, 1e-12);
+  EXPECT_NEAR(l.max_duration, T + c.step_extension_max, 1e-12);
+  EXPECT_GE(l.free_steps, 3);
+  c.step_time_min = 1.0;  // above step_duration: T_min = T_sp
+  EXPECT_NEAR(controller_step_timing(c, 0.3).min_duration, T, 1e-12);
+  c.step_time_min = 0.21;  // rounded up to whole cycles
+  EXPECT_NEAR(controller_step_timing(c, 0.3).min_duration, 0.24, 1e-12);
 }
 
 TEST(FreeTimingBound, SweepSettingsAndErrorsNameTheField) {
   PushSweepSettings sw;
   const WalkingControllerSettings& c = sw.base.controller;
   EXPECT_NEAR(sw.bound_min_step_time_resolved(), 0.30 / c.swing_max_speed, 1e-15);  // 0.2 s
-  EXPECT_NEAR(sw.bound_max_step_time_resolved(),
-              c.step_duration + c.push_recovery_extend_cycles * c.sampling_time, 1e-15);
+  EXPECT_NEAR(sw.bound_max_step_time_resolved(), c.step_duration + c.step_extension_max, 1e-12);
   sw.validate();
   auto message = [](const PushSweepSettings& s) {
     try {

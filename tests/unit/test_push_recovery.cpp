@@ -110,7 +110,7 @@ TEST(PushRecovery, ALatePushExtendsTheStepAndIsSurvived) {
   // foot (docs/sweep.md).
   const Scenario sc = stepping(kStepEnd - 0.053, 20.0, 0.0);
   Scenario fixed = sc;
-  fixed.controller.push_recovery_extend_cycles = 0;
+  fixed.controller.step_extension_max = 0.0;
   const RunLog without = run_scenario(fixed);
   EXPECT_TRUE(without.fallen) << "the push does not need the extension";
   const RunLog log = run_scenario(sc);
@@ -118,7 +118,7 @@ TEST(PushRecovery, ALatePushExtendsTheStepAndIsSurvived) {
   const auto ext = log.column("step_extended");
   const double most = *std::max_element(ext.begin(), ext.end());
   EXPECT_GE(most, 1.0);
-  EXPECT_LE(most, sc.controller.push_recovery_extend_cycles);
+  EXPECT_LE(most, std::lround(sc.controller.step_extension_max / sc.controller.sampling_time));
   // The touch-down of the pushed step is `most` cycles late, the next steps last T_sp again.
   const std::vector<double> sw = switches(log);
   const auto it = std::find_if(sw.begin(), sw.end(), [](double x) { return x > kStepEnd - 0.01; });
@@ -166,10 +166,16 @@ TEST(PushRecovery, SettingsAreValidated) {
   s.push_recovery_time = std::nan("");
   EXPECT_NE(message(s).find("push_recovery_time"), std::string::npos) << message(s);
   s = WalkingControllerSettings{};
-  s.push_recovery_extend_cycles = kMaxPushExtendCycles + 1;
-  EXPECT_NE(message(s).find("push_recovery_extend_cycles"), std::string::npos) << message(s);
-  s.push_recovery_extend_cycles = -1;
-  EXPECT_NE(message(s).find("push_recovery_extend_cycles"), std::string::npos) << message(s);
+  s.step_extension_max = kMaxStepExtension + 0.1;
+  EXPECT_NE(message(s).find("step_extension_max"), std::string::npos) << message(s);
+  s.step_extension_max = -0.04;
+  EXPECT_NE(message(s).find("step_extension_max"), std::string::npos) << message(s);
+  s = WalkingControllerSettings{};
+  s.step_time_min = -0.2;
+  EXPECT_NE(message(s).find("step_time_min = -0.2"), std::string::npos) << message(s);
+  s = WalkingControllerSettings{};
+  s.step_timing_weight = std::nan("");
+  EXPECT_NE(message(s).find("step_timing_weight"), std::string::npos) << message(s);
   EXPECT_EQ(message(WalkingControllerSettings{}), "");
 }
 

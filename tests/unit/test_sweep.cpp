@@ -164,7 +164,7 @@ TEST(PushSweep, TinyLipmSweepGivesSaneCellsThatReplay) {
   s.settle_time = 2.0;
   // Fixed step timing, the bound's assumption (push recovery's step extension can beat it:
   // docs/sweep.md, "Above the bound").
-  s.base.controller.push_recovery_extend_cycles = 0;
+  s.base.controller.step_extension_max = 0.0;
   std::vector<CellResult> seen;
   SweepCallbacks cb;
   cb.on_cell = [&](const CellResult& r) { seen.push_back(r); };

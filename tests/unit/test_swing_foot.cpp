@@ -202,6 +202,38 @@ TEST(swing_foot, ExtendedSwingLandsLaterAndStaysContinuous) {
   EXPECT_EQ(sw.t_end(), e);
 }
 
+TEST(swing_foot, RetimedSwingLandsEarlierOrLaterAndStaysContinuous) {
+  // Step timing adaptation (docs/formulation.md, "Step timing"): the touch-down moves earlier
+  // (mid-swing) and later; the height stays continuous and above the ground, and the foot lands
+  // at rest on the landing pose at the new end.
+  const double T = 0.04, Tsp = 0.64;
+  for (const double new_end : {1.0 + 0.36, 1.0 + 0.80}) {
+    SwingFootTrajectory sw;
+    sw.start(Pose2{0.0, 0.1, 0.0}, Tsp, 0.028, 1.0);
+    const Pose2 landing{0.1, 0.1, 0.0};
+    double t = 1.0;
+    for (; t < 1.2 - 1e-9; t += T) sw.replan(t, landing);
+    const SwingFootState before = sw.evaluate(t);
+    sw.retime(t, new_end);
+    EXPECT_NEAR(sw.t_end(), new_end, 1e-12);
+    sw.replan(t, landing);
+    const SwingFootState after = sw.evaluate(t);
+    EXPECT_NEAR((after.position - before.position).norm(), 0.0, kTol);
+    EXPECT_NEAR(after.velocity.x() - before.velocity.x(), 0.0, kTol);
+    double top = 0.0;
+    for (double s = t; s <= sw.t_end() + 1e-9; s += 0.002) {
+      EXPECT_GE(sw.evaluate(s).position.z(), 0.0);
+      top = std::max(top, sw.evaluate(s).position.z());
+    }
+    EXPECT_NEAR(top, 0.028, 1e-3);  // the apex is still reached (retimed at 0.2 s, before it)
+    for (; t < sw.t_end() - 1e-9; t += T) sw.replan(t, landing);
+    const SwingFootState end = sw.evaluate(sw.t_end());
+    EXPECT_NEAR(end.position.x(), 0.1, kTol);
+    EXPECT_NEAR(end.position.z(), 0.0, kTol);
+    EXPECT_NEAR(end.velocity.norm(), 0.0, kTol);
+  }
+}
+
 // ---------------------------------------------------------------- safe swing paths (eq. S2)
 
 namespace {

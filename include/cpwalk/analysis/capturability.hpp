@@ -100,12 +100,12 @@ struct StepTimingLimits {
 std::vector<StepTimingWindow> step_timing_windows(const StepTimingLimits& limits, double time_left,
                                                   double step_duration, int steps);
 
-/// The step timing today's controller can use after a push (docs/formulation.md, "Step
-/// extension"): it never ends a step early (T_min = T_sp) and waits at most
-/// push_recovery_extend_cycles × sampling_time longer (T_max; none when push_recovery_trigger
-/// is 0), in every step that ends while recovery lasts: the steps k ≥ 1 with time_left +
-/// (k − 1) T_sp ≤ push_recovery_time + sampling_time (detected at the next cycle at the latest).
-/// Issue 17's controller-side T_min/T_max replace these two lines.
+/// The step timing the controller can use after a push (docs/formulation.md, "Step timing"), the
+/// one definition (step_time_cycles()). With step_timing_adaptation: every step from T_min to
+/// T_max. Without: it never ends a step early (T_min = T_sp) and waits at most until T_max (the
+/// step extension; none when push_recovery_trigger is 0), in every step that ends while recovery
+/// lasts: the steps k ≥ 1 with time_left + (k − 1) T_sp ≤ push_recovery_time + sampling_time
+/// (detected at the next cycle at the latest).
 StepTimingLimits controller_step_timing(const WalkingControllerSettings& settings,
                                         double time_left);
 

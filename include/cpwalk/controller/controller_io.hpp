@@ -73,7 +73,12 @@ struct ControllerOutput {
   /** @brief Push recovery is on this cycle (WalkingControllerSettings::push_recovery_trigger):
    *  whole sole, no landing freeze, and the step may wait for the swing foot. */
   bool push_recovery = false;
-  int extended_cycles = 0;  ///< cycles the current step's end has waited in push recovery
+  /** @brief Cycles the current step lasts beyond step_duration (push recovery's extension, or
+   *  the step timing adaptation's later touch-down); 0 when it ends on time or early. */
+  int extended_cycles = 0;
+  /** @brief s, from this cycle's start to the current step's planned touch-down (the step timing
+   *  adaptation's decision; 0 in double support). */
+  double step_time_left = 0.0;
   // References: ZMP over [t, t+T]; CoM, CP and yaw at t+T.
   Vec2 zmp_ref{0, 0};           ///< m, ZMP reference over [t, t+T]
   Vec3 com_ref{0, 0, 0};        ///< m, CoM reference at t+T (z = z_c)

@@ -27,6 +27,7 @@ struct ControllerModel {
   WalkingControllerSettings settings;  ///< the settings in use
   RobotDescription robot;              ///< the robot in use
   int samples_per_step;                ///< n_s = T_sp / T
+  StepTimeCycles step_cycles;          ///< cycles of the shortest and the longest step
   int steps;                           ///< m, steps in the horizon
   double omega;                        ///< 1/s, √(g/z_c)
   LipmDiscrete lipm;                   ///< eq. (3) over one control cycle T

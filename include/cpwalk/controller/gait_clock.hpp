@@ -44,8 +44,17 @@ class GaitClock {
 
   /// @brief Push recovery's step extension: the last sample of the step again next cycle.
   void extend_step();
+  /// @brief Step timing adaptation (docs/formulation.md, "Step timing"): the current step ends
+  /// after `cycles` more cycles, this one included (1 ≤ cycles ≤ n_s): the horizon's layout is
+  /// then that of phase n_s − cycles.
+  void set_cycles_left(int cycles) { j_ = ns_ - cycles; }
+  /// @brief Cycles to the end of the current step, this one included (n_s − j).
+  int cycles_left() const { return ns_ - j_; }
   /// @brief The end of a cycle: the next sample of the step.
-  void advance() { ++j_; }
+  void advance() {
+    ++j_;
+    ++elapsed_;
+  }
   /// @brief The end of a control cycle (standing or stepping).
   void count_cycle() { ++cycle_; }
 
@@ -69,8 +78,11 @@ class GaitClock {
   /// apply_contact, cleared by the next cycle's apply_contact).
   bool switched_on_contact() const { return contact_switch_; }
   int extend_wait() const { return extend_wait_; }  ///< cycles the step was extended
-  long step_id() const { return step_id_; }         ///< steps started since construction
-  long cycle() const { return cycle_; }             ///< cycles since construction
+  /// @brief Cycles of the current step before this one (since lift-off, or the start of the
+  /// double support), whatever the waits and the timing adaptation did.
+  int elapsed() const { return elapsed_; }
+  long step_id() const { return step_id_; }  ///< steps started since construction
+  long cycle() const { return cycle_; }      ///< cycles since construction
 
  private:
   int ns_;
@@ -81,6 +93,7 @@ class GaitClock {
   int late_wait_ = 0;            // cycles the end of the current step has waited (late touch-down)
   bool contact_switch_ = false;  // this cycle's switch is at a measured (early) touch-down
   int extend_wait_ = 0;          // cycles the end of the current step has waited (push recovery)
+  int elapsed_ = 0;              // cycles of the current step before this one
   long step_id_ = 0, cycle_ = 0;
 };
 

@@ -104,6 +104,14 @@ class WalkingController {
   void switch_support(const ControllerInput& in);
   bool set_up_stance(const ControllerInput& in, SteppingCycle& c) const;
   void constrain_step1(const ControllerInput& in, SteppingCycle& c) const;
+  void plan(const ControllerInput& in, SteppingCycle& c, const OrientationMpcResult*& orr,
+            const TranslationMpcResult*& tr);
+  // Step timing adaptation (docs/formulation.md, "Step timing").
+  bool timing_search_applies(const SteppingCycle& c) const;
+  double timing_cost(const ControllerInput& in, SteppingCycle& c, int cycles,
+                     const OrientationMpcResult*& orr, const TranslationMpcResult*& tr);
+  void search_timing(const ControllerInput& in, SteppingCycle& c, const OrientationMpcResult*& orr,
+                     const TranslationMpcResult*& tr);
   const OrientationMpcResult* solve_orientation(const ControllerInput& in, SteppingCycle& c);
   const TranslationMpcResult* solve_translation(const ControllerInput& in,
                                                 const OrientationMpcResult& orr, SteppingCycle& c);

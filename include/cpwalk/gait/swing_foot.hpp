@@ -77,6 +77,11 @@ class SwingFootTrajectory {
   /// the height is re-planned from its state at t as a quintic descent to the ground at rest at
   /// the new t_end(); call replan() after it to re-plan the horizontal motion over the new time.
   void extend(double t, double extra);
+  /// @brief At time t (s, before t_end()), move the touch-down to `t_end` (> t; earlier or
+  /// later: step timing adaptation, docs/formulation.md "Step timing"): the rest of the height
+  /// profile is played at the rate that ends it at the new time (the height is continuous, its
+  /// rate scales); call replan() after it to re-plan the horizontal motion over the new time.
+  void retime(double t, double t_end);
   /// @brief State at time t (s); before the start the lift-off pose, after the end the landing
   /// pose.
   SwingFootState evaluate(double t) const;
@@ -98,7 +103,9 @@ class SwingFootTrajectory {
   Quintic z_descent_;               // after extend(): the height from t_descent_ on
   double t_descent_ = kInf;         // start of z_descent_ (∞: the fixed profile throughout)
   double profile_duration_ = 0.64;  // T_sp of the fixed height profile (without extensions)
-  double t_plan_ = 0.0;             // time at which x_, y_, yaw_ start
+  // retime(): from t_warp_ on the profile's time is tau_warp_ + (t − t_warp_) · warp_rate_
+  double t_warp_ = kInf, tau_warp_ = 0.0, warp_rate_ = 1.0;
+  double t_plan_ = 0.0;  // time at which x_, y_, yaw_ start
   double t_start_ = 0.0, step_duration_ = 0.64, apex_ = 0.028;
   Pose2 landing_;
   double detour_ = 0.0;    // d of eq. (S2), m

@@ -80,6 +80,10 @@ struct TranslationMpcResult {
   double build_time = 0.0;  ///< s, assembling the QP (measured only when profiling, else 0)
   int samples = 0;          ///< N
   int active = 0;           ///< active constraints at the optimum
+  /** @brief The optimum's cost, eq. (24) with every constant term (½zᵀHz + gᵀz + the velocity
+   *  and ZMP-variation residuals of the measured state): comparable between horizon layouts
+   *  (the step timing search, docs/formulation.md "Step timing"). */
+  double cost = 0.0;
   /**@{*/
   /// @brief Plan (m, world frame), first `samples` entries valid: ZMP p_k..p_{k+N−1}; CP ξ, CoM c
   /// and CP reference ξ* at k+1..k+N.
@@ -173,6 +177,7 @@ class TranslationMpc {
   int nboundary_ = 0;
   Vec2 step1_box_lo_{0, 0}, step1_box_hi_{0, 0};  // step bounds of Δf_1 before the reach box
   int N_ = 0, n_ = 0, rows_ = 0;
+  double constant_ = 0.0;  // the cost's constant part of the last build (result_.cost)
   // warm start memory: rows by (absolute interval, slab), bounds by (absolute step, component)
   struct Remembered {
     bool row;

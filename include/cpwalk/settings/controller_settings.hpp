@@ -15,8 +15,8 @@ namespace cpwalk {
 inline constexpr int kMaxDelayCompensation = 8;
 /// @brief Largest WalkingControllerSettings::late_touchdown_max_cycles.
 inline constexpr int kMaxLateTouchdownCycles = 25;
-/// @brief Largest WalkingControllerSettings::push_recovery_extend_cycles.
-inline constexpr int kMaxPushExtendCycles = 25;
+/// @brief s, the largest WalkingControllerSettings::step_extension_max.
+inline constexpr double kMaxStepExtension = 1.0;
 
 /// @brief Velocity command limits (robot frame). Commands beyond them are saturated and reported.
 struct VelocityLimits {
@@ -62,9 +62,24 @@ struct WalkingControllerSettings : MpcSettings {
   /** @brief s. Push recovery lasts this long after the last cycle that triggered it: the ZMP may
    *  use the whole sole (no cop_margin) and the landing pose is never frozen. */
   double push_recovery_time = 1.28;
-  /** @brief Cycles the end of a step may wait, at most, during push recovery while the swing foot
-   *  cannot reach the landing the QP wants (the reach box of swing_max_speed binds); 0 = never. */
-  int push_recovery_extend_cycles = 6;
+  /** @brief s. T_max = step_duration + this, rounded down to whole sampling_time cycles: the
+   *  longest step (lift-off to touch-down; docs/formulation.md, "Step timing"). With
+   *  step_timing_adaptation the current step's duration is chosen in [T_min, T_max] every cycle;
+   *  without it a step in push recovery may wait one cycle at a time past step_duration, up to
+   *  T_max (the step extension). 0 = never longer than step_duration. In [0, 1]. */
+  double step_extension_max = 0.24;
+  /** @brief s. T_min = min(this, step_duration), rounded up to whole cycles (at least one): the
+   *  shortest step with step_timing_adaptation (the swing foot's reach box still bounds the
+   *  landing). In [0, 10]. */
+  double step_time_min = 0.2;
+  /** @brief The duration of the current step is a decision (docs/formulation.md, "Step timing"):
+   *  every single-support cycle the translation QP is solved for candidate touch-down times in
+   *  [step_time_min, step_time_max] and the cheapest plan is kept. false: fixed timing with the
+   *  push-recovery step extension. */
+  bool step_timing_adaptation = false;
+  /** @brief 1/s², weight of the step-duration change (T − step_duration)² added to the QP's
+   *  cost when candidate timings are compared (≥ 0). */
+  double step_timing_weight = 0.05;
   /** @brief m. During push recovery the step-width bound |Δf_y| ≤ max(step_bounds.max_width,
    *  this) (eq. 27): a wider step catches a capture point that a push carried to the side
    *  (docs/stabilizer.md, "Early landings after a push"); 0 (or any value up to max_width): no
@@ -94,6 +109,16 @@ inline constexpr double kMaxOmegaSamplingTime = 1.0;
 /// @brief Largest ω·T·N, ω times the horizon's duration: the CP prediction grows like e^(ω·T·N)
 /// over the horizon and the QP loses precision with it.
 inline constexpr double kMaxOmegaHorizon = 30.0;
+
+/// @brief Cycles of the shortest and the longest step (docs/formulation.md, "Step timing"):
+/// T_min = min(step_time_min, step_duration) rounded up, at least 1; T_max = step_duration +
+/// step_extension_max rounded down. samples_per_step() lies between them.
+struct StepTimeCycles {
+  int min = 1;   ///< cycles of the shortest step
+  int max = 16;  ///< cycles of the longest step
+};
+/// @brief The step's cycle limits of `s` (validated settings).
+StepTimeCycles step_time_cycles(const WalkingControllerSettings& s);
 
 /// @brief Every check of the WalkingController constructor, in one place (the constructor calls
 /// it, and so does Scenario::validate(), so that a loaded file is never rejected later): `s`'s
@@ -133,8 +158,13 @@ void visit_fields(V& v, WalkingControllerSettings& s) {
   v("push_recovery_trigger", s.push_recovery_trigger,
     "m, CP error against the last plan that starts push recovery, 0 = off");
   v("push_recovery_time", s.push_recovery_time, "s, push recovery lasts this long after a trigger");
-  v("push_recovery_extend_cycles", s.push_recovery_extend_cycles,
-    "cycles a step may wait for a swing foot that cannot reach in push recovery, 0 = none");
+  v("step_extension_max", s.step_extension_max,
+    "s, longest step minus step_duration (adaptation, or the push-recovery extension), 0 = none");
+  v("step_time_min", s.step_time_min, "s, shortest step with step_timing_adaptation");
+  v("step_timing_adaptation", s.step_timing_adaptation,
+    "choose the current step's duration in [T_min, T_max] every cycle (docs/formulation.md)");
+  v("step_timing_weight", s.step_timing_weight,
+    "1/s^2, cost of (T - step_duration)^2 between candidate timings");
   v("push_recovery_max_width", s.push_recovery_max_width,
     "m, step-width bound in push recovery if wider than step_bounds.max_width, in [0, 1]");
   v("standing_cp_gain", s.standing_cp_gain, "standing balance CP gain");

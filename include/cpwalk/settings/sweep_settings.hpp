@@ -29,9 +29,9 @@ struct PushSweepSettings {
   /// limit, the longest per-axis swing travel of the step bounds, max(max_forward + max_backward,
   /// max_width − min_width), at controller.swing_max_speed (0.2 s), at most step_duration.
   double bound_min_step_time = -1.0;
-  /// s, T_max of the free-timing bound: the longest step; −1 (the default): step_duration plus
-  /// the controller's step extension, push_recovery_extend_cycles × sampling_time (0.88 s; no
-  /// extension when push_recovery_trigger = 0).
+  /// s, T_max of the free-timing bound: the longest step; −1 (the default): the controller's
+  /// longest step, step_duration + controller.step_extension_max in whole cycles (0.88 s; just
+  /// step_duration with neither push recovery nor step_timing_adaptation).
   double bound_max_step_time = -1.0;
   /// s, the walking push campaign (issue 18 §2, docs/sweep.md): a pushed run passes only when
   /// it also walks at the commanded velocity again this long after the end of the push: the CoM
@@ -77,8 +77,8 @@ void visit_fields(V& v, PushSweepSettings& s) {
     "s, free-timing bound: shortest step; -1 = the step bounds' longest swing travel at "
     "controller.swing_max_speed (at most step_duration)");
   v("bound_max_step_time", s.bound_max_step_time,
-    "s, free-timing bound: longest step; -1 = step_duration + push_recovery_extend_cycles * "
-    "sampling_time");
+    "s, free-timing bound: longest step; -1 = step_duration + controller.step_extension_max "
+    "(whole cycles)");
   v("recovery_time", s.recovery_time,
     "s, campaign: pass = no fall and the stride-averaged velocity within speed_tolerance of the "
     "command this long after the push; 0 = no fall only");

@@ -100,6 +100,8 @@ enum class ColumnPlants {
     "`controller.push_recovery_trigger` within the last `push_recovery_time`")                    \
   X(step_extended, "-", kAll, "cycles the current step's touch-down has been moved later in push " \
     "recovery")                                                                                    \
+  X(step_time_left, "s", kAll, "planned time from the cycle's start to the current step's "        \
+    "touch-down (step timing, [formulation.md](formulation.md#step-timing))")                      \
   X(pelvis_z, "m", kMujoco, "pelvis height")                                                       \
   X(ik_com_error, "m", kMujoco, "worst IK residual of the CoM in the cycle")                       \
   X(ik_foot_error, "m", kMujoco, "worst IK residual of the soles in the cycle")                    \
