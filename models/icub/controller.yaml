@@ -10,3 +10,5 @@ controller:
     min_width: 0.155  # m, the standing foot separation + 5 mm
     max_width: 0.2  # m, foot separation + 0.45 reach (rounded to 5 mm)
     max_turn: 0.55  # rad, 0.4 x the hip yaw range, at most 0.55
+  velocity_limits:
+    vy: 0.03  # m/s, the default lowered to (max_width - min_width) / (2 T_sp)
