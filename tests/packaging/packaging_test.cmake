@@ -112,6 +112,8 @@ foreach(f share/cpwalk/scenarios/table1.yaml share/cpwalk/python/cpwalk/plot.py
           share/cpwalk/models/icub_like/icub_like.xml share/cpwalk/models/icub_like/robot.yaml
           share/cpwalk/models/robots.yaml share/cpwalk/models/icub/model.xml
           share/cpwalk/models/icub/robot.yaml share/cpwalk/models/icub/controller.yaml
+          share/cpwalk/models/h1_2_like/h1_2_like.xml share/cpwalk/models/h1_2_like/robot.yaml
+          share/cpwalk/models/h1_2_like/controller.yaml share/cpwalk/models/h1_2_like/overrides.yaml
           include/cpwalk/controller/walking_controller.hpp include/cpwalk/io/data_paths.hpp
           lib/pkgconfig/cpwalk.pc lib/cmake/cpwalk/cpwalkConfig.cmake)
   if(NOT EXISTS ${prefix}/${f})
