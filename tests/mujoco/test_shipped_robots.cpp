@@ -48,18 +48,8 @@ class ShippedRobots : public ::testing::TestWithParam<ShippedRobot> {
 };
 
 void expect_measured_zmp_inside(const RunLog& log, double tol, double fraction) {
-  int inside = 0;
-  double worst = 0.0;
-  for (std::size_t k = 0; k < log.rows(); ++k) {
-    const Polygon2 lp = place_polygon(log.sole_polygon, foot(log, k, true));
-    const Polygon2 rp = place_polygon(log.sole_polygon, foot(log, k, false));
-    const int sup = static_cast<int>(value(log, k, "support"));
-    const Polygon2 poly = sup == 0 ? lp : sup == 1 ? rp : hull_of(lp, rp);
-    const double dist = distance_to(poly, Vec2(value(log, k, "zmp_x"), value(log, k, "zmp_y")));
-    inside += dist <= tol;
-    worst = std::max(worst, dist);
-  }
-  EXPECT_GE(inside, fraction * log.rows()) << "worst " << worst << " m outside";
+  EXPECT_GE(cycles_within(log, "zmp", tol), fraction * log.rows())
+      << "worst " << worst_outside(log, "zmp") << " m outside";
 }
 
 TEST_P(ShippedRobots, StandsAndStepsInPlace) {

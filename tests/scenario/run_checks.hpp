@@ -61,19 +61,28 @@ inline double value(const RunLog& log, std::size_t k, const std::string& c) {
   return log.data[k * log.columns.size() + log.column_index(c)];
 }
 
-/// Worst distance (m) of column pair (name_x, name_y) outside the support polygon of each cycle
-/// (stance sole, or hull of both soles in double support); negative values are not reported.
+/// Distance (m) of column pair (name_x, name_y) outside the support polygon of cycle k (stance
+/// sole, or hull of both soles in double support); 0 inside.
+inline double outside_at(const RunLog& log, std::size_t k, const std::string& name) {
+  const Polygon2 lp = place_polygon(log.sole_polygon, foot(log, k, true));
+  const Polygon2 rp = place_polygon(log.sole_polygon, foot(log, k, false));
+  const int sup = static_cast<int>(value(log, k, "support"));
+  const Polygon2 poly = sup == 0 ? lp : sup == 1 ? rp : hull_of(lp, rp);
+  return distance_to(poly, Vec2(value(log, k, name + "_x"), value(log, k, name + "_y")));
+}
+
+/// Worst distance (m) of column pair (name_x, name_y) outside the support polygon of each cycle.
 inline double worst_outside(const RunLog& log, const std::string& name) {
   double worst = 0.0;
-  for (std::size_t k = 0; k < log.rows(); ++k) {
-    const Polygon2 lp = place_polygon(log.sole_polygon, foot(log, k, true));
-    const Polygon2 rp = place_polygon(log.sole_polygon, foot(log, k, false));
-    const int sup = static_cast<int>(value(log, k, "support"));
-    const Polygon2 poly = sup == 0 ? lp : sup == 1 ? rp : hull_of(lp, rp);
-    const Vec2 p(value(log, k, name + "_x"), value(log, k, name + "_y"));
-    worst = std::max(worst, distance_to(poly, p));
-  }
+  for (std::size_t k = 0; k < log.rows(); ++k) worst = std::max(worst, outside_at(log, k, name));
   return worst;
+}
+
+/// Cycles whose column pair (name_x, name_y) is within `tol` m of the support polygon.
+inline int cycles_within(const RunLog& log, const std::string& name, double tol) {
+  int n = 0;
+  for (std::size_t k = 0; k < log.rows(); ++k) n += outside_at(log, k, name) <= tol;
+  return n;
 }
 
 /// Separating-axis test of two convex polygons (true when they overlap).
