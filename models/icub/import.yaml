@@ -4,7 +4,7 @@
 name: icub
 root_body: root_link
 chest: chest
-torso_yaw: ''            # iCub's torso_yaw axis points down (README.md, "Import"): not given
+torso_yaw: ''            # iCub's joint is already named torso_yaw; its axis points down (README.md)
 left_hand: l_hand
 right_hand: r_hand
 imu_pos: [0, 0, 0]

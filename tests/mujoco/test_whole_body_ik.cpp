@@ -497,6 +497,44 @@ TEST(WholeBodyIkSmall, ModelMismatchNamesTheMissingElement) {
   expect_error(xml, "damping", s);
 }
 
+// The torso-yaw joint follows a world trunk-yaw target in the same sense whether its axis points
+// up or down (iCub's points down), and a joint that is not a yaw joint is a ConfigError.
+TEST(WholeBodyIkSmall, TorsoYawFollowsTheTargetForAnAxisUpOrDown) {
+  const std::string up = "<joint name='torso_yaw' axis='0 0 1'";
+  for (const double sense : {1.0, -1.0}) {
+    std::string xml = small_model_xml();
+    if (sense < 0) xml.replace(xml.find(up), up.size(), "<joint name='torso_yaw' axis='0 0 -1'");
+    ModelPtr m = load_string(xml);
+    ASSERT_TRUE(m);
+    WholeBodyIk ik(m.get(), WholeBodyIkSettings{});
+    IkTargets t = ik.forward(ik.posture().data());
+    const int body = mj_name2id(m.get(), mjOBJ_BODY, "torso");
+    const auto torso_yaw_at = [&](const VecX& q) {
+      std::unique_ptr<mjData, void (*)(mjData*)> d(mj_makeData(m.get()), mj_deleteData);
+      std::copy(q.data(), q.data() + m->nq, d->qpos);
+      mj_kinematics(m.get(), d.get());
+      return std::atan2(d->xmat[9 * body + 3], d->xmat[9 * body + 0]);
+    };
+    const double before = torso_yaw_at(ik.posture());
+    t.torso_yaw = t.pelvis_yaw + 0.2;
+    VecX q = ik.posture();
+    // The posture task acts while level 1 iterates: the CoM target moves ±3 mm every call.
+    const double com_x = t.com.x();
+    for (int k = 0; k < 40; ++k) {
+      t.com.x() = com_x + (k % 2 == 0 ? 0.003 : -0.003);
+      q = ik.solve(t, q.data()).qpos;
+    }
+    const int qadr = m->jnt_qposadr[mj_name2id(m.get(), mjOBJ_JOINT, "torso_yaw")];
+    EXPECT_GT(sense * q[qadr], 0.05) << "axis sense " << sense << ": joint " << q[qadr];
+    EXPECT_GT(torso_yaw_at(q) - before, 0.05) << "axis sense " << sense;
+  }
+  std::string xml = small_model_xml();
+  xml.replace(xml.find(up), up.size(), "<joint name='torso_yaw' axis='1 0 0'");
+  ModelPtr m = load_string(xml);
+  ASSERT_TRUE(m);
+  EXPECT_THROW(WholeBodyIk(m.get(), WholeBodyIkSettings{}), cpwalk::ConfigError);
+}
+
 // ============================ models/icub_like ============================
 
 TEST(WholeBodyIkIcub, ModelLoadsAndPostureIsFixedPoint) {

@@ -93,6 +93,25 @@ WholeBodyIk::WholeBodyIk(const mjModel* model, WholeBodyIkSettings settings)
   resolve_model_names();
   set_up_posture_and_limits();
   allocate_workspace();
+  resolve_torso_yaw_sign();
+}
+
+// The torso-yaw joint's sense: +1 when its axis points up along the pelvis z axis at the
+// posture, −1 when it points down (iCub's torso_yaw, models/icub/README.md), so that a positive
+// IkTargets::torso_yaw always turns the chest counter-clockwise about the world's +z.
+void WholeBodyIk::resolve_torso_yaw_sign() {
+  if (torso_yaw_jnt_ < 0) return;
+  mjData* d = data_.get();
+  std::copy(posture_.data(), posture_.data() + nq_, d->qpos);
+  mj_kinematics(model_, d);
+  const mjtNum* axis = d->xaxis + 3 * torso_yaw_jnt_;
+  const mjtNum* r = d->xmat + 9 * pelvis_;  // row-major: the z axis is column 2
+  const double up = axis[0] * r[2] + axis[1] * r[5] + axis[2] * r[8];
+  if (std::abs(up) < 0.9)
+    throw ConfigError("WholeBodyIk: joint '" + settings_.torso_yaw_joint +
+                      "' (torso_yaw_joint): axis · pelvis z = " + format_number(up) +
+                      " at the posture: expected a vertical axis (|·| >= 0.9)");
+  torso_yaw_sign_ = up > 0 ? 1.0 : -1.0;
 }
 
 void WholeBodyIk::validate_settings() const {
@@ -147,6 +166,7 @@ void WholeBodyIk::resolve_model_names() {
       throw ConfigError("WholeBodyIk: joint '" + s.torso_yaw_joint +
                         "' (torso_yaw_joint) must be a hinge");
     torso_yaw_qadr_ = model_->jnt_qposadr[j];
+    torso_yaw_jnt_ = j;
   }
 }
 
@@ -307,7 +327,8 @@ void WholeBodyIk::seed(const IkTargets& t, const double* qpos_seed) {
   // Posture target: the torso-yaw joint follows the trunk yaw relative to the pelvis.
   if (torso_yaw_qadr_ >= 0)
     posture_target_[torso_yaw_qadr_] =
-        t.torso_yaw ? wrap_angle(*t.torso_yaw - t.pelvis_yaw) : posture_[torso_yaw_qadr_];
+        t.torso_yaw ? torso_yaw_sign_ * wrap_angle(*t.torso_yaw - t.pelvis_yaw)
+                    : posture_[torso_yaw_qadr_];
 }
 
 void WholeBodyIk::build_jacobian() {

@@ -37,7 +37,9 @@ struct WholeBodyIkSettings {
   std::string right_sole_site = "r_sole";  ///< site at the right sole centre
   std::string pelvis_body = "pelvis";      ///< root body (its subtree CoM is the robot's CoM)
   std::string free_joint = "root";         ///< free joint of the pelvis
-  /** @brief Joint following IkTargets::torso_yaw (relative to the pelvis yaw); "" = none. */
+  /** @brief Joint following IkTargets::torso_yaw (relative to the pelvis yaw); "" = none. Its
+   *  axis must be vertical at the posture, up or down (a down axis is followed with the sign
+   *  reversed, as iCub's). */
   std::string torso_yaw_joint = "torso_yaw";
   /// @brief Leg joints: must exist (checked at construction); they and the floating base carry the
   /// level-1 tasks at full mobility.
@@ -177,12 +179,14 @@ class WholeBodyIk {
   void step_within_limits(double lambda2);   // lock passes, step scaling, integration
   void two_level_step(double lambda2);       // dq_ = level 1 + projected level 2
   bool lock_joints_past_limits();            // true when a joint was newly locked
+  void resolve_torso_yaw_sign();             // torso_yaw_sign_ from the axis at the posture
 
   const mjModel* model_ = nullptr;
   WholeBodyIkSettings settings_;
   std::unique_ptr<mjData, Deleter> data_;
   int left_site_ = -1, right_site_ = -1, pelvis_ = -1, free_qadr_ = -1, free_vadr_ = -1;
-  int torso_yaw_qadr_ = -1;
+  int torso_yaw_qadr_ = -1, torso_yaw_jnt_ = -1;
+  double torso_yaw_sign_ = 1.0;  // +1 axis up along the pelvis z at the posture, -1 down
   int nv_ = 0, nq_ = 0;
 
   // Limited 1-DoF joints: qpos address, dof address, bounds with margin.
