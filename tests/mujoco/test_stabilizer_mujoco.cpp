@@ -6,7 +6,8 @@
 // from measured contact and falls without it. push_forward at those settings survives with the
 // swing clearance and falls without it. Stepping in place at L = 1 the swing landing speed
 // lands every step on time (no early contact switch, the capture point over the new stance
-// sole at the switch) and survives a sideways push that falls without it.
+// sole at the switch) and survives a sideways push that falls without it; with it, the shipped
+// push to the stance side falls unless the step timing adaptation lets the pushed step end later.
 
 #include <gtest/gtest.h>
 
@@ -229,3 +230,43 @@ TEST(MujocoStabilizer, SwingLandingSpeedLandsEachStepOnTime) {
 }
 
 }  // namespace
+
+namespace {
+
+// The longest step (s) that starts after `t_from`: from one step start to the next.
+double longest_step_after(const RunLog& log, double t_from) {
+  double last = kNaN, longest = 0.0;
+  for (std::size_t k = 1; k < log.rows(); ++k) {
+    if (value(log, k, "step") == value(log, k - 1, "step")) continue;
+    const double t = value(log, k, "t");
+    if (!std::isnan(last) && last > t_from) longest = std::max(longest, t - last);
+    last = t;
+  }
+  return longest;
+}
+
+}  // namespace
+
+// controller.step_timing_adaptation at L = 1 (docs/stabilizer.md, "The measured state with step
+// timing adaptation"): with every step landing on time (S4 + the landing speed), the shipped 3 N·s
+// push to the stance side (push_right) leaves the capture point short of the next stance sole at
+// the planned touch-down and the robot falls; with the adaptation the pushed step ends later, once
+// the capture point has come back, and the push is survived.
+TEST(MujocoStabilizer, StepTimingAdaptationSavesTheStanceSidePushAtTheMeasuredState) {
+  Scenario sc = measured("push_right", 8.0);
+  sc.mujoco.swing_clearance_slope = 0.32;
+  sc.mujoco.swing_landing_speed = 0.1;
+  sc.controller.step_timing_adaptation = false;
+  const RunLog without = mujoco::run_scenario_mujoco(sc);
+  sc.controller.step_timing_adaptation = true;
+  const RunLog with = mujoco::run_scenario_mujoco(sc);
+  EXPECT_TRUE(without.fallen) << "fixed timing";
+  ASSERT_FALSE(with.fallen) << "fell at " << with.fall_time;
+  const double t_push = sc.pushes.at(0).t;
+  EXPECT_GT(longest_step_after(with, t_push - sc.controller.step_duration),
+            sc.controller.step_duration + 0.5 * sc.controller.sampling_time)
+      << "the pushed step ends later than planned";
+  int valid = 0;
+  EXPECT_LT(worst_zmp_outside(with, &valid), 0.005) << "measured ZMP outside the polygon (m)";
+  EXPECT_EQ(overlapping_cycles(with), 0);
+}
