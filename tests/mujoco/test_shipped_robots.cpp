@@ -70,6 +70,22 @@ TEST_P(ShippedRobots, StandsAndStepsInPlace) {
               GetParam().name.c_str(), duration, step.steps, std::hypot(e.vx, e.vy));
 }
 
+// The stabilizer's ankle admittance turns each sole by its ankle joints, whose axes point either
+// way depending on the model (icub_like: pitch about −y; icub, h1_2_like: about +y): with
+// measured_walk.yaml's gains at the default blend every robot steps in place (before the joint
+// axes were read, icub and h1_2_like fell within 1 s).
+TEST_P(ShippedRobots, StepsInPlaceWithTheStabilizer) {
+  Scenario sc = parsed("duration: 4\n");
+  sc.stabilizer = shipped("measured_walk").stabilizer;
+  ASSERT_TRUE(sc.stabilizer.enabled);
+  ASSERT_GT(sc.stabilizer.ankle_admittance, 0.0);
+  const RunLog log = mujoco::run_scenario_mujoco(sc);
+  ASSERT_FALSE(log.fallen) << "fell at " << log.fall_time;
+  EXPECT_GE(log.steps, static_cast<int>(sc.duration / sc.controller.step_duration) - 2);
+  EXPECT_EQ(overlapping_cycles(log), 0);
+  expect_measured_zmp_inside(log, 1e-3, 0.95);
+}
+
 TEST_P(ShippedRobots, TurnsInPlace) {
   Scenario sc = shipped("turn_in_place");
   ASSERT_GE(sc.duration, 20.0);

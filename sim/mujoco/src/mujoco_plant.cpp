@@ -263,8 +263,18 @@ void MujocoPlant::set_up_stabilizer(const RobotDescription& robot) {
     est_tick_->set_anchor(true, site_pose(id_.lsite));
   }
   const char* joints[4] = {"l_ankle_pitch", "l_ankle_roll", "r_ankle_pitch", "r_ankle_roll"};
-  for (int j = 0; j < 4; ++j)
-    ankle_qadr_[j] = m_->jnt_qposadr[require(m_, mjOBJ_JOINT, joints[j], "ankle joint")];
+  for (int j = 0; j < 4; ++j) {
+    const int jid = require(m_, mjOBJ_JOINT, joints[j], "ankle joint");
+    ankle_qadr_[j] = m_->jnt_qposadr[jid];
+    // The joint's axis (world, at set-up) against its sole's y (pitch) or x (roll) axis: a
+    // model whose ankle axis points the other way (icub, h1_2_like: pitch about +y) turns the
+    // sole the same way with the opposite joint angle.
+    const double* axis = d_->xaxis + 3 * jid;
+    const double* sole = d_->site_xmat + 9 * (j < 2 ? id_.lsite : id_.rsite);
+    const int c = j % 2 == 0 ? 1 : 0;  // the sole frame's column: y for pitch, x for roll
+    const double dot = axis[0] * sole[c] + axis[1] * sole[3 + c] + axis[2] * sole[6 + c];
+    ankle_sign_[j] = dot >= 0.0 ? 1.0 : -1.0;
+  }
 }
 
 // Where each sustained force acts: `hands` split over both hand bodies (−1), `com` on the root
@@ -618,15 +628,16 @@ Vec2 MujocoPlant::stabilize(double tau) {
   return stab_apply_ ? r.zmp_desired : out.zmp_ref;
 }
 
-// The stabilizer's ankle offset on the joint at `qadr` (0 when not applied). The foot's pitch
-// about +y is −ankle_pitch (axis −y); its roll about +x is +l_ankle_roll and −r_ankle_roll.
+// The stabilizer's ankle offset on the joint at `qadr` (0 when not applied): the sole's pitch
+// about its y axis and roll about its x axis, signed by each joint's axis (set_up_stabilizer;
+// icub_like: the sole's pitch is −ankle_pitch, its roll +l_ankle_roll and −r_ankle_roll).
 double MujocoPlant::ankle_offset(int qadr) const {
   if (!stab_apply_) return 0.0;
   const StabilizerResult& r = stab_->result();
-  if (qadr == ankle_qadr_[0]) return -r.left.ankle_offset.y();
-  if (qadr == ankle_qadr_[1]) return r.left.ankle_offset.x();
-  if (qadr == ankle_qadr_[2]) return -r.right.ankle_offset.y();
-  if (qadr == ankle_qadr_[3]) return -r.right.ankle_offset.x();
+  if (qadr == ankle_qadr_[0]) return ankle_sign_[0] * r.left.ankle_offset.y();
+  if (qadr == ankle_qadr_[1]) return ankle_sign_[1] * r.left.ankle_offset.x();
+  if (qadr == ankle_qadr_[2]) return ankle_sign_[2] * r.right.ankle_offset.y();
+  if (qadr == ankle_qadr_[3]) return ankle_sign_[3] * r.right.ankle_offset.x();
   return 0.0;
 }
 

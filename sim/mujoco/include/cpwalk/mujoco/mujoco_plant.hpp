@@ -99,6 +99,7 @@ class MujocoPlant final : public Plant {
   std::unique_ptr<ImuNoise> imu_noise_;       // errors of the IMU's readings (mujoco.imu), or none
   Vec2 c_cmd_{0, 0}, xi_cmd_{0, 0};           // the IK's CoM command state (LIPM)
   int ankle_qadr_[4] = {-1, -1, -1, -1};      // qpos of l_ankle_pitch, l_ankle_roll, r_…, r_…
+  double ankle_sign_[4] = {1, 1, 1, 1};       // joint angle per sole rotation (ankle_offset)
   bool stab_apply_ = false;                   // the last update's outputs are applied
   // contact loss (mujoco.contact_hold, docs/stabilizer.md "Contact loss") and the lifts
   std::unique_ptr<ContactHold> hold_;           // null when disabled
