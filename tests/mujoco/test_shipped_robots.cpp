@@ -1,5 +1,6 @@
 // The full-robot closed-loop tests over every shipped robot (models/robots.yaml, issue 19): stand,
-// step in place, Table I, turn in place and the four shipped pushes, each shipped scenario made
+// step in place (also with the stabilizer), Table I, turn in place and the four shipped pushes,
+// each shipped scenario made
 // for the robot by scenario_for_robot() (its derived settings and overrides, speeds scaled to its
 // step bounds, pushes to its capturability bound). The first robot of the list (icub_like) is the
 // one the scenarios are written for: it runs them unchanged and at full length, and its Table I
