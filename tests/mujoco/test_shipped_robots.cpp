@@ -1,5 +1,6 @@
 // The full-robot closed-loop tests over every shipped robot (models/robots.yaml, issue 19): stand,
-// step in place, Table I, turn in place and the four shipped pushes, each shipped scenario made
+// step in place (also with the stabilizer), Table I, turn in place and the four shipped pushes,
+// each shipped scenario made
 // for the robot by scenario_for_robot() (its derived settings and overrides, speeds scaled to its
 // step bounds, pushes to its capturability bound). The first robot of the list (icub_like) is the
 // one the scenarios are written for: it runs them unchanged and at full length, and its Table I
@@ -68,6 +69,22 @@ TEST_P(ShippedRobots, StandsAndStepsInPlace) {
   EXPECT_GT(step.real_time_factor, 1.0);
   std::printf("[ robot    ] %s: stands 3 s, steps in place %.0f s (%d steps, drift %.4f m/s)\n",
               GetParam().name.c_str(), duration, step.steps, std::hypot(e.vx, e.vy));
+}
+
+// The stabilizer's ankle admittance turns each sole by its ankle joints, whose axes point either
+// way depending on the model (icub_like: pitch about −y; icub, h1_2_like: about +y): with
+// measured_walk.yaml's gains at the default blend every robot steps in place (before the joint
+// axes were read, icub and h1_2_like fell within 1 s).
+TEST_P(ShippedRobots, StepsInPlaceWithTheStabilizer) {
+  Scenario sc = parsed("duration: 4\n");
+  sc.stabilizer = shipped("measured_walk").stabilizer;
+  ASSERT_TRUE(sc.stabilizer.enabled);
+  ASSERT_GT(sc.stabilizer.ankle_admittance, 0.0);
+  const RunLog log = mujoco::run_scenario_mujoco(sc);
+  ASSERT_FALSE(log.fallen) << "fell at " << log.fall_time;
+  EXPECT_GE(log.steps, static_cast<int>(sc.duration / sc.controller.step_duration) - 2);
+  EXPECT_EQ(overlapping_cycles(log), 0);
+  expect_measured_zmp_inside(log, 1e-3, 0.95);
 }
 
 TEST_P(ShippedRobots, TurnsInPlace) {
