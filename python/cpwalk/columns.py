@@ -248,6 +248,18 @@ COLUMNS = (
      "the swing sole's true height (simulator) at the cycle's end (0 in double support)"),
     ("stance_z_true", "m", "mujoco",
      "the stance sole's true height at the cycle's end, the lower sole's in double support (below 0: sunk into the soft floor contact)"),
+    ("true_cp_x", "m", "mujoco",
+     "capture point of the true state at the cycle's end, the instant of `support` and the foot poses: the CoM plus its instantaneous velocity (the simulator's subtree velocity) / omega (`cp_x` uses the velocity averaged over the cycle)"),
+    ("true_cp_y", "m", "mujoco",
+     "capture point of the true state at the cycle's end, lateral"),
+    ("lsole_x", "m", "mujoco",
+     "true left sole centre at the cycle's end, also in the air (`lfoot_x` is where it was last loaded)"),
+    ("lsole_y", "m", "mujoco",
+     "true left sole centre at the cycle's end, lateral"),
+    ("rsole_x", "m", "mujoco",
+     "true right sole centre at the cycle's end, also in the air"),
+    ("rsole_y", "m", "mujoco",
+     "true right sole centre at the cycle's end, lateral"),
 )
 
 #: Names, in log.csv order.

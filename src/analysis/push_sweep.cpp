@@ -81,7 +81,22 @@ Scenario cell_scenario(const PushSweepSettings& s, const SweepCell& cell, double
   return sc;
 }
 
-LoggedState state_at(const RunLog& log, double t, double omega) {
+namespace {
+
+/// N: a sole carrying more than this supports the robot (the full robot log's `support` column).
+constexpr double kLoadedSoleForce = 1.0;
+
+/// The last row of the log that starts at or before `t` (column `it` holds the row's time).
+std::size_t row_at(const RunLog& log, int it, double t) {
+  const std::size_t nc = log.columns.size(), rows = log.rows();
+  std::size_t k = 0;
+  while (k + 1 < rows && log.data[(k + 1) * nc + it] <= t + 1e-12) ++k;
+  return k;
+}
+
+/// The state at t from the row's planned support and state (the ideal robot's rows hold the
+/// state at the cycle's start, exactly).
+LoggedState planned_state_at(const RunLog& log, double t, double omega) {
   LoggedState out;
   // The full robot logs the measured contact state in `support` (both feet once the swing foot
   // touches down early) and the controller's plan in `planned_support`: the stance foot is the
@@ -96,12 +111,8 @@ LoggedState state_at(const RunLog& log, double t, double omega) {
             irw = log.column_index("rfoot_yaw");
   for (int i : {it, isup, iph, icx, icy, izx, izy, ilx, ily, ilw, irx, iry, irw})
     if (i < 0) return out;
-  const std::size_t nc = log.columns.size();
-  const std::size_t rows = log.rows();
-  if (rows == 0) return out;
-  std::size_t k = 0;
-  while (k + 1 < rows && log.data[(k + 1) * nc + it] <= t + 1e-12) ++k;
-  const double* row = &log.data[k * nc];
+  if (log.rows() == 0) return out;
+  const double* row = &log.data[row_at(log, it, t) * log.columns.size()];
   const double step_duration = log.step_duration;
   const int support = static_cast<int>(std::lround(row[isup]));
   if (support != 0 && support != 1) return out;
@@ -121,6 +132,67 @@ LoggedState state_at(const RunLog& log, double t, double omega) {
     out.state.swing_age = std::max(0.0, dt);
   }
   out.ok = out.state.time_left > 0.0;
+  return out;
+}
+
+/// The full robot's log (true_cp_*, lsole_*, the soles' forces: its physical columns hold the
+/// state at the cycle's end): the true state at t and the supports the measured contact allows
+/// (docs/sweep.md, "The state and the support at the push").
+void measured_state_at(const RunLog& log, double t, double omega, LoggedState& out) {
+  int c[12];
+  const char* names[12] = {"t",        "true_cp_x", "true_cp_y", "lfoot_fz",
+                           "rfoot_fz", "lsole_x",   "lsole_y",   "rsole_x",
+                           "rsole_y",  "lfoot_x",   "lfoot_y",   "lfoot_yaw"};
+  for (int i = 0; i < 12; ++i)
+    if ((c[i] = log.column_index(names[i])) < 0) return;
+  const int irx = log.column_index("rfoot_x"), iry = log.column_index("rfoot_y"),
+            irw = log.column_index("rfoot_yaw");
+  const std::size_t k = row_at(log, c[0], t);
+  const double T = log.sampling_time;
+  if (irx < 0 || iry < 0 || irw < 0 || k == 0 || !(T > 0.0)) return;
+  const std::size_t nc = log.columns.size();
+  const double *a = &log.data[(k - 1) * nc], *b = &log.data[k * nc];  // states at t_k, t_k + T
+  const double dt = t - b[c[0]];
+  // ξ between the true states at both ends of the cycle, along the LIPM's exponential with the
+  // constant ZMP that joins them (exact on a LIPM).
+  const Vec2 xa{a[c[1]], a[c[2]]}, xb{b[c[1]], b[c[2]]};
+  const double g = std::exp(omega * T);
+  const Vec2 p = (xb - xa * g) / (1.0 - g);
+  out.state.cp = p + (xa - p) * std::exp(omega * dt);
+  const auto loaded = [&](const double* r, bool left) {
+    return r[left ? c[3] : c[4]] > kLoadedSoleForce;
+  };
+  const auto sole = [&](const double* r, bool left) {
+    return left ? Vec2(r[c[5]], r[c[6]]) : Vec2(r[c[7]], r[c[8]]);
+  };
+  const auto pose = [&](const double* r, bool left) {
+    return left ? Pose2{r[c[9]], r[c[10]], r[c[11]]} : Pose2{r[irx], r[iry], r[irw]};
+  };
+  const bool sl = out.state.stance_left;
+  out.state.swing_known = true;
+  out.state.swing = sole(a, !sl);  // the true swing sole at t_k
+  out.state.swing_age = std::max(0.0, dt);
+  if (loaded(a, sl) || loaded(b, sl)) out.supports.push_back(out.state);
+  if (loaded(a, !sl) || loaded(b, !sl)) {
+    // The previous stance foot still carries load: it may be the support at the push, the planned
+    // stance foot the swing foot of the current step.
+    PushState other = out.state;
+    other.stance_left = !sl;
+    other.stance = pose(loaded(a, !sl) ? a : b, !sl);
+    other.swing = sole(a, sl);
+    // The planned stance foot in the air: its late touch-down is the current step, with the
+    // planned step's window (it has been in the air longer: an upper bound). Down already: it
+    // may lift again, a new step from the push.
+    other.time_left = loaded(a, sl) ? log.step_duration : out.state.time_left;
+    out.supports.push_back(other);
+  }
+}
+
+}  // namespace
+
+LoggedState state_at(const RunLog& log, double t, double omega) {
+  LoggedState out = planned_state_at(log, t, omega);
+  if (out.ok) measured_state_at(log, t, omega, out);
   return out;
 }
 
@@ -186,11 +258,8 @@ bool walks_at_command(const PushSweepSettings& s, const SweepCell& cell, const R
          std::abs(v.velocity.y() - cell.vy) <= s.speed_tolerance;
 }
 
-namespace {
-
-// The cell's bounds from the unpushed run's state at the push time: fixed timing, the timing
-// the controller can use, and free timing in [T_min, T_max] (docs/sweep.md, "Free step timing").
-PushBound cell_bound(const PushSweepSettings& s, const SweepCell& cell, const PushState& state) {
+PushBound sweep_bound(const PushSweepSettings& s, const SweepCell& cell, const LoggedState& ls) {
+  const PushState& state = ls.state;
   const RobotDescription& robot = s.base.robot;
   const WalkingControllerSettings& c = s.base.controller;
   const double mass = robot.mass * s.base.lipm.mass_scale;
@@ -205,14 +274,20 @@ PushBound cell_bound(const PushSweepSettings& s, const SweepCell& cell, const Pu
   free.min_duration = s.bound_min_step_time_resolved();
   free.max_duration = s.bound_max_step_time_resolved();
   free.current_step_by_reach = true;
-  const FreeTimingBound fb =
-      free_timing_push_bound(c, robot, mass, state, u, cell.push_duration, s.bound_steps, free);
-  b.free_impulse = fb.impulse;
-  b.free_time_left = fb.time_left;
+  // The free-timing bound of the support the measured contact allows: the largest over them.
+  bool first = true;
+  for (const PushState& st : ls.supports.empty() ? std::vector<PushState>{state} : ls.supports) {
+    const FreeTimingBound fb =
+        free_timing_push_bound(c, robot, mass, st, u, cell.push_duration, s.bound_steps, free);
+    if (first || fb.impulse > b.free_impulse) {
+      b.free_impulse = fb.impulse;
+      b.free_time_left = fb.time_left;
+      b.free_planned_stance = st.stance_left == state.stance_left;
+    }
+    first = false;
+  }
   return b;
 }
-
-}  // namespace
 
 CellResult evaluate_cell(const PushSweepSettings& s, const SweepCell& cell, const RunFunction& run,
                          const std::atomic<bool>* stop) {
@@ -228,7 +303,7 @@ CellResult evaluate_cell(const PushSweepSettings& s, const SweepCell& cell, cons
   const RunLog baseline = run(cell_scenario(s, cell, 0.0));
   r.runs = 1;
   const LoggedState ls = state_at(baseline, cell.push_time, s.base.robot.omega());
-  if (ls.ok) r.bound = cell_bound(s, cell, ls.state);
+  if (ls.ok) r.bound = sweep_bound(s, cell, ls);
   if (baseline.fallen) {
     r.status = CellStatus::kBaselineFell;
   } else if (!passes(baseline)) {

@@ -100,6 +100,13 @@ const std::vector<SweepColumn>& sweep_column_table() {
       CPWALK_SWEEP_NUM("free_bound_impulse", bound.free_impulse),
       CPWALK_SWEEP_NUM("free_ratio", free_ratio),
       CPWALK_SWEEP_NUM("free_time_left", bound.free_time_left),
+      SweepColumn{"free_stance",
+                  [](const CellResult& r, int) {
+                    return std::string(r.bound.free_planned_stance ? "planned" : "previous");
+                  },
+                  [](CellResult& r, const std::string& f) {
+                    r.bound.free_planned_stance = f != "previous";
+                  }},
   };
   return t;
 }

@@ -71,6 +71,9 @@ struct PushBound {
   /// N·s, the free-timing bound (every step's duration in [T_min, T_max]; the headline's).
   double free_impulse = 0.0;
   double free_time_left = 0.0;  ///< s, the time to the touch-down that gives free_impulse
+  /// the free-timing bound's support is the planned stance foot (false: the previous stance foot,
+  /// still loaded at the push; docs/sweep.md, "The state and the support at the push")
+  bool free_planned_stance = true;
 };
 
 /// The 1-D bound along the unit direction `e` (world frame): d_N from the support functions of

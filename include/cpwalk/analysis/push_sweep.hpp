@@ -86,16 +86,28 @@ std::string sweep_mode(const PushSweepSettings& s);
 /// its duration and one push of `impulse` N·s along the cell's direction (none when 0).
 Scenario cell_scenario(const PushSweepSettings& s, const SweepCell& cell, double impulse);
 
-/// The state at time `t` read from a run's log: the capture point advanced from the cycle's start
-/// under the cycle's applied ZMP (exact on the LIPM), the stance foot and the time left in the
-/// step (from the `planned_support` column when the log has one, else `support`). `ok` is false
-/// when the robot is not in single support at `t`.
+/// The state at time `t` read from a run's log (docs/sweep.md, "The state and the support at the
+/// push"): the capture point, the controller's stance foot, the swing foot and the time left in
+/// the step (from the `planned_support` column when the log has one, else `support`). The ideal
+/// robot's rows hold the state at the cycle's start: ξ advanced from it under the cycle's applied
+/// ZMP (exact on the LIPM). The full robot's (`true_cp_*`, `lsole_*`, `rsole_*`, the soles'
+/// forces) hold the true state at the cycle's end: ξ between the two cycle ends around t along
+/// the LIPM's exponential that joins them, the true swing sole, and `supports`: the stance feet
+/// the measured contact allows at t (a sole loaded at either end), each with the other foot as
+/// the current step's swing foot. `ok` is false when the plan is not single support at `t`.
 struct LoggedState {
-  PushState state;  ///< the state at t
+  PushState state;  ///< the state at t with the planned stance foot
+  /// the supports the free-timing bound takes the largest over (empty: `state` only)
+  std::vector<PushState> supports;
   bool ok = false;  ///< single support at t
 };
 /// @brief The state at time `t` of a run (see LoggedState); `omega` of the simulated robot (1/s).
 LoggedState state_at(const RunLog& log, double t, double omega);
+
+/// The bounds of a cell from the unpushed run's state at the push time (docs/sweep.md): fixed
+/// timing and the timing the controller can use with the planned stance foot, free timing in
+/// [T_min, T_max] the largest over `ls.supports`.
+PushBound sweep_bound(const PushSweepSettings& s, const SweepCell& cell, const LoggedState& ls);
 
 /// The CoM velocity averaged over a window of a run, in the robot's frame (the yaw halfway
 /// between the window's ends): the CoM displacement between the last log rows at or before

@@ -177,7 +177,16 @@ enum class ColumnPlants {
   X(swing_z_true, "m", kMujoco, "the swing sole's true height (simulator) at the cycle's end (0 in " \
     "double support)")                                                                            \
   X(stance_z_true, "m", kMujoco, "the stance sole's true height at the cycle's end, the lower " \
-    "sole's in double support (below 0: sunk into the soft floor contact)")
+    "sole's in double support (below 0: sunk into the soft floor contact)")                        \
+  X(true_cp_x, "m", kMujoco, "capture point of the true state at the cycle's end, the instant of "   \
+    "`support` and the foot poses: the CoM plus its instantaneous velocity (the simulator's "         \
+    "subtree velocity) / omega (`cp_x` uses the velocity averaged over the cycle)")                 \
+  X(true_cp_y, "m", kMujoco, "capture point of the true state at the cycle's end, lateral")       \
+  X(lsole_x, "m", kMujoco, "true left sole centre at the cycle's end, also in the air (`lfoot_x` " \
+    "is where it was last loaded)")                                                               \
+  X(lsole_y, "m", kMujoco, "true left sole centre at the cycle's end, lateral")                   \
+  X(rsole_x, "m", kMujoco, "true right sole centre at the cycle's end, also in the air")          \
+  X(rsole_y, "m", kMujoco, "true right sole centre at the cycle's end, lateral")
 // clang-format on
 
 /// @brief A column's index in a full log row (LogRow), by name: `Col::com_x`.

@@ -799,6 +799,24 @@ PlantStep MujocoPlant::advance(const ControllerInput& in, const ControllerOutput
   return ps;
 }
 
+namespace {
+
+// The true capture point with the instantaneous CoM velocity, at the instant of `com` (the derived
+// quantities of the last physics step), and the true soles; the push sweep's bound reads them.
+void write_true_state(LogRow& row, const mjModel* m, mjData* d, const Vec3& com, double omega,
+                      int root, int lsite, int rsite) {
+  mj_subtreeVel(m, d);
+  const double* v = d->subtree_linvel + 3 * root;
+  row.set(Col::true_cp_x, com.x() + v[0] / omega);
+  row.set(Col::true_cp_y, com.y() + v[1] / omega);
+  row.set(Col::lsole_x, d->site_xpos[3 * lsite]);
+  row.set(Col::lsole_y, d->site_xpos[3 * lsite + 1]);
+  row.set(Col::rsole_x, d->site_xpos[3 * rsite]);
+  row.set(Col::rsole_y, d->site_xpos[3 * rsite + 1]);
+}
+
+}  // namespace
+
 // The true state of the simulated robot (privileged, for evaluation), the estimate the
 // controller used and the measured ZMP.
 void MujocoPlant::write_log(LogRow& row) const {
@@ -871,6 +889,7 @@ void MujocoPlant::write_log(LogRow& row) const {
   const double zl = d_->site_xpos[3 * id_.lsite + 2], zr = d_->site_xpos[3 * id_.rsite + 2];
   row.set(Col::swing_z_true, f < 0 ? 0.0 : f == 0 ? zl : zr);
   row.set(Col::stance_z_true, f < 0 ? std::min(zl, zr) : f == 0 ? zr : zl);
+  write_true_state(row, m_, d_, com_, omega_, id_.root, id_.lsite, id_.rsite);
 }
 
 void MujocoPlant::summarize(RunSummary& s) const {
