@@ -85,7 +85,7 @@ install(FILES models/robots.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/cpwalk/mod
 install(FILES models/icub/model.xml models/icub/robot.yaml models/icub/controller.yaml
   models/icub/README.md DESTINATION ${CMAKE_INSTALL_DATADIR}/cpwalk/models/icub)
 install(FILES models/h1_2_like/h1_2_like.xml models/h1_2_like/robot.yaml
-  models/h1_2_like/controller.yaml models/h1_2_like/overrides.yaml models/h1_2_like/sweep.yaml
+  models/h1_2_like/controller.yaml models/h1_2_like/overrides.yaml
   models/h1_2_like/README.md DESTINATION ${CMAKE_INSTALL_DATADIR}/cpwalk/models/h1_2_like)
 # the plot scripts the tool runs (found with cpwalk::find_data_file)
 install(FILES python/cpwalk/plot.py python/cpwalk/columns.py python/cpwalk/sweep_plot.py

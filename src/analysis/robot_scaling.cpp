@@ -10,6 +10,7 @@
 #include "cpwalk/io/data_paths.hpp"
 #include "cpwalk/io/robots.hpp"
 #include "cpwalk/io/yaml_io.hpp"
+#include "cpwalk/settings/sweep_settings.hpp"
 
 namespace cpwalk {
 
@@ -17,6 +18,14 @@ namespace fs = std::filesystem;
 
 double representative_push_bound(const WalkingControllerSettings& settings,
                                  const RobotDescription& robot, const Vec2& u, double duration) {
+  // The free-timing bound (the push sweep's headline, docs/sweep.md "Free step timing"), with the
+  // sweep's default step-time limits for these settings.
+  PushSweepSettings sweep;
+  sweep.base.controller = settings;
+  StepTimingLimits free;
+  free.min_duration = sweep.bound_min_step_time_resolved();
+  free.max_duration = sweep.bound_max_step_time_resolved();
+  free.current_step_by_reach = true;
   double sum = 0.0;
   for (const bool left : {true, false}) {
     PushState state;
@@ -24,7 +33,10 @@ double representative_push_bound(const WalkingControllerSettings& settings,
     state.cp = Vec2(state.stance.x, state.stance.y);
     state.stance_left = left;
     state.time_left = 0.5 * settings.step_duration;
-    sum += push_bound(settings, robot, robot.mass, state, u, duration, 3).impulse;
+    // Stepping in place mid-step: the swing foot above its lift-off (and landing) spot.
+    state.swing_known = true;
+    state.swing = Vec2(0.0, (left ? -0.5 : 0.5) * robot.foot_separation);
+    sum += free_timing_push_bound(settings, robot, robot.mass, state, u, duration, 3, free).impulse;
   }
   return 0.5 * sum;
 }

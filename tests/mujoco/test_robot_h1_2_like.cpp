@@ -1,31 +1,27 @@
 // The second robot of issue 19: models/h1_2_like, a 67 kg, 1.8 m humanoid with the Unitree H1_2's
 // kinematics, masses and torque limits (models/h1_2_like/README.md), imported from its URDF by
 // `cpwalk robot import`. A re-import reproduces the committed model and settings; the derived
-// controller settings load; with them and the model's two overrides (step_duration, lateral
-// speed limit; models/h1_2_like/sweep.yaml) it survives pushes scaled to its free-timing
-// capturability bound (README.md, "Measured"); it stands, steps, walks Table I and turns in
-// tests/mujoco/test_shipped_robots.cpp, as every shipped robot.
+// controller settings load; the walking settings are them with the model's override
+// (overrides.yaml: step_duration). It stands, steps, walks Table I, turns in place and survives
+// the shipped pushes scaled to its capturability bound in tests/mujoco/test_shipped_robots.cpp,
+// as every shipped robot.
 
 #include <mujoco/mujoco.h>
 #include <unistd.h>
 
 #include <gtest/gtest.h>
 
-#include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <memory>
 #include <sstream>
 #include <string>
 
-#include "../scenario/run_checks.hpp"
+#include "cpwalk/io/robots.hpp"
 #include "cpwalk/io/yaml_io.hpp"
-#include "cpwalk/mujoco/mujoco_runner.hpp"
 #include "cpwalk/mujoco/robot_import.hpp"
 
 using namespace cpwalk;
-using namespace cpwalk::testing;
 namespace fs = std::filesystem;
 
 namespace {
@@ -69,11 +65,11 @@ ModelPtr load_model(const std::string& path) {
   return m;
 }
 
-// The shipped walking settings: the sweep file's scenario (controller.yaml + the overrides).
+// The walking settings: the push sweep's scenario made for the robot, as `cpwalk sweep --robot
+// h1_2_like` does (controller.yaml, then overrides.yaml).
 Scenario walking_base() {
-  Scenario sc = load_sweep_settings_file(kDir + "sweep.yaml").base;
-  sc.mujoco.model = kDir + "h1_2_like.xml";
-  return sc;
+  const std::string sweep = std::string(CPWALK_SOURCE_DIR) + "/scenarios/sweep/default.yaml";
+  return for_robot(load_sweep_settings_file(sweep).base, kDir + "h1_2_like.xml");
 }
 
 TEST(RobotH12Like, ReimportReproducesTheCommittedModelAndSettings) {
@@ -133,58 +129,18 @@ TEST(RobotH12Like, DerivedControllerYamlLoadsWithReachableVelocityLimits) {
   EXPECT_EQ(reimported().derived.velocity_limits.wz, c.velocity_limits.wz);
 }
 
-// sweep.yaml's scenario, the one the walking tests use, is controller.yaml with only the
-// documented overrides (README.md "Overrides"): step_duration and velocity_limits.vy.
-TEST(RobotH12Like, WalkingSettingsAreTheDerivedOnesWithTheTwoOverrides) {
+// The walking settings are controller.yaml with only the documented override (README.md
+// "Overrides", overrides.yaml): step_duration.
+TEST(RobotH12Like, WalkingSettingsAreTheDerivedOnesWithTheOverride) {
   const WalkingControllerSettings derived = load_scenario_file(kDir + "controller.yaml").controller;
   WalkingControllerSettings walking = walking_base().controller;
   EXPECT_DOUBLE_EQ(walking.step_duration, 0.5);
-  EXPECT_DOUBLE_EQ(walking.velocity_limits.vy, 0.09);
   walking.step_duration = derived.step_duration;
-  walking.velocity_limits.vy = derived.velocity_limits.vy;
   EXPECT_EQ(walking, derived);
 }
 
-// ---------------------------------------------------------------- walking with the derived
-// settings
-
-RunLog run(Scenario sc, double duration) {
-  sc.duration = duration;
-  return mujoco::run_scenario_mujoco(sc);
-}
-
-// Standing, stepping in place, Table I scaled and turning in place run for every shipped robot
+// Standing, stepping in place, Table I scaled, turning in place and the four shipped pushes
+// scaled to its capturability bound run for every shipped robot
 // (tests/mujoco/test_shipped_robots.cpp, models/robots.yaml).
-
-// The four shipped pushes (8, 6, 3, 3 N·s forward, backward, left, right on icub_like) scaled to
-// this robot's free-timing LIPM capturability bound in each direction in the middle of a
-// right-foot single support (README.md "Pushes": x2.02 forward and backward, x1.14 left, x2.98
-// right): 16.2, 12.1, 3.4 and 8.9 N·s. Each is survived, a planned landing moves toward it (the
-// 3.4 N·s one, 0.05 m/s, is absorbed by the CoP), and the robot steps in place again.
-TEST(RobotH12Like, SurvivesPushesScaledToItsCapturabilityBound) {
-  Scenario calm = walking_base();
-  const RunLog ref = run(calm, 8.0);
-  ASSERT_FALSE(ref.fallen);
-  const double t = 3.225;  // the 0.05 s push centred in step 6's single support (3.0-3.5 s)
-  for (const Vec2 j : {Vec2(16.2, 0.0), Vec2(-12.1, 0.0), Vec2(0.0, 3.4), Vec2(0.0, -8.9)}) {
-    Scenario sc = calm;
-    sc.pushes = {Push{t, {j.x(), j.y(), 0.0}, 0.05}};
-    const RunLog log = run(sc, 8.0);
-    ASSERT_FALSE(log.fallen) << j.transpose() << " N*s: fell at " << log.fall_time;
-    const SegmentError end = tracking_error(log, log.duration_s - 3.0, log.duration_s, 0, 0, 0, 0);
-    EXPECT_LT(std::hypot(end.vx, end.vy), 0.03) << j.transpose();
-    const std::size_t kp = static_cast<std::size_t>(std::lround(t / log.sampling_time));
-    const std::size_t n =
-        static_cast<std::size_t>(std::lround(log.step_duration / log.sampling_time));
-    double shift = 0.0;
-    for (std::size_t k = kp; k < kp + 2 * n && k < log.rows() && k < ref.rows(); ++k)
-      shift = std::max(shift,
-                       j.normalized().dot(Vec2(value(log, k, "next_x") - value(ref, k, "next_x"),
-                                               value(log, k, "next_y") - value(ref, k, "next_y"))));
-    std::printf("push %g %g N*s: landing shift %g m\n", j.x(), j.y(), shift);
-    EXPECT_GT(shift, j.norm() > 6.0 ? 0.01 : 0.0)
-        << j.transpose() << ": no footstep moved toward it";
-  }
-}
 
 }  // namespace

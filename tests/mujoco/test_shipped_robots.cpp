@@ -111,16 +111,11 @@ TEST_P(ShippedRobots, TableIScaled) {
       GetParam().name.c_str(), sc.commands[0].vx, worst);
 }
 
-// The four shipped pushes scaled to the robot's capturability bound: survived, and stepping in
-// place again at the end.
+// The four shipped pushes scaled to the robot's capturability bound (scenario_for_robot(): the
+// ratio of the two robots' free-timing bounds, the one definition of a push scaled to a robot,
+// analysis/robot_scaling.hpp): survived, and stepping in place again at the end.
 TEST_P(ShippedRobots, ScaledPushesSurvived) {
   if (reference()) GTEST_SKIP() << "PlantClosedLoop/Full.PushesSurvivedWithStepAdjustment runs it";
-  if (GetParam().name == "h1_2_like")  // measured: docs/porting.md §6, models/h1_2_like/README.md
-    GTEST_SKIP()
-        << "the pushes scaled by the fixed-timing bound's ratio fall on h1_2_like (29.4 and "
-           "22.0 N s forward and backward); "
-           "RobotH12Like.SurvivesPushesScaledToItsCapturabilityBound "
-           "runs them scaled by the free-timing bound's";
   for (const char* name : {"push_forward", "push_backward", "push_left", "push_right"}) {
     const Scenario sc = shipped(name);
     ASSERT_EQ(sc.pushes.size(), 1u);

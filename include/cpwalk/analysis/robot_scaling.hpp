@@ -11,10 +11,12 @@
 
 namespace cpwalk {
 
-/// @brief The LIPM capturability bound (N·s, 3 steps, docs/sweep.md) of a push of `duration` s
-/// along the unit direction `u`, at a representative state: the capture point over the stance
-/// sole centre with half a step left, averaged over the two stance feet. Only its ratio between
-/// two robots is used.
+/// @brief The free-timing LIPM capturability bound (N·s, 3 steps, the push sweep's headline
+/// bound with its default step-time limits, docs/sweep.md "Free step timing") of a push of
+/// `duration` s along the unit direction `u`, at a representative state: stepping in place, the
+/// capture point over the stance sole centre with half a step left, the swing foot above its
+/// spot, averaged over the two stance feet. Only its ratio between two robots is used: the one
+/// definition of "a push scaled to the robot".
 double representative_push_bound(const WalkingControllerSettings& settings,
                                  const RobotDescription& robot, const Vec2& u, double duration);
 
