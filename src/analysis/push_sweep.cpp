@@ -168,12 +168,18 @@ void measured_state_at(const RunLog& log, double t, double omega, LoggedState& o
   const auto pose = [&](const double* r, bool left) {
     return left ? Pose2{r[c[9]], r[c[10]], r[c[11]]} : Pose2{r[irx], r[iry], r[irw]};
   };
+  // A sole may carry load at t when it does at either end, or at a physics step in between (its
+  // ground pose, updated whenever it is loaded, moved).
+  const auto may_carry = [&](bool left) {
+    const Pose2 pa = pose(a, left), pb = pose(b, left);
+    return loaded(a, left) || loaded(b, left) || pa.x != pb.x || pa.y != pb.y || pa.yaw != pb.yaw;
+  };
   const bool sl = out.state.stance_left;
   out.state.swing_known = true;
   out.state.swing = sole(a, !sl);  // the true swing sole at t_k
   out.state.swing_age = std::max(0.0, dt);
-  if (loaded(a, sl) || loaded(b, sl)) out.supports.push_back(out.state);
-  if (loaded(a, !sl) || loaded(b, !sl)) {
+  if (may_carry(sl)) out.supports.push_back(out.state);
+  if (may_carry(!sl)) {
     // The previous stance foot still carries load: it may be the support at the push, the planned
     // stance foot the swing foot of the current step.
     PushState other = out.state;

@@ -90,6 +90,12 @@ TEST(MeasuredSupport, SupportsFollowTheMeasuredContact) {
   EXPECT_DOUBLE_EQ(air.supports[0].time_left, air.state.time_left);
   const LoggedState landing = supports(300, 0, 300, 300);  // lands during the push's cycle
   EXPECT_EQ(landing.supports.size(), 2u);
+  // Unloaded at both ends but touched in between: its ground pose moved (a bounce).
+  std::vector<Row> bounce(2);
+  bounce[0].lfz = bounce[1].lfz = 300.0;
+  bounce[1].rsole = {0.0, -0.104};
+  bounce[1].phase = 0.0625;
+  EXPECT_EQ(state_at(full_robot_log(bounce), t, omega).supports.size(), 2u);
   const LoggedState both = supports(300, 300, 300, 300);  // both loaded: either may lift
   ASSERT_EQ(both.supports.size(), 2u);
   EXPECT_DOUBLE_EQ(both.supports[1].time_left, 0.64);  // the planned foot lifts again: a new step
