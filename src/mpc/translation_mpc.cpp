@@ -185,6 +185,11 @@ void TranslationMpc::build(const TranslationMpcInput& in) {
   N_ = in.layout.samples();
   n_ = 2 * N_ + nw_;
   j_ = in.layout.elapsed;
+  // H and L⁻¹ = [L0⁻¹ 0 0; 0 L0⁻¹ 0; * * L22⁻¹] (build_factor): the ξ_y–ξ_x blocks are zero.
+  blocks_.count = 3;
+  blocks_.start = {0, N_, 2 * N_, n_};
+  blocks_.set_lower(2, 0);
+  blocks_.set_lower(2, 1);
   build_cp_reference(in);
   lap(prof_, CycleStage::kCpReference);
   build_hessian(in);
@@ -523,6 +528,7 @@ const TranslationMpcResult& TranslationMpc::solve(const TranslationMpcInput& in)
   lap(prof_, CycleStage::kTranslationRows);
   qp::QpProblem prob = last_problem();
   prob.rows = &sparse_rows_;  // the solver never reads A densely
+  prob.blocks = &blocks_;     // nor the zero ξ_x–ξ_y blocks of H and L⁻¹
   const qp::QpResult& qr = solver_.solve_with_inverse_factor(prob, Linvj_[j_]);
   lap(prof_, CycleStage::kTranslationSolve);
   // No clock reads of its own (about 0.15 us each on a VM's kvm-clock): the solver's time, and

@@ -148,6 +148,31 @@ struct DenseQpSolver::Workspace {
   int n = 0;
   int m = 0;
 
+  // ---- block pattern of H and L⁻¹ (QpProblem::blocks); one dense block when none is given ----
+  static constexpr int kMaxB = BlockPattern::kMaxBlocks;
+  int nb = 1;
+  std::array<int, kMaxB + 1> bs{};
+  std::array<bool, kMaxB * kMaxB> bnz{};
+  bool structured = false;
+  int blen(int b) const { return bs[b + 1] - bs[b]; }
+  bool nz(int I, int J) const { return I == J || bnz[static_cast<size_t>(I) * kMaxB + J]; }
+  int block_of(int k) const {
+    int b = 0;
+    while (bs[b + 1] <= k) ++b;
+    return b;
+  }
+  void set_blocks(const BlockPattern* p) {
+    structured = p != nullptr;
+    nb = p ? p->count : 1;
+    bs[0] = 0;
+    bs[1] = n;
+    bnz.fill(false);
+    if (!p) return;
+    for (int b = 0; b <= nb; ++b) bs[b] = p->start[b];
+    for (int I = 0; I < nb; ++I)
+      for (int J = 0; J < I; ++J) bnz[static_cast<size_t>(I) * kMaxB + J] = p->lower(I, J);
+  }
+
   // ---- factorisation ----
   MatX L;  // Cholesky factor (lower) when H is given
   MatX Q;  // columns 0..q-1: Q1
@@ -325,7 +350,7 @@ struct DenseQpSolver::Workspace {
   // res = Hx + g − N u, tmp = N u.
   double stationarity(const VecX& xv, const VecX& uv, double* scale) {
     const QpProblem& p = *prob;
-    hx.head(n).noalias() = p.H * xv.head(n);
+    h_times(xv);
     res.head(n) = hx.head(n) + p.g;
     normals_times(uv);
     res.head(n) -= tmp.head(n);
@@ -424,11 +449,35 @@ struct DenseQpSolver::Workspace {
     const double* vals = row_vals(i);
     for (int k = 0; k < sp_cnt[i]; ++k) out[cols[k]] += alpha * vals[k];
   }
-  // Multiply-adds of L⁻¹aᵢ formed column by column from Linv (Σ over non-zeros of n − col).
+  // Entries of column k of Linv that may be non-zero: rows k.. of its block, then the blocks
+  // below it that the pattern marks (without a pattern: rows k..n−1).
+  long linv_column_length(int k) const {
+    const int J = block_of(k);
+    long len = bs[J + 1] - k;
+    for (int I = J + 1; I < nb; ++I)
+      if (nz(I, J)) len += blen(I);
+    return len;
+  }
+  // out ← alpha · Linv(:, k) (kAssign) or out += alpha · Linv(:, k), over those entries only.
+  template <bool kAssign>
+  void linv_column(int k, double alpha, Eigen::Ref<VecX> out) const {
+    const int J = block_of(k);
+    const auto put = [&](int r0, int len) {
+      if constexpr (kAssign)
+        out.segment(r0, len) = alpha * linv->col(k).segment(r0, len);
+      else
+        out.segment(r0, len) += alpha * linv->col(k).segment(r0, len);
+    };
+    put(k, bs[J + 1] - k);
+    for (int I = J + 1; I < nb; ++I)
+      if (nz(I, J)) put(bs[I], blen(I));
+  }
+  // Multiply-adds of L⁻¹aᵢ formed column by column from Linv.
   long sparse_image_cost(int i) const {
     const int* cols = row_cols(i);
     long cost = 0;
-    for (int k = 0; k < sp_cnt[i]; ++k) cost += n - cols[k];
+    for (int k = 0; k < sp_cnt[i]; ++k)
+      cost += structured ? linv_column_length(cols[k]) : n - cols[k];
     return cost;
   }
   // out ← sg · Linv aᵢ = sg · Σ_k a_ik Linv(:, k) (Linv lower triangular: rows k..n−1).
@@ -436,10 +485,26 @@ struct DenseQpSolver::Workspace {
     const int* cols = row_cols(i);
     const double* vals = row_vals(i);
     out.setZero();
-    for (int k = 0; k < sp_cnt[i]; ++k) {
-      const int col = cols[k];
-      out.tail(n - col) += (sg * vals[k]) * linv->col(col).tail(n - col);
+    for (int k = 0; k < sp_cnt[i]; ++k) linv_column<false>(cols[k], sg * vals[k], out);
+  }
+  // hx ← H xv, over the blocks of H that may be non-zero (H symmetric: an off-diagonal block of
+  // the lower triangle is read once, for both halves).
+  void h_times(const VecX& xv) {
+    const auto& H = prob->H;
+    if (!structured) {
+      hx.head(n).noalias() = H * xv.head(n);
+      return;
     }
+    for (int I = 0; I < nb; ++I)
+      hx.segment(bs[I], blen(I)).noalias() =
+          H.block(bs[I], bs[I], blen(I), blen(I)) * xv.segment(bs[I], blen(I));
+    for (int I = 1; I < nb; ++I)
+      for (int J = 0; J < I; ++J) {
+        if (!nz(I, J)) continue;
+        const auto HIJ = H.block(bs[I], bs[J], blen(I), blen(J));
+        hx.segment(bs[I], blen(I)).noalias() += HIJ * xv.segment(bs[J], blen(J));
+        hx.segment(bs[J], blen(J)).noalias() += HIJ.transpose() * xv.segment(bs[I], blen(I));
+      }
   }
 
   // Bb(:, 0..k-1) = Linv · Nb(:, 0..k-1) for lower-triangular Linv, by panels of 32 columns of
@@ -459,19 +524,36 @@ struct DenseQpSolver::Workspace {
     }
   }
 
-  // v ← L⁻¹ v
+  // v ← L⁻¹ v (by blocks of the pattern: a triangular block and the marked blocks left of it)
   void apply_linv(Eigen::Ref<VecX> v) {
     if (linv) {
-      tmp2.head(n).noalias() = linv->triangularView<Eigen::Lower>() * v;
+      for (int I = 0; I < nb; ++I) {
+        const int sI = bs[I], nI = blen(I);
+        auto oI = tmp2.segment(sI, nI);
+        oI.noalias() =
+            linv->block(sI, sI, nI, nI).triangularView<Eigen::Lower>() * v.segment(sI, nI);
+        for (int J = 0; J < I; ++J)
+          if (nz(I, J))
+            oI.noalias() += linv->block(sI, bs[J], nI, blen(J)) * v.segment(bs[J], blen(J));
+      }
       v = tmp2.head(n);
     } else {
       L.topLeftCorner(n, n).triangularView<Eigen::Lower>().solveInPlace(v);
     }
   }
-  // v ← L⁻ᵀ v
+  // v ← L⁻ᵀ v (by blocks, as apply_linv)
   void apply_linvt(Eigen::Ref<VecX> v) {
     if (linv) {
-      tmp2.head(n).noalias() = linv->triangularView<Eigen::Lower>().transpose() * v;
+      for (int J = 0; J < nb; ++J) {
+        const int sJ = bs[J], nJ = blen(J);
+        auto oJ = tmp2.segment(sJ, nJ);
+        oJ.noalias() = linv->block(sJ, sJ, nJ, nJ).triangularView<Eigen::Lower>().transpose() *
+                       v.segment(sJ, nJ);
+        for (int I = J + 1; I < nb; ++I)
+          if (nz(I, J))
+            oJ.noalias() +=
+                linv->block(bs[I], sJ, blen(I), nJ).transpose() * v.segment(bs[I], blen(I));
+      }
       v = tmp2.head(n);
     } else {
       L.topLeftCorner(n, n).triangularView<Eigen::Lower>().transpose().solveInPlace(v);
@@ -500,7 +582,7 @@ struct DenseQpSolver::Workspace {
     if (idx < n) {
       bp.head(n).setZero();
       if (linv) {
-        bp.segment(idx, n - idx) = sg * linv->col(idx).tail(n - idx);
+        linv_column<true>(idx, sg, bp.head(n));
       } else {
         bp[idx] = sg;
         L.block(idx, idx, n - idx, n - idx)
@@ -737,6 +819,7 @@ bool DenseQpSolver::input_is_valid(const QpProblem& p, const CRefMatX* linv) con
   // end), in A in its row norms (computed with the first product A x).
   if (!all_finite(p.g)) return false;
   if (p.rows && !sparse_rows_valid(*p.rows, n, m)) return false;
+  if (p.blocks && !block_pattern_valid(*p.blocks, n)) return false;
   for (int i = 0; i < n; ++i) {
     const double l = p.lb[i], u = p.ub[i];
     if (std::isnan(l) || std::isnan(u) || l > u || l == kInf || u == -kInf) return false;
@@ -761,6 +844,15 @@ bool DenseQpSolver::sparse_rows_valid(const SparseRows& r, int n, int m) {
   return true;
 }
 
+// 1..kMaxBlocks blocks from 0 to n, each non-empty.
+bool DenseQpSolver::block_pattern_valid(const BlockPattern& b, int n) {
+  if (b.count < 1 || b.count > BlockPattern::kMaxBlocks) return false;
+  if (b.start[0] != 0 || b.start[b.count] != n) return false;
+  for (int k = 0; k < b.count; ++k)
+    if (b.start[k + 1] <= b.start[k]) return false;
+  return true;
+}
+
 // The workspace set up for a solve of the (valid) problem p.
 void DenseQpSolver::begin_solve(const QpProblem& p, const CRefMatX* linv) {
   Workspace& ws = *ws_;
@@ -772,6 +864,7 @@ void DenseQpSolver::begin_solve(const QpProblem& p, const CRefMatX* linv) {
   ws.m = m;
   ws.q = 0;
   ws.have_h = p.H.rows() == n && p.H.cols() == n;
+  ws.set_blocks(p.blocks);
   std::fill(ws.state.begin(), ws.state.begin() + n + m, kInactive);
   std::fill(ws.sp_cnt.begin(), ws.sp_cnt.begin() + m, -1);
   ws.sp_all = false;

@@ -335,6 +335,109 @@ TEST(qp_status, InvalidCallerSparseRows) {
   }
 }
 
+// QpProblem::blocks: H = M Mᵀ with M lower triangular by blocks [M00 0 0; 0 M11 0; M20 M21 M22]
+// (the translation MPC's structure: H and L⁻¹ = M⁻¹ have zero (1, 0) blocks), sometimes a
+// pattern with more blocks or every block marked.
+struct BlockedQp {
+  RandomQp q;
+  MatX Linv;
+  BlockPattern pattern;
+};
+
+BlockedQp blocked_qp(std::mt19937_64& rng, int k) {
+  RandomQpOptions o;
+  const bool big = k % 3 == 0;
+  o.n = big ? rand_int(rng, 60, 136) : rand_int(rng, 3, 40);
+  o.m = big ? rand_int(rng, 60, 256) : rand_int(rng, 0, 80);
+  o.pull = std::uniform_real_distribution<double>(0.5, 6.0)(rng);
+  BlockedQp b{random_qp(o, rng), MatX(), BlockPattern{}};
+  const int n = o.n, a = rand_int(rng, 1, n - 2), c = rand_int(rng, a + 1, n - 1);
+  b.pattern.count = 3;
+  b.pattern.start = {0, a, c, n};
+  b.pattern.set_lower(2, 0);
+  b.pattern.set_lower(2, 1);
+  if (k % 5 == 1) b.pattern.set_lower(1, 0);  // marked but zero: still correct
+  std::normal_distribution<double> nd;
+  MatX M = MatX::Zero(n, n);
+  for (int j = 0; j < n; ++j) {
+    M(j, j) = 1.0 + std::abs(nd(rng));
+    for (int i = j + 1; i < n; ++i)
+      if (!(i >= a && i < c && j < a)) M(i, j) = 0.3 * nd(rng) / std::sqrt(n);
+  }
+  b.q.H = M * M.transpose();
+  b.q.H = 0.5 * (b.q.H + b.q.H.transpose()).eval();
+  b.Linv = M.triangularView<Eigen::Lower>().solve(MatX::Identity(n, n));
+  for (int j = 0; j < a; ++j)  // exact zeros where the pattern says so
+    for (int i = a; i < c; ++i) b.Linv(i, j) = b.q.H(i, j) = b.q.H(j, i) = 0.0;
+  return b;
+}
+
+TEST(qp_kkt, BlockPatternGivesTheSameSolution) {
+  std::mt19937_64 rng(31);
+  double worst = 0.0, worst_d = 0.0;
+  for (int k = 0; k < 150; ++k) {
+    const BlockedQp b = blocked_qp(rng, k);
+    const int n = b.q.n(), m = std::max(1, b.q.m());
+    QpProblem with = b.q.problem();
+    with.blocks = &b.pattern;
+    QpSettings st;
+    st.max_iterations = 100000;
+    DenseQpSolver plain(n, m, st), blocked(n, m, st);
+    for (int mode = 0; mode < 2; ++mode) {  // H given, then Linv given
+      const QpResult& ra = mode == 0 ? plain.solve(b.q.problem())
+                                     : plain.solve_with_inverse_factor(b.q.problem(), b.Linv);
+      ASSERT_EQ(ra.status, QpStatus::kOptimal) << k;
+      const VecX xa = ra.x.head(n);
+      const std::vector<ActiveConstraint> exact(ra.active_set.begin(), ra.active_set.end());
+      for (int trial = 0; trial < 2; ++trial) {  // cold, then from the exact working set
+        std::vector<ActiveConstraint> guess;
+        if (trial == 1) guess = exact;
+        blocked.set_working_set_guess(guess.data(), static_cast<int>(guess.size()));
+        const QpResult& rb =
+            mode == 0 ? blocked.solve(with) : blocked.solve_with_inverse_factor(with, b.Linv);
+        ASSERT_EQ(rb.status, QpStatus::kOptimal) << k << " mode " << mode;
+        const Kkt e = kkt_residuals(b.q.problem(), rb);
+        EXPECT_LE(e.max(), kKktTol) << k << " mode " << mode << " trial " << trial;
+        const double d = rel_diff(rb.x.head(n), xa);
+        EXPECT_LE(d, 1e-9) << k << " mode " << mode << " trial " << trial;
+        EXPECT_NEAR(rb.objective, ra.objective, 1e-9 * (1.0 + std::abs(ra.objective))) << k;
+        worst = std::max(worst, e.max());
+        worst_d = std::max(worst_d, d);
+      }
+    }
+  }
+  std::printf("[ qp ] block pattern: worst KKT residual %.2e, worst difference %.2e\n", worst,
+              worst_d);
+}
+
+TEST(qp_status, InvalidBlockPattern) {
+  std::mt19937_64 rng(37);
+  RandomQpOptions o;
+  o.n = 6;
+  o.m = 4;
+  const RandomQp q = random_qp(o, rng);
+  DenseQpSolver solver(o.n, o.m);
+  for (int bad = 0; bad < 5; ++bad) {
+    BlockPattern b;
+    b.count = 2;
+    b.start = {0, 3, 6};
+    if (bad == 0) b.count = 0;
+    if (bad == 1) b.count = BlockPattern::kMaxBlocks + 1;
+    if (bad == 2) b.start = {0, 3, 5};  // does not end at n
+    if (bad == 3) b.start = {0, 0, 6};  // empty block
+    if (bad == 4) b.start = {1, 3, 6};  // does not start at 0
+    QpProblem p = q.problem();
+    p.blocks = &b;
+    EXPECT_EQ(solver.solve(p).status, QpStatus::kInvalidInput) << bad;
+  }
+  BlockPattern ok;
+  ok.count = 1;
+  ok.start = {0, 6};
+  QpProblem p = q.problem();
+  p.blocks = &ok;
+  EXPECT_EQ(solver.solve(p).status, QpStatus::kOptimal);
+}
+
 TEST(qp_kkt, FixedVariablesAndEqualityRowsMixed) {
   // lb = ub on variables and lbA = ubA on rows describing the same constraint (dependent
   // equalities, consistent): the duplicate must be skipped, not reported infeasible.

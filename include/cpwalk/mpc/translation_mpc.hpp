@@ -171,6 +171,8 @@ class TranslationMpc {
   std::vector<int> row_count_, row_col_;
   std::vector<double> row_val_;
   qp::SparseRows sparse_rows_;
+  // The zero blocks of H and L⁻¹ for the solver: [ξ_x; ξ_y; w], no ξ_x–ξ_y coupling.
+  qp::BlockPattern blocks_;
   int a_rows_ = 0, a_N_ = 0;  // the rows and N of the entries of A_ (zero elsewhere)
   int j_ = 0;                 // the phase of the last build
   std::array<std::pair<int, int>, kMaxSteps> boundary_{};  // (interval, step) of SS→SS switches

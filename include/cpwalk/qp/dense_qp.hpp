@@ -13,6 +13,7 @@
 ///
 /// THIS HEADER IS THE CONTRACT used by the rest of cpwalk. See docs/qp.md for the algorithm.
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string_view>
@@ -123,6 +124,25 @@ struct SparseRows {
   int stride = 0;               ///< ≥ every count
 };
 
+/// @brief The zero blocks of H and L⁻¹, when the caller knows them (optional, QpProblem::blocks;
+/// docs/qp.md, "Block pattern"). The variables form `count` contiguous blocks, block b =
+/// [start[b], start[b+1]) (start[0] = 0, start[count] = n, strictly increasing). Block (I, J),
+/// I > J, of the lower triangle of H — and, in inverse-factor mode, of L⁻¹ — is zero unless
+/// `lower(I, J)`; H is symmetric (its block (J, I) is the transpose). The diagonal blocks are never
+/// zero. Entries of a block that is not marked must be zero (not checked): the solver skips
+/// them in its products with H and L⁻¹ (when it factors H itself, only in those with H).
+struct BlockPattern {
+  static constexpr int kMaxBlocks = 8;      ///< most blocks a pattern can have
+  int count = 0;                            ///< blocks, 1..kMaxBlocks
+  std::array<int, kMaxBlocks + 1> start{};  ///< first variable of each block, then n
+  /** @brief nonzero[I · kMaxBlocks + J] (I > J): block (I, J) may be non-zero. */
+  std::array<bool, kMaxBlocks * kMaxBlocks> nonzero{};
+  /// @brief Block (I, J), I > J, of the lower triangle may be non-zero.
+  bool lower(int I, int J) const { return nonzero[static_cast<size_t>(I) * kMaxBlocks + J]; }
+  /// @brief Marks block (I, J), I > J, as possibly non-zero.
+  void set_lower(int I, int J) { nonzero[static_cast<size_t>(I) * kMaxBlocks + J] = true; }
+};
+
 /// @brief Problem data for one solve, as views (no copies). n = g.size(), m = A.rows() (m may be
 /// 0).
 struct QpProblem {
@@ -135,6 +155,8 @@ struct QpProblem {
   CRefVecX ub;   ///< n
   /** @brief Optional: the non-zeros of A's rows (SparseRows); nullptr: the solver finds them. */
   const SparseRows* rows = nullptr;
+  /** @brief Optional: the zero blocks of H and L⁻¹ (BlockPattern); nullptr: dense. */
+  const BlockPattern* blocks = nullptr;
 };
 
 /// @brief Dense Goldfarb–Idnani dual active-set solver for strictly convex QPs (docs/qp.md),
@@ -190,6 +212,7 @@ class DenseQpSolver {
   void reset_result();
   bool input_is_valid(const QpProblem& problem, const CRefMatX* linv) const;
   static bool sparse_rows_valid(const SparseRows& rows, int n, int m);
+  static bool block_pattern_valid(const BlockPattern& b, int n);
   void begin_solve(const QpProblem& problem, const CRefMatX* linv);
   bool factorize();
   bool start_unconstrained();
