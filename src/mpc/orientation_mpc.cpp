@@ -169,10 +169,13 @@ void OrientationMpc::write_plan(const OrientationMpcInput& in, const VecX& x, in
   for (int f = 0; f + 1 < m_; ++f) result_.foot_yaws[f + 1] = in.foot_yaw0 + x(N + f);
   result_.trunk_yaw(0) = in.yaw;
   result_.trunk_yaw_rate(0) = in.yaw_rate;
-  result_.trunk_yaw.segment(1, N).noalias() = pred_.U_theta().topLeftCorner(N, N) * u;
+  // U_θ and U_θ̇ are lower triangular (yaw_prediction.cpp): half the products.
+  result_.trunk_yaw.segment(1, N).noalias() =
+      pred_.U_theta().topLeftCorner(N, N).triangularView<Eigen::Lower>() * u;
   result_.trunk_yaw.segment(1, N) += s_th_.head(N);
   result_.trunk_yaw.segment(1, N).array() += in.foot_yaw0;
-  result_.trunk_yaw_rate.segment(1, N).noalias() = pred_.U_dtheta().topLeftCorner(N, N) * u;
+  result_.trunk_yaw_rate.segment(1, N).noalias() =
+      pred_.U_dtheta().topLeftCorner(N, N).triangularView<Eigen::Lower>() * u;
   result_.trunk_yaw_rate.segment(1, N) += s_dth_.head(N);
   result_.yaw_acc_next = in.yaw_acc + s_.sampling_time * u(0);
 }

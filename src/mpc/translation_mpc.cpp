@@ -230,8 +230,10 @@ void TranslationMpc::build_hessian(const TranslationMpcInput& in) {
   H.block(0, 2 * N, N, nw) = -gamma * Gx;
   H.block(N, 2 * N, N, nw) = -gamma * Gy;
   auto Hw = H.block(2 * N, 2 * N, nw, nw);
-  Hw.noalias() = gamma * Gx.transpose() * Gx;
-  Hw.noalias() += gamma * Gy.transpose() * Gy;
+  // Coefficient-based (lazyProduct): 64 dot products of two columns; Eigen's blocked GEMM packs
+  // its operands first, which costs more at this size (measured: the stage 3.2 → 3.0 µs).
+  Hw.noalias() = gamma * Gx.transpose().lazyProduct(Gx);
+  Hw.noalias() += gamma * Gy.transpose().lazyProduct(Gy);
   // ZMP variation relative to the footsteps: at a switch between two single-support steps the
   // ZMP's jump by the step itself, f_s − f_{s−1} = B_h w, is not penalised (docs/formulation.md):
   //   κ/2 ‖D P_ξ ξ_h + δ_h − B_h w‖²  adds −κ (DP)ᵀB_h to the ξ–w block and κ B_hᵀB_h to w–w.
@@ -575,7 +577,7 @@ void TranslationMpc::write_plan(const TranslationMpcInput& in, const VecX& x) {
     const VecX& cc = h == 0 ? cc_x_ : cc_y_;
     for (int i = 0; i < N; ++i) zmp(i) = f0 + a * xi(i) + b * (i == 0 ? xi0 : xi(i - 1));
     cp.head(N) = xi.array() + f0;
-    com.head(N).noalias() = pred_.G_c().topLeftCorner(N, N) * xi;
+    com.head(N).noalias() = pred_.G_c().topLeftCorner(N, N).triangularView<Eigen::Lower>() * xi;
     com.head(N) += cc.head(N);
     com.head(N).array() += f0;
     ref.head(N).noalias() = (h == 0 ? Gx_ : Gy_).topLeftCorner(N, nw_) * wv;
