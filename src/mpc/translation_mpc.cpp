@@ -185,6 +185,11 @@ void TranslationMpc::build(const TranslationMpcInput& in) {
   N_ = in.layout.samples();
   n_ = 2 * N_ + nw_;
   j_ = in.layout.elapsed;
+  // H and L⁻¹ = [L0⁻¹ 0 0; 0 L0⁻¹ 0; * * L22⁻¹] (build_factor): the ξ_y–ξ_x blocks are zero.
+  blocks_.count = 3;
+  blocks_.start = {0, N_, 2 * N_, n_};
+  blocks_.set_lower(2, 0);
+  blocks_.set_lower(2, 1);
   build_cp_reference(in);
   lap(prof_, CycleStage::kCpReference);
   build_hessian(in);
@@ -225,8 +230,10 @@ void TranslationMpc::build_hessian(const TranslationMpcInput& in) {
   H.block(0, 2 * N, N, nw) = -gamma * Gx;
   H.block(N, 2 * N, N, nw) = -gamma * Gy;
   auto Hw = H.block(2 * N, 2 * N, nw, nw);
-  Hw.noalias() = gamma * Gx.transpose() * Gx;
-  Hw.noalias() += gamma * Gy.transpose() * Gy;
+  // Coefficient-based (lazyProduct): 64 dot products of two columns; Eigen's blocked GEMM packs
+  // its operands first, which costs more at this size (measured: the stage 3.2 → 3.0 µs).
+  Hw.noalias() = gamma * Gx.transpose().lazyProduct(Gx);
+  Hw.noalias() += gamma * Gy.transpose().lazyProduct(Gy);
   // ZMP variation relative to the footsteps: at a switch between two single-support steps the
   // ZMP's jump by the step itself, f_s − f_{s−1} = B_h w, is not penalised (docs/formulation.md):
   //   κ/2 ‖D P_ξ ξ_h + δ_h − B_h w‖²  adds −κ (DP)ᵀB_h to the ξ–w block and κ B_hᵀB_h to w–w.
@@ -523,6 +530,7 @@ const TranslationMpcResult& TranslationMpc::solve(const TranslationMpcInput& in)
   lap(prof_, CycleStage::kTranslationRows);
   qp::QpProblem prob = last_problem();
   prob.rows = &sparse_rows_;  // the solver never reads A densely
+  prob.blocks = &blocks_;     // nor the zero ξ_x–ξ_y blocks of H and L⁻¹
   const qp::QpResult& qr = solver_.solve_with_inverse_factor(prob, Linvj_[j_]);
   lap(prof_, CycleStage::kTranslationSolve);
   // No clock reads of its own (about 0.15 us each on a VM's kvm-clock): the solver's time, and
@@ -569,7 +577,7 @@ void TranslationMpc::write_plan(const TranslationMpcInput& in, const VecX& x) {
     const VecX& cc = h == 0 ? cc_x_ : cc_y_;
     for (int i = 0; i < N; ++i) zmp(i) = f0 + a * xi(i) + b * (i == 0 ? xi0 : xi(i - 1));
     cp.head(N) = xi.array() + f0;
-    com.head(N).noalias() = pred_.G_c().topLeftCorner(N, N) * xi;
+    com.head(N).noalias() = pred_.G_c().topLeftCorner(N, N).triangularView<Eigen::Lower>() * xi;
     com.head(N) += cc.head(N);
     com.head(N).array() += f0;
     ref.head(N).noalias() = (h == 0 ? Gx_ : Gy_).topLeftCorner(N, nw_) * wv;
