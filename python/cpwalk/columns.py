@@ -248,6 +248,14 @@ COLUMNS = (
      "the swing sole's true height (simulator) at the cycle's end (0 in double support)"),
     ("stance_z_true", "m", "mujoco",
      "the stance sole's true height at the cycle's end, the lower sole's in double support (below 0: sunk into the soft floor contact)"),
+    ("swing_x_true", "m", "mujoco",
+     "the swing sole's true pose (simulator) at the cycle's end, in the air or not (0 in double support; the stance sole: `lfoot_*`/`rfoot_*`)"),
+    ("swing_y_true", "m", "mujoco",
+     "the swing sole's true pose at the cycle's end, lateral"),
+    ("swing_yaw_true", "rad", "mujoco",
+     "the swing sole's true yaw at the cycle's end"),
+    ("sole_gap_min", "m", "mujoco",
+     "the smallest ground-plane distance between the two soles' true polygons over the cycle's IK ticks in single support (0 if they overlap; 0 in double support)"),
 )
 
 #: Names, in log.csv order.

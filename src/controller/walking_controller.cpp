@@ -251,7 +251,13 @@ bool WalkingController::timing_search_applies(const SteppingCycle& c) const {
   const double time_left = clock_.cycles_left() * s.sampling_time;
   const bool frozen =
       continuity_.have_landing && !out_.push_recovery && time_left <= s.landing_freeze_time + 1e-9;
-  return !frozen;
+  if (frozen) return false;
+  // Where it can matter: in push recovery (a CP error above push_recovery_trigger within
+  // push_recovery_time), or with the timing off nominal (so that it comes back). Otherwise the
+  // nominal timing is kept, as the full search keeps it without a push (measured,
+  // docs/formulation.md); without push detection (trigger 0) the search runs every cycle.
+  const bool nominal = clock_.cycles_left() == model_.samples_per_step - clock_.elapsed();
+  return out_.push_recovery || !nominal || s.push_recovery_trigger <= 0.0;
 }
 
 double WalkingController::timing_cost(const ControllerInput& in, SteppingCycle& c, int cycles,

@@ -89,6 +89,37 @@ double distance_to(const Polygon2& poly, const Vec2& p) {
   return (closest_point(poly, p) - p).norm();
 }
 
+namespace {
+// Separating-axis test over the edge normals of `a`: one of them separates a from b.
+bool separated_by_edges_of(const Polygon2& a, const Polygon2& b) {
+  for (int i = 0; i < a.count; ++i) {
+    const Vec2 e = a.v[(i + 1) % a.count] - a.v[i];
+    const Vec2 axis(-e.y(), e.x());
+    double amin = kInf, amax = -kInf, bmin = kInf, bmax = -kInf;
+    for (int k = 0; k < a.count; ++k) {
+      amin = std::min(amin, axis.dot(a.v[k]));
+      amax = std::max(amax, axis.dot(a.v[k]));
+    }
+    for (int k = 0; k < b.count; ++k) {
+      bmin = std::min(bmin, axis.dot(b.v[k]));
+      bmax = std::max(bmax, axis.dot(b.v[k]));
+    }
+    if (amax < bmin || bmax < amin) return true;
+  }
+  return false;
+}
+}  // namespace
+
+double polygon_distance(const Polygon2& a, const Polygon2& b) {
+  if (a.count == 0 || b.count == 0) return kInf;
+  if (!separated_by_edges_of(a, b) && !separated_by_edges_of(b, a)) return 0.0;  // they overlap
+  // Disjoint convex polygons: the closest pair has a vertex of one of them.
+  double d = kInf;
+  for (int i = 0; i < a.count; ++i) d = std::min(d, distance_to(b, a.v[i]));
+  for (int k = 0; k < b.count; ++k) d = std::min(d, distance_to(a, b.v[k]));
+  return d;
+}
+
 Vec2 centroid(const Polygon2& poly) {
   Vec2 c = Vec2::Zero();
   for (int i = 0; i < poly.count; ++i) c += poly.v[i];

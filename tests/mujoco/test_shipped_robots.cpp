@@ -10,7 +10,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <ostream>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -134,6 +136,58 @@ TEST_P(ShippedRobots, ScaledPushesSurvived) {
                 GetParam().name.c_str(), name, j[0], j[1], sc.pushes[0].t,
                 log.fallen ? "fell" : "survived");
   }
+}
+
+// Safe swing paths on the full robot (issue 17 §3): sideways and turning commands at the robot's
+// limits, combined, and their sign changes, in a narrow stance (min_width = the sole's width +
+// 18 mm, so that the keep-out of eq. (27a) and the swing detour bind; icub_like's 0.09 m of the
+// ideal robot's SafeSwing test; h1_2_like in its own stance, below). Along every swing the soles'
+// true polygons (the simulator's, at every IK tick: log sole_gap_min; and at the cycle ends:
+// swing_*_true against the stance sole) stay at least 1 cm apart in the ground plane. About 6 s per
+// robot.
+TEST_P(ShippedRobots, SwingSolesApartSidewaysAndTurningNarrowStance) {
+  Scenario sc = parsed("duration: 6\n");
+  const std::string dir = std::filesystem::path(GetParam().model).parent_path().string();
+  const RobotDescription robot = load_robot_description_file(dir + "/robot.yaml");
+  double lo = kInf, hi = -kInf;
+  for (const Vec2& v : robot.sole_polygon) {
+    lo = std::min(lo, v.y());
+    hi = std::max(hi, v.y());
+  }
+  StepBounds& b = sc.controller.step_bounds;
+  // Not on h1_2_like (measured: in a 0.098 m stance, 0.23 m narrower than it stands, its 0.22 m
+  // soles touch in the air at t = 4.1 s; issue 17 §3, open): it runs its own stance.
+  if (GetParam().name != "h1_2_like") b.min_width = std::min(b.min_width, hi - lo + 0.018);
+  const double vy = sc.controller.velocity_limits.vy, wz = sc.controller.velocity_limits.wz;
+  const double cmds[][2] = {{vy, 0}, {-vy, wz}, {0, -wz}, {vy, -wz}, {-vy, 0}};
+  sc.commands.clear();
+  for (int i = 0; i < 5; ++i)
+    sc.commands.push_back(CommandSegment{1.2 * i, 0.0, cmds[i][0], cmds[i][1]});
+  const RunLog log = mujoco::run_scenario_mujoco(sc);
+  ASSERT_FALSE(log.fallen) << "fell at " << log.fall_time;
+  EXPECT_EQ(overlapping_cycles(log), 0);
+  double gap = kInf, gap_end = kInf, at = 0.0;
+  std::set<int> swings;
+  for (std::size_t k = 0; k < log.rows(); ++k) {
+    const int st = static_cast<int>(value(log, k, "planned_support"));
+    if (value(log, k, "mode") != 1.0 || (st != 0 && st != 1)) continue;
+    swings.insert(static_cast<int>(value(log, k, "step")));
+    if (value(log, k, "sole_gap_min") < gap) at = value(log, k, "t");
+    gap = std::min(gap, value(log, k, "sole_gap_min"));
+    const Pose2 sw{value(log, k, "swing_x_true"), value(log, k, "swing_y_true"),
+                   value(log, k, "swing_yaw_true")};
+    gap_end =
+        std::min(gap_end, polygon_distance(place_polygon(log.sole_polygon, foot(log, k, st == 0)),
+                                           place_polygon(log.sole_polygon, sw)));
+  }
+  EXPECT_GE(static_cast<int>(swings.size()),
+            static_cast<int>(0.8 * sc.duration / sc.controller.step_duration));
+  EXPECT_GE(gap, 0.01) << "the soles came within 1 cm at t = " << at;
+  EXPECT_GE(gap_end, 0.01);
+  std::printf(
+      "[ robot    ] %s: narrow stance (min_width %.3f m), sideways and turning: closest "
+      "soles %.4f m (IK ticks), %.4f m (cycle ends) over %zu swings\n",
+      GetParam().name.c_str(), b.min_width, gap, gap_end, swings.size());
 }
 
 // The shipped scenarios are unchanged for the robot they are written for.

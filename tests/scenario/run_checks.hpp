@@ -115,24 +115,6 @@ inline int overlapping_cycles(const RunLog& log) {
   return bad;
 }
 
-/// Euclidean distance between two convex polygons, 0 when they overlap (separating-axis test).
-inline double polygon_distance(const Polygon2& a, const Polygon2& b) {
-  if (overlap(a, b)) return 0.0;
-  const auto seg = [](const Vec2& p, const Vec2& u, const Vec2& v) {
-    const Vec2 e = v - u;
-    const double l2 = e.squaredNorm();
-    const double s = l2 > 0 ? std::clamp((p - u).dot(e) / l2, 0.0, 1.0) : 0.0;
-    return (p - u - s * e).norm();
-  };
-  double d = 1e300;
-  for (int i = 0; i < a.count; ++i)
-    for (int k = 0; k < b.count; ++k) {
-      d = std::min(d, seg(a.v[i], b.v[k], b.v[(k + 1) % b.count]));
-      d = std::min(d, seg(b.v[k], a.v[i], a.v[(i + 1) % a.count]));
-    }
-  return d;
-}
-
 /// The smallest ground-plane distance between the swing sole (swing_x, swing_y, swing_yaw) and the
 /// stance sole over every swing of the log, each cycle and `sub` poses interpolated between
 /// consecutive cycles of the same step. The stance is the controller's (planned_support when

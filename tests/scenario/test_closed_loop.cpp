@@ -36,7 +36,8 @@ void expect_basic(const RunLog& log, const Scenario& sc) {
   EXPECT_EQ(log.fallback_cycles, 0);
 }
 
-// The test-side polygon distance (run_checks.hpp) against a brute-force oracle: random convex
+// polygon_distance (model/support_polygon.hpp: the swing-clearance checks and the full robot's
+// sole_gap_min log column) against a brute-force oracle: random convex
 // polygons (hulls of 3-8 random points, random poses), the smallest distance between points
 // sampled on the two boundaries (an upper bound within the sample spacing), 0 when a vertex of
 // one lies inside the other.
@@ -200,8 +201,12 @@ TEST(ClosedLoop, MeasurementDelayIsCompensated) {
       sc.lipm.delay_cycles = d;
       // Without push recovery: the delay's CP errors (above its trigger) would switch it on and
       // the robot would survive a delay of one cycle by recovering from it (docs/faults.md).
+      // Nor the step timing adaptation, on purpose: searching every cycle without push
+      // detection, it recovers from a one-cycle delay too (the reference run must show the fault).
       sc.controller.push_recovery_trigger = 0.0;
+      sc.controller.step_timing_adaptation = false;
       const RunLog uncompensated = run_scenario(sc);
+      sc.controller.step_timing_adaptation = WalkingControllerSettings{}.step_timing_adaptation;
       EXPECT_TRUE(uncompensated.fallen) << name << " " << d << ": the fault does not bite";
       sc.controller.push_recovery_trigger = WalkingControllerSettings{}.push_recovery_trigger;
       sc.controller.measurement_delay_cycles = d;

@@ -328,6 +328,7 @@ TEST(FreeTimingBound, SwingReachBindsOnlyWhenTheFootCannotReachTheBox) {
 
 TEST(FreeTimingBound, TheTimingTheControllerCanUse) {
   WalkingControllerSettings c;
+  c.step_timing_adaptation = false;  // first fixed timing with push recovery's extension
   const double T = c.step_duration;
   StepTimingLimits l = controller_step_timing(c, 0.3);
   EXPECT_DOUBLE_EQ(l.min_duration, T);  // it never ends a step early

@@ -27,6 +27,10 @@ constexpr double kStepEnd = 4.48;
 /// Stepping in place from t = 0 with one 0.05 s push.
 Scenario stepping(double t_push, double jx, double jy, double duration = 8.0) {
   Scenario sc;
+  // Fixed timing with the late step extension, the special case these tests are about, on
+  // purpose (the step timing adaptation, the default, decides the timing instead; the case below
+  // that switches it back on, and the push sweep tests).
+  sc.controller.step_timing_adaptation = false;
   sc.name = "push_recovery_test";
   sc.duration = duration;
   sc.start_stepping = 0.0;
@@ -126,6 +130,15 @@ TEST(PushRecovery, ALatePushExtendsTheStepAndIsSurvived) {
   EXPECT_NEAR(*it, kStepEnd + most * sc.controller.sampling_time, 1e-6);
   ASSERT_NE(it + 1, sw.end());
   EXPECT_NEAR(*(it + 1) - *it, sc.controller.step_duration, 1e-6);
+  // With the step timing adaptation (the default) the same push is survived too, its pushed step
+  // lasting no longer than T_max.
+  Scenario adapted = sc;
+  adapted.controller.step_timing_adaptation = true;
+  const RunLog alog = run_scenario(adapted);
+  EXPECT_FALSE(alog.fallen) << "with the adaptation: fell at " << alog.fall_time;
+  const auto ae = alog.column("step_extended");
+  EXPECT_LE(*std::max_element(ae.begin(), ae.end()),
+            std::lround(sc.controller.step_extension_max / sc.controller.sampling_time));
   // The swing foot stays above the ground until the late touch-down and moves continuously.
   const auto t = log.column("t"), sx = log.column("swing_x"), sz = log.column("swing_z");
   for (std::size_t k = row_at(t, kStepStart + 0.04); k < row_at(t, *it); ++k) {

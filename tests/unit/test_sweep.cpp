@@ -163,9 +163,11 @@ TEST(PushSweep, TinyLipmSweepGivesSaneCellsThatReplay) {
   s.directions = 2;  // forward and backward
   s.phases = 1;      // the middle of the step
   s.settle_time = 2.0;
-  // Fixed step timing, the bound's assumption (push recovery's step extension can beat it:
-  // docs/sweep.md, "Above the bound").
+  // Fixed step timing, the bound's assumption, on purpose (push recovery's step extension and the
+  // step timing adaptation, the default, can beat it: docs/sweep.md, "Above the bound"; the cells
+  // with the adaptation against the free-timing bound: NoCellExceedsTheFreeTimingBound).
   s.base.controller.step_extension_max = 0.0;
+  s.base.controller.step_timing_adaptation = false;
   std::vector<CellResult> seen;
   SweepCallbacks cb;
   cb.on_cell = [&](const CellResult& r) { seen.push_back(r); };

@@ -30,6 +30,9 @@ Polygon2 hull_of(const Polygon2& a, const Polygon2& b);
 double edge_distance(const Polygon2& poly, const Vec2& p);
 /// @brief Euclidean distance from p to the polygon (0 inside).
 double distance_to(const Polygon2& poly, const Vec2& p);
+/// @brief Euclidean distance between two convex polygons, 0 when they overlap (separating-axis
+/// test); +inf when one is empty.
+double polygon_distance(const Polygon2& a, const Polygon2& b);
 /// @brief Closest point of the polygon to p (p itself when inside).
 Vec2 closest_point(const Polygon2& poly, const Vec2& p);
 /// @brief Mean of the polygon's vertices (the origin for an empty polygon).

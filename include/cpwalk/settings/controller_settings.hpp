@@ -76,7 +76,7 @@ struct WalkingControllerSettings : MpcSettings {
    *  every single-support cycle the translation QP is solved for candidate touch-down times in
    *  [step_time_min, step_time_max] and the cheapest plan is kept. false: fixed timing with the
    *  push-recovery step extension. */
-  bool step_timing_adaptation = false;
+  bool step_timing_adaptation = true;
   /** @brief 1/s², weight of the step-duration change (T − step_duration)² added to the QP's
    *  cost when candidate timings are compared (≥ 0). */
   double step_timing_weight = 0.05;

@@ -177,7 +177,14 @@ enum class ColumnPlants {
   X(swing_z_true, "m", kMujoco, "the swing sole's true height (simulator) at the cycle's end (0 in " \
     "double support)")                                                                            \
   X(stance_z_true, "m", kMujoco, "the stance sole's true height at the cycle's end, the lower " \
-    "sole's in double support (below 0: sunk into the soft floor contact)")
+    "sole's in double support (below 0: sunk into the soft floor contact)")                      \
+  X(swing_x_true, "m", kMujoco, "the swing sole's true pose (simulator) at the cycle's end, in the " \
+    "air or not (0 in double support; the stance sole: `lfoot_*`/`rfoot_*`)")                    \
+  X(swing_y_true, "m", kMujoco, "the swing sole's true pose at the cycle's end, lateral")          \
+  X(swing_yaw_true, "rad", kMujoco, "the swing sole's true yaw at the cycle's end")                \
+  X(sole_gap_min, "m", kMujoco, "the smallest ground-plane distance between the two soles' true "   \
+    "polygons over the cycle's IK ticks in single support (0 if they overlap; 0 in double "       \
+    "support)")
 // clang-format on
 
 /// @brief A column's index in a full log row (LogRow), by name: `Col::com_x`.

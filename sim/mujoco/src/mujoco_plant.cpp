@@ -10,6 +10,7 @@
 #include "cpwalk/core/check.hpp"
 #include "cpwalk/io/yaml_io.hpp"
 #include "cpwalk/model/lipm.hpp"
+#include "cpwalk/model/support_polygon.hpp"
 
 namespace cpwalk::mujoco {
 
@@ -481,6 +482,10 @@ void MujocoPlant::update_hold() {
 // The IK at the start of an IK period `tau` into the cycle, and the servo setpoints.
 void MujocoPlant::ik_step(double tau) {
   update_hold();
+  if (cyc_.single)  // the soles' true ground-plane distance (log sole_gap_min)
+    cyc_.sole_gap = std::min(
+        cyc_.sole_gap, polygon_distance(place_polygon(robot_.sole_polygon, site_pose(id_.lsite)),
+                                        place_polygon(robot_.sole_polygon, site_pose(id_.rsite))));
   const double ta = std::min(tau + ik_every_ * dt_, T_);  // the setpoint's target time
   const IkTargets tg = holding_ ? held_targets() : targets(tau, ta);
   last_tg_ = tg;
@@ -871,6 +876,11 @@ void MujocoPlant::write_log(LogRow& row) const {
   const double zl = d_->site_xpos[3 * id_.lsite + 2], zr = d_->site_xpos[3 * id_.rsite + 2];
   row.set(Col::swing_z_true, f < 0 ? 0.0 : f == 0 ? zl : zr);
   row.set(Col::stance_z_true, f < 0 ? std::min(zl, zr) : f == 0 ? zr : zl);
+  const Pose2 sw = f < 0 ? Pose2{0.0, 0.0, 0.0} : site_pose(f == 0 ? id_.lsite : id_.rsite);
+  row.set(Col::swing_x_true, sw.x);
+  row.set(Col::swing_y_true, sw.y);
+  row.set(Col::swing_yaw_true, sw.yaw);
+  row.set(Col::sole_gap_min, f < 0 || !std::isfinite(cyc_.sole_gap) ? 0.0 : cyc_.sole_gap);
 }
 
 void MujocoPlant::summarize(RunSummary& s) const {

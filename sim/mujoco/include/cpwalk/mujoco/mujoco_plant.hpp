@@ -69,6 +69,7 @@ class MujocoPlant final : public Plant {
     bool single = false, stance[2] = {true, true};
     const ControllerOutput* out = nullptr;
     double ik_com = 0.0, ik_foot = 0.0, ik_us = 0.0;
+    double sole_gap = kInf;  // smallest true distance of the two soles at the IK ticks (single)
     Vec2 zmp_sum{0, 0}, contact_force_sum{0, 0}, zmp_last{0, 0}, ext_force{0, 0};
     double zmp_n = 0.0, lfz = 0.0, rfz = 0.0, torque_ratio = 0.0;
     bool zmp_last_valid = false;
