@@ -85,6 +85,10 @@ def _scenario(sim, model_error, fault, push):
     if not path:
         raise FileNotFoundError("cpwalk.faults_product: scenarios/push_forward.yaml not found")
     sc = cpwalk.Scenario.load(path)
+    # The claims (docs/faults_product.json) were measured with fixed step timing, before the step
+    # timing adaptation became the default (issue 17; with it some falls are survived, e.g. the
+    # full robot's delay_2 with left_5). Kept until the product is re-measured.
+    sc.controller.step_timing_adaptation = False
     sc.duration = DURATION
     p = cpwalk.Push()
     p.t, p.duration = PUSH_TIME, 0.05

@@ -100,6 +100,10 @@ def _set(obj, dotted, value, couple=None):
 
 def _load(exp, quick):
     sc = cpwalk.Scenario.load(os.path.join(_scenario_dir(), exp["scenario"] + ".yaml"))
+    # The page was measured with fixed step timing (before the step timing adaptation became the
+    # default, issue 17): with it a 14 N·s push is recovered with l_x = 0.06 m too. Kept until the
+    # page is re-measured.
+    sc.controller.step_timing_adaptation = False
     if "impulse" in exp and sc.pushes:
         p = sc.pushes[0]
         imp = list(p.impulse)
