@@ -103,11 +103,13 @@ assert len(rows) == 2, len(rows)
 assert sorted(float(r['direction_deg']) for r in rows) == [0.0, 180.0]
 for r in rows:
     assert r['sim'] == 'lipm' and r['status'] == 'ok', r
-    assert 0 < float(r['survived_impulse']) <= float(r['bound_impulse']) + 0.25, r
+    # the step timing adaptation (the default) beats the fixed-timing bound, never the free one
+    assert 0 < float(r['survived_impulse']) <= float(r['free_bound_impulse']) + 0.25, r
     assert math.isfinite(float(r['ratio'])), r
     assert float(r['push_time']) + float(r['push_duration']) < float(r['duration_s'])
 s = json.load(open('$work/sw/summary.json'))
-assert 0 < s['lipm']['min_ratio'] <= s['lipm']['mean_ratio'] <= 1.0, s
+assert 0 < s['lipm']['min_ratio'] <= s['lipm']['mean_ratio'], s
+assert 0 < s['lipm']['free_min_ratio'] <= s['lipm']['free_mean_ratio'] <= 1.0, s
 assert os.path.isfile('$work/sw/sweep_phase0.png')
 " && ok || bad "sweep outputs"
 replay=$(ls "$work/sw/replay/"lipm_stepping_d000_p0.yaml 2>/dev/null)
