@@ -130,6 +130,9 @@ TEST(MujocoStabilizer, TheMeasuredStateWalksWithTouchdownFromContact) {
 TEST(MujocoStabilizer, TheMeasuredStateFallsWithTimeDrivenTouchdown) {
   Scenario sc = shipped("measured_walk", 8.0);
   sc.controller.contact_switch_window = 0.0;
+  // At fixed timing, on purpose: the fall this documents (with the step timing adaptation, the
+  // default, the robot walks on; measured 21 December 2026).
+  sc.controller.step_timing_adaptation = false;
   const RunLog log = mujoco::run_scenario_mujoco(sc);
   EXPECT_TRUE(log.fallen) << "L = 1, stabilizer S3, the support switching on time";
   for (std::size_t k = 0; k < log.rows(); ++k) ASSERT_EQ(value(log, k, "contact_switch"), 0.0);
@@ -166,6 +169,9 @@ double landing_shortfall(const RunLog& log, double t_push) {
 TEST(MujocoStabilizer, SwingClearanceLandsThePushedStepWhereItWasPlanned) {
   Scenario sc = measured("push_forward", 6.0);
   ASSERT_EQ(sc.mujoco.swing_clearance_slope, 0.0) << "off by default";
+  // At fixed timing, on purpose: the fall without the clearance is the reference (with the step
+  // timing adaptation, the default, that run survives too; measured 21 December 2026).
+  sc.controller.step_timing_adaptation = false;
   const double t_push = sc.pushes.at(0).t;
   const RunLog without = mujoco::run_scenario_mujoco(sc);
   sc.mujoco.swing_clearance_slope = 0.3;
@@ -210,6 +216,9 @@ StepStarts step_starts(const RunLog& log, double t_end) {
 TEST(MujocoStabilizer, SwingLandingSpeedLandsEachStepOnTime) {
   Scenario sc = measured("push_left", 8.0);
   ASSERT_EQ(sc.mujoco.swing_landing_speed, 0.0) << "off by default";
+  // At fixed timing, on purpose: the fall without the landing speed is the reference (with the
+  // step timing adaptation, the default, that run survives too; measured 21 December 2026).
+  sc.controller.step_timing_adaptation = false;
   sc.mujoco.swing_clearance_slope = 0.32;  // S4
   sc.pushes.at(0).t = 4.0;
   sc.pushes.at(0).impulse = {0.0, 3.5, 0.0};
