@@ -186,7 +186,14 @@ enum class ColumnPlants {
     "is where it was last loaded)")                                                               \
   X(lsole_y, "m", kMujoco, "true left sole centre at the cycle's end, lateral")                   \
   X(rsole_x, "m", kMujoco, "true right sole centre at the cycle's end, also in the air")          \
-  X(rsole_y, "m", kMujoco, "true right sole centre at the cycle's end, lateral")
+  X(rsole_y, "m", kMujoco, "true right sole centre at the cycle's end, lateral") \
+  X(swing_x_true, "m", kMujoco, "the swing sole's true pose (simulator) at the cycle's end, in the " \
+    "air or not (0 in double support; the stance sole: `lfoot_*`/`rfoot_*`)")                    \
+  X(swing_y_true, "m", kMujoco, "the swing sole's true pose at the cycle's end, lateral")          \
+  X(swing_yaw_true, "rad", kMujoco, "the swing sole's true yaw at the cycle's end")                \
+  X(sole_gap_min, "m", kMujoco, "the smallest ground-plane distance between the two soles' true "   \
+    "polygons over the cycle's IK ticks in single support (0 if they overlap; 0 in double "       \
+    "support)")
 // clang-format on
 
 /// @brief A column's index in a full log row (LogRow), by name: `Col::com_x`.
