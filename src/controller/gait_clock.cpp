@@ -28,19 +28,19 @@ bool GaitClock::apply_contact(SwingContact contact, double T, double early_windo
   // in contact yet (late) may hold the switch for a few cycles.
   contact_switch_ = false;
   if (ds() || contact == SwingContact::kUnknown) return false;
-  const double left = (ns_ - j_) * T;  // to the planned touch-down
-  if (contact == SwingContact::kLoaded && j_ < ns_ && switch_window > 0 &&
+  const double left = (td_ - j_) * T;  // to the planned touch-down
+  if (contact == SwingContact::kLoaded && j_ < td_ && switch_window > 0 &&
       left <= switch_window + 1e-9) {
     contact_switch_ = true;
-    j_ = ns_;  // switch_due(): the step ends at the measured touch-down
+    j_ = td_;  // the single support ends at the measured touch-down (switch_due() when d = 0)
     return false;
   }
-  if (contact == SwingContact::kLoaded && j_ < ns_ && early_window > 0 &&
+  if (contact == SwingContact::kLoaded && j_ < td_ && early_window > 0 &&
       left <= early_window + 1e-9)
     return true;
-  if (contact == SwingContact::kNoContact && j_ >= ns_ && late_wait_ < late_max_cycles) {
+  if (contact == SwingContact::kNoContact && j_ == td_ && late_wait_ < late_max_cycles) {
     ++late_wait_;
-    j_ = ns_ - 1;  // the last sample of the step again
+    j_ = td_ - 1;  // the last sample of the single support again
   }
   return false;
 }

@@ -39,7 +39,7 @@ WalkingController::WalkingController(const WalkingControllerSettings& settings,
     : model_(settings, robot),
       orientation_(model_.settings),
       translation_(model_.settings, model_.robot),
-      clock_(model_.samples_per_step),
+      clock_(model_.samples_per_step, model_.settings.transfer_samples()),
       plan_(model_.settings.horizon_samples()) {}
 
 void WalkingController::set_qp_settings(const qp::QpSettings& q) {
@@ -87,7 +87,7 @@ bool WalkingController::input_valid(const ControllerInput& in) const {
 Polygon2 WalkingController::support_polygon(const ControllerInput& in) const {
   const Polygon2 lp = place_polygon(model_.robot.sole_polygon, in.left_foot);
   const Polygon2 rp = place_polygon(model_.robot.sole_polygon, in.right_foot);
-  if (!clock_.stepping() || clock_.ds()) return hull_of(lp, rp);
+  if (!clock_.stepping() || clock_.ds() || clock_.in_transfer()) return hull_of(lp, rp);
   return clock_.support() == Support::kLeft ? lp : rp;
 }
 
@@ -247,8 +247,10 @@ bool WalkingController::timing_search_applies(const SteppingCycle& c) const {
   // Step timing adaptation (docs/formulation.md, "Step timing"): in single support, while the
   // landing is still a decision (not landed, not frozen) and no late contact is awaited.
   const WalkingControllerSettings& s = model_.settings;
-  if (!s.step_timing_adaptation || c.ds || c.landed_early || clock_.late_wait() > 0) return false;
-  const double time_left = clock_.cycles_left() * s.sampling_time;
+  if (!s.step_timing_adaptation || c.ds || c.landed_early || clock_.late_wait() > 0 ||
+      clock_.in_transfer())
+    return false;
+  const double time_left = (clock_.cycles_left() - clock_.transfer()) * s.sampling_time;
   const bool frozen =
       continuity_.have_landing && !out_.push_recovery && time_left <= s.landing_freeze_time + 1e-9;
   return !frozen;
@@ -261,7 +263,7 @@ double WalkingController::timing_cost(const ControllerInput& in, SteppingCycle& 
   // cycles); its cost is the translation QP's optimum plus the weight on the step's duration.
   const WalkingControllerSettings& s = model_.settings;
   c.layout = HorizonLayout{model_.samples_per_step, model_.steps, model_.samples_per_step - cycles,
-                           s.sampling_time};
+                           s.sampling_time, clock_.transfer()};
   plan(in, c, orr, tr);
   if (!orr || !tr) return kInf;
   const double dT = (clock_.elapsed() + cycles) * s.sampling_time - s.step_duration;
@@ -272,12 +274,13 @@ void WalkingController::search_timing(const ControllerInput& in, SteppingCycle& 
                                       const OrientationMpcResult*& orr,
                                       const TranslationMpcResult*& tr) {
   // The cycles left in the current step, r ∈ [lo, hi] (T_min ≤ (elapsed + r) T ≤ T_max,
-  // 1 ≤ r ≤ n_s): from the last decision r0, probe r0 − 1 and r0 + 1, then go on in the
-  // direction that lowers the cost with doubling strides while it does (docs/formulation.md,
-  // "Step timing"). Each candidate solves both QPs (warm-started); the best one is kept.
-  const int ns = model_.samples_per_step, e = clock_.elapsed();
-  const int hi = std::clamp(model_.step_cycles.max - e, 1, ns);
-  const int lo = std::clamp(model_.step_cycles.min - e, 1, hi);
+  // d + 1 ≤ r ≤ n_s: the transfer's d cycles follow the touch-down, r − d cycles away): from the
+  // last decision r0, probe r0 − 1 and r0 + 1, then go on in the direction that lowers the cost
+  // with doubling strides while it does (docs/formulation.md, "Step timing"). Each candidate solves
+  // both QPs (warm-started); the best one is kept.
+  const int ns = model_.samples_per_step, e = clock_.elapsed(), d = clock_.transfer();
+  const int hi = std::clamp(model_.step_cycles.max - e, d + 1, ns);
+  const int lo = std::clamp(model_.step_cycles.min - e, d + 1, hi);
   const int r0 = std::clamp(clock_.cycles_left(), lo, hi);
   int best = r0, last = r0;
   double best_cost = kInf;
@@ -303,7 +306,7 @@ void WalkingController::search_timing(const ControllerInput& in, SteppingCycle& 
   }
   if (last != best) timing_cost(in, c, best, orr, tr);  // the kept plan is the best's
   clock_.set_cycles_left(best);
-  continuity_.swing.retime(in.time, in.time + best * model_.settings.sampling_time);
+  continuity_.swing.retime(in.time, in.time + (best - d) * model_.settings.sampling_time);
 }
 
 void WalkingController::fail_stepping_cycle(const ControllerInput& in, CycleStatus why) {
@@ -313,17 +316,21 @@ void WalkingController::fail_stepping_cycle(const ControllerInput& in, CycleStat
 
 void WalkingController::switch_support(const ControllerInput& in) {
   // The ZMP variation is measured relative to the footsteps (translation_mpc.hpp): across a
-  // switch between two single-support steps, the previous ZMP moves with the footstep.
+  // switch between two single-support steps, the previous ZMP moves with the footstep (after a
+  // transfer of d samples by the reference's last increment, 0.5/d of it: eq. D6).
+  const int d = clock_.transfer();
   if (!clock_.ds()) {
     const bool left = clock_.support() == Support::kLeft;
     const Pose2& old_stance = left ? in.left_foot : in.right_foot;
     const Pose2& new_stance = left ? in.right_foot : in.left_foot;
-    continuity_.last_zmp += new_stance.position() - old_stance.position();
+    const double share = d > 0 ? 0.5 / d : 1.0;
+    continuity_.last_zmp += share * (new_stance.position() - old_stance.position());
   }
   clock_.switch_support();
   const WalkingControllerSettings& s = model_.settings;
   const Pose2& lift = clock_.support() == Support::kLeft ? in.right_foot : in.left_foot;
-  continuity_.swing.start(lift, s.step_duration, s.swing_apex, in.time);
+  // The swing lasts the single-support part of the step, T_sp − T_ds.
+  continuity_.swing.start(lift, s.step_duration - d * s.sampling_time, s.swing_apex, in.time);
   continuity_.have_landing = false;
 }
 
@@ -350,13 +357,15 @@ void WalkingController::constrain_step1(const ControllerInput& in, SteppingCycle
   // swing foot can reach in the time left.
   const WalkingControllerSettings& s = model_.settings;
   const Vec2 f0 = c.stance.position();
-  const double time_left = c.layout.intervals_in_step(0) * s.sampling_time;
+  const double time_left =
+      (c.layout.intervals_in_step(0) - c.layout.transfer) * s.sampling_time;  // to touch-down
   const Mat2 R0t = rotation2(c.stance.yaw).transpose();
   const Pose2* known = nullptr;
   if (c.ds) known = clock_.first_stance() == Support::kLeft ? &in.left_foot : &in.right_foot;
   const bool frozen = !c.ds && continuity_.have_landing && !out_.push_recovery &&
                       time_left <= s.landing_freeze_time + 1e-9;
-  if (c.landed_early) known = clock_.support() == Support::kLeft ? &in.right_foot : &in.left_foot;
+  if (c.landed_early || clock_.in_transfer())  // on the ground: its measured pose
+    known = clock_.support() == Support::kLeft ? &in.right_foot : &in.left_foot;
   if (known || frozen) {
     const Pose2& p = known ? *known : continuity_.landing;
     c.tin.step1_fixed = true;
@@ -428,7 +437,7 @@ void WalkingController::write_references(const TranslationMpcResult& tr,
   out_.yaw_ref = orr.trunk_yaw(1);
   out_.yaw_rate_ref = orr.trunk_yaw_rate(1);
   continuity_.yaw_acc = orr.yaw_acc_next;
-  out_.support = clock_.support();
+  out_.support = clock_.in_transfer() ? Support::kDouble : clock_.support();
   out_.stance_foot = c.stance;
   continuity_.landing = Pose2{tr.footsteps[1].x(), tr.footsteps[1].y(), orr.foot_yaws[1]};
   continuity_.have_landing = !c.ds;
@@ -470,8 +479,16 @@ void WalkingController::finish_stepping_cycle(const ControllerInput& in,
       model_.settings.step_timing_adaptation
           ? std::max(0, clock_.elapsed() + clock_.cycles_left() - clock_.samples_per_step())
           : clock_.extend_wait();
-  out_.step_time_left = c.ds ? 0.0 : clock_.cycles_left() * model_.settings.sampling_time;
-  if (!c.ds) {
+  const bool transfer = clock_.in_transfer();
+  out_.step_time_left =
+      c.ds || transfer ? 0.0
+                       : (clock_.cycles_left() - clock_.transfer()) * model_.settings.sampling_time;
+  if (transfer) {  // both feet on the ground: the landed foot stays where it is
+    const Pose2& landed = clock_.support() == Support::kLeft ? in.right_foot : in.left_foot;
+    out_.swing = SwingFootState{};
+    out_.swing.position = Vec3(landed.x, landed.y, 0.0);
+    out_.swing.yaw = landed.yaw;
+  } else if (!c.ds) {
     SwingKeepOut keep_out = model_.swing_keep_out;
     keep_out.stance = c.stance;
     continuity_.swing.replan(in.time, continuity_.landing, &keep_out);
@@ -518,7 +535,7 @@ void WalkingController::fallback(const ControllerInput& in, CycleStatus why) {
   out_.com_velocity_ref = model_.omega * (out_.cp_ref - out_.com_ref.head<2>());
   if (clock_.stepping()) {
     const int ns = clock_.samples_per_step();
-    out_.support = clock_.support();
+    out_.support = clock_.in_transfer() ? Support::kDouble : clock_.support();
     out_.phase = static_cast<double>(std::min(clock_.sample(), ns - 1)) / ns;
     out_.touchdown_at_cycle_end = clock_.touchdown_at_cycle_end();
     if (!clock_.ds()) {

@@ -59,15 +59,17 @@ TranslationMpc::TranslationMpc(const MpcSettings& s, const RobotDescription& rob
           region_of(place_polygon(robot.sole_polygon, Pose2{}), Vec2::Zero(), s.cop_margin)),
       full_sole_region_(region_of(place_polygon(robot.sole_polygon, Pose2{}), Vec2::Zero(), 0.0)),
       // Rows: the current step's region (at most kMax slabs) and a sole's (the margin can only
-      // remove slabs) for each sample.
+      // remove slabs) for each sample, and a second sole's for each sample of a transfer.
       solver_(
           2 * s.horizon_samples() + 2 * s.steps_in_horizon,
           s.samples_per_step() * SupportRegion::kMax +
-              s.horizon_samples() *
+              (s.horizon_samples() + s.steps_in_horizon * s.transfer_samples()) *
                   region_of(place_polygon(robot.sole_polygon, Pose2{}), Vec2::Zero(), 0.0).count,
-          s.qp) {
+          s.qp),
+      transfer_(s.transfer_samples()) {
   if (m_ > kMaxSteps) require_int_range("steps_in_horizon", m_, 2, kMaxSteps);
   rows_max_ = solver_.max_rows();
+  boundary_.resize(static_cast<size_t>(m_) * (transfer_ + 1));
   // D P_ξ: Δp_i = p_i − p_{i−1} (eq. 23) as a function of ξ.
   MatX D = MatX::Identity(nmax_, nmax_);
   for (int i = 1; i < nmax_; ++i) D(i, i - 1) = -1.0;
@@ -105,7 +107,7 @@ void TranslationMpc::build_phase(int j) {
   Linvj_[j].block(N, N, N, N) = L0inv;
   Xi_fj_[j].setZero(N, m_);
   Xi_Nj_[j].setZero(N);
-  const HorizonLayout L{ns_, m_, j, s_.sampling_time};
+  const HorizonLayout L{ns_, m_, j, s_.sampling_time, transfer_};
   cp_reference_matrices(robot_.omega(), s_.step_duration, L, Xi_fj_[j], Xi_Nj_[j]);
   build_factor_basis(j, L0inv);
 }
@@ -118,14 +120,17 @@ void TranslationMpc::build_factor_basis(int j, const MatX& L0inv) {
   MatX Z0 = MatX::Zero(N, 2 * m_);
   Z0.leftCols(m_) = Xi_fj_[j];
   Z0.col(m_) = Xi_Nj_[j];
-  const HorizonLayout L{ns_, m_, j, s_.sampling_time};
+  const HorizonLayout L{ns_, m_, j, s_.sampling_time, transfer_};
   const double kappa = s_.weights.zmp_variation;
   const double dpv[3] = {pred_.a(), pred_.b() - pred_.a(), -pred_.b()};
+  std::vector<SwitchEntry> entries(transfer_ + 1);
   for (int st = 1; st < m_; ++st) {
-    const int i = L.first_interval(st);
-    if (i <= 0 || i >= N) continue;
-    for (int c = 0; c < 3; ++c)
-      if (i - c >= 0) Z0(i - c, m_ + st) = -kappa * dpv[c];
+    const int ne = switch_entries(L, st, entries.data());
+    for (int e = 0; e < ne; ++e) {
+      const int i = entries[e].interval;
+      for (int c = 0; c < 3; ++c)
+        if (i - c >= 0) Z0(i - c, m_ + st) += -kappa * dpv[c] * entries[e].weight;
+    }
   }
   Zj_[j].noalias() = L0inv.triangularView<Eigen::Lower>() * Z0;
   Zpj_[j].noalias() = L0inv.transpose().triangularView<Eigen::Upper>() * Zj_[j];
@@ -235,23 +240,21 @@ void TranslationMpc::build_hessian(const TranslationMpcInput& in) {
   nboundary_ = 0;
   for (int st = 1; st < m_; ++st) {
     if (in.feet[st - 1] == Support::kDouble) continue;
-    const int i = L.first_interval(st);
-    if (i <= 0 || i >= N) continue;
-    boundary_[nboundary_++] = {i, st};
+    nboundary_ += switch_entries(L, st, boundary_.data() + nboundary_);
   }
   const double kappa = s_.weights.zmp_variation;
   const double dpv[3] = {pred_.a(), pred_.b() - pred_.a(), -pred_.b()};
   for (int k = 0; k < nboundary_; ++k) {
-    const auto [i, st] = boundary_[k];
+    const auto [i, st, wt] = boundary_[k];
     for (int h = 0; h < 2; ++h) {
       const MatX& F = h == 0 ? Fx_ : Fy_;
       brow_ = (F.row(st) - F.row(st - 1)).transpose();
       for (int c = 0; c < 3; ++c) {
         const int col = i - c;
         if (col < 0) continue;
-        H.row(h * N + col).segment(2 * N, nw) -= (kappa * dpv[c]) * brow_.transpose();
+        H.row(h * N + col).segment(2 * N, nw) -= (kappa * dpv[c] * wt) * brow_.transpose();
       }
-      Hw.noalias() += kappa * brow_ * brow_.transpose();
+      Hw.noalias() += (kappa * wt * wt) * brow_ * brow_.transpose();
     }
   }
   H.block(2 * N, 0, nw, 2 * N) = H.block(0, 2 * N, 2 * N, nw).transpose();
@@ -291,7 +294,7 @@ void TranslationMpc::fill_factor_coefficients(const MatX& F, MatX& T) const {
   T.topRows(m_ + 1) = -s_.weights.cp_tracking * F;
   T.bottomRows(m_ - 1).setZero();
   for (int k = 0; k < nboundary_; ++k) {
-    const int st = boundary_[k].second;
+    const int st = boundary_[k].step;
     T.row(m_ + st) = F.row(st) - F.row(st - 1);
   }
 }
@@ -335,7 +338,7 @@ void TranslationMpc::build_gradient(const TranslationMpcInput& in) {
   // w gradient of the relative ZMP variation: −κ B_hᵀ δ_h (δ_h is non-zero in rows 0 and 1 only).
   g_.segment(2 * N, nw).setZero();
   for (int k = 0; k < nboundary_; ++k) {
-    const auto [i, st] = boundary_[k];
+    const auto [i, st, wt] = boundary_[k];
     if (i > 1) continue;
     for (int h = 0; h < 2; ++h) {
       const MatX& F = h == 0 ? Fx_ : Fy_;
@@ -343,7 +346,7 @@ void TranslationMpc::build_gradient(const TranslationMpcInput& in) {
       const double pprev = in.previous_zmp(h) - in.f0(h);
       const double delta = i == 0 ? b * xi0 - pprev : -b * xi0;
       brow_ = (F.row(st) - F.row(st - 1)).transpose();
-      g_.segment(2 * N, nw) -= (w.zmp_variation * delta) * brow_;
+      g_.segment(2 * N, nw) -= (w.zmp_variation * delta * wt) * brow_;
     }
   }
 }
@@ -396,46 +399,93 @@ void TranslationMpc::build_bounds(const TranslationMpcInput& in) {
 }
 
 void TranslationMpc::build_cop_rows(const TranslationMpcInput& in) {
-  // CoP in the support polygon of the stance footstep, eq. (29).
+  // CoP in the support polygon of the stance footstep, eq. (29); in a ZMP transfer (eq. D5) in
+  // both soles' slabs about the point (1 − λ) f_s + λ f_{s+1}, a subset of their convex hull.
   const HorizonLayout& L = in.layout;
-  const int N = N_, nw = nw_, n = n_;
-  const double a = pred_.a(), b = pred_.b();
+  const int N = N_;
   std::array<SupportRegion, kMaxSteps> regions;
   regions[0] = in.region0;
   const SupportRegion& sole = in.full_sole ? full_sole_region_ : sole_region_;
   for (int q = 1; q < m_; ++q) regions[q] = rotated(sole, in.yaws[q]);
+  const auto moving = [&](int i, int st) {
+    return st < m_ - 1 && L.in_transfer(i) && !(st == 0 && in.feet[0] == Support::kDouble);
+  };
   int rows = 0;
-  for (int i = 0; i < N; ++i) rows += regions[L.step_of_interval(i)].count;
+  for (int i = 0; i < N; ++i) {
+    const int st = L.step_of_interval(i);
+    rows += regions[st].count + (moving(i, st) ? regions[st + 1].count : 0);
+  }
   rows = std::min(rows, rows_max_);
   clear_cop_rows();
-  auto A = A_.topLeftCorner(rows, n);
   int r = 0;
   for (int i = 0; i < N; ++i) {
     const int st = L.step_of_interval(i);
-    const SupportRegion& reg = regions[st];
-    for (int d = 0; d < reg.count && r < rows; ++d, ++r) {
-      const double nx = reg.normal[d].x(), ny = reg.normal[d].y();
-      A(r, i) = a * nx;
-      A(r, N + i) = a * ny;
-      double off = 0.0;
-      if (i >= 1) {
-        A(r, i - 1) = b * nx;
-        A(r, N + i - 1) = b * ny;
-      } else {
-        off = b * (nx * (in.cp.x() - in.f0.x()) + ny * (in.cp.y() - in.f0.y()));
-      }
-      if (st >= 1) A.row(r).segment(2 * N, nw) = -(nx * Fx_.row(st) + ny * Fy_.row(st));
-      row_w_[r] = st >= 1;
-      record_row(r, i, st >= 1);
-      lbA_(r) = reg.lo[d] - off;
-      ubA_(r) = reg.hi[d] - off;
-      row_interval_[r] = i;
-      row_slab_[r] = d;
+    if (!moving(i, st)) {
+      r = add_cop_rows(in, i, regions[st], st, st, 0.0, r, rows);
+      continue;
     }
+    const double lambda = L.transfer_progress(i);
+    r = add_cop_rows(in, i, regions[st], st, st + 1, lambda, r, rows, 0);
+    r = add_cop_rows(in, i, regions[st + 1], st, st + 1, lambda, r, rows, regions[st].count);
   }
   rows_ = r;
   a_rows_ = r;
   a_N_ = N;
+}
+
+int TranslationMpc::add_cop_rows(const TranslationMpcInput& in, int i, const SupportRegion& reg,
+                                 int s0, int s1, double lambda, int r, int rows, int slab0) {
+  // lo_d ≤ n_dᵀ (p_i − c_i) ≤ hi_d with p_i = a ξ_{i+1} + b ξ_i and the centre
+  // c_i = (1 − λ) f_{s0} + λ f_{s1} (relative to f_0; F_h row 0 is zero).
+  const int N = N_, nw = nw_, n = n_;
+  const double a = pred_.a(), b = pred_.b();
+  const bool footsteps = s0 >= 1 || (s1 >= 1 && lambda > 0.0);
+  auto A = A_.topLeftCorner(rows, n);
+  for (int d = 0; d < reg.count && r < rows; ++d, ++r) {
+    const double nx = reg.normal[d].x(), ny = reg.normal[d].y();
+    A(r, i) = a * nx;
+    A(r, N + i) = a * ny;
+    double off = 0.0;
+    if (i >= 1) {
+      A(r, i - 1) = b * nx;
+      A(r, N + i - 1) = b * ny;
+    } else {
+      off = b * (nx * (in.cp.x() - in.f0.x()) + ny * (in.cp.y() - in.f0.y()));
+    }
+    if (s0 == s1) {
+      if (s0 >= 1) A.row(r).segment(2 * N, nw) = -(nx * Fx_.row(s0) + ny * Fy_.row(s0));
+    } else {
+      A.row(r).segment(2 * N, nw) = -(1.0 - lambda) * (nx * Fx_.row(s0) + ny * Fy_.row(s0)) -
+                                    lambda * (nx * Fx_.row(s1) + ny * Fy_.row(s1));
+    }
+    row_w_[r] = footsteps;
+    record_row(r, i, footsteps);
+    lbA_(r) = reg.lo[d] - off;
+    ubA_(r) = reg.hi[d] - off;
+    row_interval_[r] = i;
+    row_slab_[r] = slab0 + d;
+  }
+  return r;
+}
+
+int TranslationMpc::switch_entries(const HorizonLayout& L, int st, SwitchEntry* out) const {
+  // The reference ZMP's increments from f_{st−1} to f_st inside the horizon: the whole step at
+  // the first interval of st (the paper's switch), or over a transfer of d samples the increments
+  // of its interval means, 0.5/d, 1/d, …, 1/d, 0.5/d (eq. D6).
+  const int N = L.samples(), d = L.transfer;
+  const int first = L.first_interval(st);
+  if (d == 0) {
+    if (first <= 0 || first >= N) return 0;
+    out[0] = SwitchEntry{first, st, 1.0};
+    return 1;
+  }
+  int k = 0;
+  for (int q = 0; q <= d; ++q) {
+    const int i = first - d + q;  // the transfer's d intervals, then the first of step st
+    if (i < 0 || i >= N) continue;
+    out[k++] = SwitchEntry{i, st, (q == 0 || q == d) ? 0.5 / d : 1.0 / d};
+  }
+  return k;
 }
 
 void TranslationMpc::record_row(int r, int i, bool footsteps) {

@@ -31,6 +31,10 @@ int MpcSettings::samples_per_step() const {
 
 int MpcSettings::horizon_samples() const { return steps_in_horizon * samples_per_step(); }
 
+int MpcSettings::transfer_samples() const {
+  return static_cast<int>(std::lround(double_support_share * samples_per_step()));
+}
+
 void MpcSettings::validate() const {
   // The cost of a cycle (docs/robustness.md F6): at most 1/kMinSamplingTime cycles per second,
   // each with dense QPs of at most kMaxHorizonSamples samples.
@@ -86,6 +90,8 @@ void MpcSettings::validate() const {
     fail_field("step_bounds.max_turn", format_number(b.max_turn), "a number in (0, pi/2]");
 
   require_nonnegative("cop_margin", cop_margin);
+  // d = double_support_share · T_sp / T rounded to whole samples (transfer_samples()).
+  require_range("double_support_share", double_support_share, 0.0, 0.5);
   with_prefix("qp.", [&] { qp::validate_settings(qp); });
 }
 

@@ -137,6 +137,22 @@ TEST(ControllerAllocation, NoHeapInStepTimingAdaptation) {
   EXPECT_EQ(hostile.allocations, 0);
 }
 
+// Double support with a continuous ZMP transfer (docs/formulation.md, eqs. D1–D7): walking,
+// turning, a push, invalid input and step timing adaptation with the transfer, without heap.
+TEST(ControllerAllocation, NoHeapInTheDoubleSupportTransfer) {
+  WalkingControllerSettings cs;
+  cs.double_support_share = 0.25;
+  const LoopStats st = closed_loop(cs, 500, false, 1.04 + 6 * 0.64 - 0.05, Vec2(10.0, 0.0));
+  EXPECT_EQ(st.cycles, 500);
+  EXPECT_GT(st.recovering, 0);
+  EXPECT_EQ(st.allocations, 0);
+  EXPECT_EQ(closed_loop(cs, 400, true).allocations, 0);
+  cs.step_timing_adaptation = true;
+  const LoopStats timed = closed_loop(cs, 400, false, 1.04 + 6 * 0.64 + 0.1, Vec2(10.0, 0.0));
+  EXPECT_EQ(timed.cycles, 400);
+  EXPECT_EQ(timed.allocations, 0);
+}
+
 // The keep-out of eq. (27a) binding (a stance narrower than two soles when turning,
 // min_width 0.09 m) and the swing detour of eq. (S2): the stance sole is measured 3 cm closer to
 // the swing foot than it is in the middle third of each swing (a slipping stance foot), so the

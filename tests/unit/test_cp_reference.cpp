@@ -7,10 +7,14 @@
 
 #include <cmath>
 #include <random>
+#include <string>
+#include <utility>
 #include <vector>
 
+#include "cpwalk/core/check.hpp"
 #include "cpwalk/reference/cp_reference.hpp"
 #include "cpwalk/reference/horizon.hpp"
+#include "cpwalk/settings/mpc_settings.hpp"
 
 using cpwalk::HorizonLayout;
 using cpwalk::MatX;
@@ -193,6 +197,129 @@ TEST(horizon, LayoutConsistency) {
         }
         EXPECT_NEAR(L.tau_of_interval_end(N - 1), n * 0.04, 1e-12);  // ends at a step boundary
       }
+    }
+  }
+}
+
+// --- Double support with a continuous ZMP transfer (docs/formulation.md, eqs. D1–D6) ---
+
+namespace {
+
+// The reference ZMP at time t of the horizon (t = 0 at the current step's start): f_s during the
+// single support of step s, then linear from f_s to f_{s+1} over its last d samples (not in the
+// last step of the horizon).
+double reference_zmp(const HorizonLayout& L, const std::vector<double>& f, double t) {
+  const double Tsp = L.samples_per_step * L.T, Tss = (L.samples_per_step - L.transfer) * L.T;
+  const int s = std::min(static_cast<int>(std::floor(t / Tsp + 1e-9)), L.steps - 1);
+  const double tau = t - s * Tsp;
+  if (L.transfer == 0 || s == L.steps - 1 || tau <= Tss + 1e-12) return f[s];
+  return f[s] + (tau - Tss) / (Tsp - Tss) * (f[s + 1] - f[s]);
+}
+
+// ξ over one interval of length T under a ZMP moving linearly from p0 to p1:
+// ξ(T) = p1 + ṗ/ω + e^{ωT} (ξ(0) − p0 − ṗ/ω).
+double propagate_linear(double xi0, double p0, double p1, double T) {
+  const double v = (p1 - p0) / T;
+  return p1 + v / kOmega + std::exp(kOmega * T) * (xi0 - p0 - v / kOmega);
+}
+
+}  // namespace
+
+// Share 0 is the paper's gait: the layout of MpcSettings{} has no transfer and its reference is
+// eq. (8) from the recursion (9)–(10), the instantaneous switch (bit for bit the same matrices as
+// a layout that never heard of the transfer).
+TEST(cp_reference, ShareZeroIsTheInstantaneousSwitchReference) {
+  cpwalk::MpcSettings s;
+  ASSERT_EQ(s.double_support_share, 0.0);
+  ASSERT_EQ(s.transfer_samples(), 0);
+  const int n = s.samples_per_step(), m = s.steps_in_horizon;
+  std::mt19937_64 rng(21);
+  for (int j : {0, 5, n - 1}) {
+    HorizonLayout L{n, m, j, s.sampling_time};
+    L.transfer = s.transfer_samples();
+    const std::vector<double> f = random_steps(rng, m);
+    const VecX r = reference(L, s.step_duration, f, 0.1);
+    const std::vector<double> ini = xi_ini_direct(kOmega, s.step_duration, f, 0.1);
+    for (int i = 0; i < L.samples(); ++i) {
+      const int st = L.step_of_interval(i);
+      const double e = std::exp(kOmega * ((i + 1 + j) * s.sampling_time - st * s.step_duration));
+      EXPECT_NEAR(r(i), e * ini[st] + (1 - e) * f[st], 1e-12);
+      EXPECT_FALSE(L.in_transfer(i));
+    }
+  }
+}
+
+// With d > 0 the reference is the exact CP of the ZMP that stays on f_s, then moves linearly to
+// f_{s+1} over the last d samples (eq. D1): each sample follows from the previous one by the
+// closed form of ξ̇ = ω(ξ − p) over the interval; the horizon ends at ξ_N; the reference of a
+// sample does not change from phase j to j + 1 (the same function of absolute time).
+TEST(cp_reference, TransferReferenceIsTheCpOfTheLinearZmp) {
+  std::mt19937_64 rng(22);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  for (int m : {3, 4}) {
+    for (const auto& nd : {std::pair{16, 2}, std::pair{16, 4}, std::pair{16, 8}, std::pair{5, 1}}) {
+      const int n = nd.first, d = nd.second;
+      const double T = 0.04, Tsp = n * T;
+      for (int j = 0; j < n; ++j) {
+        HorizonLayout L{n, m, j, T};
+        L.transfer = d;
+        const std::vector<double> f = random_steps(rng, m);
+        const double xN = u(rng);
+        const VecX r = reference(L, Tsp, f, xN);
+        for (int i = 1; i < L.samples(); ++i) {
+          const double t0 = (i + j) * T;
+          const double p0 = reference_zmp(L, f, t0 + 1e-12), p1 = reference_zmp(L, f, t0 + T);
+          EXPECT_NEAR(r(i), propagate_linear(r(i - 1), p0, p1, T), 1e-11)
+              << "n " << n << " d " << d << " j " << j << " i " << i;
+        }
+        EXPECT_NEAR(r(L.samples() - 1), xN, 1e-12);
+        if (j + 1 < n) {
+          HorizonLayout L1 = L;
+          L1.elapsed = j + 1;
+          const VecX r1 = reference(L1, Tsp, f, xN);
+          for (int i = 0; i < r1.size(); ++i) EXPECT_NEAR(r1(i), r(i + 1), 1e-12);
+        }
+      }
+    }
+  }
+}
+
+// The transfer's intervals: the last d of every step but the last, with λ the mean progress.
+TEST(horizon, TransferIntervals) {
+  HorizonLayout L{16, 4, 3, 0.04};
+  L.transfer = 4;
+  int count = 0;
+  for (int i = 0; i < L.samples(); ++i) {
+    const int s = L.step_of_interval(i);
+    const int k = i + L.elapsed - s * 16;
+    EXPECT_EQ(L.in_transfer(i), s < 3 && k >= 12) << i;
+    if (L.in_transfer(i)) {
+      ++count;
+      EXPECT_NEAR(L.transfer_progress(i), (k - 12 + 0.5) / 4.0, 1e-15);
+    }
+  }
+  EXPECT_EQ(count, 3 * 4);
+}
+
+// The setting is checked: a share in [0, 0.5] (rounded to whole samples), the message naming the
+// field and the value.
+TEST(cp_reference, DoubleSupportShareIsValidated) {
+  cpwalk::MpcSettings s;
+  s.double_support_share = 0.25;
+  EXPECT_NO_THROW(s.validate());
+  EXPECT_EQ(s.transfer_samples(), 4);
+  s.double_support_share = 0.3;  // 4.8 samples: 5
+  EXPECT_NO_THROW(s.validate());
+  EXPECT_EQ(s.transfer_samples(), 5);
+  for (double bad : {0.75, -0.125, std::nan("")}) {
+    s.double_support_share = bad;
+    try {
+      s.validate();
+      ADD_FAILURE() << bad << " accepted";
+    } catch (const cpwalk::ConfigError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("double_support_share"), std::string::npos) << what;
+      if (!std::isnan(bad)) EXPECT_NE(what.find(cpwalk::format_number(bad)), std::string::npos);
     }
   }
 }

@@ -491,6 +491,9 @@ std::string check_message(const std::string& msg, const std::string& file) {
   for (const char* doc : {"malformed YAML: ", "empty document", "expected a map of settings"})
     if (rest.rfind(doc, 0) == 0) return {};
   if (rest.find(" YAML documents (expected a single one)") != std::string::npos) return {};
+  // An unknown key is named as written (it may contain '.', ': ', ' = ' or any byte): the message
+  // must close with the list of the keys expected there.
+  if (rest.find(": unknown key (expected one of: ") != std::string::npos) return {};
   const auto eq = rest.find(" = ");
   const auto colon = rest.find(": ");
   if (eq != std::string::npos && (colon == std::string::npos || eq < colon)) {
@@ -500,9 +503,6 @@ std::string check_message(const std::string& msg, const std::string& file) {
       return "names no value";
     return {};
   }
-  // An unknown key is named as written (it may contain '.', ': ' or any byte): the message
-  // must close with the list of the keys expected there.
-  if (rest.find(": unknown key (expected one of: ") != std::string::npos) return {};
   if (colon != std::string::npos) {
     const std::string what = rest.substr(colon + 2);
     if (what == "duplicate key" || what.rfind("a key must be a name", 0) == 0)

@@ -16,8 +16,11 @@ namespace cpwalk {
 /// @brief The gait clock (see the file comment).
 class GaitClock {
  public:
-  /// @brief A standing robot; a step has `samples_per_step` cycles (n_s ≥ 1).
-  explicit GaitClock(int samples_per_step) : ns_(samples_per_step) {}
+  /// @brief A standing robot; a step has `samples_per_step` cycles (n_s ≥ 1), its last `transfer`
+  /// (d, 0 ≤ d < n_s) in double support after the swing foot's touch-down (docs/formulation.md,
+  /// "Double support with a continuous ZMP transfer").
+  explicit GaitClock(int samples_per_step, int transfer = 0)
+      : ns_(samples_per_step), td_(samples_per_step - transfer) {}
 
   /// @brief Gait initiation: stepping, a double-support step first, then single support on the
   /// foot opposite to the first swing foot (the left one lifts first when `left_swings_first`).
@@ -59,7 +62,9 @@ class GaitClock {
   void count_cycle() { ++cycle_; }
 
   /// @brief The horizon of this cycle: m steps of n_s samples from the current sample.
-  HorizonLayout layout(int steps, double T) const { return HorizonLayout{ns_, steps, j_, T}; }
+  HorizonLayout layout(int steps, double T) const {
+    return HorizonLayout{ns_, steps, j_, T, ns_ - td_};
+  }
   /// @brief The foot of each step of the horizon (step 0 the current one).
   std::array<Support, kMaxSteps> horizon_feet(int steps) const;
 
@@ -71,8 +76,12 @@ class GaitClock {
   int sample() const { return j_; }                       ///< j: cycles since the step started
   int samples_per_step() const { return ns_; }            ///< n_s
   double phase() const { return static_cast<double>(j_) / ns_; }  ///< j / n_s
-  /// @brief This cycle is the last of a single-support step: the swing foot lands at its end.
-  bool touchdown_at_cycle_end() const { return !ds() && j_ == ns_ - 1; }
+  /// @brief This cycle is the last of a single-support part: the swing foot lands at its end.
+  bool touchdown_at_cycle_end() const { return !ds() && j_ == td_ - 1; }
+  /// @brief This cycle is in the ZMP transfer of a walking step (both feet on the ground).
+  bool in_transfer() const { return stepping() && !ds() && j_ >= td_; }
+  /// @brief d: cycles of a step in double support (0: the paper's instantaneous switch).
+  int transfer() const { return ns_ - td_; }
   int late_wait() const { return late_wait_; }  ///< cycles waited for a late touch-down
   /// @brief The current step ended at a measured touch-down before its planned end (set by
   /// apply_contact, cleared by the next cycle's apply_contact).
@@ -86,6 +95,7 @@ class GaitClock {
 
  private:
   int ns_;
+  int td_;  // the sample of a step at which the swing foot lands, n_s − d
   GaitMode mode_ = GaitMode::kStanding;
   Support step0_ = Support::kDouble;  // support of the current step
   Support first_stance_ = Support::kLeft;

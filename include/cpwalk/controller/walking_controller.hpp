@@ -10,7 +10,9 @@
 /// Gait: the robot starts standing on both feet (a CP balance law keeps the ZMP in the hull of
 /// the soles). When stepping is requested, one double-support step (T_sp, CoP free in the hull
 /// of both soles) shifts the weight, then single-support steps of T_sp alternate. Support
-/// switches at step boundaries (fixed step timing, as in the paper).
+/// switches at step boundaries (fixed step timing, as in the paper). With
+/// `double_support_share` > 0 each step ends with a double support in which the ZMP moves
+/// continuously to the landed foot (docs/formulation.md, eqs. D1–D7).
 ///
 /// Structure (Pinocchio's Model/Data split): ControllerModel (controller_model.hpp) is what is
 /// built once; the MPCs keep their per-phase factorizations; the state that changes every cycle is

@@ -144,6 +144,8 @@ class TranslationMpc {
   void build_gradient(const TranslationMpcInput& in);
   void build_bounds(const TranslationMpcInput& in);
   void build_cop_rows(const TranslationMpcInput& in);
+  int add_cop_rows(const TranslationMpcInput& in, int i, const SupportRegion& reg, int s0, int s1,
+                   double lambda, int r, int rows, int slab0 = 0);
   void classify_step1(const TranslationMpcInput& in, const VecX& x);
   void write_plan(const TranslationMpcInput& in, const VecX& x);
   void warm_start_guess(const TranslationMpcInput& in);
@@ -173,8 +175,18 @@ class TranslationMpc {
   qp::SparseRows sparse_rows_;
   int a_rows_ = 0, a_N_ = 0;  // the rows and N of the entries of A_ (zero elsewhere)
   int j_ = 0;                 // the phase of the last build
-  std::array<std::pair<int, int>, kMaxSteps> boundary_{};  // (interval, step) of SS→SS switches
+  // The ZMP variation's reference increments (docs/formulation.md): interval i carries the
+  // share `weight` of step st's displacement f_st − f_{st−1} (1 at the switch without a transfer;
+  // 0.5/d, 1/d, …, 1/d, 0.5/d over a transfer of d samples).
+  struct SwitchEntry {
+    int interval;
+    int step;
+    double weight;
+  };
+  int switch_entries(const HorizonLayout& L, int st, SwitchEntry* out) const;
+  std::vector<SwitchEntry> boundary_;  // of the SS→SS switches inside the horizon
   int nboundary_ = 0;
+  int transfer_ = 0;  // d: samples of a step in double support (MpcSettings::transfer_samples)
   Vec2 step1_box_lo_{0, 0}, step1_box_hi_{0, 0};  // step bounds of Δf_1 before the reach box
   int N_ = 0, n_ = 0, rows_ = 0;
   double constant_ = 0.0;  // the cost's constant part of the last build (result_.cost)

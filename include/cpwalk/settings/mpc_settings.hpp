@@ -67,6 +67,11 @@ struct MpcSettings {
   MpcWeights weights;           ///< cost weights
   StepBounds step_bounds;       ///< step bounds (eqs. 26–28)
   double cop_margin = 0.005;    ///< m, ZMP reference kept this far inside the sole edges
+  /** @brief Share of each step in double support, T_ds / T_sp (docs/formulation.md, "Double
+   *  support with a continuous ZMP transfer"): the last T_ds of a step the ZMP reference moves
+   *  linearly from the stance foot to the landed one. 0 = the paper's instantaneous switch. In
+   *  [0, 0.5]; the transfer lasts share · T_sp / T samples rounded to a whole number. */
+  double double_support_share = 0.0;
   /** @brief Both MPC QPs. The controller's own iteration cap, 500, not the general API's automatic
    *  one (docs/qp.md, "Iteration cap"). */
   qp::QpSettings qp{.max_iterations = 500};
@@ -75,6 +80,7 @@ struct MpcSettings {
 
   int samples_per_step() const;  ///< T_sp / T
   int horizon_samples() const;   ///< m · T_sp / T (the maximal horizon N)
+  int transfer_samples() const;  ///< d = double_support_share · T_sp / T (0: the paper's gait)
   /** @brief Throws ConfigError naming the field (e.g. "step_duration = 0.5: expected …"):
    *  sampling_time in [kMinSamplingTime, kMaxSamplingTime], steps_in_horizon in [kMinSteps,
    *  kMaxSteps], at most kMaxHorizonSamples horizon samples and kMaxHorizonDuration s, weights in
@@ -119,6 +125,9 @@ void visit_fields(V& v, MpcSettings& s) {
   v("weights", s.weights, "cost weights, each in [1e-6, 1e6]");
   v("step_bounds", s.step_bounds, "step bounds (eqs. 26-28)");
   v("cop_margin", s.cop_margin, "m, ZMP kept inside the sole edges by this margin");
+  v("double_support_share", s.double_support_share,
+    "T_ds/T_sp, share of each step in double support (ZMP transfer), in [0, 0.5], whole samples; "
+    "0 = the paper's instantaneous switch");
   v("qp", s.qp, "QP solver settings");
 }
 

@@ -399,8 +399,11 @@ InteractionSensing MujocoPlant::sense_interaction(double, const ControllerInput&
 
 void MujocoPlant::begin_cycle(const ControllerInput& in, const ControllerOutput& out,
                               PlantStep& ps) {
-  if (out.step_index != prev_step_ && was_single_) {
-    // A step ended (on time, early or late): the foot that swung has landed.
+  // The single support ended (on time, early or late): the foot that swung has landed, at the
+  // step's end or, with a ZMP transfer (docs/formulation.md), at the start of its double support.
+  const bool transfer = out.mode == GaitMode::kStepping && out.support == Support::kDouble &&
+                        out.step_index == prev_step_;
+  if ((out.step_index != prev_step_ || transfer) && was_single_) {
     ps.touchdown = true;
     const bool left_landed = prev_support_ == Support::kRight;
     markers_.footsteps.push_back(FootstepMarker{left_landed ? lground_ : rground_, left_landed});
