@@ -118,6 +118,42 @@ TEST(MujocoClosedLoop, WalksForwardAtTheFastestSpeedFor20s) {
   EXPECT_LE(deepest, sc.mujoco.touchdown_max_depth + 1e-12);
 }
 
+// Double support with a continuous ZMP transfer (docs/formulation.md, eqs. D1–D7) on the full
+// robot: Table I within its tolerance (0.02 per segment), the measured ZMP inside the support,
+// the ZMP reference moving from foot to foot by at most one transfer cycle's share of the step
+// (plus 2 cm within a sole), the controller's support double for d cycles of every step. (The
+// measured ZMP is not checked for continuity: the landed sole carries little load in the transfer
+// on this robot, docs/formulation.md "Double support ... measured".)
+TEST(MujocoClosedLoop, DoubleSupportTransferTracksTableI) {
+  Scenario sc = shipped("table1");
+  sc.controller.double_support_share = 0.25;
+  const int d = sc.controller.transfer_samples();
+  const RunLog log = mujoco::run_scenario_mujoco(sc);
+  ASSERT_FALSE(log.fallen) << "fell at " << log.fall_time;
+  EXPECT_EQ(overlapping_cycles(log), 0);
+  expect_measured_zmp_inside(log, 1e-3, 0.95);
+  expect_measured_zmp_inside(log, 0.01, 1.0);
+  for (std::size_t s = 0; s < sc.commands.size(); ++s) {
+    const CommandSegment& c = sc.commands[s];
+    const double t1 = s + 1 < sc.commands.size() ? sc.commands[s + 1].t : sc.duration;
+    const SegmentError e = tracking_error(log, c.t, t1, c.vx, c.vy, c.wz);
+    EXPECT_LE(std::abs(e.vx), 0.02) << "segment " << s;
+    EXPECT_LE(std::abs(e.vy), 0.02) << "segment " << s;
+    EXPECT_LE(std::abs(e.wz), 0.02) << "segment " << s;
+  }
+  double jump = 0.0, step = 0.0;
+  int transfer = 0;
+  for (std::size_t k = 1; k < log.rows(); ++k) {
+    if (value(log, k, "mode") != 1.0 || value(log, k, "step") < 2.0) continue;
+    jump = std::max(jump, std::hypot(value(log, k, "zmp_ref_x") - value(log, k - 1, "zmp_ref_x"),
+                                     value(log, k, "zmp_ref_y") - value(log, k - 1, "zmp_ref_y")));
+    step = std::max(step, (foot(log, k, true).position() - foot(log, k, false).position()).norm());
+    transfer += static_cast<int>(value(log, k, "planned_support")) == 2;  // the controller's
+  }
+  EXPECT_LE(jump, step / d + 0.02);
+  EXPECT_GT(transfer, 20 * d);
+}
+
 TEST(MujocoClosedLoop, EarlyTouchdownHoldsTheFootAndFixesTheStep) {
   // With early touch-down on, the swing foot that carries load late in a step is reported as
   // such and the controller fixes the next footstep where it is (`early_touchdown`).
