@@ -260,6 +260,14 @@ COLUMNS = (
      "true right sole centre at the cycle's end, also in the air"),
     ("rsole_y", "m", "mujoco",
      "true right sole centre at the cycle's end, lateral"),
+    ("swing_x_true", "m", "mujoco",
+     "the swing sole's true pose (simulator) at the cycle's end, in the air or not (0 in double support; the stance sole: `lfoot_*`/`rfoot_*`)"),
+    ("swing_y_true", "m", "mujoco",
+     "the swing sole's true pose at the cycle's end, lateral"),
+    ("swing_yaw_true", "rad", "mujoco",
+     "the swing sole's true yaw at the cycle's end"),
+    ("sole_gap_min", "m", "mujoco",
+     "the smallest ground-plane distance between the two soles' true polygons over the cycle's IK ticks in single support (0 if they overlap; 0 in double support)"),
 )
 
 #: Names, in log.csv order.
