@@ -18,6 +18,7 @@
 
 #include "../scenario/interaction_checks.hpp"
 #include "../scenario/run_checks.hpp"
+#include "../scenario/tracking_checks.hpp"
 #include "cpwalk/io/yaml_io.hpp"
 #include "cpwalk/sim/closed_loop.hpp"
 
@@ -76,15 +77,7 @@ TEST_P(PlantClosedLoop, TableIVelocityTracking) {
   EXPECT_NEAR(log.duration_s, sc.duration, 1e-6);
   EXPECT_EQ(log.sim, GetParam().make(sc)->name());
   common_checks(sc, log);
-  for (std::size_t s = 0; s < sc.commands.size(); ++s) {
-    const CommandSegment& c = sc.commands[s];
-    const double t1 = s + 1 < sc.commands.size() ? sc.commands[s + 1].t : sc.duration;
-    const SegmentError e = tracking_error(log, c.t, t1, c.vx, c.vy, c.wz);
-    ASSERT_GT(e.samples, 10);
-    EXPECT_LE(std::abs(e.vx), GetParam().tracking) << "segment " << s;
-    EXPECT_LE(std::abs(e.vy), GetParam().tracking) << "segment " << s;
-    EXPECT_LE(std::abs(e.wz), GetParam().tracking) << "segment " << s;
-  }
+  expect_segments_tracked(sc, log, GetParam().tracking);
 }
 
 TEST_P(PlantClosedLoop, StopAndGo) {

@@ -10,6 +10,7 @@
 
 #include "../common/closed_loop_cases.hpp"
 #include "../scenario/run_checks.hpp"
+#include "../scenario/tracking_checks.hpp"
 #include "cpwalk/core/check.hpp"
 #include "cpwalk/io/yaml_io.hpp"
 #include "cpwalk/mujoco/mujoco_plant.hpp"
@@ -59,11 +60,6 @@ TEST(MujocoEstimator, MatchesTheSimulatorsTruth) {
   EXPECT_LT(worst_vel, 0.02);
   mj_deleteData(d);
   mj_deleteModel(m);
-}
-
-void expect_measured_zmp_inside(const RunLog& log, double tol, double fraction) {
-  EXPECT_GE(cycles_within(log, "zmp", tol), fraction * log.rows())
-      << "worst " << worst_outside(log, "zmp") << " m outside";
 }
 
 // Standing, stepping and turning in place: tests/mujoco/test_shipped_robots.cpp, over every
@@ -133,14 +129,7 @@ TEST(MujocoClosedLoop, DoubleSupportTransferTracksTableI) {
   EXPECT_EQ(overlapping_cycles(log), 0);
   expect_measured_zmp_inside(log, 1e-3, 0.95);
   expect_measured_zmp_inside(log, 0.01, 1.0);
-  for (std::size_t s = 0; s < sc.commands.size(); ++s) {
-    const CommandSegment& c = sc.commands[s];
-    const double t1 = s + 1 < sc.commands.size() ? sc.commands[s + 1].t : sc.duration;
-    const SegmentError e = tracking_error(log, c.t, t1, c.vx, c.vy, c.wz);
-    EXPECT_LE(std::abs(e.vx), 0.02) << "segment " << s;
-    EXPECT_LE(std::abs(e.vy), 0.02) << "segment " << s;
-    EXPECT_LE(std::abs(e.wz), 0.02) << "segment " << s;
-  }
+  expect_segments_tracked(sc, log, 0.02);
   double jump = 0.0, step = 0.0;
   int transfer = 0;
   for (std::size_t k = 1; k < log.rows(); ++k) {

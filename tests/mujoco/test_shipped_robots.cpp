@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "../scenario/run_checks.hpp"
+#include "../scenario/tracking_checks.hpp"
 #include "cpwalk/analysis/robot_scaling.hpp"
 #include "cpwalk/io/robots.hpp"
 #include "cpwalk/io/yaml_io.hpp"
@@ -49,11 +50,6 @@ class ShippedRobots : public ::testing::TestWithParam<ShippedRobot> {
     return made(parse_scenario(yaml, GetParam().name + ".yaml"));
   }
 };
-
-void expect_measured_zmp_inside(const RunLog& log, double tol, double fraction) {
-  EXPECT_GE(cycles_within(log, "zmp", tol), fraction * log.rows())
-      << "worst " << worst_outside(log, "zmp") << " m outside";
-}
 
 TEST_P(ShippedRobots, StandsAndStepsInPlace) {
   const RunLog stand = mujoco::run_scenario_mujoco(parsed("duration: 3\nstart_stepping: 100\n"));
@@ -113,17 +109,7 @@ TEST_P(ShippedRobots, TableIScaled) {
   ASSERT_FALSE(log.fallen) << "fell at " << log.fall_time;
   EXPECT_EQ(overlapping_cycles(log), 0);
   expect_measured_zmp_inside(log, 0.01, 1.0);
-  double worst = 0.0;
-  for (std::size_t s = 0; s < sc.commands.size(); ++s) {
-    const CommandSegment& c = sc.commands[s];
-    const double t1 = s + 1 < sc.commands.size() ? sc.commands[s + 1].t : sc.duration;
-    const SegmentError e = tracking_error(log, c.t, t1, c.vx, c.vy, c.wz);
-    ASSERT_GT(e.samples, 10);
-    EXPECT_LE(std::abs(e.vx), 0.02) << "segment " << s;
-    EXPECT_LE(std::abs(e.vy), 0.02) << "segment " << s;
-    EXPECT_LE(std::abs(e.wz), 0.02) << "segment " << s;
-    worst = std::max({worst, std::abs(e.vx), std::abs(e.vy), std::abs(e.wz)});
-  }
+  const double worst = expect_segments_tracked(sc, log, 0.02);
   std::printf(
       "[ robot    ] %s: Table I scaled (vx %.3f m/s in the first segment), worst "
       "segment error %.4f\n",

@@ -15,6 +15,7 @@
 #include "cpwalk/io/yaml_io.hpp"
 #include "cpwalk/sim/scenario_runner.hpp"
 #include "run_checks.hpp"
+#include "tracking_checks.hpp"
 
 using namespace cpwalk;
 using namespace cpwalk::testing;
@@ -69,16 +70,7 @@ TEST(DoubleSupport, TableITrackedAndTheZmpMovesContinuously) {
   EXPECT_LE(worst_outside(log, "zmp_ref"), 1e-6);
   EXPECT_EQ(overlapping_cycles(log), 0);
   EXPECT_GE(swing_clearance(log).min, 0.01);
-  for (std::size_t s = 0; s < sc.commands.size(); ++s) {
-    const CommandSegment& c = sc.commands[s];
-    const double t1 = s + 1 < sc.commands.size() ? sc.commands[s + 1].t : sc.duration;
-    const SegmentError e = tracking_error(log, c.t, t1, c.vx, c.vy, c.wz);
-    ASSERT_GT(e.samples, 10);
-    EXPECT_LE(std::abs(e.vx), 0.01) << "segment " << s;
-    EXPECT_LE(std::abs(e.vy), 0.01) << "segment " << s;
-    EXPECT_LE(std::abs(e.wz), 0.01) << "segment " << s;
-    std::printf("[ ds ] segment %zu: error vx %.4f vy %.4f wz %.4f\n", s, e.vx, e.vy, e.wz);
-  }
+  std::printf("[ ds ] Table I: worst error %.4f\n", expect_segments_tracked(sc, log, 0.01));
   // The transfer spreads the ZMP's move from foot to foot over d = 4 cycles: no cycle moves it by
   // more than a quarter of the largest step plus the CoP's motion within a sole in one cycle
   // (2 cm); the paper's instantaneous switch moves it by a whole step at once.
@@ -152,14 +144,7 @@ TEST(DoubleSupport, TableIWithStepTimingAdaptation) {
   sc.controller.step_timing_adaptation = true;
   const RunLog log = run_scenario(sc);
   ASSERT_FALSE(log.fallen);
-  for (std::size_t s = 0; s < sc.commands.size(); ++s) {
-    const CommandSegment& c = sc.commands[s];
-    const double t1 = s + 1 < sc.commands.size() ? sc.commands[s + 1].t : sc.duration;
-    const SegmentError e = tracking_error(log, c.t, t1, c.vx, c.vy, c.wz);
-    EXPECT_LE(std::abs(e.vx), 0.01) << "segment " << s;
-    EXPECT_LE(std::abs(e.vy), 0.01) << "segment " << s;
-    EXPECT_LE(std::abs(e.wz), 0.01) << "segment " << s;
-  }
+  expect_segments_tracked(sc, log, 0.01);
   const int d = sc.controller.transfer_samples();
   int run = 0;
   for (std::size_t k = 1; k < log.rows(); ++k) {
