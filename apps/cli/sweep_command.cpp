@@ -14,6 +14,7 @@
 
 #include "cli_common.hpp"
 #include "cpwalk/analysis/push_sweep.hpp"
+#include "cpwalk/analysis/robot_scaling.hpp"
 #include "cpwalk/analysis/sweep_output.hpp"
 #include "cpwalk/core/check.hpp"
 #include "cpwalk/io/data_paths.hpp"
@@ -91,7 +92,7 @@ PushSweepSettings sweep_settings(const SweepCommandOptions& o) {
 #ifdef CPWALK_HAVE_MUJOCO
   if (!o.robot.empty() && o.sim != "mujoco")
     fail_field("--robot", o.robot, "used with --sim mujoco");
-  if (!o.robot.empty()) s.base = for_robot(s.base, find_robot(o.robot).model);
+  if (!o.robot.empty()) s.base = sweep_base_for_robot(s.base, find_robot(o.robot).model);
   if (o.sim == "mujoco") {
     // The full robot's controller uses the model's robot description (robot.yaml next to the
     // model, z_c = 0.56 m for the shipped one), so the bound must too.

@@ -74,4 +74,10 @@ Scenario scenario_for_robot(const Scenario& sc, const std::string& model) {
   return out;
 }
 
+Scenario sweep_base_for_robot(const Scenario& base, const std::string& model) {
+  Scenario out = for_robot(base, model);
+  scale_speeds(out, base.controller);
+  return out;
+}
+
 }  // namespace cpwalk

@@ -23,6 +23,7 @@
 #include "cpwalk/io/robots.hpp"
 #include "cpwalk/io/yaml_io.hpp"
 #include "cpwalk/mujoco/mujoco_runner.hpp"
+#include "cpwalk/settings/sweep_settings.hpp"
 
 namespace cpwalk {
 // How GoogleTest prints a robot in messages: its name, not its bytes.
@@ -198,6 +199,27 @@ TEST(ShippedRobotList, ReferenceRobotScenariosUnchanged) {
     made.mujoco.model = sc.mujoco.model;
     EXPECT_EQ(made, sc) << name;
   }
+}
+
+// A push sweep's base scenario for a robot has the velocity limits `cpwalk run --robot` gives
+// the robot (scale_speeds()), so a walking sweep can ask for the robot's own speeds; for the
+// robot the sweep is written for, nothing changes.
+TEST(ShippedRobotList, SweepBaseScaledLikeRun) {
+  const std::vector<ShippedRobot> list = robots();
+  const Scenario base = PushSweepSettings{}.base;
+  for (const ShippedRobot& r : list) {
+    const Scenario sweep = sweep_base_for_robot(base, r.model);
+    const Scenario run = scenario_for_robot(shipped_scenario("table1"), r.model);
+    EXPECT_DOUBLE_EQ(sweep.controller.velocity_limits.vx, run.controller.velocity_limits.vx)
+        << r.name;
+    EXPECT_DOUBLE_EQ(sweep.controller.velocity_limits.vy, run.controller.velocity_limits.vy)
+        << r.name;
+    EXPECT_EQ(sweep.controller.step_bounds.max_forward, run.controller.step_bounds.max_forward)
+        << r.name;
+  }
+  Scenario same = sweep_base_for_robot(base, list.front().model);
+  same.mujoco.model = base.mujoco.model;
+  EXPECT_EQ(same, base);
 }
 
 INSTANTIATE_TEST_SUITE_P(Shipped, ShippedRobots, ::testing::ValuesIn(robots()),

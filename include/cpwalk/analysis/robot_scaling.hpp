@@ -38,4 +38,11 @@ RobotDescription mujoco_robot_description(const Scenario& sc);
 /// scenario is unchanged (but for `mujoco.model` naming its model).
 Scenario scenario_for_robot(const Scenario& sc, const std::string& model);
 
+/// @brief The base scenario of a push sweep (`PushSweepSettings::base`) for the robot whose MJCF
+/// is `model`: for_robot(), then scale_speeds() against `base`'s own settings, as
+/// scenario_for_robot() does for `cpwalk run --robot`. The velocity limits grow with the robot's
+/// step bounds (h1_2_like's by 2.82), so a walking sweep can ask for the robot's own speeds; the
+/// sweep's `walking_speed` stays as given (m/s), and its pushes are scaled by each cell's bound.
+Scenario sweep_base_for_robot(const Scenario& base, const std::string& model);
+
 }  // namespace cpwalk
