@@ -61,100 +61,118 @@ bool near(double v, double b) {
   return std::isfinite(b) && std::abs(v - b) <= 1e-9 * std::max(1.0, std::abs(b));
 }
 
-py::tuple solve(py::handle H_obj, py::handle g_obj, py::handle A_obj, py::handle lbA_obj,
-                py::handle ubA_obj, py::handle lb_obj, py::handle ub_obj, py::handle x0_obj,
-                py::handle working_set, const qp::QpSettings& settings) {
-  const MatX H = to_matrix(H_obj, "H", -1, -1, Finite::kRequired);
-  const Eigen::Index n = H.rows();
-  if (H.cols() != n)
+// H from numpy: square, at least 1 × 1, finite and symmetric (to 1e-10 relative).
+MatX hessian_from(py::handle H_obj) {
+  MatX H = to_matrix(H_obj, "H", -1, -1, Finite::kRequired);
+  if (H.cols() != H.rows())
     throw py::value_error("H: expected a square matrix, got shape (" + std::to_string(H.rows()) +
                           ", " + std::to_string(H.cols()) + ")");
-  if (n < 1) throw py::value_error("H: expected at least one variable, got shape (0, 0)");
+  if (H.rows() < 1) throw py::value_error("H: expected at least one variable, got shape (0, 0)");
   const double scale = std::max(1.0, H.cwiseAbs().maxCoeff());
   const double asym = (H - H.transpose()).cwiseAbs().maxCoeff();
   if (asym > 1e-10 * scale)
     throw py::value_error("H: expected a symmetric matrix, max |H - H'| = " + format_number(asym));
-  const VecX g = to_vector(g_obj, "g", n, Finite::kRequired);
+  return H;
+}
 
+// A missing bound vector is -inf or +inf everywhere.
+VecX bound_from(py::handle obj, const char* name, Eigen::Index size, double missing) {
+  return obj.is_none() ? VecX::Constant(size, missing) : to_vector(obj, name, size, Finite::kNoNaN);
+}
+
+// The constraints active at x0 (within 1e-9 relative), equalities left out (always active).
+void add_active_at(const VecX& x0, const qp::QpProblem& p, std::vector<qp::ActiveConstraint>& out) {
+  const Eigen::Index n = x0.size();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (p.lb(i) == p.ub(i)) continue;
+    if (near(x0(i), p.lb(i)))
+      out.push_back({static_cast<int>(i), false});
+    else if (near(x0(i), p.ub(i)))
+      out.push_back({static_cast<int>(i), true});
+  }
+  const VecX ax = p.A * x0;
+  for (Eigen::Index j = 0; j < ax.size(); ++j) {
+    if (p.lbA(j) == p.ubA(j)) continue;
+    const int index = static_cast<int>(n + j);
+    if (near(ax(j), p.lbA(j)))
+      out.push_back({index, false});
+    else if (near(ax(j), p.ubA(j)))
+      out.push_back({index, true});
+  }
+}
+
+// The caller's (index, upper) pairs, each checked for its shape and range [0, total).
+void add_working_set(py::handle working_set, Eigen::Index total,
+                     std::vector<qp::ActiveConstraint>& out) {
+  std::size_t k = 0;
+  for (py::handle e : py::reinterpret_borrow<py::iterable>(working_set)) {
+    const std::string name = "working_set[" + std::to_string(k++) + "]";
+    std::pair<long, bool> entry;
+    try {
+      entry = e.cast<std::pair<long, bool>>();
+    } catch (const py::cast_error&) {
+      throw py::value_error(name + " = " + py::repr(e).cast<std::string>() +
+                            ": expected an (index, upper) pair");
+    }
+    if (entry.first < 0 || entry.first >= total)
+      throw py::value_error(name + ": index " + std::to_string(entry.first) + " out of range [0, " +
+                            std::to_string(total) + ")");
+    out.push_back({static_cast<int>(entry.first), entry.second});
+  }
+}
+
+// The solver's result as the dict kSolveDoc describes.
+py::dict info_from(const qp::QpResult& res, Eigen::Index n, Eigen::Index m) {
+  py::dict info;
+  info["status"] = std::string(qp::to_string(res.status));
+  info["iterations"] = res.iterations;
+  info["objective"] = res.objective;
+  info["solve_time"] = res.solve_time;
+  py::list active;
+  for (int k = 0; k < res.active_count; ++k)
+    active.append(py::make_tuple(res.active_set[k].index, res.active_set[k].upper));
+  info["active_set"] = active;
+  info["y_bounds"] = to_numpy(res.y_bounds.head(n));
+  info["y_rows"] = to_numpy(res.y_rows.head(m));
+  info["stationarity_residual"] = res.stationarity_residual;
+  info["primal_residual"] = res.primal_residual;
+  info["dual_residual"] = res.dual_residual;
+  info["complementarity_residual"] = res.complementarity_residual;
+  return info;
+}
+
+py::tuple solve(py::handle H_obj, py::handle g_obj, py::handle A_obj, py::handle lbA_obj,
+                py::handle ubA_obj, py::handle lb_obj, py::handle ub_obj, py::handle x0_obj,
+                py::handle working_set, const qp::QpSettings& settings) {
+  const MatX H = hessian_from(H_obj);
+  const Eigen::Index n = H.rows();
+  const VecX g = to_vector(g_obj, "g", n, Finite::kRequired);
   MatX A(0, n);
   if (!A_obj.is_none())
     A = to_matrix(A_obj, "A", -1, n, Finite::kRequired);
   else if (!lbA_obj.is_none() || !ubA_obj.is_none())
     throw py::value_error("lbA/ubA: given without A");
   const Eigen::Index m = A.rows();
-  const VecX lbA =
-      lbA_obj.is_none() ? VecX::Constant(m, -kInf) : to_vector(lbA_obj, "lbA", m, Finite::kNoNaN);
-  const VecX ubA =
-      ubA_obj.is_none() ? VecX::Constant(m, kInf) : to_vector(ubA_obj, "ubA", m, Finite::kNoNaN);
-  const VecX lb =
-      lb_obj.is_none() ? VecX::Constant(n, -kInf) : to_vector(lb_obj, "lb", n, Finite::kNoNaN);
-  const VecX ub =
-      ub_obj.is_none() ? VecX::Constant(n, kInf) : to_vector(ub_obj, "ub", n, Finite::kNoNaN);
+  const VecX lbA = bound_from(lbA_obj, "lbA", m, -kInf);
+  const VecX ubA = bound_from(ubA_obj, "ubA", m, kInf);
+  const VecX lb = bound_from(lb_obj, "lb", n, -kInf);
+  const VecX ub = bound_from(ub_obj, "ub", n, kInf);
+  const qp::QpProblem problem{H, g, A, lbA, ubA, lb, ub};
 
   std::vector<qp::ActiveConstraint> guess;
-  if (!x0_obj.is_none()) {
-    const VecX x0 = to_vector(x0_obj, "x0", n, Finite::kRequired);
-    for (Eigen::Index i = 0; i < n; ++i) {
-      if (lb(i) == ub(i)) continue;  // equalities are always in the working set
-      if (near(x0(i), lb(i)))
-        guess.push_back({static_cast<int>(i), false});
-      else if (near(x0(i), ub(i)))
-        guess.push_back({static_cast<int>(i), true});
-    }
-    const VecX ax = A * x0;
-    for (Eigen::Index j = 0; j < m; ++j) {
-      if (lbA(j) == ubA(j)) continue;
-      const int index = static_cast<int>(n + j);
-      if (near(ax(j), lbA(j)))
-        guess.push_back({index, false});
-      else if (near(ax(j), ubA(j)))
-        guess.push_back({index, true});
-    }
-  }
-  if (!working_set.is_none()) {
-    std::size_t k = 0;
-    for (py::handle e : py::reinterpret_borrow<py::iterable>(working_set)) {
-      const std::string name = "working_set[" + std::to_string(k++) + "]";
-      std::pair<long, bool> entry;
-      try {
-        entry = e.cast<std::pair<long, bool>>();
-      } catch (const py::cast_error&) {
-        throw py::value_error(name + " = " + py::repr(e).cast<std::string>() +
-                              ": expected an (index, upper) pair");
-      }
-      if (entry.first < 0 || entry.first >= n + m)
-        throw py::value_error(name + ": index " + std::to_string(entry.first) +
-                              " out of range [0, " + std::to_string(n + m) + ")");
-      guess.push_back({static_cast<int>(entry.first), entry.second});
-    }
-  }
+  if (!x0_obj.is_none())
+    add_active_at(to_vector(x0_obj, "x0", n, Finite::kRequired), problem, guess);
+  if (!working_set.is_none()) add_working_set(working_set, n + m, guess);
 
   qp::DenseQpSolver solver(static_cast<int>(n), static_cast<int>(std::max<Eigen::Index>(m, 1)),
                            settings);
   solver.set_working_set_guess(guess.data(), static_cast<int>(guess.size()));
-  const qp::QpProblem problem{H, g, A, lbA, ubA, lb, ub};
   const qp::QpResult* res = nullptr;
   {
     py::gil_scoped_release release;
     res = &solver.solve(problem);
   }
-
-  py::dict info;
-  info["status"] = std::string(qp::to_string(res->status));
-  info["iterations"] = res->iterations;
-  info["objective"] = res->objective;
-  info["solve_time"] = res->solve_time;
-  py::list active;
-  for (int k = 0; k < res->active_count; ++k)
-    active.append(py::make_tuple(res->active_set[k].index, res->active_set[k].upper));
-  info["active_set"] = active;
-  info["y_bounds"] = to_numpy(res->y_bounds.head(n));
-  info["y_rows"] = to_numpy(res->y_rows.head(m));
-  info["stationarity_residual"] = res->stationarity_residual;
-  info["primal_residual"] = res->primal_residual;
-  info["dual_residual"] = res->dual_residual;
-  info["complementarity_residual"] = res->complementarity_residual;
-  return py::make_tuple(to_numpy(res->x.head(n)), info);
+  return py::make_tuple(to_numpy(res->x.head(n)), info_from(*res, n, m));
 }
 
 }  // namespace
