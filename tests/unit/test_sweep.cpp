@@ -441,6 +441,19 @@ TEST(WalkingCampaign, WindowVelocityInTheRobotFrame) {
   EXPECT_FALSE(window_velocity(RunLog{}, 6.0, 1.28).ok);
 }
 
+// Every shipped sweep file loads, validates and names a non-empty grid.
+TEST(WalkingCampaign, ShippedSweepFilesLoad) {
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(CPWALK_SOURCE_DIR "/scenarios/sweep")) {
+    if (e.path().extension() != ".yaml") continue;
+    ++files;
+    const PushSweepSettings s = load_sweep_settings_file(e.path().string());
+    EXPECT_NO_THROW(s.validate()) << e.path();
+    EXPECT_FALSE(sweep_grid(s).empty()) << e.path();
+  }
+  EXPECT_GE(files, 4);
+}
+
 // The criterion on real runs of the ideal robot walking at 0.15 m/s: the unpushed run walks at
 // its command and not at another; recovery_time 0 means no criterion; bad settings are named.
 TEST(WalkingCampaign, CriterionOnTheIdealRobot) {
