@@ -84,6 +84,8 @@ TEST(RobotH12Like, ReimportReproducesTheCommittedModelAndSettings) {
   ASSERT_EQ(a->nu, b->nu);
   ASSERT_EQ(a->nsensor, b->nsensor);
   ASSERT_EQ(a->nkey, b->nkey);
+  EXPECT_EQ(a->opt.integrator, b->opt.integrator);
+  for (int v = 0; v < a->nv; ++v) EXPECT_DOUBLE_EQ(a->dof_armature[v], b->dof_armature[v]) << v;
   for (int i = 0; i < a->nbody; ++i) EXPECT_DOUBLE_EQ(a->body_mass[i], b->body_mass[i]) << i;
   for (int i = 0; i < 3 * a->ngeom; ++i) EXPECT_DOUBLE_EQ(a->geom_size[i], b->geom_size[i]) << i;
   for (int i = 0; i < a->nq; ++i) EXPECT_DOUBLE_EQ(a->key_qpos[i], b->key_qpos[i]) << i;

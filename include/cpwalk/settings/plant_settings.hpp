@@ -262,6 +262,10 @@ struct MujocoSimSettings : MeasurementFaults, ModelErrors {
   /** @brief Sliding friction coefficient between the soles and the floor (both geoms'; MuJoCo
    *  takes the larger of a pair's), 0: the model's own (0.9). */
   double friction = 0.0;
+  /** @brief MuJoCo's integrator: `model` (the MJCF's own: implicit for the shipped robots),
+   *  `implicit` or `Euler` (the physics decision, docs/mujoco.md: Euler integrates the joints'
+   *  passive damping implicitly and the servos' velocity gain explicitly; about twice as fast). */
+  std::string integrator = "model";
   StateEstimationSettings estimation;          ///< the state estimator's method and constants
   ImuNoiseSettings imu;                        ///< errors of the simulated IMU (none by default)
   ContactHoldSettings contact_hold;            ///< contact loss (the robot lifted) stops stepping
@@ -332,6 +336,7 @@ void visit_fields(V& v, MujocoSimSettings& s) {
     "0 = off, in [0, 2]");
   v("push_body", s.push_body, "body receiving pushes and com forces");
   v("friction", s.friction, "sole-floor sliding friction, 0 = the model's, in [0, 5]");
+  v("integrator", s.integrator, "MuJoCo integrator: model (the MJCF's), implicit or Euler");
   v("estimation", s.estimation, "the state estimator's method and constants");
   v("imu", s.imu, "errors of the simulated IMU's readings");
   v("contact_hold", s.contact_hold, "contact loss (robot lifted): stop stepping, hold, resume");

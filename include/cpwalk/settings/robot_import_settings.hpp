@@ -74,6 +74,10 @@ struct RobotImportSettings {
   double com_height = 0.0;  ///< m, the keyframe's CoM height above the soles; 0: from knee_bend
   double friction = 0.9;    ///< sliding friction of every robot geom and the floor
   double timestep = 0.001;  ///< s, MuJoCo's time step
+  /** @brief MuJoCo's integrator, `implicit` or `Euler` (docs/mujoco.md, "The physics decision":
+   *  Euler is about twice as fast; it damps the servos explicitly, smoothly while the servo
+   *  damping number `cpwalk robot check` prints stays below 0.75, unstable from 2). */
+  std::string integrator = "implicit";
   /** @brief Field-wise equality. */
   bool operator==(const RobotImportSettings&) const = default;
   /// @brief Throws ConfigError naming the field (a missing name, a non-positive gain, …).
@@ -131,6 +135,7 @@ void visit_fields(V& v, RobotImportSettings& s) {
   v("com_height", s.com_height, "m, standing CoM height, 0 = from knee_bend");
   v("friction", s.friction, "sliding friction, in (0, 5]");
   v("timestep", s.timestep, "s, MuJoCo time step, in [1e-4, 0.01]");
+  v("integrator", s.integrator, "MuJoCo integrator: implicit or Euler");
 }
 
 /// @brief The leg's joint names in the order hip pitch, hip roll, hip yaw, knee, ankle pitch,

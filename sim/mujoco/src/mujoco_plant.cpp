@@ -238,7 +238,8 @@ void MujocoPlant::set_up_contact_hold(const Scenario& sc) {
 
 // Model errors (mujoco.mass_scale, sole_width_error, friction; com_height_scale acts on the IK's
 // CoM height): the simulated robot made to differ from the model file, and so from the
-// controller's description. Nothing changes with the defaults.
+// controller's description; and mujoco.integrator (docs/mujoco.md, "The physics decision").
+// Nothing changes with the defaults.
 void MujocoPlant::apply_model_errors() {
   const int soles[2] = {require(m_, mjOBJ_GEOM, est_settings_.left_sole_geom, "left_sole_geom"),
                         require(m_, mjOBJ_GEOM, est_settings_.right_sole_geom, "right_sole_geom")};
@@ -262,6 +263,8 @@ void MujocoPlant::apply_model_errors() {
     const int floor = require(m_, mjOBJ_GEOM, est_settings_.floor_geom, "floor_geom");
     for (int g : {soles[0], soles[1], floor}) m_->geom_friction[3 * g] = rs_.friction;
   }
+  if (rs_.integrator != "model")
+    m_->opt.integrator = rs_.integrator == "Euler" ? mjINT_EULER : mjINT_IMPLICIT;
 }
 
 // The IMU's errors: their own random stream (the seed's, offset), so that adding them leaves the

@@ -1,6 +1,7 @@
 // `cpwalk robot check DIR`: the derived settings against robot.yaml, the static joint loads,
 // and what looks wrong in an imported model.
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <filesystem>
 #include <memory>
@@ -17,6 +18,11 @@ namespace fs = std::filesystem;
 using import_detail::leg_joint_name;
 
 namespace {
+
+// Above this servo damping number the Euler integrator's explicit servo damping makes the
+// servo torques spike (measured: 0.91 and 0.96 on icub_like and icub with armature 0.03, twice
+// the cycles at a torque limit; 0.60 with 0.06 as with the implicit integrator).
+constexpr double kSmoothServoDamping = 0.75;
 
 // The plant's names (docs/robot_model.md) a model must have: bodies, sites, sensors.
 void check_names(const mjModel* m, std::vector<std::string>& w) {
@@ -148,6 +154,30 @@ void check_settings(const RobotCheck& c, std::vector<std::string>& w) {
 
 }  // namespace
 
+// h λ_max((M + h B)⁻¹ K_v) at walk_ready (RobotCheck::servo_damping_number), from the symmetric
+// K_v^½ (M + h B)⁻¹ K_v^½, which has the same eigenvalues.
+double servo_damping_number(const mjModel* m) {
+  mjData* d = mj_makeData(m);
+  const int key = mj_name2id(m, mjOBJ_KEY, "walk_ready");
+  if (key >= 0) mj_resetDataKeyframe(m, d, key);
+  mj_fwdPosition(m, d);
+  const int nv = m->nv;
+  Eigen::MatrixXd mass(nv, nv);
+  mj_fullM(m, mass.data(), d->qM);  // symmetric: row- and column-major alike
+  mj_deleteData(d);
+  const double h = m->opt.timestep;
+  for (int v = 0; v < nv; ++v) mass(v, v) += h * m->dof_damping[v];
+  Eigen::VectorXd kv_sqrt = Eigen::VectorXd::Zero(nv);
+  for (int a = 0; a < m->nu; ++a)
+    if (m->actuator_trntype[a] == mjTRN_JOINT)
+      kv_sqrt[m->jnt_dofadr[m->actuator_trnid[2 * a]]] =
+          std::sqrt(std::max(0.0, -m->actuator_biasprm[mjNBIAS * a + 2]));
+  const Eigen::MatrixXd sym = kv_sqrt.asDiagonal() * mass.inverse() * kv_sqrt.asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (sym + sym.transpose()),
+                                                           Eigen::EigenvaluesOnly);
+  return h * eig.eigenvalues().maxCoeff();
+}
+
 RobotCheck check_robot(const std::string& dir) {
   const std::string model = (fs::path(dir) / "model.xml").string();
   if (!fs::exists(model))
@@ -159,6 +189,14 @@ RobotCheck check_robot(const std::string& dir) {
   check_limits(m.get(), c.warnings);
   c.derived = derive_settings(m.get(), "");
   c.loads = leg_loads(m.get());
+  c.servo_damping_number = servo_damping_number(m.get());
+  c.euler = m->opt.integrator == mjINT_EULER;
+  if (c.euler && c.servo_damping_number > kSmoothServoDamping)
+    c.warnings.push_back("Euler integrator with servo damping number " +
+                         format_number(std::round(c.servo_damping_number * 100) / 100) +
+                         " (above " + format_number(kSmoothServoDamping) +
+                         ": torque spikes at the limits): raise the armature or use integrator "
+                         "implicit");
   check_contacts(m.get(), c.warnings);
   const std::string robot = (fs::path(dir) / "robot.yaml").string();
   if (fs::exists(robot)) {
@@ -197,6 +235,9 @@ std::string format_check(const RobotCheck& c) {
     o << "  " << l.joint << "  " << format_number(std::round(l.double_support * 10) / 10) << "  "
       << format_number(std::round(l.single_support * 10) / 10) << "  " << format_number(l.limit)
       << "\n";
+  o << "integrator " << (c.euler ? "Euler" : "implicit or RK4") << ", servo damping number "
+    << num(c.servo_damping_number) << " (Euler: smooth below " << format_number(kSmoothServoDamping)
+    << ", unstable at 2)\n";
   o << (c.warnings.empty() ? "no warnings\n" : "warnings:\n");
   for (const std::string& w : c.warnings) o << "  warning: " << w << "\n";
   return o.str();

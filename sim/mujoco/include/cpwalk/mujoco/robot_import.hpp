@@ -66,12 +66,22 @@ struct JointLoad {
 
 /// @brief What `cpwalk robot check DIR` finds.
 struct RobotCheck {
-  DerivedSettings derived;            ///< from DIR/model.xml
-  RobotDescription written;           ///< DIR/robot.yaml
-  std::vector<JointLoad> loads;       ///< the 12 leg joints
+  DerivedSettings derived;       ///< from DIR/model.xml
+  RobotDescription written;      ///< DIR/robot.yaml
+  std::vector<JointLoad> loads;  ///< the 12 leg joints
+  /** @brief The servos' explicit damping number h λ_max((M + h B)⁻¹ K_v) at walk_ready, floating
+   *  (h the time step, M the mass matrix with the armature, B the joints' passive damping, K_v
+   *  the servos' velocity gains): what the Euler integrator's velocity update removes per step
+   *  (docs/mujoco.md, "The physics decision"; unstable at 2, smooth measured at 0.6, torque
+   *  spikes at 0.9). */
+  double servo_damping_number = 0.0;
+  bool euler = false;                 ///< the model's integrator is Euler
   std::vector<std::string> warnings;  ///< what looks wrong (empty: nothing)
 };
 
+/// @brief RobotCheck::servo_damping_number of a model (at its `walk_ready` keyframe, or the
+/// reference pose without one).
+double servo_damping_number(const mjModel* m);
 /// @brief Checks an import directory (model.xml, robot.yaml). Throws ConfigError when the
 /// directory has no model or the model lacks cpwalk's names.
 RobotCheck check_robot(const std::string& dir);

@@ -1,0 +1,124 @@
+// The physics decision (issue 15, docs/mujoco.md "The physics decision"): the shipped robots keep
+// MuJoCo's implicit integrator at 1 kHz; `mujoco.integrator: Euler` (opt-in) runs any model about
+// twice as fast, and `cpwalk robot check` prints the servo damping number that says whether
+// Euler's explicit servo damping stays smooth.
+
+#include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
+
+#include <cmath>
+#include <string>
+
+#include "../scenario/run_checks.hpp"
+#include "cpwalk/core/check.hpp"
+#include "cpwalk/io/robots.hpp"
+#include "cpwalk/io/yaml_io.hpp"
+#include "cpwalk/mujoco/mujoco_plant.hpp"
+#include "cpwalk/mujoco/mujoco_runner.hpp"
+#include "cpwalk/mujoco/robot_import.hpp"
+
+using namespace cpwalk;
+using namespace cpwalk::testing;
+
+namespace {
+
+Scenario stepping_in_place(double duration) {
+  return parse_scenario("duration: " + std::to_string(duration) + "\n", "step.yaml");
+}
+
+// Every shipped robot: implicit at 1 kHz (the default: Euler changed the outcome of six full-robot
+// tests, docs/mujoco.md); the servo damping number is that of the measurements (icub_like 0.91,
+// icub 0.96, h1_2_like 0.59) and robot check prints it without a warning for an implicit model.
+TEST(PhysicsDecision, ShippedRobotsRunImplicitAtOneKilohertz) {
+  for (const ShippedRobot& r : shipped_robots()) {
+    char err[1000] = "";
+    mjModel* m = mj_loadXML(r.model.c_str(), nullptr, err, sizeof err);
+    ASSERT_NE(m, nullptr) << err;
+    EXPECT_EQ(m->opt.integrator, mjINT_IMPLICIT) << r.name;
+    EXPECT_DOUBLE_EQ(m->opt.timestep, 0.001) << r.name;
+    const double number = mujoco::servo_damping_number(m);
+    EXPECT_GT(number, 0.5) << r.name;
+    EXPECT_LT(number, 1.0) << r.name;
+    mj_deleteModel(m);
+  }
+  const mujoco::RobotCheck c = mujoco::check_robot(std::string(CPWALK_SOURCE_DIR) + "/models/icub");
+  EXPECT_FALSE(c.euler);
+  EXPECT_NEAR(c.servo_damping_number, 0.96, 0.03);
+  for (const std::string& w : c.warnings)
+    EXPECT_EQ(w.find("servo damping"), std::string::npos) << w;
+}
+
+// The number sees the armature: icub's (0.03 kg·m² on the legs and the torso) gives 0.96, where
+// Euler's servo torques spiked; 0.06 gives about 0.60, where they were as smooth as implicit's.
+TEST(PhysicsDecision, ServoDampingNumberSeesTheArmature) {
+  char err[1000] = "";
+  mjModel* m = mj_loadXML((std::string(CPWALK_SOURCE_DIR) + "/models/icub/model.xml").c_str(),
+                          nullptr, err, sizeof err);
+  ASSERT_NE(m, nullptr) << err;
+  EXPECT_GT(mujoco::servo_damping_number(m), 0.9);
+  for (int v = 0; v < m->nv; ++v)
+    if (std::abs(m->dof_armature[v] - 0.03) < 1e-9) m->dof_armature[v] = 0.06;
+  EXPECT_NEAR(mujoco::servo_damping_number(m), 0.60, 0.05);
+  mj_deleteModel(m);
+}
+
+// `mujoco.integrator`: `model` keeps the MJCF's, `implicit` and `Euler` replace it; anything
+// else is a ConfigError naming the field.
+TEST(PhysicsDecision, IntegratorSettingReplacesTheModels) {
+  Scenario sc = stepping_in_place(0.2);
+  {
+    const mujoco::MujocoPlant plant(sc, {});
+    EXPECT_EQ(plant.model()->opt.integrator, mjINT_IMPLICIT);
+  }
+  sc.mujoco.integrator = "Euler";
+  {
+    const mujoco::MujocoPlant plant(sc, {});
+    EXPECT_EQ(plant.model()->opt.integrator, mjINT_EULER);
+  }
+  sc.mujoco.integrator = "RK4";
+  try {
+    sc.validate();
+    FAIL() << "accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("integrator"), std::string::npos) << e.what();
+  }
+}
+
+// The two integrators walk alike on the shipped model: stepping in place, the true CoM of the
+// Euler run stays within 5 mm of the implicit run's (measured 1.3 mm), and both keep the ZMP in
+// the polygon.
+TEST(PhysicsDecision, ImplicitAndEulerStepAlike) {
+  Scenario sc = stepping_in_place(4.0);
+  const RunLog implicit = mujoco::run_scenario_mujoco(sc);
+  sc.mujoco.integrator = "Euler";
+  const RunLog euler = mujoco::run_scenario_mujoco(sc);
+  ASSERT_FALSE(euler.fallen);
+  ASSERT_FALSE(implicit.fallen);
+  ASSERT_EQ(euler.rows(), implicit.rows());
+  EXPECT_EQ(euler.steps, implicit.steps);
+  double worst = 0.0;
+  for (std::size_t k = 0; k < euler.rows(); ++k)
+    worst = std::max(worst, std::hypot(value(euler, k, "com_x") - value(implicit, k, "com_x"),
+                                       value(euler, k, "com_y") - value(implicit, k, "com_y")));
+  EXPECT_LT(worst, 0.005);
+  EXPECT_GE(cycles_within(euler, "zmp", 1e-3), 0.95 * euler.rows());
+}
+
+// The import option: implicit by default (the shipped robots' import.yaml do not set it), Euler
+// accepted, anything else a ConfigError naming the field.
+TEST(PhysicsDecision, ImportSettingNamesTheIntegrator) {
+  RobotImportSettings s =
+      load_robot_import_file(std::string(CPWALK_SOURCE_DIR) + "/models/icub/import.yaml");
+  EXPECT_EQ(s.integrator, "implicit");
+  s.integrator = "Euler";
+  EXPECT_NO_THROW(s.validate());
+  s.integrator = "explicit";
+  try {
+    s.validate();
+    FAIL() << "accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("integrator"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
