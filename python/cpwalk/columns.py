@@ -276,6 +276,8 @@ COLUMNS = (
      "the velocity integral's error: the integrated command minus the stride-averaged estimated CoM, world frame"),
     ("vint_ey", "m", "mujoco",
      "the velocity integral's error, world y"),
+    ("cp_trigger", "m", "mujoco",
+     "the push-recovery trigger of the cycle: `controller.push_recovery_trigger` plus the allowance of mujoco.push_trigger"),
 )
 
 #: Names, in log.csv order.

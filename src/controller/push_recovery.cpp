@@ -5,13 +5,15 @@
 
 namespace cpwalk {
 
-double PushRecovery::measure(const Vec2& cp, double time, const WalkingControllerSettings& s) {
+double PushRecovery::measure(const Vec2& cp, double time, const WalkingControllerSettings& s,
+                             double allowance) {
+  allowance_ = std::isfinite(allowance) && allowance > 0.0 ? allowance : 0.0;
   error_ = have_prediction_ ? Vec2(cp - prediction_) : Vec2::Zero();
   // A state so far out that the difference overflows is no prediction to compare with.
   if (!std::isfinite(error_.x()) || !std::isfinite(error_.y()) || !std::isfinite(error_.norm()))
     error_.setZero();
   error_norm_ = error_.norm();
-  if (s.push_recovery_trigger > 0.0 && error_norm_ > s.push_recovery_trigger)
+  if (s.push_recovery_trigger > 0.0 && error_norm_ > s.push_recovery_trigger + allowance_)
     until_ = time + s.push_recovery_time;
   return error_norm_;
 }

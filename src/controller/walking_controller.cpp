@@ -150,7 +150,7 @@ void WalkingController::step_valid(const ControllerInput& in) {
   // Push recovery: the measured CP against the one the last cycle's plan predicted for now.
   const Vec2 cp = Vec2(in.com.x(), in.com.y()) + in.com_velocity / model_.omega;
   lap(prof_, CycleStage::kRest);
-  out_.cp_error = recovery_.measure(cp, in.time, s);
+  out_.cp_error = recovery_.measure(cp, in.time, s, in.push_trigger_allowance);
   out_.push_recovery = recovery_.active(clock_.stepping(), in.time);
   lap(prof_, CycleStage::kPushRecovery);
   out_.command =

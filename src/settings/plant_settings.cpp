@@ -45,6 +45,13 @@ void StateEstimationSettings::validate() const {
   require_positive("estimation.anchor_force", anchor_force);
   require_range("estimation.release_force", release_force, 0.0, anchor_force);
   require_range("estimation.velocity_time_constant", velocity_time_constant, 0.0, 100.0);
+  require_range("estimation.settle_speed", settle_speed, 0.0, 10.0);
+}
+
+void PushTriggerSettings::validate() const {
+  require_range("push_trigger.deviation_gain", deviation_gain, 0.0, 100.0);
+  require_range("push_trigger.time_constant", time_constant, 0.0, 600.0);
+  require_range("push_trigger.initial_deviation", initial_deviation, 0.0, 1.0);
 }
 
 void ContactHoldSettings::validate() const {
@@ -82,6 +89,7 @@ void MujocoSimSettings::validate() const {
   ModelErrors::validate();
   contact_hold.validate();
   velocity_integral.validate();
+  push_trigger.validate();
   MeasurementFaults::validate();
 }
 

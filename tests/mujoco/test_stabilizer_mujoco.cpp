@@ -282,3 +282,56 @@ TEST(MujocoStabilizer, StepTimingAdaptationSavesTheStanceSidePushAtTheMeasuredSt
   EXPECT_LT(worst_zmp_outside(with, &valid), 0.005) << "measured ZMP outside the polygon (m)";
   EXPECT_EQ(overlapping_cycles(with), 0);
 }
+
+namespace {
+
+// S6 + integral (docs/stabilizer.md, "The velocity integral") with the push trigger relative to
+// the measured state's normal deviation (k = `gain`; 0: the fixed trigger).
+Scenario s6_integral(const char* name, double duration, double gain) {
+  Scenario sc = measured(name, duration);
+  sc.mujoco.swing_clearance_slope = 0.32;
+  sc.mujoco.swing_landing_speed = 0.1;
+  sc.mujoco.velocity_integral.gain = 1.0;
+  sc.mujoco.push_trigger.deviation_gain = gain;
+  return sc;
+}
+
+// Share of the stepping cycles from `t_from` in push recovery.
+double recovery_share(const RunLog& log, double t_from) {
+  int on = 0, n = 0;
+  for (std::size_t k = 0; k < log.rows(); ++k) {
+    if (value(log, k, "t") < t_from || value(log, k, "mode") != 1.0) continue;
+    ++n;
+    on += value(log, k, "push_recovery") != 0.0 ? 1 : 0;
+  }
+  return n > 0 ? static_cast<double>(on) / n : 0.0;
+}
+
+}  // namespace
+
+// mujoco.push_trigger (docs/stabilizer.md, "A push trigger relative to the measured state's
+// normal deviation"): walking at 0.22 m/s fed the measured state, the fixed 1 cm trigger keeps
+// push recovery on in most cycles (the touch-down transient of every step); with the allowance
+// of 3 RMS deviations of each cycle of the step it is off once the deviations are learnt, and the
+// shipped 8 N·s forward push is still detected in the cycle it acts (its trigger there is the
+// fixed one plus a few millimetres).
+TEST(MujocoStabilizer, PushTriggerRelativeToTheNormalDeviationIgnoresWalkingAndSeesThePush) {
+  const RunLog fixed = mujoco::run_scenario_mujoco(s6_integral("walk_forward", 8.0, 0.0));
+  const RunLog relative = mujoco::run_scenario_mujoco(s6_integral("walk_forward", 8.0, 3.0));
+  ASSERT_FALSE(fixed.fallen) << "fell at " << fixed.fall_time;
+  ASSERT_FALSE(relative.fallen) << "fell at " << relative.fall_time;
+  EXPECT_GT(recovery_share(fixed, 4.0), 0.5) << "the fixed trigger fires while walking";
+  EXPECT_LT(recovery_share(relative, 4.0), 0.05) << "the relative trigger does not";
+  const Scenario push = s6_integral("push_forward", 6.0, 3.0);
+  const RunLog pushed = mujoco::run_scenario_mujoco(push);
+  ASSERT_FALSE(pushed.fallen) << "fell at " << pushed.fall_time;
+  const double t_push = push.pushes.at(0).t, t_end = t_push + push.pushes.at(0).duration;
+  bool detected = false;
+  for (std::size_t k = 0; k < pushed.rows(); ++k) {
+    const double t = value(pushed, k, "t");
+    if (t < t_push - 1.0) EXPECT_EQ(value(pushed, k, "push_recovery"), 0.0) << t;
+    if (t > t_push && t <= t_end + push.controller.sampling_time)
+      detected = detected || value(pushed, k, "cp_error") > value(pushed, k, "cp_trigger");
+  }
+  EXPECT_TRUE(detected) << "the push is detected while it acts";
+}

@@ -34,6 +34,10 @@ struct ControllerInput {
   /** @brief The swing foot's measured contact at the start of the cycle (contact-triggered
    *  touch-down: WalkingControllerSettings::early_touchdown_window, late_touchdown_max_cycles). */
   SwingContact swing_contact = SwingContact::kUnknown;
+  /** @brief m, ≥ 0: added to WalkingControllerSettings::push_recovery_trigger this cycle, the
+   *  measured CP's normal deviation from the plan as the plant measures it (the full robot's
+   *  `mujoco.push_trigger`; docs/stabilizer.md). 0: the fixed trigger (the ideal robot). */
+  double push_trigger_allowance = 0.0;
 };
 
 /// @brief Outcome of a control cycle (log.csv writes the integer value).

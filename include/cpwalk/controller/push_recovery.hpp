@@ -22,14 +22,16 @@ struct StepExtensionQuery {
 class PushRecovery {
  public:
   /// @brief Compares the measured CP with the last prediction; a distance above
-  /// `settings.push_recovery_trigger` (> 0) keeps recovery on until `time +
+  /// `settings.push_recovery_trigger` (> 0) plus `allowance` (m, ≥ 0: the plant's normal
+  /// deviation, ControllerInput::push_trigger_allowance) keeps recovery on until `time +
   /// settings.push_recovery_time`. Returns the distance, m (0 without a prediction).
-  double measure(const Vec2& cp, double time, const WalkingControllerSettings& settings);
+  double measure(const Vec2& cp, double time, const WalkingControllerSettings& settings,
+                 double allowance = 0.0);
   /// @brief Recovery is on at `time` (only while stepping).
   bool active(bool stepping, double time) const { return stepping && time <= until_; }
   /// @brief This cycle's measurement exceeded the trigger (the push may still be going on).
   bool fresh(const WalkingControllerSettings& settings) const {
-    return error_norm_ > settings.push_recovery_trigger;
+    return error_norm_ > settings.push_recovery_trigger + allowance_;
   }
   /// @brief The CP this cycle's plan predicts for the next cycle (`valid` false: none).
   void predict(const Vec2& cp_next, bool valid) {
@@ -52,6 +54,7 @@ class PushRecovery {
   double until_ = -kInf;  // s
   Vec2 error_{0, 0};      // measured CP minus the last cycle's prediction for it (m)
   double error_norm_ = 0.0;
+  double allowance_ = 0.0;  // m, this cycle's allowance above the trigger
 };
 
 /// @brief How far the CP `xi` is outside the lateral capture range of a foot that has just

@@ -98,6 +98,13 @@ struct StateEstimationSettings {
   /** @brief true: a loaded sole is still at its measured CoP (the point it rocks about, from its
    *  F/T sensor); false: at the sole centre (the anchored estimator's assumption). */
   bool still_at_cop = true;
+  /** @brief m/s. Two loaded soles that move against each other (by the kinematics) faster than
+   *  this: the lighter one (a landing sole that still slides or settles, a leaving one that
+   *  rolls off) is not trusted: it is followed (placed where the other one puts it, weight 0 in
+   *  the position and velocity estimates) until they are still against each other, so that a sole
+   *  is anchored where it comes to rest (docs/stabilizer.md, "Anchors that wait for the landing
+   *  sole to settle"). 0: anchored once loaded. */
+  double settle_speed = 0.0;
   /** @brief Field-wise equality. */
   bool operator==(const StateEstimationSettings&) const = default;
   void validate() const;  ///< throws ConfigError naming the field
@@ -113,6 +120,8 @@ void visit_fields(V& v, StateEstimationSettings& s) {
   v("velocity_time_constant", s.velocity_time_constant,
     "s, complementary filter of accelerometer and odometry velocity, 0 = odometry only");
   v("still_at_cop", s.still_at_cop, "a loaded sole is still at its measured CoP (else its centre)");
+  v("settle_speed", s.settle_speed,
+    "m/s, the lighter of two soles moving against each other faster is not anchored; 0 = off");
 }
 
 /// @brief Errors of the full robot's simulated IMU (a scenario's `mujoco.imu:` section;
@@ -224,6 +233,34 @@ void visit_fields(V& v, VelocityIntegralSettings& s) {
     "hold the correction in push recovery and a stride after (false: integrate on)");
 }
 
+/// @brief The full robot's push-recovery trigger relative to the measured state's normal
+/// deviation from the plan (a scenario's `mujoco.push_trigger:` section; docs/stabilizer.md,
+/// "A push trigger relative to the measured state's normal deviation";
+/// include/cpwalk/stabilizer/push_trigger.hpp): in each cycle of the step the trigger is
+/// `controller.push_recovery_trigger` + k σ, σ the RMS of the CP error in that cycle of the step
+/// over the steps that did not trigger there.
+struct PushTriggerSettings {
+  /** @brief k, dimensionless: the allowance in RMS deviations of the CP error. 0: off (the
+   *  fixed trigger). */
+  double deviation_gain = 0.0;
+  /** @brief s, time constant of each cycle's mean square (updated once a step). */
+  double time_constant = 2.56;
+  /** @brief m, σ of every cycle at the start. */
+  double initial_deviation = 0.0;
+  /** @brief Field-wise equality. */
+  bool operator==(const PushTriggerSettings&) const = default;
+  void validate() const;  ///< throws ConfigError naming the field
+};
+
+/// @brief Calls `v(key, field, description)` for every field of `s` (YAML I/O, bindings, docs).
+template <class V>
+void visit_fields(V& v, PushTriggerSettings& s) {
+  v("deviation_gain", s.deviation_gain,
+    "k: push recovery triggers above push_recovery_trigger + k * RMS CP error there, 0 = off");
+  v("time_constant", s.time_constant, "s, of the per-cycle-of-step mean square of the CP error");
+  v("initial_deviation", s.initial_deviation, "m, the RMS CP error assumed at the start");
+}
+
 /// @brief Settings of the full-robot simulation (a scenario's `mujoco:` section), with its
 /// measurement faults (applied to the state estimate).
 struct MujocoSimSettings : MeasurementFaults, ModelErrors {
@@ -266,6 +303,7 @@ struct MujocoSimSettings : MeasurementFaults, ModelErrors {
   ImuNoiseSettings imu;                        ///< errors of the simulated IMU (none by default)
   ContactHoldSettings contact_hold;            ///< contact loss (the robot lifted) stops stepping
   VelocityIntegralSettings velocity_integral;  ///< integral action on the walking velocity
+  PushTriggerSettings push_trigger;  ///< push recovery's trigger against the normal deviation
   /** @brief Field-wise equality. */
   bool operator==(const MujocoSimSettings&) const = default;
   void validate() const;  ///< throws ConfigError naming the field
@@ -336,6 +374,7 @@ void visit_fields(V& v, MujocoSimSettings& s) {
   v("imu", s.imu, "errors of the simulated IMU's readings");
   v("contact_hold", s.contact_hold, "contact loss (robot lifted): stop stepping, hold, resume");
   v("velocity_integral", s.velocity_integral, "integral action on the walking velocity (odometry)");
+  v("push_trigger", s.push_trigger, "push recovery's trigger relative to the normal CP error");
   visit_fields(v, static_cast<ModelErrors&>(s));
   visit_fields(v, static_cast<MeasurementFaults&>(s));
 }

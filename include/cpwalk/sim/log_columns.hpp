@@ -199,7 +199,9 @@ enum class ColumnPlants {
   X(vint_vy, "m/s", kMujoco, "the velocity integral's lateral correction, robot frame")            \
   X(vint_ex, "m", kMujoco, "the velocity integral's error: the integrated command minus the "     \
     "stride-averaged estimated CoM, world frame")                                                 \
-  X(vint_ey, "m", kMujoco, "the velocity integral's error, world y")
+  X(vint_ey, "m", kMujoco, "the velocity integral's error, world y")                              \
+  X(cp_trigger, "m", kMujoco, "the push-recovery trigger of the cycle: "                           \
+    "`controller.push_recovery_trigger` plus the allowance of mujoco.push_trigger")
 // clang-format on
 
 /// @brief A column's index in a full log row (LogRow), by name: `Col::com_x`.

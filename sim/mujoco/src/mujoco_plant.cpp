@@ -207,6 +207,12 @@ void MujocoPlant::set_up(const Scenario& sc) {
     foot_wrench_ = std::make_unique<FootWrenchEstimator>(m_);
   if (stab_settings_.enabled) set_up_stabilizer(robot_);
   set_up_contact_hold(sc);
+  trigger_fixed_ = sc.controller.push_recovery_trigger;
+  if (rs_.push_trigger.deviation_gain > 0)  // one bin per cycle of the nominal step
+    trigger_ = std::make_unique<PushTriggerAllowance>(
+        rs_.push_trigger,
+        std::max(1, static_cast<int>(std::lround(sc.controller.step_duration / T_))),
+        sc.controller.step_duration);
   if (rs_.velocity_integral.gain > 0)  // the stride average: 2 T_sp
     vint_ = std::make_unique<VelocityIntegral>(
         rs_.velocity_integral, T_,
@@ -225,6 +231,20 @@ VelocityCommand MujocoPlant::command_correction(const ControllerInput& in) {
   vi.hold = !in.walk || !stepping_allowed();
   vi.freeze = push_recovery_ && rs_.velocity_integral.freeze_in_push_recovery;
   return vint_->update(vi);
+}
+
+// The push trigger's allowance (docs/stabilizer.md, "A push trigger relative to the measured
+// state's normal deviation"): the last cycle's CP error enters the mean square of its cycle of
+// the step unless it triggered; the allowance is that of the coming cycle (the next of the step,
+// the first after a touch-down at the last cycle's end, the standing bin when not stepping).
+double MujocoPlant::push_trigger_allowance(const ControllerOutput& last) {
+  if (!trigger_) return 0.0;
+  if (k_ > 0) trigger_->update(last.cp_error, trigger_bin_, last.cp_error > trigger_last_);
+  const int next = static_cast<int>(std::floor(last.phase * trigger_->bins() + 0.5)) + 1;
+  trigger_bin_ = last.mode != GaitMode::kStepping ? -1 : last.touchdown_at_cycle_end ? 0 : next;
+  const double allowance = trigger_->allowance(trigger_bin_);
+  trigger_last_ = trigger_fixed_ + allowance;
+  return allowance;
 }
 
 // Contact loss → hold at the IK rate, from the soles' F/T sensors with the stabilizer's contact
@@ -394,6 +414,7 @@ ControllerInput MujocoPlant::measure(double t, const ControllerOutput& last) {
                      : swing_touching_ ? SwingContact::kTouching
                                        : SwingContact::kNoContact;
   in.swing_contact = swing_contact_;
+  in.push_trigger_allowance = push_trigger_allowance(last);
   prev_step_ = last.step_index;
   push_recovery_ = last.push_recovery;
   ++k_;
@@ -941,6 +962,7 @@ void MujocoPlant::write_log(LogRow& row) const {
   row.set(Col::swing_yaw_true, sw.yaw);
   row.set(Col::sole_gap_min, f < 0 || !std::isfinite(cyc_.sole_gap) ? 0.0 : cyc_.sole_gap);
   if (vint_) write_velocity_integral_log(row, *vint_);
+  row.set(Col::cp_trigger, trigger_ ? trigger_last_ : trigger_fixed_);
 }
 
 void MujocoPlant::summarize(RunSummary& s) const {

@@ -59,6 +59,7 @@ void StateEstimator::set_anchor(bool left, const Pose2& ground_pose) {
   a.position = Vec3(ground_pose.x, ground_pose.y, 0.0);
   a.yaw = ground_pose.yaw;
   started_ = false;
+  have_rel_ = false;
 }
 
 void StateEstimator::reanchor(bool left) {
@@ -134,7 +135,7 @@ void StateEstimator::anchored_base() {
   state_.right_weight = 1.0 - state_.left_weight;
 }
 
-void StateEstimator::update_anchors(const FootWrenches& fw) {
+void StateEstimator::update_anchors(const FootWrenches& fw, double dt) {
   // d_ holds the kinematics with the base at the origin: base_ + site position = the sole's
   // estimated world position. A sole is anchored at it (on the floor, z = 0) once loaded.
   const StateEstimationSettings& e = s_.estimation;
@@ -144,13 +145,44 @@ void StateEstimator::update_anchors(const FootWrenches& fw) {
     Anchor& a = feet_[i];
     if (!a.on && f[i] > e.anchor_force) {
       a.on = true;
+      a.settling = e.settle_speed > 0.0 && feet_[1 - i].on;
       a.position = base_ + site_position(sites[i]);
       a.position.z() = 0.0;
       a.yaw = yaw_of(d_->site_xmat + 9 * sites[i]);
     } else if (a.on && f[i] < e.release_force) {
-      a.on = false;
+      a.on = a.settling = false;
     }
-    a.weight = a.on ? std::max(0.0, f[i] - e.release_force) : 0.0;
+  }
+  if (e.settle_speed > 0.0) settle_anchors(f, dt);
+  for (int i = 0; i < 2; ++i)
+    feet_[i].weight =
+        feet_[i].on && !feet_[i].settling ? std::max(0.0, f[i] - e.release_force) : 0.0;
+}
+
+void StateEstimator::settle_anchors(const double f[2], double dt) {
+  // Two loaded soles that move against each other (by the kinematics alone): the lighter one is
+  // the one moving (a landing sole that still slides or settles, a leaving one that rolls off):
+  // it is followed, placed where the other one puts it, with weight 0, until they are still
+  // against each other (docs/stabilizer.md, "Anchors that wait for the landing sole to settle").
+  const Vec3 rel = site_position(lsite_) - site_position(rsite_);
+  const bool both = feet_[0].on && feet_[1].on;
+  if (both && have_rel_ && dt > 0.0) {
+    const bool moving = (rel - rel_prev_).norm() > s_.estimation.settle_speed * dt;
+    const int lighter = f[0] < f[1] ? 0 : 1;
+    if (moving && !feet_[1 - lighter].settling) feet_[lighter].settling = true;
+    if (!moving) feet_[0].settling = feet_[1].settling = false;
+  } else if (!both) {
+    feet_[0].settling = feet_[1].settling = false;
+  }
+  rel_prev_ = rel;
+  have_rel_ = true;
+  const int sites[2] = {lsite_, rsite_};
+  for (int i = 0; i < 2; ++i) {
+    Anchor& a = feet_[i];
+    if (!a.settling) continue;
+    a.position = base_ + site_position(sites[i]);
+    a.position.z() = 0.0;
+    a.yaw = yaw_of(d_->site_xmat + 9 * sites[i]);
   }
 }
 
@@ -239,7 +271,7 @@ void StateEstimator::fused_base(const mjData* sim) {
   // it, not from the previous physics step's base, which lags the pelvis by its motion in dt).
   const double w_before = feet_[0].weight + feet_[1].weight;
   if (started_ && w_before > 0.0) base_ = anchored_base_position(dt);
-  update_anchors(fw);
+  update_anchors(fw, dt);
   base_ = anchored_base_position(dt);
   const double wsum = feet_[0].weight + feet_[1].weight;
   for (int k = 0; k < 3; ++k) d_->qpos[k] = base_(k);

@@ -19,6 +19,7 @@
 #include "cpwalk/mujoco/whole_body_ik.hpp"
 #include "cpwalk/sim/plant.hpp"
 #include "cpwalk/stabilizer/contact_hold.hpp"
+#include "cpwalk/stabilizer/push_trigger.hpp"
 #include "cpwalk/stabilizer/stabilizer.hpp"
 #include "cpwalk/stabilizer/velocity_integral.hpp"
 
@@ -106,10 +107,14 @@ class MujocoPlant final : public Plant {
   double ankle_sign_[4] = {1, 1, 1, 1};       // joint angle per sole rotation (ankle_offset)
   bool stab_apply_ = false;                   // the last update's outputs are applied
   // contact loss (mujoco.contact_hold, docs/stabilizer.md "Contact loss") and the lifts
-  std::unique_ptr<ContactHold> hold_;           // null when disabled
-  std::unique_ptr<PelvisLift> lift_;            // null without lifts
-  std::unique_ptr<VelocityIntegral> vint_;      // mujoco.velocity_integral, null when off
-  bool push_recovery_ = false;                  // the last output was in push recovery
+  std::unique_ptr<ContactHold> hold_;              // null when disabled
+  std::unique_ptr<PelvisLift> lift_;               // null without lifts
+  std::unique_ptr<VelocityIntegral> vint_;         // mujoco.velocity_integral, null when off
+  std::unique_ptr<PushTriggerAllowance> trigger_;  // mujoco.push_trigger, null when off
+  int trigger_bin_ = -1;        // the cycle of the step the last allowance was for (-1: standing)
+  double trigger_fixed_ = 0.0;  // m, controller.push_recovery_trigger
+  double trigger_last_ = 0.0;   // m, the last cycle's trigger (fixed + allowance)
+  bool push_recovery_ = false;  // the last output was in push recovery
   HoldState hold_state_ = HoldState::kContact;  // at the cycle's start (logged)
   bool holding_ = false;       // this cycle holds the posture (lifted at its start)
   bool reinit_blend_ = false;  // put down: the next blend starts from the estimate
@@ -174,6 +179,7 @@ class MujocoPlant final : public Plant {
   void set_up_stabilizer(const RobotDescription& robot);
   void set_up_imu_noise();
   void apply_model_errors();
+  double push_trigger_allowance(const ControllerOutput& last);  // mujoco.push_trigger
   void set_up_contact_hold(const Scenario& sc);
   Vec2 stabilize(double tau);
   Vec3 com_target(double tau, double ta);

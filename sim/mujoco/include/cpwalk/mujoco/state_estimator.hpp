@@ -122,13 +122,15 @@ class StateEstimator {
     Vec3 position = Vec3::Zero();  // world, z = 0
     double yaw = 0.0;
     double weight = 0.0;
+    bool settling = false;  // loaded, followed until it has settled (weight 0)
   };
   FootContact foot_contact(const mjData* sim, int geom) const;
   void load_kinematics(const mjData* sim, mjtNum* w_pelvis);
   void anchored_base();
   void fused_base(const mjData* sim);
-  void update_anchors(const FootWrenches& fw);
-  Vec3 anchored_base_position(double dt) const;  // weighted anchored soles, or dead reckoning
+  void update_anchors(const FootWrenches& fw, double dt);
+  void settle_anchors(const double f[2], double dt);  // estimation.settle_speed > 0
+  Vec3 anchored_base_position(double dt) const;       // weighted anchored soles, or dead reckoning
   Vec3 odometry_velocity(const FootWrenches& fw);
   void fuse_accelerometer(const mjData* sim, const Vec3& v_odo, bool have_odo);
   void com_and_feet(const mjtNum* w_pelvis);
@@ -143,7 +145,9 @@ class StateEstimator {
   bool anchor_left_ = true;
   Pose2 anchor_;
   FootWrenchEstimator foot_wrench_;
-  Anchor feet_[2];                     // fused method: left, right
+  Anchor feet_[2];                // fused method: left, right
+  Vec3 rel_prev_ = Vec3::Zero();  // fused: left minus right sole by kinematics, last update
+  bool have_rel_ = false;
   Vec3 base_ = Vec3::Zero();           // fused: the last base position (world)
   Vec3 imu_velocity_ = Vec3::Zero();   // fused: the IMU site's filtered velocity (world)
   Vec3 base_velocity_ = Vec3::Zero();  // fused: the last base velocity (world)
