@@ -285,13 +285,15 @@ TEST(MujocoStabilizer, StepTimingAdaptationSavesTheStanceSidePushAtTheMeasuredSt
 
 namespace {
 
-// S6 + integral (docs/stabilizer.md, "The velocity integral") with the push trigger relative to
-// the measured state's normal deviation (k = `gain`; 0: the fixed trigger).
+// S6 + integral (docs/stabilizer.md, "The velocity integral") with the settling anchors and the
+// push trigger relative to the measured state's normal deviation (k = `gain`; 0: the fixed
+// trigger), as measured there.
 Scenario s6_integral(const char* name, double duration, double gain) {
   Scenario sc = measured(name, duration);
   sc.mujoco.swing_clearance_slope = 0.32;
   sc.mujoco.swing_landing_speed = 0.1;
   sc.mujoco.velocity_integral.gain = 1.0;
+  sc.mujoco.estimation.settle_speed = 0.02;
   sc.mujoco.push_trigger.deviation_gain = gain;
   return sc;
 }
