@@ -126,6 +126,8 @@ int run_run_command(RunCommandOptions o) {
   if (*o.cam_a) po.camera_azimuth = o.camera_azimuth;
   if (*o.cam_e) po.camera_elevation = o.camera_elevation;
   ClosedLoop loop(sc, make_plant(o.sim, sc, po));
+  // The dump holds each cycle's plan QPs: the timing search solves its best candidate again.
+  if (!o.dump_dir.empty()) loop.controller().set_search_resolves_best(true);
   loop.set_cycle_hook(
       [reporter](long k, double t, const WalkingController& c) { (*reporter)(k, t, c); });
   const RunLog log = loop.run();

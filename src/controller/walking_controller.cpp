@@ -42,6 +42,10 @@ WalkingController::WalkingController(const WalkingControllerSettings& settings,
       clock_(model_.samples_per_step, model_.settings.transfer_samples()),
       plan_(model_.settings.horizon_samples()) {
   for (TranslationMpc::WarmStart& w : search_memory_) w = translation_.make_warm_start();
+  for (SearchCandidate& k : search_keep_) {  // allocated once, at their sizes
+    k.orientation = orientation_.result();
+    k.translation = translation_.result();
+  }
 }
 
 void WalkingController::set_qp_settings(const qp::QpSettings& q) {
@@ -265,17 +269,20 @@ bool WalkingController::timing_search_applies(const SteppingCycle& c) const {
 }
 
 double WalkingController::timing_cost(const ControllerInput& in, SteppingCycle& c, int cycles,
-                                      const OrientationMpcResult*& orr,
+                                      double limit, const OrientationMpcResult*& orr,
                                       const TranslationMpcResult*& tr) {
   // One candidate: the current step ends after `cycles` cycles (the horizon of phase n_s −
   // cycles); its cost is the translation QP's optimum plus the weight on the step's duration.
+  // Above `limit` its QP stops as soon as that is known (TranslationMpcInput::cost_limit): +inf.
   const WalkingControllerSettings& s = model_.settings;
   c.layout = HorizonLayout{model_.samples_per_step, model_.steps, model_.samples_per_step - cycles,
                            s.sampling_time, clock_.transfer()};
+  const double dT = (clock_.elapsed() + cycles) * s.sampling_time - s.step_duration;
+  const double timing = s.step_timing_weight * dT * dT;
+  c.tin.cost_limit = resolve_best_ ? kInf : limit - timing;
   plan(in, c, orr, tr);
   if (!orr || !tr) return kInf;
-  const double dT = (clock_.elapsed() + cycles) * s.sampling_time - s.step_duration;
-  return tr->cost + s.step_timing_weight * dT * dT;
+  return tr->cost + timing;
 }
 
 void WalkingController::search_timing(const ControllerInput& in, SteppingCycle& c,
@@ -286,27 +293,34 @@ void WalkingController::search_timing(const ControllerInput& in, SteppingCycle& 
   // last decision r0, probe r0 − 1 and r0 + 1, then go on in the direction that lowers the cost
   // with doubling strides while it does (docs/formulation.md, "Step timing"). Each candidate solves
   // both QPs; the best one is kept. The translation QP's warm start: r0 and r0 ± 1 from the
-  // previous cycle's solution (the same touch-down as r0), each stride from the previous probe's,
-  // the best one again (when it was not the last) from its own.
-  enum Slot { kPrevious = 0, kMinus = 1, kPlus = 2, kBest = 3, kStride = 4 };
+  // previous cycle's solution (the same touch-down as r0), each stride from the previous probe's.
+  // r0 is solved first: every later candidate only has to beat the best so far, and its QP stops
+  // once its optimum is known to be above it (exact: it would have lost). The best candidate's
+  // results are kept (search_keep_), not solved again.
+  enum Slot { kPrevious = 0, kMinus = 1, kPlus = 2, kBest = 3, kStride = 4, kCentre = 5 };
   const int ns = model_.samples_per_step, e = clock_.elapsed(), d = clock_.transfer();
   const int hi = std::clamp(model_.step_cycles.max - e, d + 1, ns);
   const int lo = std::clamp(model_.step_cycles.min - e, d + 1, hi);
   const int r0 = std::clamp(clock_.cycles_left(), lo, hi);
   auto& mem = search_memory_;
+  std::array<SteppingCycle, kSearchSlots> kept_cycle;  // on the stack, per slot of mem
   int last = r0;
-  const auto cost = [&](int r, int from, int save) {
+  const auto cost = [&](int r, int from, int save, double limit) {
     translation_.restore_warm_start(mem[from]);
     last = r;
-    const double J = timing_cost(in, c, r, orr, tr);
-    if (save >= 0) translation_.save_warm_start(mem[save]);
+    const double J = timing_cost(in, c, r, limit, orr, tr);
+    if (save >= 0) {
+      translation_.save_warm_start(mem[save]);
+      keep_candidate(orr, tr, search_keep_[save]);
+      kept_cycle[save] = c;
+    }
     return J;
   };
   translation_.save_warm_start(mem[kPrevious]);
-  const double Jm = r0 > lo ? cost(r0 - 1, kPrevious, kMinus) : kInf;
-  const double Jp = r0 < hi ? cost(r0 + 1, kPrevious, kPlus) : kInf;
-  int best = r0, best_slot = kPrevious;
-  double best_cost = cost(r0, kPrevious, -1);
+  double best_cost = cost(r0, kPrevious, kCentre, kInf);
+  const double Jm = r0 > lo ? cost(r0 - 1, kPrevious, kMinus, best_cost) : kInf;
+  const double Jp = r0 < hi ? cost(r0 + 1, kPrevious, kPlus, std::min(best_cost, Jm)) : kInf;
+  int best = r0, best_slot = kCentre;
   const int dir = Jm < best_cost && Jm <= Jp ? -1 : (Jp < best_cost ? 1 : 0);
   if (dir != 0) {
     best = r0 + dir;
@@ -315,18 +329,54 @@ void WalkingController::search_timing(const ControllerInput& in, SteppingCycle& 
     int from = best_slot;
     for (int stride = 2; dir < 0 ? r0 - stride / 2 > lo : r0 + stride / 2 < hi; stride *= 2) {
       const int r = std::clamp(r0 + dir * stride, lo, hi);
-      const double J = cost(r, from, kStride);
+      const double J = cost(r, from, kStride, best_cost);
       if (!(J < best_cost)) break;
-      std::swap(mem[kBest], mem[kStride]);  // no copy
+      std::swap(mem[kBest], mem[kStride]);                    // no copy
+      std::swap(search_keep_[kBest], search_keep_[kStride]);  // Eigen's swap: no copy either
+      std::swap(kept_cycle[kBest], kept_cycle[kStride]);
       best_cost = J;
       best = r;
       best_slot = from = kBest;
     }
   }
-  // The kept plan is the best's (its warm start: exact).
-  if (last != best) cost(best, best_slot, -1);
+  // The kept plan is the best's: its results and its warm start as its own solve left them.
+  if (last != best && resolve_best_) {
+    cost(best, best_slot, -1, kInf);  // the search before issue 15: the best solved again
+  } else if (last != best) {
+    translation_.restore_warm_start(mem[best_slot]);
+    ++search_kept_;
+    c = kept_cycle[best_slot];
+    restore_candidate(search_keep_[best_slot], orr, tr);
+    if (orr) c.tin.trunk_yaw = orr->trunk_yaw.data();
+  }
   clock_.set_cycles_left(best);
   continuity_.swing.retime(in.time, in.time + (best - d) * model_.settings.sampling_time);
+}
+
+void WalkingController::keep_candidate(const OrientationMpcResult* orr,
+                                       const TranslationMpcResult* tr, SearchCandidate& k) const {
+  // A copy into storage of the same sizes (made at construction): no allocation.
+  k.solved = orr && tr;
+  k.orientation_status = out_.orientation_status;
+  k.translation_status = out_.translation_status;
+  k.orientation_iterations = out_.orientation_iterations;
+  k.translation_iterations = out_.translation_iterations;
+  k.active_constraints = out_.active_constraints;
+  if (!k.solved) return;
+  k.orientation = *orr;
+  k.translation = *tr;
+}
+
+void WalkingController::restore_candidate(const SearchCandidate& k,
+                                          const OrientationMpcResult*& orr,
+                                          const TranslationMpcResult*& tr) {
+  orr = k.solved ? &k.orientation : nullptr;
+  tr = k.solved ? &k.translation : nullptr;
+  out_.orientation_status = k.orientation_status;
+  out_.translation_status = k.translation_status;
+  out_.orientation_iterations = k.orientation_iterations;
+  out_.translation_iterations = k.translation_iterations;
+  out_.active_constraints = k.active_constraints;
 }
 
 void WalkingController::fail_stepping_cycle(const ControllerInput& in, CycleStatus why) {

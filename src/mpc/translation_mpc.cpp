@@ -614,6 +614,7 @@ const TranslationMpcResult& TranslationMpc::solve(const TranslationMpcInput& in)
   qp::QpProblem prob = last_problem();
   prob.rows = &sparse_rows_;  // the solver never reads A densely
   prob.blocks = &blocks_;     // nor the zero ξ_x–ξ_y blocks of H and L⁻¹
+  prob.objective_limit = in.cost_limit - constant_;  // result_.cost = objective + constant_
   const qp::QpResult& qr = solver_.solve_with_inverse_factor(prob, Linvj_[j_]);
   lap(prof_, CycleStage::kTranslationSolve);
   // No clock reads of its own (about 0.15 us each on a VM's kvm-clock): the solver's time, and

@@ -42,6 +42,8 @@ std::string_view to_string(QpStatus s) {
       return "numerical_failure";
     case QpStatus::kInvalidInput:
       return "invalid_input";
+    case QpStatus::kObjectiveLimit:
+      return "objective_limit";
   }
   return "unknown";
 }
@@ -308,6 +310,9 @@ struct DenseQpSolver::Workspace {
   bool budget_hit = false;  // out_of_budget() said so (status tells which budget)
   int ncand = 0;            // forced-add candidates collected
   double st_final = kNaN;   // stationarity residual at the returned (x, u); hx = H x
+  // ½xᵀHx + gᵀx of the iterate, tracked from the S-pair on (QpProblem::objective_limit): a lower
+  // bound of the optimum at every GI iterate. fscale: ½‖L⁻¹g‖², the scale of its rounding.
+  double fval = 0.0, fscale = 0.0;
 
   // The violated constraint p that GI step 2 is adding, and the state of its steps.
   struct Adding {
@@ -814,6 +819,7 @@ struct DenseQpSolver::Workspace {
   void solve_working_set_eqp() {
     if (q == 0) {
       x.head(n) = -ghat.head(n);
+      fval = -fscale;
       apply_linvt(x.head(n));
       return;
     }
@@ -827,6 +833,8 @@ struct DenseQpSolver::Workspace {
     d1.head(q) = c.head(q) + d1.head(q);  // Q1ᵀ(·) of (Q1 c − ĝ + Q1 Q1ᵀ ĝ) equals c + Q1ᵀĝ
     x.head(n) = -ghat.head(n);
     x.head(n).noalias() += Q1 * d1.head(q);
+    // x = L⁻ᵀy: ½xᵀHx + gᵀx = ½‖y‖² + ĝᵀy (y is x here, before the product).
+    fval = 0.5 * x.head(n).squaredNorm() + ghat.head(n).dot(x.head(n));
     apply_linvt(x.head(n));
   }
 };
@@ -1036,6 +1044,7 @@ bool DenseQpSolver::start_unconstrained() {
   ws.ghat.head(n) = ws.prob->g;
   ws.apply_linv(ws.ghat.head(n));
   if (!all_finite(ws.ghat.head(n))) return false;
+  ws.fscale = 0.5 * ws.ghat.head(n).squaredNorm();
   if (ws.m > 0) ws.row_norm.head(ws.m).setConstant(kNaN);
   return true;
 }
@@ -1137,7 +1146,19 @@ bool DenseQpSolver::main_loop() {
   Workspace& ws = *ws_;
   const QpProblem& p = *ws.prob;
   const int n = ws.n;
+  // Every iterate's objective is a lower bound of the optimum (GI keeps Hx + g = N u with u ≥ 0
+  // on the working set and the violated constraint: f(x) ≤ the dual function ≤ f*). Above the
+  // caller's limit by more than its rounding the optimum is too: stop (docs/qp.md).
+  const double limit = p.objective_limit;
+  const auto above_limit = [&] {
+    return limit < kInf &&
+           ws.fval > limit + 1e-9 * (1.0 + std::abs(limit) + std::abs(ws.fval) + ws.fscale);
+  };
   while (!ws.budget_hit && ws.status == QpStatus::kOptimal) {
+    if (above_limit()) {
+      ws.status = QpStatus::kObjectiveLimit;
+      break;
+    }
     if (!ws.compute_s()) return false;
     if (!choose_violated()) break;  // all constraints satisfied: (x, u) is optimal
     const int pidx = ws.add.index;
@@ -1240,6 +1261,7 @@ void DenseQpSolver::add_violated() {
     ws.x.head(n) += t * ws.z.head(n);
     ws.s_current = false;
     if (q > 0) ws.u.head(q) -= t * ws.r.head(q);
+    ws.fval += t * a.nz * (a.u + 0.5 * t);  // GI: Δf = t zᵀn_p (t/2 + u_p), zᵀH z = zᵀn_p
     a.u += t;
     a.s += t * a.nz;
     if (t2 <= t1) {  // full step: add p to the working set

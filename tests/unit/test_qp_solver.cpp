@@ -762,6 +762,62 @@ TEST(qp_status, MaxIterationsAndTimeLimit) {
   EXPECT_EQ(s.solve(q.problem()).status, QpStatus::kOptimal);
 }
 
+// QpProblem::objective_limit: every GI iterate's objective is a lower bound of the optimum, so a
+// solve stops with kObjectiveLimit exactly when the optimum is above the limit (beyond the 1e-9
+// relative margin), and with a limit above the optimum it is the same solve as without one.
+TEST(qp_status, ObjectiveLimit) {
+  std::mt19937_64 rng(515);
+  int limited = 0, cold_limited = 0;
+  for (int k = 0; k < 200; ++k) {
+    RandomQpOptions o;
+    o.n = 2 + static_cast<int>(rng() % 60);
+    o.m = static_cast<int>(rng() % 80);
+    o.cond = k % 2 ? 1e2 : 1e5;
+    const RandomQp q = random_qp(o, rng);
+    DenseQpSolver s(o.n, std::max(1, o.m));
+    const QpResult& free = s.solve(q.problem());
+    ASSERT_EQ(free.status, QpStatus::kOptimal) << k;
+    const VecX x = free.x.head(o.n);
+    const double f = free.objective, it = free.iterations;
+    std::vector<ActiveConstraint> exact(free.active_set.begin(), free.active_set.end());
+    const double scale = 1.0 + std::abs(f);
+    for (int warm = 0; warm < 2; ++warm) {
+      s.set_working_set_guess(exact.data(), warm ? static_cast<int>(exact.size()) : 0);
+      QpProblem above = q.problem();
+      above.objective_limit = f + 1e-6 * scale;
+      const QpResult& ra = s.solve(above);
+      ASSERT_EQ(ra.status, QpStatus::kOptimal) << k << " warm " << warm;
+      EXPECT_LE((ra.x.head(o.n) - x).lpNorm<Eigen::Infinity>(),
+                1e-8 * (1 + x.lpNorm<Eigen::Infinity>()));
+      if (!warm) EXPECT_EQ(ra.iterations, it) << k;  // the same path
+      QpProblem below = q.problem();
+      below.objective_limit = f - 1e-6 * scale;
+      const QpResult& rb = s.solve(below);
+      EXPECT_EQ(rb.status, QpStatus::kObjectiveLimit) << k << " warm " << warm;
+      EXPECT_LE(rb.iterations, it + (warm ? static_cast<int>(exact.size()) : 0));
+      EXPECT_TRUE(rb.x.head(o.n).allFinite());
+      // Halfway down from the optimum to the unconstrained minimum: stops no later than the
+      // optimum, and its iterate's objective is still a lower bound of the optimum.
+      const double f0 = -0.5 * q.g.dot(q.H.llt().solve(q.g));
+      QpProblem mid = q.problem();
+      mid.objective_limit = 0.5 * (f0 + f);
+      const QpResult& rm = s.solve(mid);
+      if (f - f0 > 1e-6 * scale) {
+        EXPECT_EQ(rm.status, QpStatus::kObjectiveLimit) << k;
+        const double fm = 0.5 * rm.x.head(o.n).dot(q.H * rm.x.head(o.n)) + q.g.dot(rm.x.head(o.n));
+        EXPECT_LE(fm, f + 1e-9 * scale) << k;
+        if (rm.iterations < it && !warm) ++cold_limited;
+      }
+      limited += rb.status == QpStatus::kObjectiveLimit;
+    }
+  }
+  std::printf(
+      "[ qp ] objective limit: %d of 400 solves stopped below the optimum, %d cold ones "
+      "before its iteration count\n",
+      limited, cold_limited);
+  EXPECT_GT(cold_limited, 20);  // the bound does stop solves early
+}
+
 TEST(qp_status, ToString) {
   EXPECT_EQ(to_string(QpStatus::kOptimal), "optimal");
   EXPECT_EQ(to_string(QpStatus::kInfeasible), "infeasible");
@@ -769,6 +825,7 @@ TEST(qp_status, ToString) {
   EXPECT_EQ(to_string(QpStatus::kTimeLimit), "time_limit");
   EXPECT_EQ(to_string(QpStatus::kNumericalFailure), "numerical_failure");
   EXPECT_EQ(to_string(QpStatus::kInvalidInput), "invalid_input");
+  EXPECT_EQ(to_string(QpStatus::kObjectiveLimit), "objective_limit");
 }
 
 TEST(qp_config, BadSizesAndSettingsThrow) {

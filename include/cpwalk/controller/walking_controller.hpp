@@ -76,8 +76,19 @@ class WalkingController {
   const OrientationMpc& orientation_mpc() const { return orientation_; }
   /// @brief The translation QP (its last problem and result).
   const TranslationMpc& translation_mpc() const { return translation_; }
-  /// @brief True when the last cycle solved both QPs (so their last_problem() is this cycle's).
+  /// @brief True when the last cycle solved both QPs (so their last_problem() is this cycle's:
+  /// with the step timing search, the last candidate it solved, which is the plan's only with
+  /// set_search_resolves_best()).
   bool solved_qps_last_cycle() const { return solved_last_; }
+  /// @brief The step timing search as before issue 15: no cost limit on its candidates' QPs, and
+  /// the best candidate solved again instead of kept, so that the MPCs' last_problem() are the
+  /// plan's (`cpwalk run --dump-qp`). The same timing and plan within rounding
+  /// (`TimingSearch.KeepingTheBestCandidateEqualsSolvingItAgain`), slower after a push. Off by
+  /// default. Not for use inside a cycle.
+  void set_search_resolves_best(bool on) { resolve_best_ = on; }
+  /// @brief Cycles in which the step timing search kept a candidate solved before its last one
+  /// (its results copied, not solved again), since construction.
+  long search_kept_cycles() const { return search_kept_; }
   /// @brief Time each stage of the following cycles (`cpwalk bench`'s breakdown); off by
   /// default. Not for use inside a cycle.
   void set_profiling(bool on) { profiling_ = on; }
@@ -112,10 +123,23 @@ class WalkingController {
             const TranslationMpcResult*& tr);
   // Step timing adaptation (docs/formulation.md, "Step timing").
   bool timing_search_applies(const SteppingCycle& c) const;
-  double timing_cost(const ControllerInput& in, SteppingCycle& c, int cycles,
+  double timing_cost(const ControllerInput& in, SteppingCycle& c, int cycles, double limit,
                      const OrientationMpcResult*& orr, const TranslationMpcResult*& tr);
   void search_timing(const ControllerInput& in, SteppingCycle& c, const OrientationMpcResult*& orr,
                      const TranslationMpcResult*& tr);
+  /// A candidate of the timing search kept, so that the best is not solved again.
+  struct SearchCandidate {
+    bool solved = false;  // both QPs optimal: the results below are this candidate's
+    OrientationMpcResult orientation;
+    TranslationMpcResult translation;
+    qp::QpStatus orientation_status = qp::QpStatus::kInvalidInput;
+    qp::QpStatus translation_status = qp::QpStatus::kInvalidInput;
+    int orientation_iterations = 0, translation_iterations = 0, active_constraints = 0;
+  };
+  void keep_candidate(const OrientationMpcResult* orr, const TranslationMpcResult* tr,
+                      SearchCandidate& k) const;
+  void restore_candidate(const SearchCandidate& k, const OrientationMpcResult*& orr,
+                         const TranslationMpcResult*& tr);
   const OrientationMpcResult* solve_orientation(const ControllerInput& in, SteppingCycle& c);
   const TranslationMpcResult* solve_translation(const ControllerInput& in,
                                                 const OrientationMpcResult& orr, SteppingCycle& c);
@@ -134,8 +158,10 @@ class WalkingController {
   OrientationMpc orientation_;  // with its factorizations and workspace
   TranslationMpc translation_;  // with its per-phase factorizations and workspace
   // The step timing search's warm starts (search_timing): the previous cycle's, r0 − 1's,
-  // r0 + 1's, the best stride's and the last stride's.
-  std::array<TranslationMpc::WarmStart, 5> search_memory_;
+  // r0 + 1's, the best stride's, the last stride's and r0's; and those candidates' results.
+  static constexpr int kSearchSlots = 6;
+  std::array<TranslationMpc::WarmStart, kSearchSlots> search_memory_;
+  std::array<SearchCandidate, kSearchSlots> search_keep_;
   // --- the state: changes every cycle ---
   GaitClock clock_;
   PushRecovery recovery_;
@@ -145,6 +171,8 @@ class WalkingController {
   PlanContinuity continuity_;
   ControllerOutput out_;
   bool solved_last_ = false;
+  bool resolve_best_ = false;                           // set_search_resolves_best
+  long search_kept_ = 0;                                // search_kept_cycles
   std::chrono::steady_clock::time_point stage_mark_{};  // the orientation stage's end
   // --- the per-stage breakdown (set_profiling); prof_ is &profile_ during a profiled cycle ---
   bool profiling_ = false;

@@ -62,6 +62,10 @@ struct TranslationMpcInput {
   /** @brief m, the step-width bound of this solve is |Δf_y| ≤ max(StepBounds::max_width, this)
    *  (push recovery, WalkingControllerSettings::push_recovery_max_width). */
   double max_width = 0.0;
+  /** @brief Stop with status qp::QpStatus::kObjectiveLimit as soon as the optimum's cost
+   *  (TranslationMpcResult::cost) is known to exceed this; +inf: never. The step timing search
+   *  passes the best candidate's cost so far (docs/formulation.md, "Step timing"). */
+  double cost_limit = kInf;
 };
 
 /// @brief What bounds a component of Δf_1 at the optimum (TranslationMpcResult::step1_bound).

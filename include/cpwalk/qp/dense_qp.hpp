@@ -15,6 +15,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string_view>
 #include <vector>
@@ -76,6 +77,7 @@ enum class QpStatus : int {
   kTimeLimit = 3,         ///< QpSettings::time_limit exceeded
   kNumericalFailure = 4,  ///< non-finite step or iterate; x is NaN
   kInvalidInput = 5,      ///< NaN/inf in data, lb > ub, wrong sizes, Hessian not positive definite
+  kObjectiveLimit = 6,  ///< the optimum is above QpProblem::objective_limit; x is the last iterate
 };
 
 /// @brief Name of a status, e.g. "optimal" (for logs and messages).
@@ -166,6 +168,10 @@ struct QpProblem {
   const SparseRows* rows = nullptr;
   /** @brief Optional: the zero blocks of H and L⁻¹ (BlockPattern); nullptr: dense. */
   const BlockPattern* blocks = nullptr;
+  /** @brief Optional: stop with QpStatus::kObjectiveLimit as soon as the optimal objective
+   *  ½xᵀHx + gᵀx is known to exceed this (by more than 1e-9 relative); +inf: never. For a caller
+   *  that compares candidate problems and needs only those below a bound (docs/qp.md). */
+  double objective_limit = std::numeric_limits<double>::infinity();
 };
 
 /// @brief Dense Goldfarb–Idnani dual active-set solver for strictly convex QPs (docs/qp.md),
