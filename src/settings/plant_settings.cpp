@@ -87,7 +87,7 @@ void MujocoSimSettings::validate() const {
   imu.validate();
   require_range("friction", friction, 0.0, 5.0);
   if (integrator != "model" && integrator != "implicit" && integrator != "Euler")
-    fail_field("integrator", integrator, "model, implicit or Euler");
+    fail_field("integrator", "\"" + integrator + "\"", "model, implicit or Euler");
   ModelErrors::validate();
   contact_hold.validate();
   velocity_integral.validate();

@@ -63,7 +63,7 @@ void RobotImportSettings::validate() const {
   require_range("friction", friction, 1e-3, 5.0);
   require_range("timestep", timestep, 1e-4, 0.01);
   if (integrator != "implicit" && integrator != "Euler")
-    fail_field("integrator", integrator, "implicit or Euler");
+    fail_field("integrator", "\"" + integrator + "\"", "implicit or Euler");
 }
 
 }  // namespace cpwalk

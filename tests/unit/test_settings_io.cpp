@@ -13,6 +13,7 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <type_traits>
 #include <vector>
 
@@ -32,7 +33,14 @@ using ::testing::HasSubstr;
 /// structs given two perturbed elements. Covers fields added later automatically.
 struct Perturber {
   template <class T>
-  void operator()(const char*, T& m, const char*) {
+  void operator()(const char* name, T& m, const char*) {
+    if constexpr (std::is_same_v<T, std::string>) {
+      // A setting with a fixed set of values gets another valid one.
+      if (std::string_view(name) == "integrator") {
+        m = m == "Euler" ? "implicit" : "Euler";
+        return;
+      }
+    }
     perturb(m);
   }
   static void perturb(double& x) { x = x == 0.0 ? 1e-3 : x * (1.0 + 1e-6); }
