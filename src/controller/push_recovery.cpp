@@ -5,8 +5,21 @@
 
 namespace cpwalk {
 
+Vec2 PushRecovery::predicted_at(double time) const {
+  // The cycle's own end (every cycle on a fixed grid): the plan's CP, as it was computed.
+  if (!have_ahead_ || std::abs(time - (ahead_.t0 + ahead_.T)) <= 1e-9) return prediction_;
+  const double g = std::exp(ahead_.omega * (time - ahead_.t0));
+  return ahead_.zmp + (ahead_.cp0 - ahead_.zmp) * g;
+}
+
+double PushRecovery::error_at(const Vec2& cp, double time) const {
+  if (!have_prediction_) return 0.0;
+  const double e = (cp - predicted_at(time)).norm();
+  return std::isfinite(e) ? e : 0.0;
+}
+
 double PushRecovery::measure(const Vec2& cp, double time, const WalkingControllerSettings& s) {
-  error_ = have_prediction_ ? Vec2(cp - prediction_) : Vec2::Zero();
+  error_ = have_prediction_ ? Vec2(cp - predicted_at(time)) : Vec2::Zero();
   // A state so far out that the difference overflows is no prediction to compare with.
   if (!std::isfinite(error_.x()) || !std::isfinite(error_.y()) || !std::isfinite(error_.norm()))
     error_.setZero();

@@ -20,6 +20,15 @@ bool finite_pose(const Pose2& p) {
 double mean_yaw(double a, double b) { return a + 0.5 * wrap_angle(b - a); }
 }  // namespace
 
+double touchdown_offset(double J_minus, double J_best, double J_plus) {
+  // The parabola through (−1, J−), (0, J*), (1, J+): its vertex (J− − J+) / (2 (J− − 2J* + J+)).
+  if (!std::isfinite(J_minus) || !std::isfinite(J_best) || !std::isfinite(J_plus)) return 0.0;
+  if (J_best > J_minus || J_best > J_plus) return 0.0;
+  const double curv = J_minus - 2.0 * J_best + J_plus;
+  if (!(curv > 0.0)) return 0.0;
+  return std::clamp((J_minus - J_plus) / (2.0 * curv), -0.5, 0.5);
+}
+
 std::string_view to_string(CycleStatus s) {
   switch (s) {
     case CycleStatus::kOk:
@@ -98,6 +107,8 @@ const ControllerOutput& WalkingController::step(const ControllerInput& in) {
   begin_profile(t0);
   solved_last_ = false;
   out_.contact_switch = false;
+  out_.cycle_period = model_.settings.sampling_time;
+  if (variable_period_ && in.time < cycle_end_ - 1e-9) resume_cut_cycle(in);
   out_.orientation_us = out_.translation_us = 0.0;
   if (!input_valid(in)) {
     fallback(in, CycleStatus::kInvalidInput);
@@ -112,11 +123,17 @@ const ControllerOutput& WalkingController::step(const ControllerInput& in) {
   }
   // The CP this cycle's plan predicts for the next one (push recovery).
   lap(prof_, CycleStage::kRest);
-  recovery_.predict(out_.cp_ref, out_.status != CycleStatus::kInvalidInput);
+  const bool predicted = out_.status != CycleStatus::kInvalidInput;
+  if (variable_period_)  // a prediction for any instant of the cycle (a cycle cut short)
+    recovery_.predict(out_.cp_ref, predicted, in.time, model_.settings.sampling_time, cycle_cp_,
+                      out_.zmp_ref, model_.omega);
+  else
+    recovery_.predict(out_.cp_ref, predicted);
   lap(prof_, CycleStage::kPushRecovery);
   // The ZMP reference of this cycle, for the delay compensation of the next ones.
   delay_.push(out_.zmp_ref);
   out_.mode = clock_.mode();
+  cycle_end_ = in.time + out_.cycle_period;
   clock_.count_cycle();
   lap(prof_, CycleStage::kRest);
   out_.total_us = us_since(t0);
@@ -149,6 +166,7 @@ void WalkingController::step_valid(const ControllerInput& in) {
   const WalkingControllerSettings& s = model_.settings;
   // Push recovery: the measured CP against the one the last cycle's plan predicted for now.
   const Vec2 cp = Vec2(in.com.x(), in.com.y()) + in.com_velocity / model_.omega;
+  cycle_cp_ = cp;
   lap(prof_, CycleStage::kRest);
   out_.cp_error = recovery_.measure(cp, in.time, s);
   out_.push_recovery = recovery_.active(clock_.stepping(), in.time);
@@ -160,6 +178,7 @@ void WalkingController::step_valid(const ControllerInput& in) {
     // the commanded lateral motion (or turn).
     const bool go_left = out_.command.vy > 0.0 || (out_.command.vy == 0.0 && out_.command.wz > 0.0);
     clock_.start_stepping(go_left);
+    step_start_time_ = in.time;
     continuity_.have_landing = false;
   }
   if (!clock_.stepping())
@@ -201,6 +220,7 @@ struct WalkingController::SteppingCycle {
   bool landed_early = false;              // the swing foot has landed early (measured contact)
   bool ds = false;                        // a double-support step
   HorizonLayout layout;                   // this cycle's horizon
+  double reach_cut = 0.0;                 // s, the cycle is this much shorter than T (eq. T6)
   std::array<Support, kMaxSteps> feet{};  // the foot of each step of the horizon
   Pose2 stance;                           // footstep 0 (in double support: the mid pose)
   SupportRegion region0;                  // its ZMP region, world-oriented, relative to f0
@@ -274,32 +294,71 @@ double WalkingController::timing_cost(const ControllerInput& in, SteppingCycle& 
                            s.sampling_time, clock_.transfer()};
   plan(in, c, orr, tr);
   if (!orr || !tr) return kInf;
-  const double dT = (clock_.elapsed() + cycles) * s.sampling_time - s.step_duration;
+  const double elapsed = variable_period_
+                             ? in.time + out_.cycle_period - s.sampling_time - step_start_time_
+                             : clock_.elapsed() * s.sampling_time;
+  const double dT = elapsed + cycles * s.sampling_time - s.step_duration;
   return tr->cost + s.step_timing_weight * dT * dT;
 }
+
+void WalkingController::timing_window(const ControllerInput& in, int& lo, int& hi) const {
+  // (T2): T_min ≤ elapsed + r T ≤ T_max, d + 1 ≤ r ≤ n_s (the transfer's d cycles follow the
+  // touch-down). With variable periods the step's elapsed time need not be whole cycles.
+  const int ns = model_.samples_per_step, d = clock_.transfer(), e = clock_.elapsed();
+  int lo_c = model_.step_cycles.min - e, hi_c = model_.step_cycles.max - e;
+  if (variable_period_) {  // from the cycle's start on the grid (resume_cut_cycle)
+    const double T = model_.settings.sampling_time;
+    const double el = (in.time + out_.cycle_period - T - step_start_time_) / T;
+    lo_c = static_cast<int>(std::ceil(model_.step_cycles.min - el - 1e-6));
+    hi_c = static_cast<int>(std::floor(model_.step_cycles.max - el + 1e-6));
+  }
+  hi = std::clamp(hi_c, d + 1, ns);
+  lo = std::clamp(lo_c, d + 1, hi);
+}
+
+namespace {
+// The candidates a timing search evaluated and their costs (eq. T5 reads the best's neighbours).
+struct TimingProbes {
+  std::array<int, 24> r{};
+  std::array<double, 24> J{};
+  int n = 0;
+  void add(int rr, double JJ) {
+    if (n < static_cast<int>(r.size())) {
+      r[n] = rr;
+      J[n++] = JJ;
+    }
+  }
+  double at(int rr) const {
+    for (int i = 0; i < n; ++i)
+      if (r[i] == rr) return J[i];
+    return kInf;
+  }
+};
+}  // namespace
 
 void WalkingController::search_timing(const ControllerInput& in, SteppingCycle& c,
                                       const OrientationMpcResult*& orr,
                                       const TranslationMpcResult*& tr) {
-  // The cycles left in the current step, r ∈ [lo, hi] (T_min ≤ (elapsed + r) T ≤ T_max,
-  // d + 1 ≤ r ≤ n_s: the transfer's d cycles follow the touch-down, r − d cycles away): from the
-  // last decision r0, probe r0 − 1 and r0 + 1, then go on in the direction that lowers the cost
-  // with doubling strides while it does (docs/formulation.md, "Step timing"). Each candidate solves
-  // both QPs; the best one is kept. The translation QP's warm start: r0 and r0 ± 1 from the
-  // previous cycle's solution (the same touch-down as r0), each stride from the previous probe's,
-  // the best one again (when it was not the last) from its own.
+  // The cycles left in the current step, r ∈ [lo, hi] (timing_window): from the last decision
+  // r0, probe r0 − 1 and r0 + 1, then go on in the direction that lowers the cost with doubling
+  // strides while it does (docs/formulation.md, "Step timing"). Each candidate solves both QPs;
+  // the best one is kept, refined off the grid by eq. (T5) with continuous_touchdown. The
+  // translation QP's warm start: r0 and r0 ± 1 from the previous cycle's solution (the same
+  // touch-down as r0), each stride from the previous probe's, the best one again (when it was not
+  // the last) and its neighbours from its own.
   enum Slot { kPrevious = 0, kMinus = 1, kPlus = 2, kBest = 3, kStride = 4 };
-  const int ns = model_.samples_per_step, e = clock_.elapsed(), d = clock_.transfer();
-  const int hi = std::clamp(model_.step_cycles.max - e, d + 1, ns);
-  const int lo = std::clamp(model_.step_cycles.min - e, d + 1, hi);
+  int lo = 0, hi = 0;
+  timing_window(in, lo, hi);
   const int r0 = std::clamp(clock_.cycles_left(), lo, hi);
   auto& mem = search_memory_;
+  TimingProbes probes;
   int last = r0;
   const auto cost = [&](int r, int from, int save) {
     translation_.restore_warm_start(mem[from]);
     last = r;
     const double J = timing_cost(in, c, r, orr, tr);
     if (save >= 0) translation_.save_warm_start(mem[save]);
+    probes.add(r, J);
     return J;
   };
   translation_.save_warm_start(mem[kPrevious]);
@@ -323,10 +382,78 @@ void WalkingController::search_timing(const ControllerInput& in, SteppingCycle& 
       best_slot = from = kBest;
     }
   }
-  // The kept plan is the best's (its warm start: exact).
-  if (last != best) cost(best, best_slot, -1);
-  clock_.set_cycles_left(best);
-  continuity_.swing.retime(in.time, in.time + (best - d) * model_.settings.sampling_time);
+  const bool refine = refines_touchdown();
+  if (refine)  // both neighbours of the best, for eq. (T5)
+    for (const int r : {best - 1, best + 1})
+      if (r >= lo && r <= hi && !std::isfinite(probes.at(r))) cost(r, best_slot, -1);
+  const double offset =
+      refine ? touchdown_offset(probes.at(best - 1), probes.at(best), probes.at(best + 1)) : 0.0;
+  const int r = set_touchdown(in, best, offset);
+  c.reach_cut = model_.settings.sampling_time - out_.cycle_period;
+  // The kept plan is the best's (its warm start: exact); off the grid, the layout of r with the
+  // swing foot's reach over the time that is really left.
+  if (c.reach_cut > 0.0)
+    cost(r, best_slot, -1);
+  else if (last != best)
+    cost(best, best_slot, -1);
+}
+
+bool WalkingController::refines_touchdown() const {
+  const WalkingControllerSettings& s = model_.settings;
+  return variable_period_ && s.continuous_touchdown && s.measurement_delay_cycles == 0;
+}
+
+// Offsets (cycles) below this keep the touch-down on the grid; no cycle is shorter than this (s).
+constexpr double kMinTouchdownShift = 0.05;
+constexpr double kMinCyclePeriod = 1e-3;
+
+int WalkingController::set_touchdown(const ControllerInput& in, int best, double offset) {
+  // The current step ends after `best` cycles, or at the continuous instant `offset` cycles off
+  // it (eq. T5) within [T_min, T_max] of its start: then this cycle is shortened so that the
+  // touch-down is at the end of a later cycle (eq. T6; docs/formulation.md).
+  const WalkingControllerSettings& s = model_.settings;
+  const double T = s.sampling_time;
+  const int d = clock_.transfer();
+  int r = best;
+  // The grid's touch-down: `best` cycles of T from the cycle's start on the grid (the rest of a
+  // cycle cut short ends on it: resume_cut_cycle).
+  const double start = out_.cycle_period == T ? in.time : in.time + out_.cycle_period - T;
+  double t_end = start + (best - d) * T;  // the swing foot's touch-down
+  if (std::abs(offset) >= kMinTouchdownShift) {
+    const double t_min = step_start_time_ + std::max(T, std::min(s.step_time_min, s.step_duration));
+    const double t_max = step_start_time_ + s.step_duration + s.step_extension_max;
+    const double ahead = std::clamp(start + (best + offset) * T, t_min, t_max) - in.time;
+    const int rr = static_cast<int>(std::ceil(ahead / T - 1e-9));
+    const double period = ahead - (rr - 1) * T;
+    if (rr >= d + 1 && rr <= model_.samples_per_step && period >= kMinCyclePeriod &&
+        period < T - kMinCyclePeriod) {
+      r = rr;
+      out_.cycle_period = period;
+      t_end = in.time + ahead - d * T;
+    }
+  }
+  clock_.set_cycles_left(r);
+  continuity_.swing.retime(in.time, t_end);
+  return r;
+}
+
+void WalkingController::resume_cut_cycle(const ControllerInput& in) {
+  // The last cycle ended early (a sub-cycle re-plan, replan_due): this one is the rest of it, so
+  // the gait clock does not count it again (no foot has landed if it was to end with a
+  // touch-down) and the cycle grid, hence every touch-down, stays where it was (eq. T7).
+  if (clock_.stepping() && clock_.cycles_left() < model_.samples_per_step)
+    clock_.set_cycles_left(clock_.cycles_left() + 1);
+  out_.cycle_period = cycle_end_ - in.time;
+}
+
+bool WalkingController::replan_due(const ControllerInput& in) const {
+  const WalkingControllerSettings& s = model_.settings;
+  if (!variable_period_ || !(s.push_check_interval > 0.0) || !s.step_timing_adaptation ||
+      !(s.push_recovery_trigger > 0.0) || s.measurement_delay_cycles > 0 || !clock_.stepping() ||
+      !input_valid(in))
+    return false;
+  const Vec2 cp = Vec2(in.com.x(), in.com.y()) + in.com_velocity / model_.omega;
+  return recovery_.error_at(cp, in.time) > s.push_recovery_trigger;
 }
 
 void WalkingController::fail_stepping_cycle(const ControllerInput& in, CycleStatus why) {
@@ -347,6 +474,7 @@ void WalkingController::switch_support(const ControllerInput& in) {
     continuity_.last_zmp += share * (new_stance.position() - old_stance.position());
   }
   clock_.switch_support();
+  step_start_time_ = in.time;
   const WalkingControllerSettings& s = model_.settings;
   const Pose2& lift = clock_.support() == Support::kLeft ? in.right_foot : in.left_foot;
   // The swing lasts the single-support part of the step, T_sp − T_ds.
@@ -377,8 +505,8 @@ void WalkingController::constrain_step1(const ControllerInput& in, SteppingCycle
   // swing foot can reach in the time left.
   const WalkingControllerSettings& s = model_.settings;
   const Vec2 f0 = c.stance.position();
-  const double time_left =
-      (c.layout.intervals_in_step(0) - c.layout.transfer) * s.sampling_time;  // to touch-down
+  const double time_left = (c.layout.intervals_in_step(0) - c.layout.transfer) * s.sampling_time -
+                           c.reach_cut;  // to touch-down
   const Mat2 R0t = rotation2(c.stance.yaw).transpose();
   const Pose2* known = nullptr;
   if (c.ds) known = clock_.first_stance() == Support::kLeft ? &in.left_foot : &in.right_foot;
@@ -500,9 +628,10 @@ void WalkingController::finish_stepping_cycle(const ControllerInput& in,
           ? std::max(0, clock_.elapsed() + clock_.cycles_left() - clock_.samples_per_step())
           : clock_.extend_wait();
   const bool transfer = clock_.in_transfer();
+  const double T = model_.settings.sampling_time;
+  const double shorter = T - out_.cycle_period;  // a touch-down off the grid (set_touchdown)
   out_.step_time_left =
-      c.ds || transfer ? 0.0
-                       : (clock_.cycles_left() - clock_.transfer()) * model_.settings.sampling_time;
+      c.ds || transfer ? 0.0 : (clock_.cycles_left() - clock_.transfer()) * T - shorter;
   if (transfer) {  // both feet on the ground: the landed foot stays where it is
     const Pose2& landed = clock_.support() == Support::kLeft ? in.right_foot : in.left_foot;
     out_.swing = SwingFootState{};

@@ -38,6 +38,8 @@ ClosedLoop::ClosedLoop(const Scenario& scenario, std::unique_ptr<Plant> plant)
   log_.data.reserve(static_cast<std::size_t>(cycles_) * log_.columns.size());
   cycle_us_.reserve(static_cast<std::size_t>(cycles_));
   log_.pushes = sc_.pushes;
+  variable_ = plant_->supports_variable_period();
+  ctrl_.set_variable_period(variable_);
 }
 
 void ClosedLoop::set_command(const VelocityCommand& command) { command_ = command; }
@@ -79,7 +81,7 @@ VelocityCommand ClosedLoop::feedback(double t, const ControllerInput& in) {
 bool ClosedLoop::step() {
   if (done()) return false;
   const auto wall0 = std::chrono::steady_clock::now();
-  const double t = k_ * period_;
+  const double t = time();
   ControllerInput in = plant_->measure(t, ctrl_.output());
   in.time = t;
   CommandSegment cmd = sc_.command_at(t);
@@ -95,16 +97,30 @@ bool ClosedLoop::step() {
   in.command = VelocityCommand{in.command.vx + vc.vx, in.command.vy + vc.vy, in.command.wz + vc.wz};
   const ControllerOutput& out = ctrl_.step(in);
   if (hook_) hook_(k_, t, ctrl_);
-  const PlantStep ps = plant_->advance(in, out);
+  double elapsed = period_;
+  const PlantStep ps = advance_plant(in, out, elapsed);
   write_row(cmd, fb, in, out);
-  count(in, out, ps);
+  count(in, out, ps, elapsed);
   ++k_;
+  offset_ += elapsed - period_;  // 0 for every cycle of the control period
   wall_ += std::chrono::steady_clock::now() - wall0;
   return true;
 }
 
-void ClosedLoop::count(const ControllerInput& in, const ControllerOutput& out,
-                       const PlantStep& ps) {
+PlantStep ClosedLoop::advance_plant(const ControllerInput& in, const ControllerOutput& out,
+                                    double& elapsed) {
+  // A plant with variable periods runs the period the controller asks (a touch-down off the
+  // cycle grid) and ends the cycle early when a sub-cycle check sees a push (docs/formulation.md).
+  elapsed = period_;
+  if (!variable_) return plant_->advance(in, out);
+  const double asked = out.cycle_period > 0.0 ? std::min(out.cycle_period, period_) : period_;
+  const double check = sc_.controller.push_check_interval;
+  if (asked == period_ && !(check > 0.0)) return plant_->advance(in, out);
+  return plant_->advance_checked(in, out, asked, check, ctrl_, elapsed);
+}
+
+void ClosedLoop::count(const ControllerInput& in, const ControllerOutput& out, const PlantStep& ps,
+                       double elapsed) {
   // ZMP reference against the support the controller assumed (the feet it was given).
   const RobotDescription& robot = plant_->robot();
   const Polygon2 lp = place_polygon(robot.sole_polygon, in.left_foot);
@@ -120,10 +136,10 @@ void ClosedLoop::count(const ControllerInput& in, const ControllerOutput& out,
       out.status == CycleStatus::kFallbackCapture)
     ++log_.fallback_cycles;
   if (out.status == CycleStatus::kInvalidInput) ++log_.invalid_cycles;
-  log_.duration_s = in.time + period_;
+  log_.duration_s = in.time + elapsed;
   if (ps.fallen) {
     fallen_ = log_.fallen = true;
-    log_.fall_time = in.time + period_;
+    log_.fall_time = in.time + elapsed;
   }
 }
 

@@ -8,6 +8,7 @@ LipmPlant::LipmPlant(const Scenario& sc)
     : robot_(sc.robot),
       settings_(sc.lipm),
       period_(sc.controller.sampling_time),
+      last_period_(sc.controller.sampling_time),
       sim_(sc.robot, sc.lipm) {
   sim_.set_external_force(&LipmPlant::force_at, this);
   for (const Push& p : sc.pushes) add_push(p);
@@ -56,7 +57,7 @@ InteractionSensing LipmPlant::sense_interaction(double t, const ControllerInput&
   if (have_prev_) {
     const Vec2 xi0 = Vec2(prev_in_.com.x(), prev_in_.com.y()) + prev_in_.com_velocity / omega;
     const Vec2 xi1 = Vec2(in.com.x(), in.com.y()) + in.com_velocity / omega;
-    felt_error = felt_zmp_error(prev_cop_, xi0, xi1, omega, period_);
+    felt_error = felt_zmp_error(prev_cop_, xi0, xi1, omega, last_period_);
   }
   // Ideal wrist sensors: the forces on the hands; the feet react every force's vertical torque.
   InteractionSensing s;
@@ -83,7 +84,36 @@ PlantStep LipmPlant::advance(const ControllerInput& in, const ControllerOutput& 
   sim_.advance(out, period_);
   prev_cop_ = sim_.state().zmp;
   have_prev_ = true;
+  last_period_ = period_;
   return PlantStep{out.touchdown_at_cycle_end, sim_.state().fallen};
+}
+
+PlantStep LipmPlant::advance_checked(const ControllerInput& in, const ControllerOutput& out,
+                                     double period, double check_interval,
+                                     const WalkingController& ctrl, double& elapsed) {
+  // Variable periods (plant.hpp): the cycle lasts `period`, or ends at the first check whose
+  // true state departs from the plan (WalkingController::replan_due): no touch-down then.
+  before_ = sim_.state();
+  ext_force_ = external_force(in.time);
+  support_ = out.support;
+  sim_.begin_cycle(out, period);
+  const double chunk = check_interval > 0.0 ? check_interval : period;
+  bool cut = false;
+  elapsed = 0.0;
+  while (!cut) {
+    elapsed = sim_.advance_within(chunk);
+    if (sim_.cycle_complete() || sim_.state().fallen) break;
+    ControllerInput probe = sim_.true_input();
+    probe.time = in.time + elapsed;
+    probe.command = in.command;
+    probe.walk = in.walk;
+    cut = ctrl.replan_due(probe);
+  }
+  sim_.end_cycle(out, !cut);
+  prev_cop_ = sim_.state().zmp;
+  have_prev_ = true;
+  last_period_ = elapsed;
+  return PlantStep{!cut && out.touchdown_at_cycle_end, sim_.state().fallen};
 }
 
 void LipmPlant::write_log(LogRow& row) const {

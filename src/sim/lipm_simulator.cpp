@@ -1,5 +1,6 @@
 #include "cpwalk/sim/lipm_simulator.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "cpwalk/model/lipm.hpp"
@@ -93,27 +94,45 @@ ControllerInput LipmSimulator::measure() const {
 }
 
 void LipmSimulator::advance(const ControllerOutput& out, double period) {
+  begin_cycle(out, period);
+  advance_within(period);
+  end_cycle(out, true);
+}
+
+void LipmSimulator::begin_cycle(const ControllerOutput& out, double period) {
+  cycle_period_ = period;
+  cycle_steps_ = cycle_done_ = 0;
   if (state_.fallen) return;
   state_.support = out.support;
-  const Polygon2 poly = support_polygon();
+  cycle_poly_ = support_polygon();
   // The ZMP a real foot can produce: the command clamped to the support polygon.
-  const Vec2 p = closest_point(poly, out.zmp_ref);
-  state_.zmp = p;
-  const int steps = std::max(1, static_cast<int>(std::lround(period / s_.time_step)));
-  const double dt = period / steps;
-  period_ = period;
+  cycle_zmp_ = closest_point(cycle_poly_, out.zmp_ref);
+  state_.zmp = cycle_zmp_;
+  cycle_steps_ = std::max(1, static_cast<int>(std::lround(period / s_.time_step)));
+  cycle_dt_ = period / cycle_steps_;
+  cycle_done_ = 0;
+  cycle_t0_ = state_.time;
+  cycle_period_ = period_ = period;
+  cycle_yaw0_ = state_.yaw;
   // Contact lost for this control period: no horizontal force on the CoM (p = c).
-  const bool no_contact = s_.contact_loss_time >= 0 && state_.time >= s_.contact_loss_time - 1e-9 &&
-                          state_.time < s_.contact_loss_time + period - 1e-9;
-  for (int k = 0; k < steps; ++k) {
-    const double t = state_.time + k * dt;
+  cycle_no_contact_ = s_.contact_loss_time >= 0 && state_.time >= s_.contact_loss_time - 1e-9 &&
+                      state_.time < s_.contact_loss_time + period - 1e-9;
+}
+
+double LipmSimulator::advance_within(double duration) {
+  if (cycle_complete()) return cycle_period_;
+  const double want = std::min(duration / cycle_dt_, static_cast<double>(cycle_steps_));
+  const int n = std::clamp(static_cast<int>(std::lround(want)), 1, cycle_steps_ - cycle_done_);
+  const double dt = cycle_dt_;
+  for (int k = cycle_done_; k < cycle_done_ + n && !state_.fallen; ++k) {
+    const double t = cycle_t0_ + k * dt;
     for (const auto& imp : impulses_) {
       if (imp.first >= t - 1e-12 && imp.first < t + dt - 1e-12) {
         // ċ jumps by J/m, c does not: ξ jumps by J/(mω).
         state_.cp += imp.second / (mass_ * omega_);
       }
     }
-    Vec2 peff = no_contact ? Vec2(state_.com) : p;
+    Vec2 peff = cycle_no_contact_ ? Vec2(state_.com) : cycle_zmp_;
     if (force_) peff -= force_(t + 0.5 * dt, force_user_) / (mass_ * omega_ * omega_);
     for (int h = 0; h < 2; ++h) {
       const Vec2 x = lipm_propagate(omega_, Vec2(state_.com(h), state_.cp(h)), peff(h), dt);
@@ -121,17 +140,41 @@ void LipmSimulator::advance(const ControllerOutput& out, double period) {
       state_.cp(h) = x(1);
     }
   }
-  state_.time += period;
-  state_.yaw = out.yaw_ref;
+  cycle_done_ += n;
+  return cycle_complete() ? cycle_period_ : cycle_done_ * dt;
+}
+
+void LipmSimulator::end_cycle(const ControllerOutput& out, bool touchdown) {
+  if (state_.fallen) return;
+  const bool whole = cycle_complete();
+  state_.time = whole ? cycle_t0_ + cycle_period_ : cycle_t0_ + cycle_done_ * cycle_dt_;
+  if (whole) {
+    state_.yaw = out.yaw_ref;
+  } else {  // part-way: the yaw reference's share of the period
+    const double share = static_cast<double>(cycle_done_) / cycle_steps_;
+    state_.yaw = cycle_yaw0_ + share * wrap_angle(out.yaw_ref - cycle_yaw0_);
+  }
   state_.yaw_rate = out.yaw_rate_ref;
-  if (out.touchdown_at_cycle_end) {
+  if (touchdown && out.touchdown_at_cycle_end) {
     Pose2& swing = out.support == Support::kLeft ? state_.right_foot : state_.left_foot;
     swing = out.landing;
   }
-  if (distance_to(poly, state_.com) > s_.fall_com_distance || !std::isfinite(state_.com.x()) ||
-      !std::isfinite(state_.com.y()))
+  if (distance_to(cycle_poly_, state_.com) > s_.fall_com_distance ||
+      !std::isfinite(state_.com.x()) || !std::isfinite(state_.com.y()))
     state_.fallen = true;
   push_sample();
+}
+
+ControllerInput LipmSimulator::true_input() const {
+  ControllerInput in;
+  in.time = cycle_t0_ + cycle_done_ * cycle_dt_;
+  in.com = Vec3(state_.com.x(), state_.com.y(), robot_.com_height);
+  in.com_velocity = omega_ * (state_.cp - state_.com);
+  in.yaw = state_.yaw;
+  in.yaw_rate = state_.yaw_rate;
+  in.left_foot = state_.left_foot;
+  in.right_foot = state_.right_foot;
+  return in;
 }
 
 }  // namespace cpwalk

@@ -2,8 +2,8 @@
 // new are replaced by counting versions (tests/common/counting_allocator.cpp); the counters must
 // not move across WalkingController::step() once it has run its first cycle, through standing, gait
 // initiation, walking and turning, a push, invalid input and QP failures (fallback paths), the
-// footstep keep-out and the swing detour (issue 17 §3), and over 10^6 cycles of varied walking with
-// pushes (issue 6 §3).
+// footstep keep-out and the swing detour (issue 17 §3), off the cycle grid (issue 17 §2), and over
+// 10^6 cycles of varied walking with pushes (issue 6 §3).
 
 #include <gtest/gtest.h>
 
@@ -135,6 +135,53 @@ TEST(ControllerAllocation, NoHeapInStepTimingAdaptation) {
               side.shortest, side.longest, other.shortest, other.longest);
   const LoopStats hostile = closed_loop(cs, 400, true);
   EXPECT_EQ(hostile.allocations, 0);
+}
+
+// Touch-down off the cycle grid and sub-cycle re-planning (docs/formulation.md, "Step timing off
+// the cycle grid"): the refinement's extra candidates, the shortened cycles and the checks
+// inside a cycle (replan_due), with a forward push late in a step, without heap.
+TEST(ControllerAllocation, NoHeapOffTheCycleGrid) {
+  WalkingControllerSettings cs;
+  cs.continuous_touchdown = true;
+  cs.push_check_interval = 0.01;
+  const RobotDescription robot;
+  WalkingController ctrl(cs, robot);
+  ctrl.set_variable_period(true);
+  LipmSimulator sim(robot, LipmSimSettings{});
+  sim.add_impulse(1.04 + 6 * 0.64 + 0.493, Vec2(24.0, 0.0));
+  long allocations = 0;
+  int shortened = 0, ended_early = 0;
+  double t = 0.0;
+  for (int k = 0; k < 300 && !sim.state().fallen; ++k) {
+    ControllerInput in = sim.measure();
+    in.time = t;
+    in.walk = t >= 0.4;
+    long before = allocation_count();
+    const ControllerOutput& out = ctrl.step(in);
+    if (k > 0) allocations += allocation_count() - before;
+    if (out.cycle_period < cs.sampling_time) ++shortened;
+    sim.begin_cycle(out, out.cycle_period);
+    double elapsed = 0.0;
+    bool early = false;
+    while (!early) {
+      elapsed = sim.advance_within(cs.push_check_interval);
+      if (sim.cycle_complete()) break;
+      ControllerInput probe = sim.true_input();
+      probe.time = t + elapsed;
+      before = allocation_count();
+      early = ctrl.replan_due(probe);
+      allocations += allocation_count() - before;
+    }
+    if (early) ++ended_early;
+    sim.end_cycle(out, !early);
+    t += elapsed;
+  }
+  std::printf("[ alloc ] off the grid: %d shortened cycles, %d ended early\n", shortened,
+              ended_early);
+  EXPECT_FALSE(sim.state().fallen);
+  EXPECT_GT(ended_early, 0);
+  EXPECT_GT(shortened, 0);
+  EXPECT_EQ(allocations, 0);
 }
 
 // Double support with a continuous ZMP transfer (docs/formulation.md, eqs. D1–D7): walking,

@@ -79,6 +79,10 @@ struct ControllerOutput {
   /** @brief s, from this cycle's start to the current step's planned touch-down (the step timing
    *  adaptation's decision; 0 in double support). */
   double step_time_left = 0.0;
+  /** @brief s, how long this cycle lasts: sampling_time, or less when the step timing's
+   *  touch-down is off the cycle grid (WalkingControllerSettings::continuous_touchdown, on a
+   *  plant with variable periods: WalkingController::set_variable_period). */
+  double cycle_period = 0.0;
   // References: ZMP over [t, t+T]; CoM, CP and yaw at t+T.
   Vec2 zmp_ref{0, 0};           ///< m, ZMP reference over [t, t+T]
   Vec3 com_ref{0, 0, 0};        ///< m, CoM reference at t+T (z = z_c)

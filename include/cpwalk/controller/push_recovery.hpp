@@ -35,7 +35,22 @@ class PushRecovery {
   void predict(const Vec2& cp_next, bool valid) {
     prediction_ = cp_next;
     have_prediction_ = valid;
+    have_ahead_ = false;
   }
+  /// @brief The same, with what the prediction at any instant of this cycle needs (a cycle that
+  /// ends early or late: variable periods, sub-cycle checks): the cycle's start `t0`, period `T`,
+  /// CP `cp0` and ZMP `zmp`; cp_next is the CP at t0 + T.
+  void predict(const Vec2& cp_next, bool valid, double t0, double T, const Vec2& cp0,
+               const Vec2& zmp, double omega) {
+    predict(cp_next, valid);
+    ahead_ = Ahead{t0, T, cp0, zmp, omega};
+    have_ahead_ = valid;
+  }
+  /// @brief The CP the last plan predicts at `time`: cp_next at t0 + T, else under the cycle's
+  /// constant ZMP, ξ(t) = p + (ξ_0 − p) e^{ω(t − t0)} (eq. 1).
+  Vec2 predicted_at(double time) const;
+  /// @brief |cp − predicted_at(time)|, m (0 without a prediction); changes nothing.
+  double error_at(const Vec2& cp, double time) const;
   /// @brief At the last cycle of a step in recovery: wait one more cycle? When this cycle detected
   /// the push, when the reach box held the landing back, or when the CP at touch-down is outside
   /// the landing foot's lateral capture range, provided that waiting (the CP one cycle later under
@@ -47,8 +62,15 @@ class PushRecovery {
   double recovery_until() const { return until_; }   ///< s, end of the recovery
 
  private:
+  struct Ahead {
+    double t0, T;
+    Vec2 cp0, zmp;
+    double omega;
+  };
   Vec2 prediction_{0, 0};  // the CP that the last cycle predicted for this one
   bool have_prediction_ = false;
+  Ahead ahead_{0.0, 0.0, Vec2::Zero(), Vec2::Zero(), 0.0};  // for a prediction at any time
+  bool have_ahead_ = false;
   double until_ = -kInf;  // s
   Vec2 error_{0, 0};      // measured CP minus the last cycle's prediction for it (m)
   double error_norm_ = 0.0;

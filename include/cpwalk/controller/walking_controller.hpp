@@ -43,6 +43,12 @@
 
 namespace cpwalk {
 
+/// @brief Eq. (T5) of docs/formulation.md: the continuous touch-down's offset from the best grid
+/// candidate r*, in cycles, from the costs J(r* − 1), J(r*), J(r* + 1) (kInf where not a
+/// candidate): the vertex of the parabola through them, in [−½, ½]; towards a missing side only
+/// 0 (the window's edge). 0 when the three are not finite or J(r*) is not the smallest.
+double touchdown_offset(double J_minus, double J_best, double J_plus);
+
 /// @brief The walking controller (see the file comment): construct once, call step() every T.
 class WalkingController {
  public:
@@ -61,6 +67,23 @@ class WalkingController {
   void stop_stepping();
   /// @brief The gait clock is stepping (the last cycle, or a stop_stepping() since).
   bool stepping() const { return clock_.stepping(); }
+
+  /// @brief The plant runs a cycle for the period the output asks (ControllerOutput::cycle_period)
+  /// and may end one early for a re-plan (replan_due()): the ideal robot (ClosedLoop sets it from
+  /// Plant::supports_variable_period()). Off by default: every cycle lasts sampling_time, and
+  /// continuous_touchdown and push_check_interval do nothing. Not for use inside a cycle.
+  void set_variable_period(bool on) { variable_period_ = on; }
+  /// @brief The plant honours variable periods (set_variable_period()).
+  bool variable_period() const { return variable_period_; }
+  /// @brief Sub-cycle re-planning (WalkingControllerSettings::push_check_interval; docs/
+  /// formulation.md, "Sub-cycle re-planning"): true when `in`, measured inside the current cycle,
+  /// departs from the last plan's CP prediction for its time by more than push_recovery_trigger,
+  /// so that the cycle should end now and step() run at in.time. False when the feature is off,
+  /// without variable periods, while standing or with a delay compensation. A cycle that ends
+  /// early puts no foot down: the next step() is the rest of it (the gait clock does not count
+  /// it twice; the cycle ends where it was to end), so every touch-down stays on the grid.
+  /// Allocates nothing, never throws.
+  bool replan_due(const ControllerInput& in) const;
 
   /// @brief Re-configure both QPs' solver settings (e.g. the iteration cap or time budget) between
   /// cycles. Throws ConfigError naming the bad field; not for use inside a cycle.
@@ -116,6 +139,10 @@ class WalkingController {
                      const OrientationMpcResult*& orr, const TranslationMpcResult*& tr);
   void search_timing(const ControllerInput& in, SteppingCycle& c, const OrientationMpcResult*& orr,
                      const TranslationMpcResult*& tr);
+  void timing_window(const ControllerInput& in, int& lo, int& hi) const;
+  bool refines_touchdown() const;
+  void resume_cut_cycle(const ControllerInput& in);
+  int set_touchdown(const ControllerInput& in, int best, double offset);
   const OrientationMpcResult* solve_orientation(const ControllerInput& in, SteppingCycle& c);
   const TranslationMpcResult* solve_translation(const ControllerInput& in,
                                                 const OrientationMpcResult& orr, SteppingCycle& c);
@@ -145,6 +172,10 @@ class WalkingController {
   PlanContinuity continuity_;
   ControllerOutput out_;
   bool solved_last_ = false;
+  bool variable_period_ = false;  // set_variable_period()
+  double step_start_time_ = 0.0;  // s, the current step's start (its lift-off)
+  Vec2 cycle_cp_{0, 0};           // this cycle's measured CP (after the delay compensation)
+  double cycle_end_ = 0.0;        // s, when the last cycle ends if it is not cut short
   std::chrono::steady_clock::time_point stage_mark_{};  // the orientation stage's end
   // --- the per-stage breakdown (set_profiling); prof_ is &profile_ during a profiled cycle ---
   bool profiling_ = false;

@@ -80,6 +80,20 @@ struct WalkingControllerSettings : MpcSettings {
   /** @brief 1/s², weight of the step-duration change (T − step_duration)² added to the QP's
    *  cost when candidate timings are compared (≥ 0). */
   double step_timing_weight = 0.05;
+  /** @brief Touch-down off the cycle grid (docs/formulation.md, "Step timing off the cycle
+   *  grid"): with step_timing_adaptation, the search's best touch-down is refined to a
+   *  continuous time between its grid neighbours (eq. T5), reached by shortening this control
+   *  cycle, on a plant whose cycles may be shorter than sampling_time (the ideal robot;
+   *  WalkingController::set_variable_period). No effect otherwise. Off by default (measured:
+   *  docs/sweep.md, "Late forward pushes off the cycle grid"). */
+  bool continuous_touchdown = false;
+  /** @brief s. Sub-cycle re-planning after a push (docs/formulation.md, "Sub-cycle re-planning"):
+   *  on a plant with variable cycles, the measured CP is compared with the plan's prediction every
+   *  this many seconds inside a cycle, and a departure above push_recovery_trigger ends the cycle
+   *  there (the controller re-plans at once, the cycle grid continues from that instant). 0 = off.
+   *  Needs step_timing_adaptation; in [0, sampling_time). Default 0.01 s, chosen by the push
+   *  sweep (docs/sweep.md, "Late forward pushes off the cycle grid"). */
+  double push_check_interval = 0.01;
   /** @brief m. During push recovery the step-width bound |Δf_y| ≤ max(step_bounds.max_width,
    *  this) (eq. 27): a wider step catches a capture point that a push carried to the side
    *  (docs/stabilizer.md, "Early landings after a push"); 0 (or any value up to max_width): no
@@ -165,6 +179,10 @@ void visit_fields(V& v, WalkingControllerSettings& s) {
     "choose the current step's duration in [T_min, T_max] every cycle (docs/formulation.md)");
   v("step_timing_weight", s.step_timing_weight,
     "1/s^2, cost of (T - step_duration)^2 between candidate timings");
+  v("continuous_touchdown", s.continuous_touchdown,
+    "touch-down off the cycle grid: the timing search's best refined to a continuous time");
+  v("push_check_interval", s.push_check_interval,
+    "s, sub-cycle CP check after which a push ends the cycle and re-plans, 0 = off");
   v("push_recovery_max_width", s.push_recovery_max_width,
     "m, step-width bound in push recovery if wider than step_bounds.max_width, in [0, 1]");
   v("standing_cp_gain", s.standing_cp_gain, "standing balance CP gain");

@@ -34,7 +34,7 @@ class ClosedLoop {
   /// @brief step() until done(); returns the log (as finish()).
   RunLog run();
   /// @brief The scenario's duration is over, or the robot fell.
-  bool done() const { return fallen_ || k_ >= cycles_; }
+  bool done() const { return fallen_ || time() > (cycles_ - 0.5) * period_; }
   /// @brief Ends the run (closes the plant's outputs) and returns the log with its summary.
   RunLog finish();
 
@@ -54,8 +54,9 @@ class ClosedLoop {
   /// @brief Called after each controller cycle; may be empty.
   void set_cycle_hook(CycleHook hook) { hook_ = std::move(hook); }
 
-  /// @brief Start time of the next cycle (s).
-  double time() const { return k_ * period_; }
+  /// @brief Start time of the next cycle (s): k T, plus what cycles of another period (a plant
+  /// with variable periods, Plant::supports_variable_period) added.
+  double time() const { return k_ * period_ + offset_; }
   /// @brief Cycles run so far.
   long cycles_run() const { return k_; }
   /// @brief The controller.
@@ -77,6 +78,8 @@ class ClosedLoop {
   Admittance admittance_;
   double period_;
   long cycles_, k_ = 0;
+  double offset_ = 0.0;    // s, time() − k T (cycles shorter than T)
+  bool variable_ = false;  // the plant supports variable periods
   bool fallen_ = false;
   std::optional<VelocityCommand> command_;
   std::optional<bool> walk_;
@@ -87,7 +90,9 @@ class ClosedLoop {
   std::chrono::steady_clock::duration wall_{};
 
   VelocityCommand feedback(double t, const ControllerInput& in);
-  void count(const ControllerInput& in, const ControllerOutput& out, const PlantStep& ps);
+  PlantStep advance_plant(const ControllerInput& in, const ControllerOutput& out, double& elapsed);
+  void count(const ControllerInput& in, const ControllerOutput& out, const PlantStep& ps,
+             double elapsed);
   void write_row(const CommandSegment& cmd, const VelocityCommand& fb, const ControllerInput& in,
                  const ControllerOutput& out);
 };

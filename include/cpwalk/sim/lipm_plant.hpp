@@ -22,6 +22,10 @@ class LipmPlant final : public Plant {
   ControllerInput measure(double t, const ControllerOutput& last) override;
   InteractionSensing sense_interaction(double t, const ControllerInput& in) override;
   PlantStep advance(const ControllerInput& in, const ControllerOutput& out) override;
+  bool supports_variable_period() const override { return true; }
+  PlantStep advance_checked(const ControllerInput& in, const ControllerOutput& out, double period,
+                            double check_interval, const WalkingController& ctrl,
+                            double& elapsed) override;
   void write_log(LogRow& row) const override;
   void add_push(const Push& push) override;
   void add_force(const ExternalForce& force) override;
@@ -33,6 +37,7 @@ class LipmPlant final : public Plant {
   RobotDescription robot_;
   LipmSimSettings settings_;
   double period_;
+  double last_period_;  // s, the duration of the last cycle (the felt ZMP error)
   LipmSimulator sim_;
   std::vector<Push> pushes_;
   std::vector<ExternalForce> forces_;

@@ -62,8 +62,25 @@ class LipmSimulator {
   /// @brief An instantaneous push (N·s, world, horizontal) applied at the next advance() at time t.
   void add_impulse(double t, const Vec2& impulse);
 
-  /// @brief Integrate one control period with the controller's output.
+  /// @brief Integrate one control period with the controller's output (begin_cycle(),
+  /// advance_within() the whole period, end_cycle()).
   void advance(const ControllerOutput& out, double period);
+  /// @brief Starts a control cycle of `period` s under `out` (its substeps: period / time_step
+  /// rounded, at least one). A cycle may end part-way (sub-cycle re-planning, docs/formulation.md).
+  void begin_cycle(const ControllerOutput& out, double period);
+  /// @brief Integrates whole substeps of the cycle, about `duration` s (at least one, at most
+  /// the rest of the cycle); returns the cycle's time advanced so far, s.
+  double advance_within(double duration);
+  /// @brief The cycle's substeps are all done (its whole period advanced).
+  bool cycle_complete() const { return cycle_done_ >= cycle_steps_; }
+  /// @brief Ends the cycle where it is: the clock, the yaw (the reference at a complete cycle,
+  /// interpolated part-way), the swing foot put down at `out.landing` when `touchdown` and
+  /// out.touchdown_at_cycle_end (so exactly at the cycle's end, whatever its period), the fall
+  /// check and the measurement sample.
+  void end_cycle(const ControllerOutput& out, bool touchdown);
+  /// @brief The true state now as a controller input (no noise, no delay; inside a cycle: the
+  /// sub-cycle push check's fast signal). Time: the simulator's.
+  ControllerInput true_input() const;
 
   /// @brief The true state.
   const LipmState& state() const { return state_; }
@@ -90,6 +107,12 @@ class LipmSimulator {
   std::vector<Sample> delay_;
   int delay_head_ = 0;
   double period_ = 0.0;  ///< s, the last control period advanced (for the freeze window)
+  // the cycle being advanced (begin_cycle … end_cycle)
+  double cycle_t0_ = 0.0, cycle_dt_ = 0.0, cycle_period_ = 0.0, cycle_yaw0_ = 0.0;
+  int cycle_steps_ = 0, cycle_done_ = 0;
+  Vec2 cycle_zmp_{0, 0};
+  bool cycle_no_contact_ = false;
+  Polygon2 cycle_poly_;
   std::mt19937_64 rng_;
   void push_sample();
 };

@@ -55,6 +55,22 @@ class Plant {
   virtual InteractionSensing sense_interaction(double t, const ControllerInput& in) = 0;
   /// @brief Applies `out` (computed from `in`) and advances one control period.
   virtual PlantStep advance(const ControllerInput& in, const ControllerOutput& out) = 0;
+  /// @brief The plant runs a cycle of any period up to the control period and can end one
+  /// part-way (advance_checked()): ClosedLoop then honours ControllerOutput::cycle_period and
+  /// the sub-cycle push checks (docs/formulation.md, "Step timing off the cycle grid"). Default:
+  /// false (the full robot: its physics, IK and estimator run on the fixed cycle).
+  virtual bool supports_variable_period() const { return false; }
+  /// @brief Applies `out` for `period` s, checking every `check_interval` s (0: never) whether
+  /// `ctrl.replan_due()` on the true state at that instant: then the cycle ends there (no
+  /// touch-down). Sets `elapsed` to the time advanced. Default: advance() (elapsed = period).
+  virtual PlantStep advance_checked(const ControllerInput& in, const ControllerOutput& out,
+                                    double period, double check_interval,
+                                    const WalkingController& ctrl, double& elapsed) {
+    (void)check_interval;
+    (void)ctrl;
+    elapsed = period;
+    return advance(in, out);
+  }
   /// @brief Writes the plant's columns of the cycle just advanced: the state at the cycle's
   /// start, the applied ZMP, feet, contacts, external force, `fallen` and its own extra columns.
   virtual void write_log(LogRow& row) const = 0;
