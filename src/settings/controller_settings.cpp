@@ -66,9 +66,8 @@ void WalkingControllerSettings::validate() const {
   require_range("step_extension_max", step_extension_max, 0.0, kMaxStepExtension);
   require_range("step_time_min", step_time_min, 0.0, 10.0);
   require_nonnegative("step_timing_weight", step_timing_weight);
-  if (!(push_check_interval >= 0.0 && push_check_interval < sampling_time))
-    fail_field("push_check_interval", format_number(push_check_interval),
-               "a number in [0, sampling_time (" + format_number(sampling_time) + "))");
+  // At or above sampling_time no check falls inside a cycle (none is made).
+  require_range("push_check_interval", push_check_interval, 0.0, 1.0);
   require_range("push_recovery_max_width", push_recovery_max_width, 0.0, 1.0);
   require_positive("standing_cp_gain", standing_cp_gain);
   require_int_range("measurement_delay_cycles", measurement_delay_cycles, 0, kMaxDelayCompensation);

@@ -58,7 +58,10 @@ need = ("t cmd_vx cmd_vy cmd_wz com_x com_y com_z com_vx com_vy cp_x cp_y zmp_re
 rows = list(csv.DictReader(open(f"{d}/log.csv")))
 missing = [c for c in need if c not in rows[0]]
 assert not missing, f"missing columns {missing}"
-assert len(rows) == 75, len(rows)
+# a row per controller cycle: 75 of 40 ms, and the re-plans inside a cycle after the push
+assert 75 <= len(rows) <= 90, len(rows)
+ts = [float(r["t"]) for r in rows]
+assert all(b > a for a, b in zip(ts, ts[1:])), "time not increasing"
 assert all(math.isfinite(float(v)) for r in rows for v in r.values()), "non-finite value"
 s = json.load(open(f"{d}/summary.json"))
 for k in ("scenario", "sim", "duration_s", "fallen", "steps", "sole_polygon", "cycle_us"):

@@ -199,8 +199,12 @@ TEST_P(PlantClosedLoop, SteppedCycleByCycleEqualsTheScenario) {
   while (!loop.done()) {
     if (loop.cycles_run() == k_change) loop.set_command(VelocityCommand{0.0, 0.02, 0.15});
     if (loop.cycles_run() == k_push) loop.push_now({4.0, 2.0, 0.0});
+    // A row per controller cycle at its start: k T until the push, then also the re-plans
+    // inside a cycle of a plant with variable cycles (push_check_interval).
+    const double t0 = loop.time();
+    if (loop.cycles_run() <= k_push) EXPECT_EQ(t0, loop.cycles_run() * T);
     ASSERT_TRUE(loop.step());
-    EXPECT_EQ(loop.last_row()[cpwalk::Col::t], (loop.cycles_run() - 1) * T);
+    EXPECT_EQ(loop.last_row()[cpwalk::Col::t], t0);
   }
   EXPECT_FALSE(loop.step());
   const RunLog got = loop.finish();

@@ -49,18 +49,21 @@ TEST(TouchdownOffGrid, OffsetIsTheVertexOfTheParabolaThroughTheNeighbours) {
   EXPECT_EQ(touchdown_offset(std::nan(""), 1.0, 2.0), 0.0);
 }
 
-TEST(TouchdownOffGrid, SettingsRejectACheckIntervalOutsideTheCycle) {
+TEST(TouchdownOffGrid, SettingsRejectABadCheckInterval) {
   WalkingControllerSettings s;
-  s.push_check_interval = s.sampling_time;
+  s.push_check_interval = -0.01;
   try {
     s.validate();
     FAIL() << "accepted";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("push_check_interval"), std::string::npos) << e.what();
   }
-  s.push_check_interval = -0.01;
+  s.push_check_interval = std::nan("");
   EXPECT_THROW(s.validate(), ConfigError);
   s.push_check_interval = 0.005;
+  EXPECT_NO_THROW(s.validate());
+  s.sampling_time = 0.02;  // a check interval of a cycle or more: no check inside a cycle
+  s.push_check_interval = 0.04;
   EXPECT_NO_THROW(s.validate());
 }
 

@@ -91,8 +91,9 @@ struct WalkingControllerSettings : MpcSettings {
    *  on a plant with variable cycles, the measured CP is compared with the plan's prediction every
    *  this many seconds inside a cycle, and a departure above push_recovery_trigger ends the cycle
    *  there (the controller re-plans at once, the cycle grid continues from that instant). 0 = off.
-   *  Needs step_timing_adaptation; in [0, sampling_time). Default 0.01 s, chosen by the push
-   *  sweep (docs/sweep.md, "Late forward pushes off the cycle grid"). */
+   *  Needs step_timing_adaptation; in [0, 1] (sampling_time or more: no check inside a cycle).
+   * Default 0.01 s, chosen by the push sweep (docs/sweep.md, "Late forward pushes off the cycle
+   * grid"). */
   double push_check_interval = 0.01;
   /** @brief m. During push recovery the step-width bound |Δf_y| ≤ max(step_bounds.max_width,
    *  this) (eq. 27): a wider step catches a capture point that a push carried to the side
