@@ -97,7 +97,13 @@ PlantStep LipmPlant::advance_checked(const ControllerInput& in, const Controller
   ext_force_ = external_force(in.time);
   support_ = out.support;
   sim_.begin_cycle(out, period);
-  const double chunk = check_interval > 0.0 ? check_interval : period;
+  // The check reads the true state: with measurement faults the plan is made from another one,
+  // so no check is made (they would depart by the fault, not by a push).
+  const LipmSimSettings& f = settings_;
+  const bool ideal = f.delay_cycles == 0 && f.noise_com_position == 0.0 &&
+                     f.noise_com_velocity == 0.0 && f.noise_zmp == 0.0 && f.bias_com_x == 0.0 &&
+                     f.bias_com_y == 0.0 && f.freeze_time < 0.0;
+  const double chunk = check_interval > 0.0 && ideal ? check_interval : period;
   bool cut = false;
   elapsed = 0.0;
   while (!cut) {

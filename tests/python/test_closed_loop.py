@@ -85,8 +85,11 @@ def python_loop(sc):
 def test_python_loop_matches_cpp_runner(name):
     path = os.path.join(REPO, "scenarios", name + ".yaml")
     sc = cpwalk.Scenario.load(path)
+    # This loop runs every cycle for T: so does the runner without the re-plans inside a cycle
+    # after a push (controller.push_check_interval, docs/formulation.md).
+    sc.controller.push_check_interval = 0.0
     mine = python_loop(sc)
-    log = cpwalk.run_scenario(path)
+    log = cpwalk.run_scenario(sc)
     assert len(mine["t"]) == len(log["t"]) > 100
     for key, values in mine.items():
         np.testing.assert_array_equal(values, log[key], err_msg=f"{name}: column {key}")
@@ -116,12 +119,19 @@ def test_run_shipped_scenarios(path):
     log = cpwalk.run_scenario(path, sim="lipm")
     summary = log.pop("summary")
     assert set(cpwalk.log_columns()) == set(log)
+    # A row per controller cycle: every T, and after a push also the re-plans inside a cycle
+    # (controller.push_check_interval), which end on the T grid again.
     n = int(np.floor(sc.duration / sc.controller.sampling_time + 1e-9))
+    pushed = len(sc.pushes) > 0
     for name, column in log.items():
         assert isinstance(column, np.ndarray) and column.dtype == np.float64
-        assert column.shape == (n,), name
+        assert column.shape[0] == n or (pushed and n < column.shape[0] < n + 20), name
         assert np.all(np.isfinite(column)), name
-    np.testing.assert_allclose(np.diff(log["t"]), sc.controller.sampling_time)
+    dt = np.diff(log["t"])
+    if pushed:
+        assert np.all(dt > 0) and np.all(dt <= sc.controller.sampling_time + 1e-12)
+    else:
+        np.testing.assert_allclose(dt, sc.controller.sampling_time)
     assert summary["scenario"] == sc.name and summary["sim"] == "lipm"
     assert summary["duration_s"] == pytest.approx(sc.duration)
     assert not summary["fallen"] and summary["fall_time"] is None
