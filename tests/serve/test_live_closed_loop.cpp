@@ -73,7 +73,14 @@ TEST_P(serve_live, FinishReturnsTheWholeLog) {
   ASSERT_FALSE(log.columns.empty());
   EXPECT_EQ(log.data.size(), 40 * log.columns.size());
   EXPECT_EQ(log.pushes.size(), 1u);
-  EXPECT_NEAR(log.duration_s, 40 * 0.04, 1e-9);
+  // The push is caught inside the first cycle (push_check_interval on the ideal robot): that
+  // cycle ends early and the next is its rest, so 40 cycles span 39 periods there.
+  const auto t_col = std::find(log.columns.begin(), log.columns.end(), "t") - log.columns.begin();
+  ASSERT_LT(t_col, static_cast<long>(log.columns.size()));
+  const double last_t = log.data[39 * log.columns.size() + t_col];
+  EXPECT_NEAR(log.duration_s, last_t + 0.04, 1e-9);
+  EXPECT_LE(log.duration_s, 40 * 0.04 + 1e-9);
+  EXPECT_GE(log.duration_s, 39 * 0.04 - 1e-9);
 }
 
 TEST_P(serve_live, SceneAndGeomPoses) {

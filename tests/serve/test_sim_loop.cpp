@@ -112,7 +112,9 @@ TEST(serve_sim_loop, PauseSingleStepPushAndReset) {
   EXPECT_DOUBLE_EQ(snap(loop).s.last_push.x(), 4.0);
   pause.paused = false;
   loop.submit(pause);
-  ASSERT_TRUE(wait_for([&] { return snap(loop).f.com.x() > 0.01; }, 2.0));  // pushed forward
+  // Pushed forward: stepping in place the CoM stays within 1 mm of x = 0; the 4 N·s push moves it
+  // about 7 mm (the re-plan inside the cycle, push_check_interval, catches it within 10 ms).
+  ASSERT_TRUE(wait_for([&] { return snap(loop).f.com.x() > 0.005; }, 2.0));
   loop.submit(message(MessageType::kReset));
   ASSERT_TRUE(wait_for([&] { return snap(loop).s.pushes == 0; }, 1.0));
   EXPECT_LT(snap(loop).f.time, 0.5);
