@@ -69,14 +69,14 @@ RobotDescription mujoco_robot_description(const Scenario& sc) {
 
 Scenario scenario_for_robot(const Scenario& sc, const std::string& model) {
   Scenario out = for_robot(sc, model);
-  scale_speeds(out, sc.controller);
+  scale_speeds(out, sc.controller, own_velocity_limits(model));
   scale_pushes(out, mujoco_robot_description(out), sc.controller, mujoco_robot_description(sc));
   return out;
 }
 
 Scenario sweep_base_for_robot(const Scenario& base, const std::string& model) {
   Scenario out = for_robot(base, model);
-  scale_speeds(out, base.controller);
+  scale_speeds(out, base.controller, own_velocity_limits(model));
   return out;
 }
 

@@ -5,6 +5,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -101,7 +102,16 @@ Scenario for_robot(const Scenario& sc, const std::string& model) {
   return parse_scenario(out.c_str(), (dir / "controller.yaml").string());
 }
 
-void scale_speeds(Scenario& sc, const WalkingControllerSettings& reference) {
+OwnVelocityLimits own_velocity_limits(const std::string& model) {
+  const fs::path file = fs::path(model).parent_path() / "overrides.yaml";
+  if (!fs::exists(file)) return {};
+  const YAML::Node limits = load_yaml(file.string())["controller"]["velocity_limits"];
+  if (!limits.IsMap()) return {};
+  return {static_cast<bool>(limits["vx"]), static_cast<bool>(limits["vy"])};
+}
+
+void scale_speeds(Scenario& sc, const WalkingControllerSettings& reference,
+                  const OwnVelocityLimits& own) {
   auto forward = [](const WalkingControllerSettings& c) {
     return c.step_bounds.max_forward / c.step_duration;
   };
@@ -110,12 +120,13 @@ void scale_speeds(Scenario& sc, const WalkingControllerSettings& reference) {
   };
   const double kx = forward(sc.controller) / forward(reference);
   const double ky = lateral(sc.controller) / lateral(reference);
+  VelocityLimits& limits = sc.controller.velocity_limits;
+  if (!own.vx) limits.vx = reference.velocity_limits.vx * kx;
+  if (!own.vy) limits.vy = reference.velocity_limits.vy * ky;
   for (CommandSegment& c : sc.commands) {
-    c.vx *= kx;
-    c.vy *= ky;
+    c.vx = std::clamp(c.vx * kx, -limits.vx, limits.vx);
+    c.vy = std::clamp(c.vy * ky, -limits.vy, limits.vy);
   }
-  sc.controller.velocity_limits.vx *= kx;
-  sc.controller.velocity_limits.vy *= ky;
 }
 
 }  // namespace cpwalk

@@ -131,15 +131,18 @@ TEST(RobotH12Like, DerivedControllerYamlLoadsWithReachableVelocityLimits) {
   EXPECT_EQ(reimported().derived.velocity_limits.wz, c.velocity_limits.wz);
 }
 
-// The walking settings are controller.yaml with only the documented override (README.md
-// "Overrides", overrides.yaml): step_duration and step_bounds.sole_clearance.
+// The walking settings are controller.yaml with only the documented overrides (README.md
+// "Overrides", overrides.yaml): step_duration, step_bounds.sole_clearance and
+// velocity_limits.vx.
 TEST(RobotH12Like, WalkingSettingsAreTheDerivedOnesWithTheOverride) {
   const WalkingControllerSettings derived = load_scenario_file(kDir + "controller.yaml").controller;
   WalkingControllerSettings walking = walking_base().controller;
   EXPECT_DOUBLE_EQ(walking.step_duration, 0.5);
   EXPECT_DOUBLE_EQ(walking.step_bounds.sole_clearance, 0.03);
+  EXPECT_DOUBLE_EQ(walking.velocity_limits.vx, 0.5);
   walking.step_duration = derived.step_duration;
   walking.step_bounds.sole_clearance = derived.step_bounds.sole_clearance;
+  walking.velocity_limits.vx = derived.velocity_limits.vx;
   EXPECT_EQ(walking, derived);
 }
 

@@ -117,6 +117,23 @@ TEST_P(ShippedRobots, TableIScaled) {
       GetParam().name.c_str(), sc.commands[0].vx, worst);
 }
 
+// walk_forward (the fastest speed the velocity limits allow) made for the robot: its speed
+// scaled to the step bounds, capped by the robot's own limit (h1_2_like: scaled 0.62 m/s fell at
+// 6 s; its overrides.yaml sets 0.5): walked without a fall, tracked within 0.02 m/s.
+TEST_P(ShippedRobots, WalksForwardAtTheScaledLimit) {
+  if (reference()) GTEST_SKIP() << "MujocoClosedLoop.WalksForwardAtTheFastestSpeedFor20s runs it";
+  Scenario sc = shipped("walk_forward");
+  sc.duration = 10.0;
+  const RunLog log = mujoco::run_scenario_mujoco(sc);
+  ASSERT_FALSE(log.fallen) << "fell at " << log.fall_time;
+  EXPECT_DOUBLE_EQ(sc.commands[0].vx, sc.controller.velocity_limits.vx);
+  EXPECT_EQ(overlapping_cycles(log), 0);
+  expect_measured_zmp_inside(log, 0.01, 1.0);
+  const double worst = expect_segments_tracked(sc, log, 0.02);
+  std::printf("[ robot    ] %s: walk_forward at %.3f m/s, error %.4f m/s\n",
+              GetParam().name.c_str(), sc.commands[0].vx, worst);
+}
+
 // The four shipped pushes scaled to the robot's capturability bound (scenario_for_robot(): the
 // ratio of the two robots' free-timing bounds, the one definition of a push scaled to a robot,
 // analysis/robot_scaling.hpp): survived, and stepping in place again at the end.
@@ -220,6 +237,45 @@ TEST(ShippedRobotList, SweepBaseScaledLikeRun) {
   Scenario same = sweep_base_for_robot(base, list.front().model);
   same.mujoco.model = base.mujoco.model;
   EXPECT_EQ(same, base);
+}
+
+// scale_speeds(): the limits scaled with the step bounds unless the robot sets its own, the
+// commands scaled and clamped to the limits, so a scenario "at the limit" stays at the limit.
+TEST(ShippedRobotList, ScaleSpeedsKeepsTheRobotsOwnLimitAndClampsTheCommands) {
+  const Scenario reference = shipped_scenario("walk_forward");
+  Scenario robot = reference;
+  robot.controller.step_bounds.max_forward *= 2.0;  // twice the forward speed per step
+  robot.controller.velocity_limits.vx = 0.3;        // the robot's own (as if in overrides.yaml)
+  robot.commands.push_back({5.0, -0.2, 0.01, 0.1});
+  Scenario scaled = robot;
+  scale_speeds(scaled, reference.controller);
+  EXPECT_DOUBLE_EQ(scaled.controller.velocity_limits.vx,
+                   2.0 * reference.controller.velocity_limits.vx);
+  EXPECT_DOUBLE_EQ(scaled.commands[0].vx, 2.0 * reference.commands[0].vx);
+  EXPECT_DOUBLE_EQ(scaled.commands[1].vx, -0.4);
+  EXPECT_DOUBLE_EQ(scaled.commands[1].wz, 0.1);
+  Scenario own = robot;
+  scale_speeds(own, reference.controller, OwnVelocityLimits{true, false});
+  EXPECT_DOUBLE_EQ(own.controller.velocity_limits.vx, 0.3);
+  EXPECT_DOUBLE_EQ(own.commands[0].vx, 0.3);  // 0.44 clamped
+  EXPECT_DOUBLE_EQ(own.commands[1].vx, -0.3);
+  EXPECT_DOUBLE_EQ(own.controller.velocity_limits.vy, scaled.controller.velocity_limits.vy);
+}
+
+// Every shipped robot's scaled speeds are within its step bounds and its own limits; a robot
+// that sets a limit in overrides.yaml gets it (h1_2_like: vx 0.5 m/s, measured).
+TEST(ShippedRobotList, ScaledSpeedsWithinTheRobotsLimits) {
+  for (const ShippedRobot& r : robots()) {
+    const Scenario sc = scenario_for_robot(shipped_scenario("walk_forward"), r.model);
+    const WalkingControllerSettings& c = sc.controller;
+    EXPECT_NO_THROW(c.validate()) << r.name;
+    EXPECT_LE(c.velocity_limits.vx * c.step_duration, c.step_bounds.max_forward + 1e-12) << r.name;
+    for (const CommandSegment& s : sc.commands) EXPECT_LE(std::abs(s.vx), c.velocity_limits.vx);
+    if (own_velocity_limits(r.model).vx) {
+      const Scenario own = for_robot(shipped_scenario("walk_forward"), r.model);
+      EXPECT_DOUBLE_EQ(c.velocity_limits.vx, own.controller.velocity_limits.vx) << r.name;
+    }
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Shipped, ShippedRobots, ::testing::ValuesIn(robots()),

@@ -32,9 +32,23 @@ ShippedRobot find_robot(const std::string& name_or_dir);
 /// the model, where present, merged over the scenario's keys. Throws ConfigError naming the file.
 Scenario for_robot(const Scenario& sc, const std::string& model);
 
+/// @brief Which of the x and y velocity limits a robot's overrides.yaml sets itself: a speed
+/// measured on the robot (docs/porting.md §4), kept instead of scaled.
+struct OwnVelocityLimits {
+  bool vx = false;  ///< `controller.velocity_limits.vx` is set in overrides.yaml
+  bool vy = false;  ///< `controller.velocity_limits.vy` is set in overrides.yaml
+};
+
+/// @brief The velocity limits that the overrides.yaml next to `model` sets, if any. Throws
+/// ConfigError naming the file when it is not readable YAML.
+OwnVelocityLimits own_velocity_limits(const std::string& model);
+
 /// @brief The commanded velocities and the velocity limits scaled to `sc`'s step bounds against
 /// `reference`'s (docs/porting.md §4): x by the ratio of `max_forward / step_duration`, y by
-/// that of `(max_width - min_width) / step_duration`; the yaw rates are kept.
-void scale_speeds(Scenario& sc, const WalkingControllerSettings& reference);
+/// that of `(max_width - min_width) / step_duration`; the yaw rates are kept. The limits are
+/// `reference`'s scaled, except those in `own`, which keep `sc`'s value (the robot's
+/// overrides.yaml, merged by for_robot()); the scaled commands are clamped to the limits.
+void scale_speeds(Scenario& sc, const WalkingControllerSettings& reference,
+                  const OwnVelocityLimits& own = {});
 
 }  // namespace cpwalk
