@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cpwalk/analysis/stress_loop.hpp"
@@ -37,87 +38,86 @@ std::string tail_json(const Tail& t) {
   return b;
 }
 
-}  // namespace
-
-int run_bench_worst(long cycles, std::uint64_t seed, double budget_us, int max_iterations,
-                    bool json, int repeats) {
-  WalkingControllerSettings cs;
-  if (max_iterations > 0) cs.qp.max_iterations = max_iterations;
-  StressLoopSettings ls;
-  ls.seed = seed;
-  // The loop is deterministic: every repeat runs the same cycles (checked through the QP
-  // iteration counts), and each cycle keeps its shortest time over the repeats, which removes
-  // most of the preemption by other processes on a shared machine.
+// What the stress loop's runs recorded: each cycle's shortest time over the repeats and the
+// first run's counters.
+struct WorstRuns {
   std::vector<double> time_us;
   std::vector<char> measured, pushed;
   std::vector<int> iters;
   int max_t_iter = 0, max_o_iter = 0;
   long capped = 0, fallback = 0, invalid = 0, restarts = 0, done = 0;
+
+  void record_first(const ControllerOutput& out, bool first, bool after_push) {
+    time_us.push_back(out.total_us);
+    measured.push_back(first ? 0 : 1);  // a controller's first cycle sets itself up
+    pushed.push_back(after_push ? 1 : 0);
+    iters.push_back(out.translation_iterations + out.orientation_iterations);
+    max_t_iter = std::max(max_t_iter, out.translation_iterations);
+    max_o_iter = std::max(max_o_iter, out.orientation_iterations);
+    if (out.translation_status == qp::QpStatus::kMaxIterations ||
+        out.orientation_status == qp::QpStatus::kMaxIterations)
+      ++capped;
+    if (out.status == CycleStatus::kFallbackPreviousPlan ||
+        out.status == CycleStatus::kFallbackCapture)
+      ++fallback;
+    if (out.status == CycleStatus::kInvalidInput) ++invalid;
+  }
+  // False when the repeat ran another cycle than the first run (its iteration count differs).
+  bool record_repeat(const ControllerOutput& out, std::size_t k) {
+    if (k >= iters.size() || iters[k] != out.translation_iterations + out.orientation_iterations)
+      return false;
+    time_us[k] = std::min(time_us[k], out.total_us);
+    return true;
+  }
+  // The measured cycles' tails: all, and the 3 cycles after each push.
+  std::pair<Tail, Tail> tails() const {
+    std::vector<double> all, after_push;
+    all.reserve(time_us.size());
+    for (std::size_t k = 0; k < time_us.size(); ++k) {
+      if (!measured[k]) continue;
+      all.push_back(time_us[k]);
+      if (pushed[k]) after_push.push_back(time_us[k]);
+    }
+    return {tail_of(all), tail_of(after_push)};
+  }
+};
+
+// The loop is deterministic: every repeat runs the same cycles (checked through the QP
+// iteration counts), and each cycle keeps its shortest time over the repeats, which removes
+// most of the preemption by other processes on a shared machine. False if a repeat differs.
+bool run_stress_loops(const WalkingControllerSettings& cs, const StressLoopSettings& ls,
+                      long cycles, int repeats, WorstRuns& r) {
   for (int rep = 0; rep < repeats; ++rep) {
     StressLoop loop(cs, RobotDescription{}, ls);
-    long k = 0;
+    std::size_t k = 0;
     while (loop.cycles() < cycles) {
       const ControllerInput& in = loop.prepare();
       const bool first = loop.first_cycle();
       const bool after_push = loop.cycles_since_push() < 3;
       const ControllerOutput& out = loop.controller().step(in);
-      const int it = out.translation_iterations + out.orientation_iterations;
       if (rep == 0) {
-        time_us.push_back(out.total_us);
-        measured.push_back(first ? 0 : 1);  // a controller's first cycle sets itself up
-        pushed.push_back(after_push ? 1 : 0);
-        iters.push_back(it);
-        max_t_iter = std::max(max_t_iter, out.translation_iterations);
-        max_o_iter = std::max(max_o_iter, out.orientation_iterations);
-        if (out.translation_status == qp::QpStatus::kMaxIterations ||
-            out.orientation_status == qp::QpStatus::kMaxIterations)
-          ++capped;
-        if (out.status == CycleStatus::kFallbackPreviousPlan ||
-            out.status == CycleStatus::kFallbackCapture)
-          ++fallback;
-        if (out.status == CycleStatus::kInvalidInput) ++invalid;
-      } else {
-        if (iters[static_cast<std::size_t>(k)] != it) {
-          std::fprintf(stderr, "bench --worst: repeat %d differs from the first run at cycle %ld\n",
-                       rep + 1, k);
-          return 1;
-        }
-        double& t = time_us[static_cast<std::size_t>(k)];
-        t = std::min(t, out.total_us);
+        r.record_first(out, first, after_push);
+      } else if (!r.record_repeat(out, k)) {
+        std::fprintf(stderr, "bench --worst: repeat %d differs from the first run at cycle %zu\n",
+                     rep + 1, k);
+        return false;
       }
       loop.finish(out);
       ++k;
     }
-    restarts = loop.restarts();
-    done = loop.cycles();
+    r.restarts = loop.restarts();
+    r.done = loop.cycles();
   }
-  std::vector<double> all, after_push;
-  all.reserve(time_us.size());
-  for (std::size_t k = 0; k < time_us.size(); ++k) {
-    if (!measured[k]) continue;
-    all.push_back(time_us[k]);
-    if (pushed[k]) after_push.push_back(time_us[k]);
-  }
-  const Tail a = tail_of(all), p = tail_of(after_push);
-  const bool within = a.max < budget_us;
-  if (json) {
-    std::printf(
-        "{\"cycles\": %ld, \"seed\": %llu, \"repeats\": %d, \"qp_max_iterations\": %d, "
-        "\"all\": %s, "
-        "\"after_push\": %s, \"translation_iterations_max\": %d, "
-        "\"orientation_iterations_max\": %d, \"iteration_cap_cycles\": %ld, "
-        "\"fallback_cycles\": %ld, \"invalid_input_cycles\": %ld, \"restarts\": %ld, "
-        "\"budget_us\": %.1f, \"max_within_budget\": %s}\n",
-        done, static_cast<unsigned long long>(seed), repeats, cs.qp.max_iterations,
-        tail_json(a).c_str(), tail_json(p).c_str(), max_t_iter, max_o_iter, capped, fallback,
-        invalid, restarts, budget_us, within ? "true" : "false");
-    return 0;
-  }
+  return true;
+}
+
+void print_worst_table(const WorstRuns& r, const Tail& a, const Tail& p, std::uint64_t seed,
+                       int qp_cap, int repeats, double budget_us) {
   std::printf(
       "cpwalk bench --worst: %ld cycles of the stress loop (seed %llu): commands changed\n"
       "every 4 s, a 1-4 N*s push every 5 s, an invalid input every 1009 cycles; QP\n"
       "iteration cap %d\n",
-      done, static_cast<unsigned long long>(seed), cs.qp.max_iterations);
+      r.done, static_cast<unsigned long long>(seed), qp_cap);
   if (repeats > 1) std::printf("each cycle's time: the shortest of %d identical runs\n", repeats);
   std::printf("\n");
   std::printf("%-34s %9s %9s %9s %9s %9s\n", "controller cycle (us)", "cycles", "median", "p99",
@@ -129,9 +129,36 @@ int run_bench_worst(long cycles, std::uint64_t seed, double budget_us, int max_i
   std::printf(
       "\nlargest QP iterations: translation %d, orientation %d; cycles at the cap: %ld; "
       "fallback cycles: %ld; invalid inputs: %ld; falls (restarted): %ld\n",
-      max_t_iter, max_o_iter, capped, fallback, invalid, restarts);
+      r.max_t_iter, r.max_o_iter, r.capped, r.fallback, r.invalid, r.restarts);
   std::printf("budget %.0f us: max %s (%.1f us)\n", budget_us,
-              within ? "within budget" : "OVER BUDGET", a.max);
+              a.max < budget_us ? "within budget" : "OVER BUDGET", a.max);
+}
+
+}  // namespace
+
+int run_bench_worst(long cycles, std::uint64_t seed, double budget_us, int max_iterations,
+                    bool json, int repeats) {
+  WalkingControllerSettings cs;
+  if (max_iterations > 0) cs.qp.max_iterations = max_iterations;
+  StressLoopSettings ls;
+  ls.seed = seed;
+  WorstRuns r;
+  if (!run_stress_loops(cs, ls, cycles, repeats, r)) return 1;
+  const auto [a, p] = r.tails();
+  if (!json) {
+    print_worst_table(r, a, p, seed, cs.qp.max_iterations, repeats, budget_us);
+    return 0;
+  }
+  std::printf(
+      "{\"cycles\": %ld, \"seed\": %llu, \"repeats\": %d, \"qp_max_iterations\": %d, "
+      "\"all\": %s, "
+      "\"after_push\": %s, \"translation_iterations_max\": %d, "
+      "\"orientation_iterations_max\": %d, \"iteration_cap_cycles\": %ld, "
+      "\"fallback_cycles\": %ld, \"invalid_input_cycles\": %ld, \"restarts\": %ld, "
+      "\"budget_us\": %.1f, \"max_within_budget\": %s}\n",
+      r.done, static_cast<unsigned long long>(seed), repeats, cs.qp.max_iterations,
+      tail_json(a).c_str(), tail_json(p).c_str(), r.max_t_iter, r.max_o_iter, r.capped, r.fallback,
+      r.invalid, r.restarts, budget_us, a.max < budget_us ? "true" : "false");
   return 0;
 }
 

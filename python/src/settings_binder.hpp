@@ -6,6 +6,7 @@
 //
 // Field values in Python:
 //   double, int, bool, std::uint64_t, std::string  → float, int, bool, int, str
+//   Choice (core/choice.hpp)                       → str, one of its names
 //   std::array<double, 3>, std::vector<Vec2>       → read-only numpy copies of shape (3,), (k, 2);
 //                                                    assign any sequence / array of that shape
 //   a nested settings struct                        → the object itself (a view: s.weights.x = 1
@@ -21,11 +22,13 @@
 #include <cstdint>
 #include <cstring>
 #include <string>
+#include <string_view>
 #include <type_traits>
 #include <vector>
 
 #include "arrays.hpp"
 #include "cpwalk/core/check.hpp"
+#include "cpwalk/core/choice.hpp"
 #include "cpwalk/core/reflect.hpp"
 
 namespace cpwalk::python {
@@ -86,6 +89,8 @@ std::string type_label() {
     return "int >= 0";
   else if constexpr (std::is_same_v<T, std::string>)
     return "str";
+  else if constexpr (ChoiceField<T>)
+    return "str (" + T::names_text() + ")";
   else if constexpr (std::is_same_v<T, std::array<double, 3>>)
     return "array (3,)";
   else if constexpr (std::is_same_v<T, std::vector<Vec2>>)
@@ -124,6 +129,10 @@ void from_python(py::handle h, T& out, const std::string& path, Errors errors) {
     out = py::detail::cast_op<bool>(c);
   } else if constexpr (std::is_same_v<T, std::string>) {
     if (!PyUnicode_Check(h.ptr())) throw FieldTypeError{"a string"};
+    out = h.cast<std::string>();
+  } else if constexpr (ChoiceField<T>) {
+    if (!PyUnicode_Check(h.ptr()) || !T::allowed(h.cast<std::string>()))
+      throw FieldTypeError{"one of " + T::names_text()};
     out = h.cast<std::string>();
   } else if constexpr (std::is_same_v<T, std::array<double, 3>>) {
     const VecX v = to_vector(h, path, 3, Finite::kAny);
@@ -231,6 +240,8 @@ py::object to_python(const T& v) {
     py::list l;
     for (const auto& e : v) l.append(py::cast(e));
     return l;
+  } else if constexpr (ChoiceField<T>) {
+    return py::cast(v.str());
   } else {
     return py::cast(v);
   }
@@ -270,6 +281,8 @@ py::object to_plain(const T& v) {
     return l;
   } else if constexpr (Visitable<T>) {
     return struct_to_dict(v);
+  } else if constexpr (ChoiceField<T>) {
+    return py::cast(v.str());
   } else {
     return py::cast(v);
   }
@@ -391,6 +404,17 @@ py::class_<S> bind_settings_class(py::handle scope, const char* name, const std:
   visit_fields(binder, proto);
   std::vector<std::string> names = field_names<S>();
   cls.attr("fields") = py::tuple(py::cast(names));
+  py::dict choices;  // {field: (allowed names)} of the Choice fields (core/choice.hpp)
+  auto choice_names = [&](const char* field, auto& member, const char*) {
+    using T = std::remove_cvref_t<decltype(member)>;
+    if constexpr (ChoiceField<T>) {
+      py::list l;
+      for (std::string_view n : T::names()) l.append(py::str(n.data(), n.size()));
+      choices[py::str(field)] = py::tuple(l);
+    }
+  };
+  visit_fields(choice_names, proto);
+  cls.attr("choices") = choices;
   cls.def("__repr__", [](const S& s) { return struct_repr(s); });
   cls.def("__eq__", [](const S& a, py::handle b) -> py::object {
     if (!py::isinstance<S>(b)) return py::reinterpret_borrow<py::object>(Py_NotImplemented);

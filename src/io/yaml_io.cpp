@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "cpwalk/core/check.hpp"
+#include "cpwalk/core/choice.hpp"
 #include "cpwalk/core/reflect.hpp"
 
 namespace cpwalk {
@@ -258,6 +259,10 @@ void read_value(const Context& cx, const YAML::Node& n, const YAML::Node& key,
     if (!valid_utf8(n.Scalar()))
       fail_type(cx, n, key, path, "a string of valid UTF-8 (the bytes shown as \\xNN are not)");
     out = n.Scalar();
+  } else if constexpr (ChoiceField<T>) {
+    if (!n.IsScalar() || !T::allowed(n.Scalar()))
+      fail_type(cx, n, key, path, "one of " + T::names_text());
+    out = n.Scalar();
   } else if constexpr (std::is_same_v<T, std::array<double, 3>>) {
     if (!n.IsSequence() || n.size() != 3)
       fail_type(cx, n, key, path, "a list of 3 numbers [x, y, z]");
@@ -460,6 +465,8 @@ void write_value(YAML::Emitter& out, const T& v, bool flow) {
     out << std::to_string(v);
   } else if constexpr (std::is_same_v<T, std::string>) {
     out << YAML::DoubleQuoted << v;
+  } else if constexpr (ChoiceField<T>) {
+    out << YAML::DoubleQuoted << v.str();
   } else if constexpr (std::is_same_v<T, std::array<double, 3>>) {
     out << YAML::Flow << YAML::BeginSeq;
     for (double x : v) out << format_double(x);
@@ -523,6 +530,8 @@ std::string type_name() {
     return "integer >= 0";
   else if constexpr (std::is_same_v<T, std::string>)
     return "string";
+  else if constexpr (ChoiceField<T>)
+    return T::names_text();
   else if constexpr (std::is_same_v<T, std::array<double, 3>>)
     return "[x, y, z]";
   else if constexpr (std::is_same_v<T, std::vector<Vec2>>)

@@ -86,8 +86,7 @@ void MujocoSimSettings::validate() const {
   estimation.validate();
   imu.validate();
   require_range("friction", friction, 0.0, 5.0);
-  if (integrator != "model" && integrator != "implicit" && integrator != "Euler")
-    fail_field("integrator", "\"" + integrator + "\"", "model, implicit or Euler");
+  integrator.check("integrator");
   ModelErrors::validate();
   contact_hold.validate();
   velocity_integral.validate();

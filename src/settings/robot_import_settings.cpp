@@ -62,8 +62,7 @@ void RobotImportSettings::validate() const {
   require_nonnegative("com_height", com_height);
   require_range("friction", friction, 1e-3, 5.0);
   require_range("timestep", timestep, 1e-4, 0.01);
-  if (integrator != "implicit" && integrator != "Euler")
-    fail_field("integrator", "\"" + integrator + "\"", "implicit or Euler");
+  integrator.check("integrator");
 }
 
 }  // namespace cpwalk

@@ -66,6 +66,14 @@ def leaf_fields(obj):
     return out
 
 
+def perturbed_field(obj, name, value):
+    """perturbed(value), or for a choice field (cls.choices) the next allowed name."""
+    names = type(obj).choices.get(name)
+    if names is None:
+        return perturbed(value)
+    return names[(names.index(value) + 1) % len(names)]
+
+
 @pytest.mark.parametrize("cls", SETTINGS_CLASSES, ids=lambda c: c.__name__)
 def test_every_field_set_get_repr_dict_pickle(cls):
     obj = cls()
@@ -73,7 +81,7 @@ def test_every_field_set_get_repr_dict_pickle(cls):
     assert cls.fields, "visit_fields exposes the fields"
     assert set(obj.to_dict()) == set(cls.fields)
     for name, value in leaf_fields(obj):
-        new = perturbed(value)
+        new = perturbed_field(obj, name, value)
         setattr(obj, name, new)
         got = getattr(obj, name)
         if isinstance(new, np.ndarray):
@@ -104,6 +112,20 @@ def test_wrong_types_raise_type_error_naming_the_field(cls):
         cls(no_such_field=1)
     with pytest.raises(cpwalk.ConfigError, match="no_such_field: unknown key"):
         cls.from_dict({"no_such_field": 1})
+
+
+def test_choice_fields_take_only_their_names():
+    s = cpwalk.MujocoSimSettings()
+    assert cpwalk.MujocoSimSettings.choices["integrator"] == ("model", "implicit", "Euler")
+    assert s.integrator == "model"
+    s.integrator = "Euler"
+    assert s.integrator == "Euler" and s.to_dict()["integrator"] == "Euler"
+    expected = "integrator = 'RK4': expected one of model, implicit or Euler"
+    with pytest.raises(TypeError, match=expected):
+        s.integrator = "RK4"
+    with pytest.raises(cpwalk.ConfigError, match="integrator"):
+        cpwalk.MujocoSimSettings.from_dict({"integrator": "euler"})
+    assert cpwalk.WalkingControllerSettings.choices == {}
 
 
 def test_numbers_are_type_checked():

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "cpwalk/core/check.hpp"
+#include "cpwalk/core/choice.hpp"
 #include "cpwalk/core/reflect.hpp"
 #include "cpwalk/io/yaml_io.hpp"
 
@@ -29,18 +30,12 @@ using ::testing::HasSubstr;
 // ------------------------------------------------------------------ field-generic helpers
 
 /// Changes every field from its default while keeping the settings valid: doubles scaled by
-/// 1 + 1e-6 (0 becomes 1e-3), integers + 1, booleans flipped, strings suffixed, lists of
+/// 1 + 1e-6 (0 becomes 1e-3), integers + 1, booleans flipped, strings suffixed, choices set to
+/// their next allowed name, lists of
 /// structs given two perturbed elements. Covers fields added later automatically.
 struct Perturber {
   template <class T>
-  void operator()(const char* name, T& m, const char*) {
-    if constexpr (std::is_same_v<T, std::string>) {
-      // A setting with a fixed set of values gets another valid one.
-      if (std::string_view(name) == "integrator") {
-        m = m == "Euler" ? "implicit" : "Euler";
-        return;
-      }
-    }
+  void operator()(const char*, T& m, const char*) {
     perturb(m);
   }
   static void perturb(double& x) { x = x == 0.0 ? 1e-3 : x * (1.0 + 1e-6); }
@@ -52,6 +47,11 @@ struct Perturber {
       m += 1;
     } else if constexpr (std::is_same_v<T, std::string>) {
       m += "_x";
+    } else if constexpr (ChoiceField<T>) {  // the next allowed name
+      const auto names = T::names();
+      std::size_t i = 0;
+      while (i < names.size() && !(m == names[i])) ++i;
+      m = names[(i + 1) % names.size()];
     } else if constexpr (std::is_same_v<T, std::array<double, 3>>) {
       for (double& x : m) perturb(x);
     } else if constexpr (std::is_same_v<T, std::vector<Vec2>>) {
@@ -101,6 +101,8 @@ struct Flattener {
       for (double x : m) os << x << ",";
     } else if constexpr (std::is_same_v<T, std::vector<Vec2>>) {
       for (const Vec2& p : m) os << p.x() << "," << p.y() << ";";
+    } else if constexpr (ChoiceField<T>) {
+      os << m.str();
     } else if constexpr (StructList<T>) {
       os << m.size() << ":";
       for (auto& e : m) {
@@ -156,7 +158,7 @@ struct PathCollector {
       out.push_back({path, doc, Kind::kInt});
     } else if constexpr (std::is_same_v<T, std::uint64_t>) {
       out.push_back({path, doc, Kind::kUint});
-    } else if constexpr (std::is_same_v<T, std::string>) {
+    } else if constexpr (std::is_same_v<T, std::string> || ChoiceField<T>) {
       out.push_back({path, doc, Kind::kString});
     } else if constexpr (std::is_same_v<T, std::array<double, 3>>) {
       out.push_back({path, doc, Kind::kArray3});
@@ -408,6 +410,50 @@ TEST(ScenarioYaml, TypeErrorsOfEachKind) {
   EXPECT_THAT(scenario_error("duration:\n"), HasSubstr("walk.yaml:1:1: duration = null"));
   EXPECT_THAT(scenario_error("controller: {steps_in_horizon: 99999999999}"),
               HasSubstr("controller.steps_in_horizon = 99999999999: expected an integer"));
+}
+
+// A choice setting (core/choice.hpp) takes only its names; the reader's message lists them, and
+// validate() rejects another name set in code the same way.
+TEST(ScenarioYaml, AChoiceTakesOnlyItsNames) {
+  EXPECT_THAT(scenario_error("mujoco: {integrator: RK4}"),
+              HasSubstr("mujoco.integrator = \"RK4\": expected one of model, implicit or Euler"));
+  EXPECT_THAT(scenario_error("mujoco: {integrator: [Euler]}"),
+              HasSubstr("expected one of model, implicit or Euler"));
+  for (std::string_view name : MujocoSimSettings{}.integrator.names()) {
+    const Scenario sc = parse_scenario("mujoco: {integrator: " + std::string(name) + "}", "a");
+    EXPECT_EQ(sc.mujoco.integrator, name);
+    EXPECT_EQ(parse_scenario(to_yaml(sc), "b"), sc);
+  }
+  Scenario sc;
+  sc.mujoco.integrator = "euler";  // the names are case-sensitive, as MuJoCo's
+  try {
+    sc.validate();
+    FAIL() << "accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("integrator = \"euler\": expected one of model, implicit or "
+                                    "Euler"));
+  }
+}
+
+struct Two {
+  static constexpr std::array<std::string_view, 2> kNames{"a", "b"};
+};
+struct Three {
+  static constexpr std::array<std::string_view, 3> kNames{"a", "b", "c"};
+};
+
+TEST(Choice, NamesAndChecks) {
+  EXPECT_EQ(Choice<Two>{}, "a");
+  EXPECT_EQ(Choice<Two>::names_text(), "a or b");
+  EXPECT_EQ(Choice<Three>::names_text(), "a, b or c");
+  Choice<Three> c{"c"};
+  EXPECT_TRUE(c.valid());
+  EXPECT_NO_THROW(c.check("f"));
+  c = "d";
+  EXPECT_FALSE(c.valid());
+  EXPECT_FALSE(c == "c");
+  EXPECT_THROW(c.check("f"), ConfigError);
+  EXPECT_FALSE(Choice<Three>::allowed(""));
 }
 
 TEST(ScenarioYaml, EveryScalarFieldRejectsAMap) {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "cpwalk/core/check.hpp"
+#include "cpwalk/core/choice.hpp"
 #include "cpwalk/core/reflect.hpp"
 #include "cpwalk/core/types.hpp"
 
@@ -58,6 +59,8 @@ std::string json_value(const T& v) {
     return std::to_string(v);
   } else if constexpr (std::is_same_v<T, std::string>) {
     return json_quoted(v);
+  } else if constexpr (ChoiceField<T>) {
+    return json_quoted(v.str());
   } else if constexpr (std::is_same_v<T, Vec2>) {
     return "[" + json_number(v.x()) + ", " + json_number(v.y()) + "]";
   } else if constexpr (std::is_same_v<T, std::array<double, 3>>) {

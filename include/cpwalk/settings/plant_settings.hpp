@@ -8,8 +8,12 @@
 /// Plain values only: the core library knows them so that scenario files can set them, but
 /// nothing here needs MuJoCo.
 
+#include <array>
 #include <cstdint>
 #include <string>
+#include <string_view>
+
+#include "cpwalk/core/choice.hpp"
 
 namespace cpwalk {
 
@@ -261,6 +265,11 @@ void visit_fields(V& v, PushTriggerSettings& s) {
   v("initial_deviation", s.initial_deviation, "m, the RMS CP error assumed at the start");
 }
 
+/// @brief The values of `mujoco.integrator`: the MJCF's own, or MuJoCo's implicit or Euler.
+struct MujocoIntegratorNames {
+  static constexpr std::array<std::string_view, 3> kNames{"model", "implicit", "Euler"};  ///< names
+};
+
 /// @brief Settings of the full-robot simulation (a scenario's `mujoco:` section), with its
 /// measurement faults (applied to the state estimate).
 struct MujocoSimSettings : MeasurementFaults, ModelErrors {
@@ -302,7 +311,7 @@ struct MujocoSimSettings : MeasurementFaults, ModelErrors {
   /** @brief MuJoCo's integrator: `model` (the MJCF's own: implicit for the shipped robots),
    *  `implicit` or `Euler` (the physics decision, docs/mujoco.md: Euler integrates the joints'
    *  passive damping implicitly and the servos' velocity gain explicitly; about twice as fast). */
-  std::string integrator = "model";
+  Choice<MujocoIntegratorNames> integrator{"model"};
   StateEstimationSettings estimation;          ///< the state estimator's method and constants
   ImuNoiseSettings imu;                        ///< errors of the simulated IMU (none by default)
   ContactHoldSettings contact_hold;            ///< contact loss (the robot lifted) stops stepping

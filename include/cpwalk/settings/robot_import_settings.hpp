@@ -10,7 +10,10 @@
 
 #include <array>
 #include <string>
+#include <string_view>
 #include <vector>
+
+#include "cpwalk/core/choice.hpp"
 
 namespace cpwalk {
 
@@ -55,6 +58,11 @@ struct PostureJoint {
   bool operator==(const PostureJoint&) const = default;
 };
 
+/// @brief The values of `integrator` in an import config: MuJoCo's implicit or Euler.
+struct ImportIntegratorNames {
+  static constexpr std::array<std::string_view, 2> kNames{"implicit", "Euler"};  ///< names
+};
+
 /// @brief The import config (`--config ROBOT.yaml` of `cpwalk robot import`).
 struct RobotImportSettings {
   std::string name;        ///< robot name (robot.yaml's `name`)
@@ -77,7 +85,7 @@ struct RobotImportSettings {
   /** @brief MuJoCo's integrator, `implicit` or `Euler` (docs/mujoco.md, "The physics decision":
    *  Euler is about twice as fast; it damps the servos explicitly, smoothly while the servo
    *  damping number `cpwalk robot check` prints stays below 0.75, unstable from 2). */
-  std::string integrator = "implicit";
+  Choice<ImportIntegratorNames> integrator{"implicit"};
   /** @brief Field-wise equality. */
   bool operator==(const RobotImportSettings&) const = default;
   /// @brief Throws ConfigError naming the field (a missing name, a non-positive gain, …).

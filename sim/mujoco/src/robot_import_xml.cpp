@@ -191,7 +191,7 @@ void set_options(tinyxml2::XMLDocument& doc, const RobotImportSettings& c) {
   if (!opt) opt = child(doc, root, "option", true);
   opt->SetAttribute("timestep", format_number(c.timestep).c_str());
   opt->SetAttribute("gravity", "0 0 -9.81");
-  opt->SetAttribute("integrator", c.integrator.c_str());
+  opt->SetAttribute("integrator", c.integrator.str().c_str());
   XMLElement* size = root->FirstChildElement("size");
   if (!size) size = child(doc, root, "size", true);
   size->SetAttribute("nconmax", 200);
