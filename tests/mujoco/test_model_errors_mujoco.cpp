@@ -52,13 +52,14 @@ TEST(MujocoModelErrors, ComHeightScaleMovesTheRealCom) {
 }
 
 TEST(MujocoModelErrors, FrictionReachesTheContacts) {
-  // Table I's first 3 s: on ice (0.05) the stance foot slips and the robot falls (measured at
-  // 2.2 s); at 0.4 it walks.
+  // Table I's first 3 s: on ice (0.03) the stance foot slips and the robot falls (measured at
+  // 2.2 s on both integrators; at 0.05 at 2.5 s on the implicit one, not within 3 s on Euler:
+  // docs/mujoco.md, "The physics decision"); at 0.4 it walks.
   Scenario sc = load_scenario_file(std::string(CPWALK_SOURCE_DIR) + "/scenarios/table1.yaml");
   sc.duration = 3.0;
   sc.mujoco.friction = 0.4;
   EXPECT_FALSE(mujoco::run_scenario_mujoco(sc).fallen);
-  sc.mujoco.friction = 0.05;
+  sc.mujoco.friction = 0.03;
   EXPECT_TRUE(mujoco::run_scenario_mujoco(sc).fallen);
 }
 

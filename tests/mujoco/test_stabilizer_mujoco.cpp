@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstring>
 #include <string>
+#include <utility>
 
 #include "../scenario/run_checks.hpp"
 #include "cpwalk/io/yaml_io.hpp"
@@ -94,10 +95,11 @@ TEST(MujocoStabilizer, ShippedScenarioWalksWithTheStabilizer) {
 }
 
 TEST(MujocoStabilizer, WithoutItTheSameRunFalls) {
-  // 12 s: since the fused estimate anchors a landing sole from the base of the same instant
-  // (docs/stabilizer.md, "The velocity integral") the run without the stabilizer falls at 8.5 s
-  // (2.7 s before); the shipped scenario lasts 20 s.
-  Scenario sc = stabilizer_walk(12.0);
+  // The shipped 20 s: since the fused estimate anchors a landing sole from the base of the same
+  // instant (docs/stabilizer.md, "The velocity integral") the run without the stabilizer falls
+  // at 8.5 s (2.7 s before); on the Euler integrator at 17.7 s (docs/mujoco.md, "The physics
+  // decision").
+  Scenario sc = stabilizer_walk(20.0);
   sc.stabilizer.enabled = false;
   const RunLog log = mujoco::run_scenario_mujoco(sc);
   EXPECT_TRUE(log.fallen) << "state_feedback_gain 0.5 with the fused estimate, no stabilizer";
@@ -124,7 +126,10 @@ TEST(MujocoStabilizer, TheMeasuredStateWalksWithTouchdownFromContact) {
     if (value(log, k, "contact_switch") == 0.0) continue;
     ++switches;
     EXPECT_EQ(value(log, k, "step"), value(log, k - 1, "step") + 1) << k;
-    EXPECT_EQ(value(log, k, "phase"), 0.0) << k;
+    // The new step starts whole, or as short as the step timing adaptation may make it (it
+    // shortened some on the Euler integrator: docs/mujoco.md, "The physics decision").
+    const double shortest = 1.0 - sc.controller.step_time_min / sc.controller.step_duration;
+    EXPECT_LE(value(log, k, "phase"), shortest + 1e-9) << k;
     const double ns = sc.controller.samples_per_step();
     EXPECT_LT(value(log, k - 1, "phase"), (ns - 1.0) / ns - 1e-9) << "before the planned end";
   }
@@ -191,8 +196,10 @@ TEST(MujocoStabilizer, SwingClearanceLandsThePushedStepWhereItWasPlanned) {
   EXPECT_EQ(overlapping_cycles(with), 0);
 }
 
-// Over the steps that start before `t_end`: the number switched at a measured contact (early) and
-// the largest lateral distance (m) of the true capture point from the new stance sole's centre
+// Over the steps that start before `t_end`, after the first (whose capture point offset is the
+// start from standing: it lands on time with and without the landing speed, 1.7 cm from the sole
+// on the implicit integrator, 2.1 cm on Euler): the number switched at a measured contact (early)
+// and the largest lateral distance (m) of the true capture point from the new stance sole's centre
 // in the first cycle of a single-support step.
 struct StepStarts {
   int contact_switches = 0;
@@ -201,8 +208,10 @@ struct StepStarts {
 
 StepStarts step_starts(const RunLog& log, double t_end) {
   StepStarts s;
+  bool first = true;
   for (std::size_t k = 1; k < log.rows() && value(log, k, "t") < t_end; ++k) {
     if (value(log, k, "step") == value(log, k - 1, "step")) continue;
+    if (std::exchange(first, false)) continue;  // the start-up's, the same with and without
     if (value(log, k, "contact_switch") == 1.0) ++s.contact_switches;
     const double sup = value(log, k, "planned_support");
     if (sup == 2.0) continue;
