@@ -26,9 +26,10 @@ Scenario stepping_in_place(double duration) {
   return parse_scenario("duration: " + std::to_string(duration) + "\n", "step.yaml");
 }
 
-// Every shipped robot: implicit at 1 kHz (the default: Euler changed the outcome of six full-robot
-// tests, docs/mujoco.md); the servo damping number is that of the measurements (icub_like 0.91,
-// icub 0.96, h1_2_like 0.59) and robot check prints it without a warning for an implicit model.
+// Every shipped robot: implicit at 1 kHz (the default: on Euler the opt-in double-support
+// transfer falls more often and a negative control walks, docs/mujoco.md); the servo damping number
+// is that of the measurements (icub_like 0.91, icub 0.96, h1_2_like 0.59) and robot check prints it
+// without a warning for an implicit model.
 TEST(PhysicsDecision, ShippedRobotsRunImplicitAtOneKilohertz) {
   for (const ShippedRobot& r : shipped_robots()) {
     char err[1000] = "";
