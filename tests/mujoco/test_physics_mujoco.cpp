@@ -7,6 +7,7 @@
 #include <mujoco/mujoco.h>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "../scenario/run_checks.hpp"
@@ -123,3 +124,28 @@ TEST(PhysicsDecision, ImportSettingNamesTheIntegrator) {
 }
 
 }  // namespace
+
+// `mujoco.servo_interpolation`: the setpoint moved at every physics step between two IK solves
+// instead of held for the IK period. walk_forward (0.22 m/s, where the held setpoints put a servo
+// at its torque limit in 85 % of the cycles, mostly the knees: docs/mujoco.md, "Servo setpoints
+// between IK solves"): interpolated, fewer cycles at a limit (measured 42 % over 20 s), no fall,
+// the speed tracked.
+TEST(ServoSetpoints, InterpolatedSetpointsReachTheTorqueLimitsLessOften) {
+  Scenario sc = load_scenario_file(std::string(CPWALK_SOURCE_DIR) + "/scenarios/walk_forward.yaml");
+  sc.duration = 8.0;
+  auto at_limit = [](const RunLog& log) {
+    int n = 0;
+    for (std::size_t k = 0; k < log.rows(); ++k) n += value(log, k, "torque_ratio") >= 0.999;
+    return static_cast<double>(n) / static_cast<double>(log.rows());
+  };
+  const RunLog held = mujoco::run_scenario_mujoco(sc);
+  sc.mujoco.servo_interpolation = true;
+  const RunLog moved = mujoco::run_scenario_mujoco(sc);
+  ASSERT_FALSE(held.fallen);
+  ASSERT_FALSE(moved.fallen) << "fell at " << moved.fall_time;
+  EXPECT_LT(at_limit(moved), 0.8 * at_limit(held));
+  const double vx = (value(moved, moved.rows() - 1, "com_x") - value(moved, 0, "com_x")) / 8.0;
+  EXPECT_GT(vx, 0.8 * sc.commands[0].vx);
+  std::printf("walk_forward 8 s: cycles at a torque limit %.0f %% held, %.0f %% interpolated\n",
+              100 * at_limit(held), 100 * at_limit(moved));
+}

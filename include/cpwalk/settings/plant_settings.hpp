@@ -304,6 +304,12 @@ struct MujocoSimSettings : MeasurementFaults, ModelErrors {
    *  down at about this speed at the planned touch-down instead of skimming the floor for the
    *  last tenth of the step (and landing early). 0: off. */
   double swing_landing_speed = 0.0;
+  /** @brief Servo setpoints between IK solves: false holds each solve's joint setpoint (the pose
+   *  at the end of the IK period) for the whole period; true moves it linearly from the previous
+   *  solve's to the new one at every physics step, so the PD servo does not see the period's
+   *  whole motion as an error at its start (docs/mujoco.md, "Servo setpoints between IK solves").
+   */
+  bool servo_interpolation = false;
   std::string push_body = "chest";  ///< body that receives pushes and `com` forces
   /** @brief Sliding friction coefficient between the soles and the floor (both geoms'; MuJoCo
    *  takes the larger of a pair's), 0: the model's own (0.9). */
@@ -381,6 +387,8 @@ void visit_fields(V& v, MujocoSimSettings& s) {
   v("swing_landing_speed", s.swing_landing_speed,
     "m/s, late in a swing the sole stays this high per second before its planned touch-down, "
     "0 = off, in [0, 2]");
+  v("servo_interpolation", s.servo_interpolation,
+    "servo setpoints interpolated at each physics step between IK solves (false: held)");
   v("push_body", s.push_body, "body receiving pushes and com forces");
   v("friction", s.friction, "sole-floor sliding friction, 0 = the model's, in [0, 5]");
   v("integrator", s.integrator, "MuJoCo integrator: model (the MJCF's), implicit or Euler");

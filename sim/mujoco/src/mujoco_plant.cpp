@@ -175,6 +175,8 @@ void MujocoPlant::set_up(const Scenario& sc) {
   act_qadr_.resize(m_->nu);
   servo_lead_.assign(m_->nu, 0.0);
   setpoint_.assign(m_->nu, 0.0);  // the last joint setpoints (servo feedforward)
+  setpoint_from_.assign(m_->nu, 0.0);
+  ctrl_lead_.assign(m_->nu, 0.0);
   for (int a = 0; a < m_->nu; ++a) {
     act_qadr_[a] = m_->jnt_qposadr[m_->actuator_trnid[2 * a]];
     const double kp = m_->actuator_gainprm[mjNGAIN * a];
@@ -548,6 +550,8 @@ void MujocoPlant::ik_step(double tau) {
   const IkResult& ir = ik_->solve(tg, qseed_.data());
   if (ir.status == IkStatus::kInvalidInput || !ir.qpos.allFinite()) {
     ++ik_failures_;
+    setpoint_from_ = setpoint_;  // hold the last setpoint (no allocation: same size)
+    std::fill(ctrl_lead_.begin(), ctrl_lead_.end(), 0.0);
   } else {
     std::copy(ir.qpos.data(), ir.qpos.data() + m_->nq, qseed_.begin());
     for (int a = 0; a < m_->nu; ++a) {
@@ -555,8 +559,10 @@ void MujocoPlant::ik_step(double tau) {
       // command is q_ref + (kv / kp) q̇_ref, so the torque is kp (q_ref − q) + kv (q̇_ref − q̇).
       const double q_ref = ir.qpos(act_qadr_[a]) + ankle_offset(act_qadr_[a]);
       const double qd_ref = have_setpoint_ ? (q_ref - setpoint_[a]) / (ik_every_ * dt_) : 0.0;
+      setpoint_from_[a] = have_setpoint_ ? setpoint_[a] : q_ref;
       setpoint_[a] = q_ref;
-      d_->ctrl[a] = q_ref + servo_lead_[a] * qd_ref;
+      ctrl_lead_[a] = servo_lead_[a] * qd_ref;
+      d_->ctrl[a] = q_ref + ctrl_lead_[a];
     }
     have_setpoint_ = true;
     if (ir.status != IkStatus::kConverged) ++ik_failures_;
@@ -792,9 +798,18 @@ void MujocoPlant::read_contacts(double tau) {
   if (fz_r > kLoadedSoleForce) rground_ = site_pose(id_.rsite);
 }
 
+// servo_interpolation: physics step `s`'s setpoint, the straight line from the previous solve's
+// to the last one at the end of the step, plus the period's velocity feedforward (ik_step()).
+void MujocoPlant::interpolate_setpoints(int s) {
+  const double w = static_cast<double>(s % ik_every_ + 1) / ik_every_;
+  for (int a = 0; a < m_->nu; ++a)
+    d_->ctrl[a] = setpoint_from_[a] + w * (setpoint_[a] - setpoint_from_[a]) + ctrl_lead_[a];
+}
+
 void MujocoPlant::physics_step(int s) {
   const double tau = s * dt_;
   if (s % ik_every_ == 0) ik_step(tau);
+  if (rs_.servo_interpolation && have_setpoint_) interpolate_setpoints(s);
   apply_external_forces(cyc_.t + tau);
   mj_step(m_, d_);
   if (imu_noise_) imu_noise_->apply(d_, dt_);

@@ -123,6 +123,8 @@ class MujocoPlant final : public Plant {
   Markers markers_;
   std::vector<int> act_qadr_;
   std::vector<double> qseed_, setpoint_, servo_lead_, ik_us_;
+  // servo_interpolation: the previous solve's setpoint and the velocity feedforward of the period
+  std::vector<double> setpoint_from_, ctrl_lead_;
   bool have_setpoint_ = false;
   long k_ = 0;  // cycles measured
   // summary
@@ -187,6 +189,7 @@ class MujocoPlant final : public Plant {
   void apply_external_forces(double tn);
   void read_contacts(double tau);
   void physics_step(int s);
+  void interpolate_setpoints(int s);
   void end_cycle();
   Pose2 site_pose(int site) const;
   int force_body(const ExternalForce& f, std::size_t index) const;
