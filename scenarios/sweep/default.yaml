@@ -11,7 +11,7 @@ push_duration: 0.05    # s, the impulse is spread evenly over it
 settle_time: 4.0       # s after the push that must pass without a fall
 tolerance: 0.25        # N*s, bisection resolution
 max_impulse: 64.0      # N*s, upper end of the bisection bracket
-bound_steps: 3         # N of the capturability bound (the steps of the horizon after the current)
+bound_steps: 8         # N of the capturability bound (the steps after the current one)
 bound_min_step_time: -1  # s, free-timing bound's shortest step; -1: swing travel / swing_max_speed (0.2)
 bound_max_step_time: -1  # s, its longest step; -1: lipm step_duration + controller.step_extension_max (0.88), mujoco none (10)
 jobs: 2                # worker threads (--jobs)

@@ -70,6 +70,7 @@ void WalkingController::stop_stepping() {
   recovery_ = PushRecovery{};  // no step extension, no trigger from the stepping plan
   plan_.clear();               // no fallback to a stepping plan
   continuity_.have_landing = false;
+  continuity_.have_anchor = continuity_.anchor_held = false;
 }
 
 // Times beyond this (s, about 30 years) are not a robot's clock: the swing-foot polynomials would
@@ -242,6 +243,10 @@ void WalkingController::stepping_cycle(const ControllerInput& in) {
   if (clock_.switch_due()) switch_support(in);  // starts the swing trajectory: kSwing
   lap(prof_, CycleStage::kSwing);
   if (!set_up_stance(in, c)) return fail_stepping_cycle(in, CycleStatus::kInvalidInput);
+  // The rest of a cut cycle (resume_cut_cycle) is shorter than T: every candidate's reach box is
+  // over the time really left to its touch-down (eq. T8).
+  c.reach_cut = s.sampling_time - out_.cycle_period;
+  update_reach_anchor(in, c);
   lap(prof_, CycleStage::kRest);
   const OrientationMpcResult* orr = nullptr;
   const TranslationMpcResult* tr = nullptr;
@@ -409,8 +414,8 @@ void WalkingController::search_timing(const ControllerInput& in, SteppingCycle& 
   const double reach_cut = model_.settings.sampling_time - out_.cycle_period;
   // The kept plan is the best's: its results and its warm start as its own solve left them. Off
   // the grid (a shortened cycle), the layout of r with the swing foot's reach over the time that
-  // is really left, solved again.
-  if (reach_cut > 0.0) {
+  // is really left, solved again (the rest of a cut cycle: every candidate had it already).
+  if (reach_cut != c.reach_cut) {
     c.reach_cut = reach_cut;
     cost(r, best_slot, -1, kInf);
   } else if (last != best && resolve_best_) {
@@ -472,12 +477,35 @@ void WalkingController::resume_cut_cycle(const ControllerInput& in) {
   out_.cycle_period = cycle_end_ - in.time;
 }
 
+bool WalkingController::sub_cycle_replanning() const {
+  const WalkingControllerSettings& s = model_.settings;
+  return variable_period_ && s.push_check_interval > 0.0 && s.step_timing_adaptation &&
+         s.push_recovery_trigger > 0.0 && s.measurement_delay_cycles == 0;
+}
+
+void WalkingController::update_reach_anchor(const ControllerInput& in, const SteppingCycle& c) {
+  // Eq. (T9): with sub-cycle re-planning the swing foot's reach box is anchored where its
+  // reference was at the start of the last cycle on the grid (the rest of a cut cycle keeps it),
+  // and held there for the rest of the step once a push is detected in it: the landing is then
+  // within swing_max_speed × time of where the foot was before the push, whatever speed the
+  // re-planned quintic reaches (the free-timing bound's assumption, docs/sweep.md "Swing reach").
+  PlanContinuity& k = continuity_;
+  if (!sub_cycle_replanning() || c.ds || c.landed_early) {
+    k.have_anchor = k.anchor_held = false;
+    return;
+  }
+  const bool grid_start = c.reach_cut == 0.0;  // not the rest of a cut cycle
+  if (!k.anchor_held && (grid_start || !k.have_anchor)) {
+    k.anchor = continuity_.swing.evaluate(in.time).position.head<2>();
+    k.anchor_time = in.time;
+    k.have_anchor = true;
+  }
+  if (recovery_.fresh(model_.settings)) k.anchor_held = true;
+}
+
 bool WalkingController::replan_due(const ControllerInput& in) const {
   const WalkingControllerSettings& s = model_.settings;
-  if (!variable_period_ || !(s.push_check_interval > 0.0) || !s.step_timing_adaptation ||
-      !(s.push_recovery_trigger > 0.0) || s.measurement_delay_cycles > 0 || !clock_.stepping() ||
-      !input_valid(in))
-    return false;
+  if (!sub_cycle_replanning() || !clock_.stepping() || !input_valid(in)) return false;
   const Vec2 cp = Vec2(in.com.x(), in.com.y()) + in.com_velocity / model_.omega;
   return recovery_.error_at(cp, in.time) > s.push_recovery_trigger;
 }
@@ -532,6 +560,7 @@ void WalkingController::switch_support(const ControllerInput& in) {
   // The swing lasts the single-support part of the step, T_sp − T_ds.
   continuity_.swing.start(lift, s.step_duration - d * s.sampling_time, s.swing_apex, in.time);
   continuity_.have_landing = false;
+  continuity_.have_anchor = continuity_.anchor_held = false;  // a new step: a new anchor
 }
 
 bool WalkingController::set_up_stance(const ControllerInput& in, SteppingCycle& c) const {
@@ -573,9 +602,14 @@ void WalkingController::constrain_step1(const ControllerInput& in, SteppingCycle
     c.oin.step1_fixed = true;
     c.oin.step1_yaw = p.yaw;
   } else if (!c.ds) {
-    const SwingFootState sw = continuity_.swing.evaluate(in.time);
-    const Vec2 rel = R0t * (sw.position.head<2>() - f0);
-    const double reach = s.swing_max_speed * time_left;
+    // The box of the foot's reach at swing_max_speed: around its reference now, or (eq. T9)
+    // around where it was at the anchor's time.
+    const bool anchored = continuity_.have_anchor;
+    const Vec2 from =
+        anchored ? continuity_.anchor : continuity_.swing.evaluate(in.time).position.head<2>();
+    const Vec2 rel = R0t * (from - f0);
+    const double since = anchored ? in.time - continuity_.anchor_time : 0.0;
+    const double reach = s.swing_max_speed * (time_left + since);
     c.tin.step1_lo = rel.array() - reach;
     c.tin.step1_hi = rel.array() + reach;
   }

@@ -392,6 +392,33 @@ TEST(FreeTimingBound, SweepSettingsAndErrorsNameTheField) {
                ConfigError);
 }
 
+// The bound's N (docs/sweep.md, "The bound"): with every step as early as allowed (a forward
+// push: ℓ = 0.15 m > 0 at every stage), d_N = r + ℓ Σ_{k=1..N} e^{−ω(Δt_1 + (k − 1) T_min)}, by
+// hand for N = 3, 8, 20. Each further step of T_min = 0.2 s adds e^{−0.2ω} = 0.42 of the last one,
+// so N = 3 misses several per cent of the bound that the default N keeps within 0.1 % of many
+// steps.
+TEST(FreeTimingBound, EnoughStepsForTheShortestSteps) {
+  const WalkingControllerSettings s;
+  const RobotDescription robot;
+  PushState st;
+  st.stance = {0.0, 0.075, 0.0};
+  st.cp = {0.02, 0.06};
+  st.time_left = 0.5;  // 0.14 s elapsed: Δt_1 = T_min − 0.14 = 0.06 s
+  const StepTimingLimits lim{0.2, 0.88, 1000};
+  const double w0 = robot.omega(), r = cop_reach(robot.sole_polygon, 0.0, {1, 0});
+  const auto bound = [&](int n) {
+    return free_timing_push_bound(s, robot, robot.mass, st, {1, 0}, 0.0, n, lim).impulse;
+  };
+  for (const int n : {3, 8, 20}) {
+    double d = r;
+    for (int k = 1; k <= n; ++k) d += 0.15 * std::exp(-w0 * (0.06 + 0.2 * (k - 1)));
+    EXPECT_NEAR(bound(n), robot.mass * w0 * (d - 0.02), 1e-12) << n;
+  }
+  const double many = bound(50);
+  EXPECT_LT(bound(3), 0.97 * many);
+  EXPECT_GT(bound(PushSweepSettings{}.bound_steps), 0.999 * many);
+}
+
 double c_step(const PushSweepSettings& s) { return s.base.controller.step_duration; }
 
 // The free bound's T_max by simulator (docs/sweep.md, "Free step timing"): the controller's on the

@@ -159,6 +159,61 @@ TEST(TouchdownOffGrid, LateForwardPushAtNineTenthsOfTheFreeBoundIsSurvived) {
   EXPECT_EQ(fell_on_grid, 2);
 }
 
+// The swing foot's reach (eq. T9, docs/sweep.md "Swing reach"): with sub-cycle re-planning the
+// landing of the pushed step is within swing_max_speed × time, per axis, of where the swing
+// reference was at the last cycle before the push (the log's row: the free-timing bound's
+// assumption). Forward pushes late in the step, at 0.97 of the free-timing bound.
+TEST(TouchdownOffGrid, PushedLandingWithinTheSwingReachOfTheBound) {
+  PushSweepSettings s;
+  s.directions = 1;
+  s.phases = 12;
+  s.settle_time = 1.0;
+  const double v = s.base.controller.swing_max_speed;
+  for (const SweepCell& cell : sweep_grid(s)) {
+    if (cell.phase < 0.75) continue;
+    SCOPED_TRACE(cell.phase);
+    const RunLog base = run_lipm(cell_scenario(s, cell, 0.0));
+    const LoggedState ls = state_at(base, cell.push_time, RobotDescription{}.omega());
+    ASSERT_TRUE(ls.ok);
+    const RunLog log =
+        run_lipm(cell_scenario(s, cell, 0.97 * sweep_bound(s, cell, ls).free_impulse));
+    const auto at = [&](std::size_t r, const char* c) {
+      return log.data[r * log.columns.size() + log.column_index(c)];
+    };
+    std::size_t a = 0;  // the last row before the push
+    while (a + 1 < log.rows() && at(a + 1, "t") <= cell.push_time) ++a;
+    std::size_t td = a + 1;  // the touch-down: the support switches
+    while (td < log.rows() && at(td, "support") == at(a, "support")) ++td;
+    ASSERT_LT(td, log.rows());
+    const bool left_lands = at(td, "support") == static_cast<double>(Support::kLeft);
+    const double landing = at(td, left_lands ? "lfoot_x" : "rfoot_x");
+    const double reach = v * (at(td, "t") - at(a, "t"));
+    EXPECT_LE(std::abs(landing - at(a, "swing_x")), reach + 1e-9)
+        << "landing " << landing << " at " << at(td, "t") << ", swing " << at(a, "swing_x");
+  }
+}
+
+// The rest of a cut cycle: every timing candidate's reach box is over the time really left
+// (eq. T8). Walking at 0.1 m/s, a backward push at phase 0.417 that the controller on the 40 ms
+// grid survives is survived with the sub-cycle re-planning too (before eq. T8 the search picked a
+// touch-down at the end of a 10 ms rest with a whole cycle's reach, the re-solve then held the
+// landing 5 cm short of it, and the robot fell sideways two steps later).
+TEST(TouchdownOffGrid, CutCycleCandidatesSeeTheTimeLeft) {
+  PushSweepSettings s;
+  s.directions = 2;
+  s.phases = 6;
+  s.walking = true;
+  s.settle_time = 2.0;
+  for (const SweepCell& cell : sweep_grid(s)) {
+    if (cell.direction_index != 1 || cell.phase_index != 2) continue;  // 180°, phase 0.417
+    Scenario sc = cell_scenario(s, cell, 37.0);
+    on_the_grid(sc);
+    ASSERT_FALSE(run_lipm(sc).fallen);
+    sc.controller.push_check_interval = 0.01;  // the default
+    EXPECT_FALSE(run_lipm(sc).fallen);
+  }
+}
+
 // Without a push the plan is followed exactly, no check departs from it and no timing search
 // runs: every column of every row is the one of the run without the features (the ideal robot,
 // stepping in place and walking).

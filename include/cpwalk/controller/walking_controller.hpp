@@ -127,6 +127,12 @@ class WalkingController {
     Vec2 last_zmp{0, 0};        // the last ZMP reference (the ZMP variation, eq. 23)
     bool have_last_zmp = false;
     double yaw_acc = 0.0;  // rad/s², the orientation QP's trunk yaw acceleration
+    // The swing foot's reach anchor (sub-cycle re-planning, eq. T9): the swing reference's world
+    // position at `anchor_time`, the start of the last cycle on the grid; held for the rest of
+    // the step once a push is detected in it.
+    Vec2 anchor{0, 0};
+    double anchor_time = 0.0;
+    bool have_anchor = false, anchor_held = false;
   };
   struct SteppingCycle;  // what the steps of a stepping cycle share (walking_controller.cpp)
 
@@ -165,6 +171,8 @@ class WalkingController {
                          const TranslationMpcResult*& tr);
   void timing_window(const ControllerInput& in, int& lo, int& hi) const;
   bool refines_touchdown() const;
+  bool sub_cycle_replanning() const;
+  void update_reach_anchor(const ControllerInput& in, const SteppingCycle& c);
   void resume_cut_cycle(const ControllerInput& in);
   int set_touchdown(const ControllerInput& in, int best, double offset);
   const OrientationMpcResult* solve_orientation(const ControllerInput& in, SteppingCycle& c);

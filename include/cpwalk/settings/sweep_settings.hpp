@@ -29,7 +29,10 @@ struct PushSweepSettings {
   double settle_time = 4.0;     ///< s after the end of the push that must pass without a fall
   double tolerance = 0.25;      ///< N·s, bisection stops when the bracket is this narrow
   double max_impulse = 64.0;    ///< N·s, upper end of the bisection bracket
-  int bound_steps = 3;          ///< N of the capturability bound (steps after the push)
+  /// N of the capturability bound: the steps after the current one. 8: with the free timing's
+  /// shortest steps (0.2 s) each further step adds e^{−ω·0.2} = 0.42 of the last one's reach, so
+  /// 3 steps missed 5 % of the sagittal bound; 8 leave < 0.1 % (docs/sweep.md).
+  int bound_steps = 8;
   /// s, T_min of the free-timing bound (the headline's; docs/sweep.md "Free step timing"): the
   /// shortest step (touch-down to touch-down) it allows; −1 (the default): the swing foot's own
   /// limit, the longest per-axis swing travel of the step bounds, max(max_forward + max_backward,
