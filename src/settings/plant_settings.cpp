@@ -52,6 +52,8 @@ void PushTriggerSettings::validate() const {
   require_range("push_trigger.deviation_gain", deviation_gain, 0.0, 100.0);
   require_range("push_trigger.time_constant", time_constant, 0.0, 600.0);
   require_range("push_trigger.initial_deviation", initial_deviation, 0.0, 1.0);
+  require_range("push_trigger.dead_zone", dead_zone, 0.0, 1.0);
+  require_int_range("push_trigger.touchdown_cycles", touchdown_cycles, 0, 1000);
 }
 
 void ContactHoldSettings::validate() const {

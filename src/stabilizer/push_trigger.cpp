@@ -33,6 +33,9 @@ double PushTriggerAllowance::deviation(int bin) const {
   return std::sqrt(mean_sq_[static_cast<std::size_t>(index(bin))]);
 }
 
-double PushTriggerAllowance::allowance(int bin) const { return s_.deviation_gain * deviation(bin); }
+double PushTriggerAllowance::allowance(int bin) const {
+  if (s_.touchdown_cycles > 0 && (bin < 0 || bin >= s_.touchdown_cycles)) return 0.0;
+  return s_.deviation_gain * std::max(0.0, deviation(bin) - s_.dead_zone);
+}
 
 }  // namespace cpwalk

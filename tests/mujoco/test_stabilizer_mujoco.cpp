@@ -309,6 +309,20 @@ double recovery_share(const RunLog& log, double t_from) {
   return n > 0 ? static_cast<double>(on) / n : 0.0;
 }
 
+// Whether the CP error exceeded the trigger while the scenario's first push acted (and, with
+// `quiet_before`, push recovery was off until 1 s before it).
+bool push_detected(const Scenario& sc, const RunLog& log, bool quiet_before) {
+  const double t_push = sc.pushes.at(0).t, t_end = t_push + sc.pushes.at(0).duration;
+  bool detected = false;
+  for (std::size_t k = 0; k < log.rows(); ++k) {
+    const double t = value(log, k, "t");
+    if (quiet_before && t < t_push - 1.0) EXPECT_EQ(value(log, k, "push_recovery"), 0.0) << t;
+    if (t > t_push && t <= t_end + sc.controller.sampling_time)
+      detected = detected || value(log, k, "cp_error") > value(log, k, "cp_trigger");
+  }
+  return detected;
+}
+
 }  // namespace
 
 // mujoco.push_trigger (docs/stabilizer.md, "A push trigger relative to the measured state's
@@ -327,13 +341,27 @@ TEST(MujocoStabilizer, PushTriggerRelativeToTheNormalDeviationIgnoresWalkingAndS
   const Scenario push = s6_integral("push_forward", 6.0, 3.0);
   const RunLog pushed = mujoco::run_scenario_mujoco(push);
   ASSERT_FALSE(pushed.fallen) << "fell at " << pushed.fall_time;
-  const double t_push = push.pushes.at(0).t, t_end = t_push + push.pushes.at(0).duration;
-  bool detected = false;
-  for (std::size_t k = 0; k < pushed.rows(); ++k) {
-    const double t = value(pushed, k, "t");
-    if (t < t_push - 1.0) EXPECT_EQ(value(pushed, k, "push_recovery"), 0.0) << t;
-    if (t > t_push && t <= t_end + push.controller.sampling_time)
-      detected = detected || value(pushed, k, "cp_error") > value(pushed, k, "cp_trigger");
-  }
-  EXPECT_TRUE(detected) << "the push is detected while it acts";
+  EXPECT_TRUE(push_detected(push, pushed, true)) << "the push is detected while it acts";
+}
+
+// mujoco.push_trigger.dead_zone (docs/stabilizer.md, "A dead zone in the push trigger"): the
+// shipped 3 N·s push to the swing side gives 9-12 mm of CP error in the middle of the step, under
+// the relative trigger there (1 cm + 3 sigma, sigma a few mm) but above the fixed 1 cm; with a
+// dead zone of 3 mm the middle of the step keeps the fixed trigger and the push is detected while
+// it acts, and walking still stays out of push recovery once the deviations are learnt.
+TEST(MujocoStabilizer, PushTriggerDeadZoneSeesTheSmallSwingSidePush) {
+  Scenario plain = s6_integral("push_left", 6.0, 3.0);
+  Scenario dead = plain;
+  dead.mujoco.push_trigger.dead_zone = 0.003;
+  const RunLog a = mujoco::run_scenario_mujoco(plain);
+  const RunLog b = mujoco::run_scenario_mujoco(dead);
+  ASSERT_FALSE(a.fallen) << "fell at " << a.fall_time;
+  ASSERT_FALSE(b.fallen) << "fell at " << b.fall_time;
+  EXPECT_FALSE(push_detected(plain, a, false)) << "k sigma everywhere: under the trigger";
+  EXPECT_TRUE(push_detected(dead, b, true)) << "with the dead zone: detected while it acts";
+  Scenario walk = s6_integral("walk_forward", 8.0, 3.0);
+  walk.mujoco.push_trigger.dead_zone = 0.003;
+  const RunLog w = mujoco::run_scenario_mujoco(walk);
+  ASSERT_FALSE(w.fallen) << "fell at " << w.fall_time;
+  EXPECT_LT(recovery_share(w, 4.0), 0.05) << "walking stays out of push recovery";
 }

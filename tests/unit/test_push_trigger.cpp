@@ -83,6 +83,40 @@ TEST(PushTrigger, ZeroGainGivesNoAllowanceAndStandingHasItsOwnBin) {
   EXPECT_NEAR(a.deviation(0), 0.005, 1e-15) << "the stepping bins untouched";
 }
 
+// The dead zone d (issue 14, item 1: small pushes in the middle of the step): the allowance is
+// k max(0, σ_b − d), so a bin whose deviation is under d keeps the fixed trigger (allowance 0)
+// and a touch-down bin keeps k (σ_b − d). Known answer after convergence: σ = 12 mm in bins 0-1,
+// 3 mm after; k = 3, d = 4 mm: 3 (12 − 4) = 24 mm and 0.
+TEST(PushTrigger, TheDeadZoneKeepsTheFixedTriggerWhereTheDeviationIsSmall) {
+  PushTriggerSettings s = gain(3.0);
+  s.dead_zone = 0.004;
+  PushTriggerAllowance a(s, kBins, kStep);
+  walk(a, 200, 0.012, 0.003);
+  EXPECT_NEAR(a.deviation(8), 0.003, 1e-9) << "the deviation itself is unchanged";
+  EXPECT_NEAR(a.allowance(0), 3.0 * (0.012 - 0.004), 1e-9);
+  EXPECT_EQ(a.allowance(8), 0.0) << "under the dead zone: the fixed trigger";
+  s.dead_zone = 0.0;
+  PushTriggerAllowance plain(s, kBins, kStep);
+  walk(plain, 200, 0.012, 0.003);
+  EXPECT_NEAR(plain.allowance(8), 0.009, 1e-9) << "d = 0: k sigma, as before";
+}
+
+// The touch-down cycles n: the allowance k σ_b only in bins b < n (the cycles after a
+// touch-down), 0 in the others and standing. Known answer: n = 2, σ = 12 / 3 mm, k = 3.
+TEST(PushTrigger, TheTouchdownCyclesLimitTheAllowanceToTheStartOfTheStep) {
+  PushTriggerSettings s = gain(3.0);
+  s.touchdown_cycles = 2;
+  s.initial_deviation = 0.005;
+  PushTriggerAllowance a(s, kBins, kStep);
+  EXPECT_EQ(a.allowance(-1), 0.0) << "standing: the fixed trigger";
+  walk(a, 200, 0.012, 0.003);
+  EXPECT_NEAR(a.allowance(0), 0.036, 1e-9);
+  EXPECT_NEAR(a.allowance(1), 0.036, 1e-9);
+  EXPECT_EQ(a.allowance(2), 0.0);
+  EXPECT_EQ(a.allowance(kBins - 1), 0.0);
+  EXPECT_NEAR(a.deviation(8), 0.003, 1e-9) << "every bin still learns its deviation";
+}
+
 TEST(PushTrigger, NoAllocationInTheCycle) {
   PushTriggerAllowance a(gain(3.0), kBins, kStep);
   const long before = allocation_count();
@@ -114,6 +148,12 @@ TEST(PushTrigger, SettingsValidateNameTheField) {
   s = PushTriggerSettings{};
   s.initial_deviation = 2.0;
   EXPECT_NE(message(s).find("push_trigger.initial_deviation"), std::string::npos);
+  s = PushTriggerSettings{};
+  s.dead_zone = -0.001;
+  EXPECT_NE(message(s).find("push_trigger.dead_zone"), std::string::npos);
+  s = PushTriggerSettings{};
+  s.touchdown_cycles = -1;
+  EXPECT_NE(message(s).find("push_trigger.touchdown_cycles"), std::string::npos);
   EXPECT_THROW(PushTriggerAllowance(PushTriggerSettings{}, 0, kStep), ConfigError);
   EXPECT_THROW(PushTriggerAllowance(PushTriggerSettings{}, kBins, 0.0), ConfigError);
 }

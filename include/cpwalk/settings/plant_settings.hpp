@@ -247,6 +247,12 @@ struct PushTriggerSettings {
   double time_constant = 2.56;
   /** @brief m, σ of every cycle at the start. */
   double initial_deviation = 0.0;
+  /** @brief m, d: the allowance is k max(0, σ − d), so a cycle whose normal deviation is under
+   *  d keeps the fixed trigger. 0: k σ everywhere. */
+  double dead_zone = 0.0;
+  /** @brief Cycles, n: the allowance only in the first n cycles of the step (those after a
+   *  touch-down; the fixed trigger in the others and standing). 0: in every cycle. */
+  int touchdown_cycles = 0;
   /** @brief Field-wise equality. */
   bool operator==(const PushTriggerSettings&) const = default;
   void validate() const;  ///< throws ConfigError naming the field
@@ -259,6 +265,11 @@ void visit_fields(V& v, PushTriggerSettings& s) {
     "k: push recovery triggers above push_recovery_trigger + k * RMS CP error there, 0 = off");
   v("time_constant", s.time_constant, "s, of the per-cycle-of-step mean square of the CP error");
   v("initial_deviation", s.initial_deviation, "m, the RMS CP error assumed at the start");
+  v("dead_zone", s.dead_zone,
+    "m, d: the allowance is k * max(0, RMS - d); a cycle whose RMS is under d keeps the fixed "
+    "trigger");
+  v("touchdown_cycles", s.touchdown_cycles,
+    "cycles, the allowance only in the first n cycles after a touch-down, 0 = in every cycle");
 }
 
 /// @brief Settings of the full-robot simulation (a scenario's `mujoco:` section), with its

@@ -10,8 +10,12 @@
 /// cycles that did not trigger (time constant `time_constant`), and returns the allowance
 /// k σ_b that the plant adds to `controller.push_recovery_trigger` in that cycle:
 ///
-///   trigger_b = push_recovery_trigger + k σ_b,   σ_b² ← σ_b² + a (e² − σ_b²),  a = T_sp / τ.
+///   trigger_b = push_recovery_trigger + k max(0, σ_b − d),   σ_b² ← σ_b² + a (e² − σ_b²),
+///   a = T_sp / τ,
 ///
+/// d the dead zone (`dead_zone`: the cycles whose normal deviation is a few millimetres keep the
+/// fixed trigger, so that small pushes in the middle of the step are still seen); with
+/// `touchdown_cycles` n > 0 the allowance is 0 except in the first n cycles of the step (b < n).
 /// k = 0 (the default): no allowance, the fixed trigger. No heap allocation in update().
 
 #include <vector>
@@ -31,7 +35,8 @@ class PushTriggerAllowance {
   /// did (`triggered`) or did not exceed its trigger; only the latter enters σ_b². A non-finite
   /// error is ignored. No heap, no throw.
   void update(double error, int bin, bool triggered);
-  /// @brief m, k σ_b of bin `bin` (clamped; negative: standing).
+  /// @brief m, k max(0, σ_b − d) of bin `bin` (clamped; negative: standing); 0 outside the
+  /// first `touchdown_cycles` bins when that is > 0 (standing included).
   double allowance(int bin) const;
   /// @brief m, σ_b.
   double deviation(int bin) const;
