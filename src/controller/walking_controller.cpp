@@ -344,6 +344,19 @@ struct TimingProbes {
 };
 }  // namespace
 
+// The state of one timing search: the window, the candidates probed, the best so far.
+struct WalkingController::TimingSearch {
+  // Slots of search_memory_ and search_keep_.
+  enum Slot { kPrevious = 0, kMinus = 1, kPlus = 2, kBest = 3, kStride = 4, kCentre = 5 };
+  int lo = 0, hi = 0, r0 = 0;
+  int last = 0;  // the last candidate solved: its results are the MPCs' current ones
+  int best = 0, best_slot = kCentre, dir = 0;
+  double best_cost = kInf;
+  TimingProbes probes;
+  const OrientationMpcResult* orr = nullptr;
+  const TranslationMpcResult* tr = nullptr;
+};
+
 void WalkingController::search_timing(const ControllerInput& in, SteppingCycle& c,
                                       const OrientationMpcResult*& orr,
                                       const TranslationMpcResult*& tr) {
@@ -356,71 +369,94 @@ void WalkingController::search_timing(const ControllerInput& in, SteppingCycle& 
   // candidate only has to beat the best so far, and its QP stops once its optimum is known to be
   // above it (exact: it would have lost). The best candidate's results are kept (search_keep_),
   // not solved again, unless the touch-down moves off the grid.
-  enum Slot { kPrevious = 0, kMinus = 1, kPlus = 2, kBest = 3, kStride = 4, kCentre = 5 };
-  int lo = 0, hi = 0;
-  timing_window(in, lo, hi);
-  const int r0 = std::clamp(clock_.cycles_left(), lo, hi);
-  auto& mem = search_memory_;
-  std::array<SteppingCycle, kSearchSlots> kept_cycle;  // on the stack, per slot of mem
-  TimingProbes probes;
-  int last = r0;
-  const auto cost = [&](int r, int from, int save, double limit) {
-    translation_.restore_warm_start(mem[from]);
-    last = r;
-    const double J = timing_cost(in, c, r, limit, orr, tr);
-    if (save >= 0) {
-      translation_.save_warm_start(mem[save]);
-      keep_candidate(orr, tr, search_keep_[save]);
-      kept_cycle[save] = c;
-    }
-    probes.add(r, J);
-    return J;
-  };
-  translation_.save_warm_start(mem[kPrevious]);
-  double best_cost = cost(r0, kPrevious, kCentre, kInf);
-  const double Jm = r0 > lo ? cost(r0 - 1, kPrevious, kMinus, best_cost) : kInf;
-  const double Jp = r0 < hi ? cost(r0 + 1, kPrevious, kPlus, std::min(best_cost, Jm)) : kInf;
-  int best = r0, best_slot = kCentre;
-  const int dir = Jm < best_cost && Jm <= Jp ? -1 : (Jp < best_cost ? 1 : 0);
-  if (dir != 0) {
-    best = r0 + dir;
-    best_cost = std::min(Jm, Jp);
-    best_slot = dir < 0 ? kMinus : kPlus;
-    int from = best_slot;
-    for (int stride = 2; dir < 0 ? r0 - stride / 2 > lo : r0 + stride / 2 < hi; stride *= 2) {
-      const int r = std::clamp(r0 + dir * stride, lo, hi);
-      const double J = cost(r, from, kStride, best_cost);
-      if (!(J < best_cost)) break;
-      std::swap(mem[kBest], mem[kStride]);                    // no copy
-      std::swap(search_keep_[kBest], search_keep_[kStride]);  // Eigen's swap: no copy either
-      std::swap(kept_cycle[kBest], kept_cycle[kStride]);
-      best_cost = J;
-      best = r;
-      best_slot = from = kBest;
-    }
+  TimingSearch t;
+  timing_window(in, t.lo, t.hi);
+  t.r0 = t.last = std::clamp(clock_.cycles_left(), t.lo, t.hi);
+  search_neighbours(in, c, t);
+  search_strides(in, c, t);
+  finish_search(in, c, t);
+  orr = t.orr;
+  tr = t.tr;
+}
+
+double WalkingController::probe(const ControllerInput& in, SteppingCycle& c, TimingSearch& t, int r,
+                                int from, int save, double limit) {
+  // Candidate r from the warm start of slot `from`; kept in slot `save` unless it is −1.
+  translation_.restore_warm_start(search_memory_[from]);
+  t.last = r;
+  const double J = timing_cost(in, c, r, limit, t.orr, t.tr);
+  if (save >= 0) {
+    translation_.save_warm_start(search_memory_[save]);
+    keep_candidate(t.orr, t.tr, c, search_keep_[save]);
   }
+  t.probes.add(r, J);
+  return J;
+}
+
+void WalkingController::search_neighbours(const ControllerInput& in, SteppingCycle& c,
+                                          TimingSearch& t) {
+  // r0 (the previous decision), then r0 − 1 and r0 + 1 against the best so far.
+  using S = TimingSearch;
+  const int r0 = t.r0;
+  translation_.save_warm_start(search_memory_[S::kPrevious]);
+  t.best_cost = probe(in, c, t, r0, S::kPrevious, S::kCentre, kInf);
+  const double Jm =
+      r0 > t.lo ? probe(in, c, t, r0 - 1, S::kPrevious, S::kMinus, t.best_cost) : kInf;
+  const double Jp =
+      r0 < t.hi ? probe(in, c, t, r0 + 1, S::kPrevious, S::kPlus, std::min(t.best_cost, Jm)) : kInf;
+  t.best = r0;
+  t.best_slot = S::kCentre;
+  t.dir = Jm < t.best_cost && Jm <= Jp ? -1 : (Jp < t.best_cost ? 1 : 0);
+  if (t.dir == 0) return;
+  t.best = r0 + t.dir;
+  t.best_cost = std::min(Jm, Jp);
+  t.best_slot = t.dir < 0 ? S::kMinus : S::kPlus;
+}
+
+void WalkingController::search_strides(const ControllerInput& in, SteppingCycle& c,
+                                       TimingSearch& t) {
+  // Doubling strides in the direction that lowered the cost, while it does.
+  using S = TimingSearch;
+  if (t.dir == 0) return;
+  const int dir = t.dir, r0 = t.r0;
+  int from = t.best_slot;
+  for (int stride = 2; dir < 0 ? r0 - stride / 2 > t.lo : r0 + stride / 2 < t.hi; stride *= 2) {
+    const int r = std::clamp(r0 + dir * stride, t.lo, t.hi);
+    const double J = probe(in, c, t, r, from, S::kStride, t.best_cost);
+    if (!(J < t.best_cost)) break;
+    std::swap(search_memory_[S::kBest], search_memory_[S::kStride]);  // no copy
+    std::swap(search_keep_[S::kBest], search_keep_[S::kStride]);  // Eigen's swap: no copy either
+    t.best_cost = J;
+    t.best = r;
+    t.best_slot = from = S::kBest;
+  }
+}
+
+void WalkingController::finish_search(const ControllerInput& in, SteppingCycle& c,
+                                      TimingSearch& t) {
+  // The touch-down (on the grid, or refined off it by eq. T5), and the kept plan.
   const bool refine = refines_touchdown();
   if (refine)  // both neighbours of the best, for eq. (T5), each to its optimum
-    for (const int r : {best - 1, best + 1})
-      if (r >= lo && r <= hi && !std::isfinite(probes.at(r))) cost(r, best_slot, -1, kInf);
-  const double offset =
-      refine ? touchdown_offset(probes.at(best - 1), probes.at(best), probes.at(best + 1)) : 0.0;
-  const int r = set_touchdown(in, best, offset);
+    for (const int r : {t.best - 1, t.best + 1})
+      if (r >= t.lo && r <= t.hi && !std::isfinite(t.probes.at(r)))
+        probe(in, c, t, r, t.best_slot, -1, kInf);
+  const double offset = refine ? touchdown_offset(t.probes.at(t.best - 1), t.probes.at(t.best),
+                                                  t.probes.at(t.best + 1))
+                               : 0.0;
+  const int r = set_touchdown(in, t.best, offset);
   const double reach_cut = model_.settings.sampling_time - out_.cycle_period;
   // The kept plan is the best's: its results and its warm start as its own solve left them. Off
   // the grid (a shortened cycle), the layout of r with the swing foot's reach over the time that
   // is really left, solved again.
   if (reach_cut > 0.0) {
     c.reach_cut = reach_cut;
-    cost(r, best_slot, -1, kInf);
-  } else if (last != best && resolve_best_) {
-    cost(best, best_slot, -1, kInf);  // the search before issue 15: the best solved again
-  } else if (last != best) {
-    translation_.restore_warm_start(mem[best_slot]);
+    probe(in, c, t, r, t.best_slot, -1, kInf);
+  } else if (t.last != t.best && resolve_best_) {
+    probe(in, c, t, t.best, t.best_slot, -1, kInf);  // the search before issue 15: solved again
+  } else if (t.last != t.best) {
+    translation_.restore_warm_start(search_memory_[t.best_slot]);
     ++search_kept_;
-    c = kept_cycle[best_slot];
-    restore_candidate(search_keep_[best_slot], orr, tr);
-    if (orr) c.tin.trunk_yaw = orr->trunk_yaw.data();
+    restore_candidate(search_keep_[t.best_slot], c, t.orr, t.tr);
   }
 }
 
@@ -483,7 +519,8 @@ bool WalkingController::replan_due(const ControllerInput& in) const {
 }
 
 void WalkingController::keep_candidate(const OrientationMpcResult* orr,
-                                       const TranslationMpcResult* tr, SearchCandidate& k) const {
+                                       const TranslationMpcResult* tr, const SteppingCycle& c,
+                                       SearchCandidate& k) const {
   // A copy into storage of the same sizes (made at construction): no allocation.
   k.solved = orr && tr;
   k.orientation_status = out_.orientation_status;
@@ -491,12 +528,15 @@ void WalkingController::keep_candidate(const OrientationMpcResult* orr,
   k.orientation_iterations = out_.orientation_iterations;
   k.translation_iterations = out_.translation_iterations;
   k.active_constraints = out_.active_constraints;
+  k.layout = c.layout;
+  k.oin = c.oin;
+  k.tin = c.tin;
   if (!k.solved) return;
   k.orientation = *orr;
   k.translation = *tr;
 }
 
-void WalkingController::restore_candidate(const SearchCandidate& k,
+void WalkingController::restore_candidate(const SearchCandidate& k, SteppingCycle& c,
                                           const OrientationMpcResult*& orr,
                                           const TranslationMpcResult*& tr) {
   orr = k.solved ? &k.orientation : nullptr;
@@ -506,6 +546,10 @@ void WalkingController::restore_candidate(const SearchCandidate& k,
   out_.orientation_iterations = k.orientation_iterations;
   out_.translation_iterations = k.translation_iterations;
   out_.active_constraints = k.active_constraints;
+  c.layout = k.layout;
+  c.oin = k.oin;
+  c.tin = k.tin;
+  if (orr) c.tin.trunk_yaw = orr->trunk_yaw.data();  // the kept copy's, not the MPC's
 }
 
 void WalkingController::fail_stepping_cycle(const ControllerInput& in, CycleStatus why) {

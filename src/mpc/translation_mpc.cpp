@@ -177,6 +177,16 @@ void TranslationMpc::allocate_workspace() {
 }
 
 qp::QpProblem TranslationMpc::last_problem() const {
+  // The solver reads only the lower triangle's footstep rows of H (the block pattern), so a cycle
+  // writes only those (build_hessian); their mirror, for a caller that reads the whole H (the
+  // dump, a dense solver, the tests), is written here.
+  const int N = N_, nw = nw_;
+  MatX& H = Hj_[j_];
+  H.block(0, 2 * N, 2 * N, nw) = H.block(2 * N, 0, nw, 2 * N).transpose();
+  return problem_view();
+}
+
+qp::QpProblem TranslationMpc::problem_view() const {
   return qp::QpProblem{Hj_[j_].topLeftCorner(n_, n_),
                        g_.head(n_),
                        A_.topLeftCorner(rows_, n_),
@@ -227,15 +237,15 @@ void TranslationMpc::build_cp_reference(const TranslationMpcInput& in) {
 
 void TranslationMpc::build_hessian(const TranslationMpcInput& in) {
   // Hessian (eq. 30 in the ξ variables). Its ξ–ξ blocks are the phase's (build_phase): only the
-  // footstep/ξ_N rows and columns are written.
+  // footstep/ξ_N rows of the lower triangle are written (last_problem writes their mirror).
   const HorizonLayout& L = in.layout;
   const int N = N_, nw = nw_;
   const double gamma = s_.weights.cp_tracking;
   const auto Gx = Gx_.topLeftCorner(N, nw);
   const auto Gy = Gy_.topLeftCorner(N, nw);
   MatX& H = Hj_[j_];
-  H.block(0, 2 * N, N, nw) = -gamma * Gx;
-  H.block(N, 2 * N, N, nw) = -gamma * Gy;
+  H.block(2 * N, 0, nw, N) = -gamma * Gx.transpose();
+  H.block(2 * N, N, nw, N) = -gamma * Gy.transpose();
   auto Hw = H.block(2 * N, 2 * N, nw, nw);
   // γ G_hᵀ G_h with G_h = [Ξ_f Ξ_ξN] F_h (build_cp_reference): γ F_hᵀ W F_h with the Gram
   // W = [Ξ_f Ξ_ξN]ᵀ[Ξ_f Ξ_ξN] ((m+1)², the same for both axes): N (m+1)² multiply-adds instead of
@@ -274,12 +284,11 @@ void TranslationMpc::build_hessian(const TranslationMpcInput& in) {
       for (int c = 0; c < 3; ++c) {
         const int col = i - c;
         if (col < 0) continue;
-        H.row(h * N + col).segment(2 * N, nw) -= (kappa * dpv[c] * wt) * brow_.transpose();
+        H.col(h * N + col).segment(2 * N, nw) -= (kappa * dpv[c] * wt) * brow_;
       }
       Hw.noalias() += (kappa * wt * wt) * brow_ * brow_.transpose();
     }
   }
-  H.block(2 * N, 0, nw, 2 * N) = H.block(0, 2 * N, 2 * N, nw).transpose();
 }
 
 void TranslationMpc::build_factor(const TranslationMpcInput& /*in*/) {
@@ -611,9 +620,9 @@ const TranslationMpcResult& TranslationMpc::solve(const TranslationMpcInput& in)
   build(in);
   if (s_.qp.warm_start) warm_start_guess(in);
   lap(prof_, CycleStage::kTranslationRows);
-  qp::QpProblem prob = last_problem();
-  prob.rows = &sparse_rows_;  // the solver never reads A densely
-  prob.blocks = &blocks_;     // nor the zero ξ_x–ξ_y blocks of H and L⁻¹
+  qp::QpProblem prob = problem_view();  // the lower triangle of H only (last_problem)
+  prob.rows = &sparse_rows_;            // the solver never reads A densely
+  prob.blocks = &blocks_;               // nor the zero ξ_x–ξ_y blocks of H and L⁻¹
   prob.objective_limit = in.cost_limit - constant_;  // result_.cost = objective + constant_
   const qp::QpResult& qr = solver_.solve_with_inverse_factor(prob, Linvj_[j_]);
   lap(prof_, CycleStage::kTranslationSolve);

@@ -150,7 +150,15 @@ class WalkingController {
                      const OrientationMpcResult*& orr, const TranslationMpcResult*& tr);
   void search_timing(const ControllerInput& in, SteppingCycle& c, const OrientationMpcResult*& orr,
                      const TranslationMpcResult*& tr);
-  /// A candidate of the timing search kept, so that the best is not solved again.
+  struct TimingSearch;  // the state of one search_timing (walking_controller.cpp)
+  double probe(const ControllerInput& in, SteppingCycle& c, TimingSearch& t, int r, int from,
+               int save, double limit);
+  void search_neighbours(const ControllerInput& in, SteppingCycle& c, TimingSearch& t);
+  void search_strides(const ControllerInput& in, SteppingCycle& c, TimingSearch& t);
+  void finish_search(const ControllerInput& in, SteppingCycle& c, TimingSearch& t);
+  /** A candidate of the timing search kept, so that the best is not solved again: its results
+   *  and what its plan changed in the SteppingCycle (the layout and the two MPCs' inputs; the
+   *  stance, feet and region are the same for every candidate). */
   struct SearchCandidate {
     bool solved = false;  // both QPs optimal: the results below are this candidate's
     OrientationMpcResult orientation;
@@ -158,11 +166,14 @@ class WalkingController {
     qp::QpStatus orientation_status = qp::QpStatus::kInvalidInput;
     qp::QpStatus translation_status = qp::QpStatus::kInvalidInput;
     int orientation_iterations = 0, translation_iterations = 0, active_constraints = 0;
+    HorizonLayout layout;
+    OrientationMpcInput oin;
+    TranslationMpcInput tin;
   };
   void keep_candidate(const OrientationMpcResult* orr, const TranslationMpcResult* tr,
-                      SearchCandidate& k) const;
-  void restore_candidate(const SearchCandidate& k, const OrientationMpcResult*& orr,
-                         const TranslationMpcResult*& tr);
+                      const SteppingCycle& c, SearchCandidate& k) const;
+  void restore_candidate(const SearchCandidate& k, SteppingCycle& c,
+                         const OrientationMpcResult*& orr, const TranslationMpcResult*& tr);
   void timing_window(const ControllerInput& in, int& lo, int& hi) const;
   bool refines_touchdown() const;
   void resume_cut_cycle(const ControllerInput& in);

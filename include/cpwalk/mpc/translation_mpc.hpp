@@ -120,7 +120,8 @@ class TranslationMpc {
     solver_.set_settings(s);
     s_.qp = s;
   }
-  /// @brief The last QP as the solver saw it (for --dump-qp and tests).
+  /// @brief The last QP as the solver saw it (for --dump-qp and tests), with the whole symmetric
+  /// H (the solver reads only its lower triangle: this writes the upper footstep columns).
   qp::QpProblem last_problem() const;
   /// @brief The QP solver's result of the last solve.
   const qp::QpResult& last_qp_result() const { return solver_.result(); }
@@ -167,6 +168,7 @@ class TranslationMpc {
   void build_hessian(const TranslationMpcInput& in);
   void build_factor(const TranslationMpcInput& in);
   void fill_factor_coefficients(const MatX& F, MatX& T) const;
+  qp::QpProblem problem_view() const;  // the views of the QP, H's lower triangle only current
   void build_gradient(const TranslationMpcInput& in);
   void build_bounds(const TranslationMpcInput& in);
   void build_cop_rows(const TranslationMpcInput& in);
@@ -187,7 +189,10 @@ class TranslationMpc {
   // Per phase j: the whole Hessian and inverse factor (n_j × n_j; a cycle rewrites their
   // footstep/ξ_N rows and columns), Ξ_f, Ξ_ξN (eq. 12) and the factor's basis (build_factor):
   // Z = L0⁻¹ Z0, L0⁻ᵀ Z and ZᵀZ.
-  std::vector<MatX> Hj_, Linvj_, Xi_fj_, Zj_, Zpj_, ZtZj_;
+  // H's upper triangle of footstep columns is written by last_problem only (mutable for that: the
+  // same symmetric matrix), the solver reading the lower triangle.
+  mutable std::vector<MatX> Hj_;
+  std::vector<MatX> Linvj_, Xi_fj_, Zj_, Zpj_, ZtZj_;
   std::vector<VecX> Xi_Nj_;
   qp::DenseQpSolver solver_;
   // workspace
