@@ -55,6 +55,8 @@ OrientationMpc::OrientationMpc(const MpcSettings& s)
   }
   const int n_max = nmax_ + m_ - 1;
   g_.setZero(n_max);
+  linv_g_.setZero(n_max);
+  x_free_.setZero(n_max);
   lb_.setZero(n_max);
   ub_.setZero(n_max);
   A_.setZero(rows_for(m_), n_max);
@@ -70,7 +72,11 @@ OrientationMpc::OrientationMpc(const MpcSettings& s)
 
 void OrientationMpc::build_gradient_maps() {
   // Column k of the phase's map: the gradient at the k-th unit vector of (θ̃, θ̇_ref).
+  // Their images L⁻¹G and −L⁻ᵀL⁻¹G: the solver's unconstrained start for 4 n multiply-adds each
+  // instead of its two triangular products (docs/performance.md).
   gradient_map_.resize(ns_);
+  linv_g_map_.resize(ns_);
+  x_map_.resize(ns_);
   for (int j = 0; j < ns_; ++j) {
     const int n = HorizonLayout{ns_, m_, j, s_.sampling_time}.samples() + m_ - 1;
     gradient_map_[j].setZero(n, 4);
@@ -78,6 +84,8 @@ void OrientationMpc::build_gradient_maps() {
       const Vec3 th = k < 3 ? Vec3(Vec3::Unit(k)) : Vec3::Zero();
       gradient(j, th, k == 3 ? 1.0 : 0.0, gradient_map_[j].col(k));
     }
+    linv_g_map_[j] = Linv_[j].triangularView<Eigen::Lower>() * gradient_map_[j];
+    x_map_[j] = -(Linv_[j].transpose().triangularView<Eigen::Upper>() * linv_g_map_[j]);
   }
 }
 
@@ -147,9 +155,22 @@ const OrientationMpcResult& OrientationMpc::solve(const OrientationMpcInput& in)
   const Vec3 th(in.yaw - in.foot_yaw0, in.yaw_rate, in.yaw_acc);
   s_th_.head(N).noalias() = pred_.S_theta().topRows(N) * th;
   s_dth_.head(N).noalias() = pred_.S_dtheta().topRows(N) * th;
-  g_.head(n).noalias() = gradient_map_[j_] * Eigen::Vector4d(th(0), th(1), th(2), in.yaw_rate_ref);
+  const Eigen::Vector4d v(th(0), th(1), th(2), in.yaw_rate_ref);
+  g_.head(n).noalias() = gradient_map_[j_] * v;
+  linv_g_.head(n).noalias() = linv_g_map_[j_] * v;
+  x_free_.head(n).noalias() = x_map_[j_] * v;
   build_constraints(in, N);
-  const qp::QpProblem prob = last_problem();
+  // The solver's unconstrained start from the phase's maps, and no H: the objective from the
+  // multipliers, no stationarity pass over H (last_problem has it, for the dump and the tests).
+  qp::QpProblem prob{H_[j_].topLeftCorner(0, 0),
+                     g_.head(n_),
+                     A_.topLeftCorner(rows_, n_),
+                     lbA_.head(rows_),
+                     ubA_.head(rows_),
+                     lb_.head(n_),
+                     ub_.head(n_)};
+  prob.linv_g = linv_g_.data();
+  prob.unconstrained_x = x_free_.data();
   lap(prof_, CycleStage::kOrientationBuild);
   const qp::QpResult& qr = solver_.solve_with_inverse_factor(prob, Linv_[j_]);
   lap(prof_, CycleStage::kOrientationSolve);

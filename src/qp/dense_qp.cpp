@@ -313,6 +313,8 @@ struct DenseQpSolver::Workspace {
   // ½xᵀHx + gᵀx of the iterate, tracked from the S-pair on (QpProblem::objective_limit): a lower
   // bound of the optimum at every GI iterate. fscale: ½‖L⁻¹g‖², the scale of its rounding.
   double fval = 0.0, fscale = 0.0;
+  // The caller's −L⁻ᵀĝ (QpProblem::unconstrained_x) while ĝ is its L⁻¹g; nullptr otherwise.
+  const double* given_x = nullptr;
 
   // The violated constraint p that GI step 2 is adding, and the state of its steps.
   struct Adding {
@@ -818,8 +820,12 @@ struct DenseQpSolver::Workspace {
   //   R u = R⁻ᵀ b + Q1ᵀ ĝ,  x = L⁻ᵀ (Q1 R⁻ᵀ b − (I − Q1 Q1ᵀ) ĝ),  ĝ = L⁻¹ g.
   void solve_working_set_eqp() {
     if (q == 0) {
-      x.head(n) = -ghat.head(n);
       fval = -fscale;
+      if (given_x) {  // the caller's −L⁻ᵀĝ (QpProblem::unconstrained_x)
+        x.head(n) = Eigen::Map<const VecX>(given_x, n);
+        return;
+      }
+      x.head(n) = -ghat.head(n);
       apply_linvt(x.head(n));
       return;
     }
@@ -948,6 +954,7 @@ bool DenseQpSolver::input_is_valid(const QpProblem& p, const CRefMatX* linv) con
   if (!all_finite(p.g)) return false;
   if (p.rows && !sparse_rows_valid(*p.rows, n, m)) return false;
   if (p.blocks && !block_pattern_valid(*p.blocks, n)) return false;
+  if ((p.linv_g && !linv) || (p.unconstrained_x && !p.linv_g)) return false;
   for (int i = 0; i < n; ++i) {
     const double l = p.lb[i], u = p.ub[i];
     if (std::isnan(l) || std::isnan(u) || l > u || l == kInf || u == -kInf) return false;
@@ -1041,9 +1048,16 @@ bool DenseQpSolver::factorize() {
 bool DenseQpSolver::start_unconstrained() {
   Workspace& ws = *ws_;
   const int n = ws.n;
-  ws.ghat.head(n) = ws.prob->g;
-  ws.apply_linv(ws.ghat.head(n));
+  const QpProblem& p = *ws.prob;
+  if (p.linv_g) {  // the caller's L⁻¹g (QpProblem::linv_g)
+    ws.ghat.head(n) = Eigen::Map<const VecX>(p.linv_g, n);
+  } else {
+    ws.ghat.head(n) = p.g;
+    ws.apply_linv(ws.ghat.head(n));
+  }
+  ws.given_x = p.unconstrained_x;
   if (!all_finite(ws.ghat.head(n))) return false;
+  if (ws.given_x && !all_finite(Eigen::Map<const VecX>(ws.given_x, n))) return false;
   ws.fscale = 0.5 * ws.ghat.head(n).squaredNorm();
   if (ws.m > 0) ws.row_norm.head(ws.m).setConstant(kNaN);
   return true;
@@ -1326,6 +1340,7 @@ void DenseQpSolver::refinement_step(double st0) {
   ws.x_save.head(n) = ws.x.head(n);
   ws.u_save.head(q) = ws.u.head(q);
   // ĝ ← L⁻¹ (stationarity residual); act_b temporarily ← b − Nᵀx.
+  ws.given_x = nullptr;  // ĝ is no longer L⁻¹g
   ws.ghat.head(n) = ws.res.head(n);
   ws.apply_linv(ws.ghat.head(n));
   for (int j = 0; j < q; ++j) {

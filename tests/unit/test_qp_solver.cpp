@@ -1066,6 +1066,86 @@ TEST(qp_inverse_factor, SameAsSolve) {
   std::printf("[ qp ] inverse factor vs H: worst relative difference in x %.2e\n", worst);
 }
 
+// QpProblem::linv_g and unconstrained_x (the caller's L⁻¹g and −H⁻¹g, computed here from a basis
+// as a caller would: g = G v, L⁻¹g = (L⁻¹G) v, −H⁻¹g = (−L⁻ᵀL⁻¹G) v) against the plain
+// inverse-factor solve on 300 random problems: with and without H, some with equalities (forced
+// adds), cold and from the exact working set; the same solution within 1e-9.
+TEST(qp_inverse_factor, CallersUnconstrainedStartGivesTheSameSolution) {
+  std::mt19937_64 rng(1515);
+  double worst = 0.0;
+  const MatX empty(0, 0);
+  for (int k = 0; k < 300; ++k) {
+    RandomQpOptions o;
+    o.n = k % 4 == 0 ? rand_int(rng, 40, 136) : rand_int(rng, 1, 40);
+    o.m = k % 5 == 0 ? 0 : rand_int(rng, 0, 60);
+    o.frac_fixed_vars = k % 3 == 0 ? 0.1 : 0.0;
+    o.pull = std::uniform_real_distribution<double>(0.0, 4.0)(rng);
+    RandomQp q = random_qp(o, rng);
+    const int n = o.n, dim = rand_int(rng, 1, 4);
+    const MatX G = MatX::Random(n, dim),
+               Linv = Eigen::LLT<MatX>(q.H).matrixL().solve(MatX::Identity(n, n));
+    const MatX LG = Linv.triangularView<Eigen::Lower>() * G;
+    const MatX XG = -(Linv.transpose().triangularView<Eigen::Upper>() * LG);
+    const VecX v = VecX::Random(dim);
+    q.g = G * v;
+    const VecX lg = LG * v, xu = XG * v;
+    DenseQpSolver plain(n, std::max(1, o.m)), given(n, std::max(1, o.m));
+    const QpResult& ra = plain.solve_with_inverse_factor(q.problem(), Linv);
+    ASSERT_EQ(ra.status, QpStatus::kOptimal) << k;
+    const VecX xa = ra.x.head(n);
+    const std::vector<ActiveConstraint> exact(ra.active_set.begin(), ra.active_set.end());
+    for (int variant = 0; variant < 6; ++variant) {  // H or not × ĝ / ĝ and x / both, guessed
+      QpProblem p{variant % 2 == 1 ? cpwalk::CRefMatX(empty) : cpwalk::CRefMatX(q.H),
+                  q.g,
+                  q.A,
+                  q.lbA,
+                  q.ubA,
+                  q.lb,
+                  q.ub};
+      p.linv_g = lg.data();
+      if (variant >= 2) p.unconstrained_x = xu.data();
+      std::vector<ActiveConstraint> guess;
+      if (variant >= 4) guess = exact;
+      given.set_working_set_guess(guess.data(), static_cast<int>(guess.size()));
+      const QpResult& rb = given.solve_with_inverse_factor(p, Linv);
+      ASSERT_EQ(rb.status, QpStatus::kOptimal) << k << " variant " << variant;
+      const double d = rel_diff(rb.x.head(n), xa);
+      EXPECT_LE(d, 1e-9) << k << " variant " << variant;
+      EXPECT_LE(kkt_residuals(q.problem(), rb).max(), kKktTol) << k << " variant " << variant;
+      EXPECT_NEAR(rb.objective, ra.objective, 1e-8 * (1 + std::abs(ra.objective))) << k;
+      worst = std::max(worst, d);
+    }
+  }
+  std::printf("[ qp ] caller's unconstrained start: worst relative difference in x %.2e\n", worst);
+}
+
+TEST(qp_status, CallersUnconstrainedStartMisused) {
+  // linv_g without an inverse factor, x without linv_g, a non-finite ĝ or x: invalid input.
+  std::mt19937_64 rng(7);
+  RandomQpOptions o;
+  o.n = 6;
+  o.m = 4;
+  const RandomQp q = random_qp(o, rng);
+  const MatX Linv = Eigen::LLT<MatX>(q.H).matrixL().solve(MatX::Identity(6, 6));
+  VecX lg = Linv * q.g, xu = -(Linv.transpose() * lg), bad = lg;
+  bad(2) = kNaN;
+  DenseQpSolver s(6, 4);
+  QpProblem p = q.problem();
+  p.linv_g = lg.data();
+  EXPECT_EQ(s.solve(p).status, QpStatus::kInvalidInput);  // H factored by the solver
+  p.linv_g = nullptr;
+  p.unconstrained_x = xu.data();
+  EXPECT_EQ(s.solve_with_inverse_factor(p, Linv).status, QpStatus::kInvalidInput);
+  p.linv_g = bad.data();
+  EXPECT_EQ(s.solve_with_inverse_factor(p, Linv).status, QpStatus::kInvalidInput);
+  p.linv_g = lg.data();
+  p.unconstrained_x = bad.data();
+  EXPECT_EQ(s.solve_with_inverse_factor(p, Linv).status, QpStatus::kInvalidInput);
+  EXPECT_TRUE(s.result().x.head(6).array().isNaN().all());
+  p.unconstrained_x = xu.data();
+  EXPECT_EQ(s.solve_with_inverse_factor(p, Linv).status, QpStatus::kOptimal);
+}
+
 TEST(qp_inverse_factor, VariableSizesInOneSolver) {
   // One solver, problem sizes changing from call to call below the maxima.
   std::mt19937_64 rng(16);

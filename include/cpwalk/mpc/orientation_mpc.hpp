@@ -81,8 +81,11 @@ class OrientationMpc {
   MatX EU_max_;                     // stride-average of U_θ, (N_max−2n+1)×N_max
   std::vector<MatX> H_, Linv_;      // per phase j
   std::vector<MatX> gradient_map_;  // per phase j: n × 4, the gradient of (θ̃, θ̇_ref) (eq. 33)
+  // Per phase j, n × 4: L⁻¹ times the gradient map, and the unconstrained minimiser's map
+  // −L⁻ᵀL⁻¹ (qp::QpProblem::linv_g, unconstrained_x).
+  std::vector<MatX> linv_g_map_, x_map_;
   qp::DenseQpSolver solver_;
-  VecX g_, lb_, ub_, lbA_, ubA_, s_th_, s_dth_, tmp_;
+  VecX g_, linv_g_, x_free_, lb_, ub_, lbA_, ubA_, s_th_, s_dth_, tmp_;
   MatX A_;
   int n_ = 0, rows_ = 0, j_ = 0;
   OrientationMpcResult result_;

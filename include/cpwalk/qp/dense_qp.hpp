@@ -172,6 +172,14 @@ struct QpProblem {
    *  ½xᵀHx + gᵀx is known to exceed this (by more than 1e-9 relative); +inf: never. For a caller
    *  that compares candidate problems and needs only those below a bound (docs/qp.md). */
   double objective_limit = std::numeric_limits<double>::infinity();
+  /** @brief Optional, inverse-factor mode only: ĝ = L⁻¹g (n values), for a caller that has it
+   *  for less than the solver's triangular product (e.g. g in a small space whose basis images it
+   *  precomputed; docs/qp.md "The caller's unconstrained start"); nullptr: the solver forms it.
+   *  Not checked against g (only for finiteness); the solver then does not read Linv to start. */
+  const double* linv_g = nullptr;
+  /** @brief Optional, with linv_g: the unconstrained minimiser −L⁻ᵀĝ = −H⁻¹g (n values), the
+   *  solver's starting point instead of its own product; nullptr: the solver forms it. */
+  const double* unconstrained_x = nullptr;
 };
 
 /// @brief Dense Goldfarb–Idnani dual active-set solver for strictly convex QPs (docs/qp.md),
