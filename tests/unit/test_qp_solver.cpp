@@ -1066,6 +1066,15 @@ TEST(qp_inverse_factor, SameAsSolve) {
   std::printf("[ qp ] inverse factor vs H: worst relative difference in x %.2e\n", worst);
 }
 
+// Entries uniform in [−1, 1], from the test's generator (deterministic).
+MatX random_matrix(std::mt19937_64& rng, int rows, int cols) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  MatX M(rows, cols);
+  for (int j = 0; j < cols; ++j)
+    for (int i = 0; i < rows; ++i) M(i, j) = u(rng);
+  return M;
+}
+
 // QpProblem::linv_g and unconstrained_x (the caller's L⁻¹g and −H⁻¹g, computed here from a basis
 // as a caller would: g = G v, L⁻¹g = (L⁻¹G) v, −H⁻¹g = (−L⁻ᵀL⁻¹G) v) against the plain
 // inverse-factor solve on 300 random problems: with and without H, some with equalities (forced
@@ -1082,11 +1091,11 @@ TEST(qp_inverse_factor, CallersUnconstrainedStartGivesTheSameSolution) {
     o.pull = std::uniform_real_distribution<double>(0.0, 4.0)(rng);
     RandomQp q = random_qp(o, rng);
     const int n = o.n, dim = rand_int(rng, 1, 4);
-    const MatX G = MatX::Random(n, dim),
+    const MatX G = random_matrix(rng, n, dim),
                Linv = Eigen::LLT<MatX>(q.H).matrixL().solve(MatX::Identity(n, n));
     const MatX LG = Linv.triangularView<Eigen::Lower>() * G;
     const MatX XG = -(Linv.transpose().triangularView<Eigen::Upper>() * LG);
-    const VecX v = VecX::Random(dim);
+    const VecX v = random_matrix(rng, dim, 1);
     q.g = G * v;
     const VecX lg = LG * v, xu = XG * v;
     DenseQpSolver plain(n, std::max(1, o.m)), given(n, std::max(1, o.m));
