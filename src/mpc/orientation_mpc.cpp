@@ -153,8 +153,6 @@ const OrientationMpcResult& OrientationMpc::solve(const OrientationMpcInput& in)
   n_ = n;
   // The gradient is linear in (θ̃, θ̇_ref): the phase's map (constructor); θ̃ = θ − θ_f,0.
   const Vec3 th(in.yaw - in.foot_yaw0, in.yaw_rate, in.yaw_acc);
-  s_th_.head(N).noalias() = pred_.S_theta().topRows(N) * th;
-  s_dth_.head(N).noalias() = pred_.S_dtheta().topRows(N) * th;
   const Eigen::Vector4d v(th(0), th(1), th(2), in.yaw_rate_ref);
   g_.head(n).noalias() = gradient_map_[j_] * v;
   linv_g_.head(n).noalias() = linv_g_map_[j_] * v;
@@ -184,21 +182,22 @@ const OrientationMpcResult& OrientationMpc::solve(const OrientationMpcInput& in)
 }
 
 void OrientationMpc::write_plan(const OrientationMpcInput& in, const VecX& x, int N) {
-  // The footstep yaws and the trunk yaw over the horizon, eq. (6): θ = S_θ θ̃ + U_θ u + θ_f,0.
-  const auto u = x.head(N);
+  // The footstep yaws and the trunk yaw over the horizon, eq. (6): θ = S_θ θ̃ + U_θ u + θ_f,0,
+  // by the recursion it sums, eq. (5): s_{k+1} = A s_k + B u_k from s_0 = (θ̃, θ̇, θ̈) — the rows
+  // of S_θ, U_θ and S_θ̇, U_θ̇ (yaw_prediction.cpp), in O(N) instead of two triangular products.
   result_.foot_yaws[0] = in.foot_yaw0;
   for (int f = 0; f + 1 < m_; ++f) result_.foot_yaws[f + 1] = in.foot_yaw0 + x(N + f);
   result_.trunk_yaw(0) = in.yaw;
   result_.trunk_yaw_rate(0) = in.yaw_rate;
-  // U_θ and U_θ̇ are lower triangular (yaw_prediction.cpp): half the products.
-  result_.trunk_yaw.segment(1, N).noalias() =
-      pred_.U_theta().topLeftCorner(N, N).triangularView<Eigen::Lower>() * u;
-  result_.trunk_yaw.segment(1, N) += s_th_.head(N);
-  result_.trunk_yaw.segment(1, N).array() += in.foot_yaw0;
-  result_.trunk_yaw_rate.segment(1, N).noalias() =
-      pred_.U_dtheta().topLeftCorner(N, N).triangularView<Eigen::Lower>() * u;
-  result_.trunk_yaw_rate.segment(1, N) += s_dth_.head(N);
-  result_.yaw_acc_next = in.yaw_acc + s_.sampling_time * u(0);
+  const Mat3& A = pred_.A();
+  const Vec3& B = pred_.B();
+  Vec3 st(in.yaw - in.foot_yaw0, in.yaw_rate, in.yaw_acc);
+  for (int k = 0; k < N; ++k) {
+    st = A * st + B * x(k);
+    result_.trunk_yaw(k + 1) = st(0) + in.foot_yaw0;
+    result_.trunk_yaw_rate(k + 1) = st(1);
+  }
+  result_.yaw_acc_next = in.yaw_acc + s_.sampling_time * x(0);
 }
 
 }  // namespace cpwalk
