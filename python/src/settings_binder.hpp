@@ -386,6 +386,22 @@ std::string class_doc(const std::string& summary) {
   return doc;
 }
 
+/// {field: (allowed names)} of the Choice fields (core/choice.hpp) of `s`.
+template <Visitable S>
+py::dict choices_of(S& s) {
+  py::dict choices;
+  auto visitor = [&](const char* field, auto& member, const char*) {
+    using T = std::remove_cvref_t<decltype(member)>;
+    if constexpr (ChoiceField<T>) {
+      py::list l;
+      for (std::string_view n : T::names()) l.append(py::str(n.data(), n.size()));
+      choices[py::str(field)] = py::tuple(l);
+    }
+  };
+  visit_fields(visitor, s);
+  return choices;
+}
+
 template <Visitable S>
 py::class_<S> bind_settings_class(py::handle scope, const char* name, const std::string& summary) {
   class_name<S>() = name;
@@ -404,17 +420,7 @@ py::class_<S> bind_settings_class(py::handle scope, const char* name, const std:
   visit_fields(binder, proto);
   std::vector<std::string> names = field_names<S>();
   cls.attr("fields") = py::tuple(py::cast(names));
-  py::dict choices;  // {field: (allowed names)} of the Choice fields (core/choice.hpp)
-  auto choice_names = [&](const char* field, auto& member, const char*) {
-    using T = std::remove_cvref_t<decltype(member)>;
-    if constexpr (ChoiceField<T>) {
-      py::list l;
-      for (std::string_view n : T::names()) l.append(py::str(n.data(), n.size()));
-      choices[py::str(field)] = py::tuple(l);
-    }
-  };
-  visit_fields(choice_names, proto);
-  cls.attr("choices") = choices;
+  cls.attr("choices") = choices_of(proto);
   cls.def("__repr__", [](const S& s) { return struct_repr(s); });
   cls.def("__eq__", [](const S& a, py::handle b) -> py::object {
     if (!py::isinstance<S>(b)) return py::reinterpret_borrow<py::object>(Py_NotImplemented);
