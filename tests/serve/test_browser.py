@@ -55,6 +55,19 @@ def wait_until(pred, timeout, what):
     raise AssertionError(f"timed out waiting for {what}")
 
 
+def pull_from_page(driver, port, clicks=3):
+    """Clicks the page's forward pull button (a 2 s pull) until the command shows it: a click
+    can be lost while the page's socket is busy (once in a CI run: no pull within 3 s)."""
+    for attempt in range(clicks):
+        driver.execute_script("document.querySelectorAll('#pull-buttons button')[1].click()")
+        try:
+            return wait_until(lambda: (lambda s: s if s["cmd"]["vx"] > 0.05 else None)(
+                get_state(port)), 4, "the hand pull in the command")
+        except AssertionError:
+            if attempt == clicks - 1:
+                raise
+
+
 def browser(user_dir):
     from selenium import webdriver
     from selenium.webdriver.chrome.service import Service
@@ -181,9 +194,7 @@ def main():
         dx = s1["com"][0] - s0["com"][0]
         # Pull the hands forward from the page (no key held: the admittance alone moves it).
         wait_until(lambda: abs(get_state(port)["cmd"]["vx"]) < 0.02, 5, "the command back to 0")
-        driver.execute_script("document.querySelectorAll('#pull-buttons button')[1].click()")
-        pulled = wait_until(lambda: (lambda s: s if s["cmd"]["vx"] > 0.05 else None)(
-            get_state(port)), 3, "the hand pull in the command")
+        pulled = pull_from_page(driver, port)
         # Push from the page (the "forward" button of the push grid) and see it in the state.
         pushes0 = pulled["loop"]["pushes"]
         driver.execute_script(
