@@ -54,7 +54,7 @@ std::unique_ptr<Plant> make_plant(const std::string& sim, const Scenario& sc,
     if (!o.video_path.empty()) fail_field("--video", o.video_path, "used with --sim mujoco only");
     return make_lipm_plant(sc);
   }
-  if (sim != "mujoco") fail_field("--sim", sim, "lipm or mujoco");
+  if (sim != "mujoco") fail_field("--sim", sim, SimulatorName::names_text());
 #ifdef CPWALK_HAVE_MUJOCO
   mujoco::MujocoRunOptions mo;
   mo.video_path = o.video_path;

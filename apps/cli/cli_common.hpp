@@ -2,14 +2,25 @@
 // Helpers shared by the cpwalk subcommands: the plot script, cycle-time statistics, the plant
 // a `--sim` name selects.
 
+#include <array>
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "cpwalk/core/choice.hpp"
+#include "cpwalk/settings/scenario.hpp"
 #include "cpwalk/sim/plant.hpp"
 
 namespace cpwalk::cli {
+
+/// The figure formats python/cpwalk/plot.py writes (`--format`).
+struct FigureFormatNames {
+  static constexpr std::array<std::string_view, 3> kNames{"png", "svg", "pdf"};  ///< names
+};
+/// A figure format's name.
+using FigureFormat = Choice<FigureFormatNames>;
 
 /// Runs python/cpwalk/plot.py on a run directory; returns its exit status (1 when not found).
 int run_plot(const std::string& dir, const std::string& format, bool quiet);
@@ -31,7 +42,7 @@ struct PlantOptions {
   /**@}*/
 };
 
-/// The plant `sim` names ("lipm", "mujoco") for `scenario`; throws ConfigError when `sim` is not
+/// The plant `sim` names (SimulatorNames) for `scenario`; throws ConfigError when `sim` is not
 /// built in, or for options that do not apply to it.
 std::unique_ptr<Plant> make_plant(const std::string& sim, const Scenario& scenario,
                                   const PlantOptions& options = {});

@@ -51,7 +51,7 @@ Commands add_commands(CLI::App& app, Options& o) {
   c.plot = app.add_subcommand("plot", "Draw the standard figures of a run directory");
   c.plot->add_option("dir", o.plot_dir, "Run directory (log.csv, summary.json)")->required();
   c.plot->add_option("--format", o.plot_format, "png, svg or pdf")
-      ->check(CLI::IsMember({"png", "svg", "pdf"}));
+      ->check(CLI::IsMember(cli::FigureFormat::name_list()));
   c.check = app.add_subcommand("check", "Validate a scenario file and print it with defaults");
   c.check->add_option("scenario", o.check_path, "Scenario YAML file")->required();
   c.sweep = cli::add_sweep_command(app, o.sweep);

@@ -26,7 +26,7 @@ CLI::App* add_run_command(CLI::App& app, RunCommandOptions& o) {
       ->required();
   run->add_option("--out", o.out_dir, "Output directory (default: out/<scenario name>)");
   run->add_option("--sim", o.sim, "Simulator: lipm (ideal robot) or mujoco (full robot)")
-      ->check(CLI::IsMember({"lipm", "mujoco"}));
+      ->check(CLI::IsMember(SimulatorName::name_list()));
   run->add_option("--video", o.video_path,
                   "With --sim mujoco: render an MP4 (and a contact sheet)");
   run->add_option("--model", o.model_path, "With --sim mujoco: MJCF model (default: icub_like)");
@@ -47,7 +47,7 @@ CLI::App* add_run_command(CLI::App& app, RunCommandOptions& o) {
       "Write every QP solved to DIR/orientation.qp and DIR/translation.qp (docs/qp.md)");
   run->add_flag("--no-plot", o.no_plot, "Do not draw the figures");
   run->add_option("--format", o.format, "Figure format: png, svg or pdf")
-      ->check(CLI::IsMember({"png", "svg", "pdf"}));
+      ->check(CLI::IsMember(FigureFormat::name_list()));
   run->add_flag("-q,--quiet", o.quiet, "Print only the output directory");
   return run;
 }

@@ -63,7 +63,7 @@ serve::LiveFactory make_factory(const ServeCommandOptions& o) {
 std::pair<CLI::App*, CLI::App*> add_serve_commands(CLI::App& app, ServeCommandOptions& o) {
   auto* s = app.add_subcommand("serve", "Drive and push the robot live in a browser");
   s->add_option("--sim", o.sim, "Simulator: lipm (ideal robot) or mujoco (full robot)")
-      ->check(CLI::IsMember({"lipm", "mujoco"}));
+      ->check(CLI::IsMember(SimulatorName::name_list()));
   s->add_option("--scenario", o.scenario,
                 "Scenario YAML: settings, and its commands until a client sends one");
   s->add_option("--out", o.out_dir, "Where `save` writes run-NNN/ (default out/serve)");

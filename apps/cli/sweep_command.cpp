@@ -50,7 +50,7 @@ CLI::App* add_sweep_command(CLI::App& app, SweepCommandOptions& o) {
       "the LIPM capturability bound (docs/sweep.md)");
   sw->add_option("config", o.config, "Sweep settings YAML (default: built-in defaults)");
   sw->add_option("--sim", o.sim, "Simulator: lipm (ideal robot) or mujoco (full robot)")
-      ->check(CLI::IsMember({"lipm", "mujoco"}));
+      ->check(CLI::IsMember(SimulatorName::name_list()));
   sw->add_option("--directions", o.directions, "Push directions (default 8)")
       ->check(CLI::Range(1, 360));
   sw->add_option("--phases", o.phases, "Push times per single-support step (default 6)")
@@ -64,7 +64,7 @@ CLI::App* add_sweep_command(CLI::App& app, SweepCommandOptions& o) {
   sw->add_flag("--restart", o.restart, "Discard the cells of an earlier sweep in --out");
   sw->add_flag("--no-plot", o.no_plot, "Do not draw the polar plots");
   sw->add_option("--format", o.format, "Figure format: png, svg or pdf")
-      ->check(CLI::IsMember({"png", "svg", "pdf"}));
+      ->check(CLI::IsMember(FigureFormat::name_list()));
   sw->add_flag("-q,--quiet", o.quiet, "Print only the output directory");
   sw->add_option("--robot", o.robot,
                  "With --sim mujoco: a shipped robot (cpwalk robot list) or an import directory: "
@@ -154,8 +154,9 @@ void print_progress(const PushSweepSettings& s, int done, int total, int finishe
                     std::chrono::steady_clock::time_point t0) {
   const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const int left = total - done;
-  std::fprintf(stderr, "\r\033[Ksweep %s %s: %d/%d cells, %.0f s, about %.0f s left", s.sim.c_str(),
-               sweep_mode(s).c_str(), done, total, el, finished ? el / finished * left : 0.0);
+  std::fprintf(stderr, "\r\033[Ksweep %s %s: %d/%d cells, %.0f s, about %.0f s left",
+               s.sim.str().c_str(), sweep_mode(s).c_str(), done, total, el,
+               finished ? el / finished * left : 0.0);
   std::fflush(stderr);
 }
 
@@ -167,7 +168,7 @@ int run_local(const SweepCommandOptions& o, const PushSweepSettings& s, SweepOut
   const int skipped = total - static_cast<int>(out.pending().size());
   const bool progress = !o.quiet && isatty(STDERR_FILENO);
   if (!o.quiet)
-    std::printf("sweep %s %s: %d cells (%d x %d), %d done before, %d jobs\n", s.sim.c_str(),
+    std::printf("sweep %s %s: %d cells (%d x %d), %d done before, %d jobs\n", s.sim.str().c_str(),
                 mode.c_str(), total, s.directions, s.phases, skipped, s.jobs);
   std::fflush(stdout);
   g_stop = false;

@@ -46,7 +46,8 @@ PushSweepSettings load_settings(py::handle config) {
 /// As `cpwalk sweep` resolves them: `overrides` (keys of the file, e.g. directions) over the
 /// config, the simulator, and on the full robot the model's robot description (for the bound).
 std::string resolve_settings(py::handle config, const std::string& sim, py::dict overrides) {
-  if (sim != "lipm" && sim != "mujoco") fail_field("sim", "\"" + sim + "\"", "lipm or mujoco");
+  if (!SimulatorName::allowed(sim))
+    fail_field("sim", "\"" + sim + "\"", SimulatorName::names_text());
   PushSweepSettings s = load_settings(config);
   apply_dict(s, overrides, "sweep", Errors::kConfig);
   s.sim = sim;
@@ -100,7 +101,7 @@ std::vector<int> pending_indices(const SweepOutput& out) {
 }
 
 int run_local(SweepOutput& out) {
-  const RunFunction run = run_function(out.settings().sim);
+  const RunFunction run = run_function(out.settings().sim.str());
   SweepCallbacks cb;
   cb.skip = [&](const SweepCell& c) { return out.done(c); };
   cb.on_cell = [&](const CellResult& r) { out.add(r); };

@@ -300,7 +300,7 @@ CellResult evaluate_cell(const PushSweepSettings& s, const SweepCell& cell, cons
   const auto t0 = std::chrono::steady_clock::now();
   CellResult r;
   r.cell = cell;
-  r.sim = s.sim;
+  r.sim = s.sim.str();
   r.mode = sweep_mode(s);
   auto stopped = [&] { return stop && stop->load(); };
   const auto passes = [&](const RunLog& log) {

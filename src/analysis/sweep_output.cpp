@@ -39,14 +39,14 @@ SweepOutput::SweepOutput(const std::string& dir, const PushSweepSettings& settin
     h << sweep_csv_header() << "\n";
     if (!h) throw std::runtime_error("cannot write " + csv.string());
   }
-  save_yaml_file((d / ("base_scenario_" + settings.sim + "_" + mode_ + ".yaml")).string(),
+  save_yaml_file((d / ("base_scenario_" + settings.sim.str() + "_" + mode_ + ".yaml")).string(),
                  settings.base);
   csv_.open(csv, std::ios::app);
   if (!csv_) throw std::runtime_error("cannot write " + csv.string());
 }
 
 bool SweepOutput::done(const SweepCell& cell) const {
-  return keys_.count(sweep_cell_key(settings_.sim, mode_, cell)) > 0;
+  return keys_.count(sweep_cell_key(settings_.sim.str(), mode_, cell)) > 0;
 }
 
 std::vector<SweepCell> SweepOutput::pending() const {

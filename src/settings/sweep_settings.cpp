@@ -10,7 +10,7 @@
 namespace cpwalk {
 
 void PushSweepSettings::validate() const {
-  if (sim.empty()) fail_field("sweep.sim", "\"\"", "a simulator name (lipm or mujoco)");
+  sim.check("sweep.sim");
   require_int_range("sweep.directions", directions, 1, 360);
   require_int_range("sweep.phases", phases, 1, 100);
   require_range("sweep.walking_speed", walking_speed, -1.0, 1.0);

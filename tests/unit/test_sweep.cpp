@@ -291,6 +291,23 @@ TEST(PushSweep, SettingsFileErrorsNameTheKey) {
   EXPECT_NE(message("push_duration: 0.2\n").find("sweep.push_duration"), std::string::npos);
 }
 
+// The sweep's simulator is one of SimulatorNames (set by the caller, not read from the file).
+TEST(PushSweep, SimulatorIsOneOfTheBuiltInNames) {
+  PushSweepSettings s;
+  for (std::string_view name : SimulatorName::names()) {
+    s.sim = name;
+    EXPECT_NO_THROW(s.validate()) << name;
+  }
+  s.sim = "gazebo";
+  try {
+    s.validate();
+    ADD_FAILURE() << "sim \"gazebo\" accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("sweep.sim"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("lipm or mujoco"), std::string::npos) << e.what();
+  }
+}
+
 TEST(PushSweep, CsvRoundTripAndSummary) {
   CellResult r;
   r.sim = "lipm";

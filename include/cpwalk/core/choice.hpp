@@ -19,6 +19,7 @@
 #include <string>
 #include <string_view>
 #include <type_traits>
+#include <vector>
 
 #include "cpwalk/core/check.hpp"
 
@@ -50,6 +51,8 @@ class Choice {
       s.append(i == 0 ? "" : (i + 1 == n ? " or " : ", ")).append(names()[i]);
     return s;
   }
+  /** @brief The allowed names as strings (a command-line option's check). */
+  static std::vector<std::string> name_list() { return {names().begin(), names().end()}; }
   /** @brief Whether `name` is one of the allowed names. */
   static bool allowed(std::string_view name) {
     for (std::string_view n : names())

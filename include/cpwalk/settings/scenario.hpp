@@ -7,8 +7,10 @@
 
 #include <array>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "cpwalk/core/choice.hpp"
 #include "cpwalk/model/robot_description.hpp"
 #include "cpwalk/settings/controller_settings.hpp"
 #include "cpwalk/settings/interaction_settings.hpp"
@@ -16,6 +18,14 @@
 #include "cpwalk/settings/stabilizer_settings.hpp"
 
 namespace cpwalk {
+
+/// @brief The simulators a scenario runs on: the ideal robot (`lipm:`) and the full robot
+/// (`mujoco:`). The one list behind `--sim` and the sweep's `sim`.
+struct SimulatorNames {
+  static constexpr std::array<std::string_view, 2> kNames{"lipm", "mujoco"};  ///< names
+};
+/// @brief A simulator's name.
+using SimulatorName = Choice<SimulatorNames>;
 
 /// @brief Piecewise-constant velocity command from time t on (robot frame).
 struct CommandSegment {

@@ -19,7 +19,7 @@ inline constexpr double kUnlimitedStepTime = 10.0;
 struct PushSweepSettings {
   /// Name written in cells.csv (lipm | mujoco), set by the caller (`cpwalk sweep --sim`): not a
   /// key of the file.
-  std::string sim = "lipm";
+  SimulatorName sim{"lipm"};
   int directions = 8;           ///< push directions, evenly spaced CCW from 0 = world +x (forward)
   int phases = 6;               ///< push times per step, at fractions (i + 0.5)/phases of it
   bool walking = false;         ///< walk forward at walking_speed instead of stepping in place
