@@ -155,22 +155,91 @@ Vec2 stride_mean_pelvis(const RunLog& log, std::size_t k, std::size_t n) {
   return m / static_cast<double>(n);
 }
 
-TEST(MujocoDrift, SteppingInPlaceSixtySecondsThePelvisDriftsAtMostTwoCentimetres) {
-  Scenario sc;
-  sc.name = "stepping_60s";
-  sc.duration = 60.0;
-  sc.commands = {CommandSegment{0.0, 0.0, 0.0, 0.0}};
-  const RunLog log = mujoco::run_scenario_mujoco(sc);
-  ASSERT_FALSE(log.fallen) << "fell at " << log.fall_time;
+// The largest drift (m) of the true pelvis's stride mean from the first whole stride of
+// single-support steps (after the double-support start step), every half stride.
+double largest_drift(const Scenario& sc, const RunLog& log) {
   const std::size_t n = static_cast<std::size_t>(
       std::lround(2.0 * sc.controller.step_duration / sc.controller.sampling_time));
-  // From the first whole stride of single-support steps (after the double-support start step).
   const Vec2 start = stride_mean_pelvis(log, n, n);
   double worst = 0.0;
   for (std::size_t k = n; k + n <= log.rows(); k += n / 2)
     worst = std::max(worst, (stride_mean_pelvis(log, k, n) - start).norm());
-  EXPECT_LE(worst, 0.02) << "the pelvis's stride mean drifted (m)";
+  return worst;
+}
+
+Scenario stepping_60s() {
+  Scenario sc;
+  sc.name = "stepping_60s";
+  sc.duration = 60.0;
+  sc.commands = {CommandSegment{0.0, 0.0, 0.0, 0.0}};
+  return sc;
+}
+
+TEST(MujocoDrift, SteppingInPlaceSixtySecondsThePelvisDriftsAtMostTwoCentimetres) {
+  const Scenario sc = stepping_60s();
+  const RunLog log = mujoco::run_scenario_mujoco(sc);
+  ASSERT_FALSE(log.fallen) << "fell at " << log.fall_time;
+  EXPECT_LE(largest_drift(sc, log), 0.02) << "the pelvis's stride mean drifted (m)";
   EXPECT_GE(log.steps, 80);
+}
+
+// The measured state fed back with the stabilizer, S6, the velocity integral (acting from the
+// second stride: its reference is then a stride of stepping), settling anchors and the relative
+// push trigger with its dead zone (docs/stabilizer.md, "The stance sole's motion under its
+// anchor"); `fixed`: with the trusted anchors and the accelerometer read over each step.
+Scenario candidate_stepping(bool fixed) {
+  Scenario sc = stepping_60s();
+  sc.controller.contact_switch_window = 0.08;
+  sc.controller.step_timing_adaptation = true;
+  MujocoSimSettings& mj = sc.mujoco;
+  mj.state_feedback_gain = 1.0;
+  mj.estimation.fused = true;
+  mj.estimation.settle_speed = 0.02;
+  mj.push_trigger.deviation_gain = 3.0;
+  mj.push_trigger.dead_zone = 0.003;
+  mj.swing_clearance_slope = 0.32;
+  mj.swing_landing_speed = 0.1;
+  mj.velocity_integral.gain = 1.0;
+  mj.velocity_integral.settle_time = 2.56;
+  sc.stabilizer.enabled = true;
+  sc.stabilizer.dcm_gain = 3.0;
+  sc.stabilizer.ankle_admittance = 0.02;
+  if (fixed) {
+    mj.estimation.trust_time = 0.04;
+    mj.accelerometer_from_step = true;
+  }
+  return sc;
+}
+
+// The estimated minus the true CoM over the last stride, against the first stride (m).
+double estimate_loss(const Scenario& sc, const RunLog& log) {
+  const std::size_t n = static_cast<std::size_t>(
+      std::lround(2.0 * sc.controller.step_duration / sc.controller.sampling_time));
+  auto mean = [&](std::size_t k0) {
+    Vec2 e = Vec2::Zero();
+    for (std::size_t k = k0; k < k0 + n; ++k)
+      e += Vec2(value(log, k, "com_est_x") - value(log, k, "com_x"),
+                value(log, k, "com_est_y") - value(log, k, "com_y"));
+    return Vec2(e / static_cast<double>(n));
+  };
+  return (mean(log.rows() - n) - mean(n)).norm();
+}
+
+// A landing sole bounces and slides back under its first load; anchored at once it carries the
+// odometry back with it (the estimate loses ~0.45 mm a step and the robot walks back 4 cm in
+// 60 s); trusted only after 0.04 s of unbroken load, dead-reckoned meanwhile on an accelerometer
+// that integrates to the simulated velocity, the estimate keeps up and the pelvis stays within
+// the 2 cm.
+TEST(MujocoDrift, TheCandidateStaysWithinTwoCentimetresWithTrustedAnchors) {
+  const Scenario off = candidate_stepping(false), on = candidate_stepping(true);
+  const RunLog before = mujoco::run_scenario_mujoco(off), after = mujoco::run_scenario_mujoco(on);
+  ASSERT_FALSE(before.fallen) << "fell at " << before.fall_time;
+  ASSERT_FALSE(after.fallen) << "fell at " << after.fall_time;
+  EXPECT_GT(largest_drift(off, before), 0.03) << "without: the odometry's loss";
+  EXPECT_GT(estimate_loss(off, before), 0.02) << "without";
+  EXPECT_LE(largest_drift(on, after), 0.02) << "the pelvis's stride mean drifted (m)";
+  EXPECT_LT(estimate_loss(on, after), 0.01) << "the estimate's loss against the true CoM (m)";
+  EXPECT_GE(after.steps, 80);
 }
 
 }  // namespace

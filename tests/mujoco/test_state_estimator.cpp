@@ -166,6 +166,16 @@ TEST(MujocoStateEstimator, SettingsValidateNameTheField) {
   s = fused();
   s.imu_acc_sensor = "nope";
   EXPECT_THROW(mujoco::StateEstimator(sim.m, s), ConfigError);
+  for (double t : {-0.01, 1.5}) {
+    s = fused();
+    s.estimation.trust_time = t;
+    try {
+      mujoco::StateEstimator est(sim.m, s);
+      ADD_FAILURE() << "trust_time " << t << " accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("trust_time"), std::string::npos) << e.what();
+    }
+  }
 }
 
 // The closed loop with the fused estimator (every physics step in MujocoPlant) walks

@@ -109,6 +109,12 @@ struct StateEstimationSettings {
    *  is anchored where it comes to rest (docs/stabilizer.md, "Anchors that wait for the landing
    *  sole to settle"). 0: anchored once loaded. */
   double settle_speed = 0.0;
+  /** @brief s. A sole enters the position and velocity estimates only once it has carried more
+   *  than `anchor_force` for this long without a break; meanwhile it is followed (placed where
+   *  the trusted soles, or dead reckoning on the accelerometer when there are none, put it), so
+   *  that a landing sole that bounces or slides under its first load is anchored where it comes to
+   *  rest (docs/stabilizer.md, "The stance sole's motion under its anchor"). 0: at once. */
+  double trust_time = 0.0;
   /** @brief Field-wise equality. */
   bool operator==(const StateEstimationSettings&) const = default;
   void validate() const;  ///< throws ConfigError naming the field
@@ -126,6 +132,8 @@ void visit_fields(V& v, StateEstimationSettings& s) {
   v("still_at_cop", s.still_at_cop, "a loaded sole is still at its measured CoP (else its centre)");
   v("settle_speed", s.settle_speed,
     "m/s, the lighter of two soles moving against each other faster is not anchored; 0 = off");
+  v("trust_time", s.trust_time,
+    "s, a sole is anchored once loaded above anchor_force this long unbroken; 0 = at once");
 }
 
 /// @brief Errors of the full robot's simulated IMU (a scenario's `mujoco.imu:` section;
@@ -321,6 +329,12 @@ struct MujocoSimSettings : MeasurementFaults, ModelErrors {
    *  whole motion as an error at its start (docs/mujoco.md, "Servo setpoints between IK solves").
    */
   bool servo_interpolation = false;
+  /** @brief The IMU's accelerometer reads the acceleration the integrator applied over each
+   *  physics step (true), instead of MuJoCo's sensor, which is computed from the explicit
+   *  acceleration and, under the implicit integrator, does not integrate to the simulated
+   *  velocity (docs/stabilizer.md, "The stance sole's motion under its anchor"; the IMU must be
+   *  on the root body). Errors of `imu` are added on top. */
+  bool accelerometer_from_step = false;
   std::string push_body = "chest";  ///< body that receives pushes and `com` forces
   /** @brief Sliding friction coefficient between the soles and the floor (both geoms'; MuJoCo
    *  takes the larger of a pair's), 0: the model's own (0.9). */
@@ -400,6 +414,8 @@ void visit_fields(V& v, MujocoSimSettings& s) {
     "0 = off, in [0, 2]");
   v("servo_interpolation", s.servo_interpolation,
     "servo setpoints interpolated at each physics step between IK solves (false: held)");
+  v("accelerometer_from_step", s.accelerometer_from_step,
+    "the IMU's accelerometer reads each physics step's applied acceleration (false: MuJoCo's)");
   v("push_body", s.push_body, "body receiving pushes and com forces");
   v("friction", s.friction, "sole-floor sliding friction, 0 = the model's, in [0, 5]");
   v("integrator", s.integrator, "MuJoCo integrator: model (the MJCF's), implicit or Euler");

@@ -167,7 +167,7 @@ void MujocoPlant::set_up(const Scenario& sc) {
   // Interaction: the hands' external wrench from the wrist sensors drives the admittance.
   if (hands) hand_wrench_ = std::make_unique<HandWrenchEstimator>(m_, hand_settings);
   est_ = std::make_unique<StateEstimator>(m_, est_settings_);
-  if (rs_.imu.any()) set_up_imu_noise();
+  set_up_imu();
   ik_ = std::make_unique<WholeBodyIk>(m_, ik_settings_for(m_, options_.ik));
   est_->set_anchor(true, site_pose(id_.lsite));
   // Actuator → qpos address of its joint; kv/kp of each PD servo (gain kp, bias −kp q − kv q̇),
@@ -287,6 +287,14 @@ void MujocoPlant::apply_model_errors() {
   }
   if (rs_.integrator != "model")
     m_->opt.integrator = rs_.integrator == "Euler" ? mjINT_EULER : mjINT_IMPLICIT;
+}
+
+// The simulated IMU's accelerometer over each step (mujoco.accelerometer_from_step), its errors.
+void MujocoPlant::set_up_imu() {
+  if (rs_.accelerometer_from_step)
+    step_acc_ = std::make_unique<StepAccelerometer>(m_, d_, est_settings_.imu_site,
+                                                    est_settings_.imu_acc_sensor);
+  if (rs_.imu.any()) set_up_imu_noise();
 }
 
 // The IMU's errors: their own random stream (the seed's, offset), so that adding them leaves the
@@ -812,6 +820,7 @@ void MujocoPlant::physics_step(int s) {
   if (rs_.servo_interpolation && have_setpoint_) interpolate_setpoints(s);
   apply_external_forces(cyc_.t + tau);
   mj_step(m_, d_);
+  if (step_acc_) step_acc_->apply(d_);
   if (imu_noise_) imu_noise_->apply(d_, dt_);
   if (est_settings_.estimation.fused) est_->update(d_);
   if (hand_wrench_) {

@@ -58,6 +58,7 @@ void StateEstimator::set_anchor(bool left, const Pose2& ground_pose) {
   a.on = true;
   a.position = Vec3(ground_pose.x, ground_pose.y, 0.0);
   a.yaw = ground_pose.yaw;
+  a.loaded_for = s_.estimation.trust_time;  // the initial anchor is trusted
   started_ = false;
   have_rel_ = false;
 }
@@ -154,9 +155,31 @@ void StateEstimator::update_anchors(const FootWrenches& fw, double dt) {
     }
   }
   if (e.settle_speed > 0.0) settle_anchors(f, dt);
-  for (int i = 0; i < 2; ++i)
-    feet_[i].weight =
-        feet_[i].on && !feet_[i].settling ? std::max(0.0, f[i] - e.release_force) : 0.0;
+  if (e.trust_time > 0.0) follow_untrusted(f, dt);
+  for (int i = 0; i < 2; ++i) {
+    const Anchor& a = feet_[i];
+    const bool trusted = a.loaded_for >= e.trust_time;
+    feet_[i].weight = a.on && !a.settling && trusted ? std::max(0.0, f[i] - e.release_force) : 0.0;
+  }
+}
+
+void StateEstimator::follow(int i) {
+  const int site = i == 0 ? lsite_ : rsite_;
+  Anchor& a = feet_[i];
+  a.position = base_ + site_position(site);
+  a.position.z() = 0.0;
+  a.yaw = yaw_of(d_->site_xmat + 9 * site);
+}
+
+void StateEstimator::follow_untrusted(const double f[2], double dt) {
+  // A sole is trusted once it has carried more than anchor_force for trust_time without a
+  // break (a landing sole bounces and slides under its first load: docs/stabilizer.md, "The
+  // stance sole's motion under its anchor"); until then it is followed, weight 0.
+  for (int i = 0; i < 2; ++i) {
+    Anchor& a = feet_[i];
+    a.loaded_for = a.on && f[i] > s_.estimation.anchor_force ? a.loaded_for + dt : 0.0;
+    if (a.on && a.loaded_for < s_.estimation.trust_time) follow(i);
+  }
 }
 
 void StateEstimator::settle_anchors(const double f[2], double dt) {
@@ -176,14 +199,8 @@ void StateEstimator::settle_anchors(const double f[2], double dt) {
   }
   rel_prev_ = rel;
   have_rel_ = true;
-  const int sites[2] = {lsite_, rsite_};
-  for (int i = 0; i < 2; ++i) {
-    Anchor& a = feet_[i];
-    if (!a.settling) continue;
-    a.position = base_ + site_position(sites[i]);
-    a.position.z() = 0.0;
-    a.yaw = yaw_of(d_->site_xmat + 9 * sites[i]);
-  }
+  for (int i = 0; i < 2; ++i)
+    if (feet_[i].settling) follow(i);
 }
 
 Vec3 StateEstimator::odometry_velocity(const FootWrenches& fw) {
@@ -270,9 +287,11 @@ void StateEstimator::fused_base(const mjData* sim) {
   // The base of this instant from the soles anchored so far (a sole anchored now is placed from
   // it, not from the previous physics step's base, which lags the pelvis by its motion in dt).
   const double w_before = feet_[0].weight + feet_[1].weight;
-  if (started_ && w_before > 0.0) base_ = anchored_base_position(dt);
+  // trust_time: with no trusted sole the base is dead-reckoned once, before the soles it places.
+  const bool trust = s_.estimation.trust_time > 0.0;
+  if (started_ && (w_before > 0.0 || trust)) base_ = anchored_base_position(dt);
   update_anchors(fw, dt);
-  base_ = anchored_base_position(dt);
+  if (!trust || feet_[0].weight + feet_[1].weight > 0.0) base_ = anchored_base_position(dt);
   const double wsum = feet_[0].weight + feet_[1].weight;
   for (int k = 0; k < 3; ++k) d_->qpos[k] = base_(k);
   mj_kinematics(&kin_m_, d_);

@@ -15,6 +15,7 @@
 #include "cpwalk/mujoco/mujoco_runner.hpp"
 #include "cpwalk/mujoco/pelvis_lift.hpp"
 #include "cpwalk/mujoco/state_estimator.hpp"
+#include "cpwalk/mujoco/step_accelerometer.hpp"
 #include "cpwalk/mujoco/video_renderer.hpp"
 #include "cpwalk/mujoco/whole_body_ik.hpp"
 #include "cpwalk/sim/plant.hpp"
@@ -100,12 +101,13 @@ class MujocoPlant final : public Plant {
   StabilizerSettings stab_settings_;
   std::unique_ptr<Stabilizer> stab_;
   std::unique_ptr<FootWrenchEstimator> foot_wrench_;
-  std::unique_ptr<StateEstimator> est_tick_;  // per-IK-tick estimate (anchored estimation only)
-  std::unique_ptr<ImuNoise> imu_noise_;       // errors of the IMU's readings (mujoco.imu), or none
-  Vec2 c_cmd_{0, 0}, xi_cmd_{0, 0};           // the IK's CoM command state (LIPM)
-  int ankle_qadr_[4] = {-1, -1, -1, -1};      // qpos of l_ankle_pitch, l_ankle_roll, r_…, r_…
-  double ankle_sign_[4] = {1, 1, 1, 1};       // joint angle per sole rotation (ankle_offset)
-  bool stab_apply_ = false;                   // the last update's outputs are applied
+  std::unique_ptr<StateEstimator> est_tick_;     // per-IK-tick estimate (anchored estimation only)
+  std::unique_ptr<StepAccelerometer> step_acc_;  // mujoco.accelerometer_from_step, or none
+  std::unique_ptr<ImuNoise> imu_noise_;   // errors of the IMU's readings (mujoco.imu), or none
+  Vec2 c_cmd_{0, 0}, xi_cmd_{0, 0};       // the IK's CoM command state (LIPM)
+  int ankle_qadr_[4] = {-1, -1, -1, -1};  // qpos of l_ankle_pitch, l_ankle_roll, r_…, r_…
+  double ankle_sign_[4] = {1, 1, 1, 1};   // joint angle per sole rotation (ankle_offset)
+  bool stab_apply_ = false;               // the last update's outputs are applied
   // contact loss (mujoco.contact_hold, docs/stabilizer.md "Contact loss") and the lifts
   std::unique_ptr<ContactHold> hold_;              // null when disabled
   std::unique_ptr<PelvisLift> lift_;               // null without lifts
@@ -179,6 +181,7 @@ class MujocoPlant final : public Plant {
   void update_hold();
   void begin_hold();
   void set_up_stabilizer(const RobotDescription& robot);
+  void set_up_imu();
   void set_up_imu_noise();
   void apply_model_errors();
   double push_trigger_allowance(const ControllerOutput& last);  // mujoco.push_trigger

@@ -122,15 +122,18 @@ class StateEstimator {
     Vec3 position = Vec3::Zero();  // world, z = 0
     double yaw = 0.0;
     double weight = 0.0;
-    bool settling = false;  // loaded, followed until it has settled (weight 0)
+    bool settling = false;    // loaded, followed until it has settled (weight 0)
+    double loaded_for = 0.0;  // s, carried more than anchor_force this long without a break
   };
   FootContact foot_contact(const mjData* sim, int geom) const;
   void load_kinematics(const mjData* sim, mjtNum* w_pelvis);
   void anchored_base();
   void fused_base(const mjData* sim);
   void update_anchors(const FootWrenches& fw, double dt);
-  void settle_anchors(const double f[2], double dt);  // estimation.settle_speed > 0
-  Vec3 anchored_base_position(double dt) const;       // weighted anchored soles, or dead reckoning
+  void settle_anchors(const double f[2], double dt);    // estimation.settle_speed > 0
+  void follow_untrusted(const double f[2], double dt);  // estimation.trust_time > 0
+  void follow(int i);                            // sole i placed where the base puts it (z = 0)
+  Vec3 anchored_base_position(double dt) const;  // weighted anchored soles, or dead reckoning
   Vec3 odometry_velocity(const FootWrenches& fw);
   void fuse_accelerometer(const mjData* sim, const Vec3& v_odo, bool have_odo);
   void com_and_feet(const mjtNum* w_pelvis);
