@@ -42,6 +42,7 @@ std::string tail_json(const Tail& t) {
 // first run's counters.
 struct WorstRuns {
   std::vector<double> time_us;
+  std::vector<std::vector<double>> repeat_us;  // each repeat's time of each cycle
   std::vector<char> measured, pushed;
   std::vector<int> iters;
   int max_t_iter = 0, max_o_iter = 0;
@@ -49,6 +50,7 @@ struct WorstRuns {
 
   void record_first(const ControllerOutput& out, bool first, bool after_push) {
     time_us.push_back(out.total_us);
+    repeat_us[0].push_back(out.total_us);
     measured.push_back(first ? 0 : 1);  // a controller's first cycle sets itself up
     pushed.push_back(after_push ? 1 : 0);
     iters.push_back(out.translation_iterations + out.orientation_iterations);
@@ -63,10 +65,11 @@ struct WorstRuns {
     if (out.status == CycleStatus::kInvalidInput) ++invalid;
   }
   // False when the repeat ran another cycle than the first run (its iteration count differs).
-  bool record_repeat(const ControllerOutput& out, std::size_t k) {
+  bool record_repeat(const ControllerOutput& out, std::size_t k, int rep) {
     if (k >= iters.size() || iters[k] != out.translation_iterations + out.orientation_iterations)
       return false;
     time_us[k] = std::min(time_us[k], out.total_us);
+    repeat_us[static_cast<std::size_t>(rep)][k] = out.total_us;
     return true;
   }
   // The measured cycles' tails: all, and the 3 cycles after each push.
@@ -80,6 +83,24 @@ struct WorstRuns {
     }
     return {tail_of(all), tail_of(after_push)};
   }
+  // The slowest measured cycle (of the shortest times): its index, its time in each repeat and
+  // whether it is within 3 cycles of a push, as JSON (a slow cycle in every repeat is the
+  // cycle's own, not another process's).
+  std::string slowest_json() const {
+    std::size_t worst = 0;
+    for (std::size_t k = 0; k < time_us.size(); ++k)
+      if (measured[k] && (!measured[worst] || time_us[k] > time_us[worst])) worst = k;
+    std::string j = "{\"cycle\": " + std::to_string(worst) +
+                    ", \"after_push\": " + (pushed.empty() || !pushed[worst] ? "false" : "true") +
+                    ", \"repeats_us\": [";
+    for (std::size_t r = 0; r < repeat_us.size(); ++r) {
+      char b[32];
+      std::snprintf(b, sizeof b, "%s%.3f", r ? ", " : "",
+                    worst < repeat_us[r].size() ? repeat_us[r][worst] : 0.0);
+      j += b;
+    }
+    return j + "]}";
+  }
 };
 
 // The loop is deterministic: every repeat runs the same cycles (checked through the QP
@@ -87,7 +108,9 @@ struct WorstRuns {
 // most of the preemption by other processes on a shared machine. False if a repeat differs.
 bool run_stress_loops(const WalkingControllerSettings& cs, const StressLoopSettings& ls,
                       long cycles, int repeats, WorstRuns& r) {
+  r.repeat_us.assign(static_cast<std::size_t>(repeats), {});
   for (int rep = 0; rep < repeats; ++rep) {
+    if (rep > 0) r.repeat_us[static_cast<std::size_t>(rep)].assign(r.time_us.size(), 0.0);
     StressLoop loop(cs, RobotDescription{}, ls);
     std::size_t k = 0;
     while (loop.cycles() < cycles) {
@@ -97,7 +120,7 @@ bool run_stress_loops(const WalkingControllerSettings& cs, const StressLoopSetti
       const ControllerOutput& out = loop.controller().step(in);
       if (rep == 0) {
         r.record_first(out, first, after_push);
-      } else if (!r.record_repeat(out, k)) {
+      } else if (!r.record_repeat(out, k, rep)) {
         std::fprintf(stderr, "bench --worst: repeat %d differs from the first run at cycle %zu\n",
                      rep + 1, k);
         return false;
@@ -155,10 +178,11 @@ int run_bench_worst(long cycles, std::uint64_t seed, double budget_us, int max_i
       "\"after_push\": %s, \"translation_iterations_max\": %d, "
       "\"orientation_iterations_max\": %d, \"iteration_cap_cycles\": %ld, "
       "\"fallback_cycles\": %ld, \"invalid_input_cycles\": %ld, \"restarts\": %ld, "
-      "\"budget_us\": %.1f, \"max_within_budget\": %s}\n",
+      "\"budget_us\": %.1f, \"max_within_budget\": %s, \"slowest\": %s}\n",
       r.done, static_cast<unsigned long long>(seed), repeats, cs.qp.max_iterations,
       tail_json(a).c_str(), tail_json(p).c_str(), r.max_t_iter, r.max_o_iter, r.capped, r.fallback,
-      r.invalid, r.restarts, budget_us, a.max < budget_us ? "true" : "false");
+      r.invalid, r.restarts, budget_us, a.max < budget_us ? "true" : "false",
+      r.slowest_json().c_str());
   return 0;
 }
 

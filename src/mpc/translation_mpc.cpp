@@ -164,7 +164,6 @@ void TranslationMpc::allocate_workspace() {
   sin_th_.setZero(nmax_);
   row_interval_.assign(rows_max_, 0);
   row_slab_.assign(rows_max_, 0);
-  row_w_.assign(rows_max_, 0);
   row_count_.assign(rows_max_, 0);
   row_col_.assign(static_cast<size_t>(rows_max_) * (4 + nw_), 0);
   row_val_.assign(static_cast<size_t>(rows_max_) * (4 + nw_), 0.0);
@@ -183,6 +182,13 @@ qp::QpProblem TranslationMpc::last_problem() const {
   const int N = N_, nw = nw_;
   MatX& H = Hj_[j_];
   H.block(0, 2 * N, 2 * N, nw) = H.block(2 * N, 0, nw, 2 * N).transpose();
+  // The CoP rows are kept compressed only (write_cop_row): their dense A, in the view's corner
+  // (what lies outside it is never seen).
+  A_.topLeftCorner(rows_, n_).setZero();
+  for (int r = 0; r < rows_; ++r) {
+    const size_t base = static_cast<size_t>(r) * (4 + nw_);
+    for (int k = 0; k < row_count_[r]; ++k) A_(r, row_col_[base + k]) = row_val_[base + k];
+  }
   return problem_view();
 }
 
@@ -229,10 +235,20 @@ void TranslationMpc::build_cp_reference(const TranslationMpcInput& in) {
   // ξ*_h − f_0,h = G_h w: G_h = Ξ_f F_h(0:m) + Ξ_ξN F_h(m)
   auto Gx = Gx_.topLeftCorner(N, nw);
   auto Gy = Gy_.topLeftCorner(N, nw);
-  Gx.noalias() = Xi_f * Fx_.topRows(m_);
-  Gy.noalias() = Xi_f * Fy_.topRows(m_);
-  Gx.noalias() += Xi_N * Fx_.row(m_);
-  Gy.noalias() += Xi_N * Fy_.row(m_);
+  // Column by column, axpys over the N contiguous rows (depth m + 1: GEMM's packing and its
+  // zeroing of the destination cost more than the products).
+  for (int q = 0; q < nw; ++q) {
+    auto gx = Gx.col(q);
+    auto gy = Gy.col(q);
+    gx = Xi_f.col(0) * Fx_(0, q);
+    gy = Xi_f.col(0) * Fy_(0, q);
+    for (int k = 1; k < m_; ++k) {
+      gx += Xi_f.col(k) * Fx_(k, q);
+      gy += Xi_f.col(k) * Fy_(k, q);
+    }
+    gx += Xi_N * Fx_(m_, q);
+    gy += Xi_N * Fy_(m_, q);
+  }
 }
 
 void TranslationMpc::build_hessian(const TranslationMpcInput& in) {
@@ -312,9 +328,15 @@ void TranslationMpc::build_factor(const TranslationMpcInput& /*in*/) {
   MatX& Linv = Linvj_[j_];
   Linv(0, 0) = Linv(N, N);  // L0⁻¹(0, 0): a failed cycle of this phase may have left its NaN
   Linv.block(2 * N, 2 * N, nw, nw) = L22inv_;
+  const MatX& Zp = Zpj_[j_];
   for (int h = 0; h < 2; ++h) {
     M_.noalias() = L22inv_ * (h == 0 ? Tx_ : Ty_).transpose();
-    Linv.block(2 * N, h * N, nw, N).noalias() = -M_ * Zpj_[j_].transpose();
+    // −M_ (L0⁻ᵀZ)ᵀ column by column: axpys over the nw contiguous rows of each column of L⁻¹.
+    for (int c = 0; c < N; ++c) {
+      auto col = Linv.col(h * N + c).segment(2 * N, nw);
+      col = M_.col(0) * -Zp(c, 0);
+      for (int k = 1; k < 2 * m_; ++k) col -= M_.col(k) * Zp(c, k);
+    }
   }
   if (!pd) Linv(0, 0) = kNaN;  // reported by the solver as invalid input
 }
@@ -447,7 +469,6 @@ void TranslationMpc::build_cop_rows(const TranslationMpcInput& in) {
     rows += regions[st].count + (moving(i, st) ? regions[st + 1].count : 0);
   }
   rows = std::min(rows, rows_max_);
-  clear_cop_rows();
   int r = 0;
   for (int i = 0; i < N; ++i) {
     const int st = L.step_of_interval(i);
@@ -460,43 +481,53 @@ void TranslationMpc::build_cop_rows(const TranslationMpcInput& in) {
     r = add_cop_rows(in, i, regions[st + 1], st, st + 1, lambda, r, rows, regions[st].count);
   }
   rows_ = r;
-  a_rows_ = r;
-  a_N_ = N;
 }
 
 int TranslationMpc::add_cop_rows(const TranslationMpcInput& in, int i, const SupportRegion& reg,
                                  int s0, int s1, double lambda, int r, int rows, int slab0) {
   // lo_d ≤ n_dᵀ (p_i − c_i) ≤ hi_d with p_i = a ξ_{i+1} + b ξ_i and the centre
-  // c_i = (1 − λ) f_{s0} + λ f_{s1} (relative to f_0; F_h row 0 is zero).
-  const int N = N_, nw = nw_, n = n_;
-  const double a = pred_.a(), b = pred_.b();
+  // c_i = (1 − λ) f_{s0} + λ f_{s1} (relative to f_0; F_h row 0 is zero). Written straight into
+  // the compressed rows the solver reads (last_problem() scatters them into the dense A).
+  const double b = pred_.b();
   const bool footsteps = s0 >= 1 || (s1 >= 1 && lambda > 0.0);
-  auto A = A_.topLeftCorner(rows, n);
   for (int d = 0; d < reg.count && r < rows; ++d, ++r) {
     const double nx = reg.normal[d].x(), ny = reg.normal[d].y();
-    A(r, i) = a * nx;
-    A(r, N + i) = a * ny;
     double off = 0.0;
-    if (i >= 1) {
-      A(r, i - 1) = b * nx;
-      A(r, N + i - 1) = b * ny;
-    } else {
-      off = b * (nx * (in.cp.x() - in.f0.x()) + ny * (in.cp.y() - in.f0.y()));
-    }
-    if (s0 == s1) {
-      if (s0 >= 1) A.row(r).segment(2 * N, nw) = -(nx * Fx_.row(s0) + ny * Fy_.row(s0));
-    } else {
-      A.row(r).segment(2 * N, nw) = -(1.0 - lambda) * (nx * Fx_.row(s0) + ny * Fy_.row(s0)) -
-                                    lambda * (nx * Fx_.row(s1) + ny * Fy_.row(s1));
-    }
-    row_w_[r] = footsteps;
-    record_row(r, i, footsteps);
+    if (i < 1) off = b * (nx * (in.cp.x() - in.f0.x()) + ny * (in.cp.y() - in.f0.y()));
+    write_cop_row(r, i, Vec2(nx, ny), footsteps ? s0 : -1, s1, lambda);
     lbA_(r) = reg.lo[d] - off;
     ubA_(r) = reg.hi[d] - off;
     row_interval_[r] = i;
     row_slab_[r] = slab0 + d;
   }
   return r;
+}
+
+void TranslationMpc::write_cop_row(int r, int i, const Vec2& nd, int s0, int s1, double lambda) {
+  // Row r's non-zeros in increasing column order: ξ_x (i−1, i), ξ_y (N+i−1, N+i), and unless
+  // s0 < 0 the footsteps, −n_dᵀ((1 − λ) F(s0) + λ F(s1)) (−n_dᵀ F(s0) when s0 = s1).
+  const int N = N_;
+  const double a = pred_.a(), b = pred_.b();
+  const size_t base = static_cast<size_t>(r) * (4 + nw_);
+  int* col = row_col_.data() + base;
+  double* val = row_val_.data() + base;
+  int k = 0;
+  const auto put = [&](int c, double v) {
+    col[k] = c;
+    val[k++] = v;
+  };
+  if (i >= 1) put(i - 1, b * nd.x());
+  put(i, a * nd.x());
+  if (i >= 1) put(N + i - 1, b * nd.y());
+  put(N + i, a * nd.y());
+  if (s0 >= 0) {
+    for (int q = 0; q < nw_; ++q) {
+      const double f0 = nd.x() * Fx_(s0, q) + nd.y() * Fy_(s0, q);
+      const double f1 = nd.x() * Fx_(s1, q) + nd.y() * Fy_(s1, q);
+      put(2 * N + q, s0 == s1 ? -f0 : -(1.0 - lambda) * f0 - lambda * f1);
+    }
+  }
+  row_count_[r] = k;
 }
 
 int TranslationMpc::switch_entries(const HorizonLayout& L, int st, SwitchEntry* out) const {
@@ -517,37 +548,6 @@ int TranslationMpc::switch_entries(const HorizonLayout& L, int st, SwitchEntry* 
     out[k++] = SwitchEntry{i, st, (q == 0 || q == d) ? 0.5 / d : 1.0 / d};
   }
   return k;
-}
-
-void TranslationMpc::record_row(int r, int i, bool footsteps) {
-  // Row r's non-zeros in increasing column order: ξ_x (i−1, i), ξ_y (N+i−1, N+i), the footsteps.
-  const int N = N_;
-  const size_t base = static_cast<size_t>(r) * (4 + nw_);
-  int k = 0;
-  const auto put = [&](int col) {
-    row_col_[base + k] = col;
-    row_val_[base + k] = A_(r, col);
-    ++k;
-  };
-  if (i >= 1) put(i - 1);
-  put(i);
-  if (i >= 1) put(N + i - 1);
-  put(N + i);
-  if (footsteps)
-    for (int q = 0; q < nw_; ++q) put(2 * N + q);
-  row_count_[r] = k;
-}
-
-void TranslationMpc::clear_cop_rows() {
-  // A_ is zero but for the entries build_cop_rows wrote last: clear those (not the whole matrix).
-  const int N = a_N_;
-  for (int r = 0; r < a_rows_; ++r) {
-    const int i = row_interval_[r];
-    A_(r, i) = A_(r, N + i) = 0.0;
-    if (i >= 1) A_(r, i - 1) = A_(r, N + i - 1) = 0.0;
-    if (row_w_[r]) A_.row(r).segment(2 * N, nw_).setZero();
-  }
-  a_rows_ = 0;
 }
 
 void TranslationMpc::warm_start_guess(const TranslationMpcInput& in) {

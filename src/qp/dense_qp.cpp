@@ -292,6 +292,7 @@ struct DenseQpSolver::Workspace {
   const int* row_cols(int i) const { return spc + static_cast<size_t>(i) * sps; }
   const double* row_vals(int i) const { return spv + static_cast<size_t>(i) * sps; }
   bool sp_all = false;               // every row built (the scan uses the compressed rows)
+  bool sp_given = false;             // the caller's rows (QpProblem::rows): A is never read
   long sp_nnz = 0;                   // non-zeros of A when sp_all
   long sp_rows = 0, sp_row_nnz = 0;  // rows compressed one by one, and their non-zeros
 
@@ -345,7 +346,7 @@ struct DenseQpSolver::Workspace {
     s_current = true;
     if (m == 0) return true;
     if (!sp_all && ++scans > kDenseScans && rows_look_sparse()) build_all_sparse_rows();
-    if (sp_all && 4 * sp_nnz <= static_cast<long>(m) * n) {
+    if (sp_all && (sp_given || 4 * sp_nnz <= static_cast<long>(m) * n)) {
       for (int i = 0; i < m; ++i) s[i] = sparse_row_dot(i, x.data());
     } else {
       s.head(m).noalias() = prob->A * x.head(n);
@@ -395,7 +396,7 @@ struct DenseQpSolver::Workspace {
         cand_col[c] = -1;
         continue;
       }
-      Nb.col(nrows).head(n) = sign(cand_upper[c]) * prob->A.row(i).transpose();
+      dense_row(i, sign(cand_upper[c]), Nb.col(nrows).head(n));
       cand_col[c] = nrows++;
     }
     if (nrows > 0) linv_times_batch(nrows);
@@ -524,6 +525,7 @@ struct DenseQpSolver::Workspace {
     sp_rows = m;
     sp_row_nnz = sp_nnz;
     sp_all = true;
+    sp_given = true;
   }
   // aᵢᵀ v from the compressed row.
   double sparse_row_dot(int i, const double* v) const {
@@ -532,6 +534,15 @@ struct DenseQpSolver::Workspace {
     double acc = 0.0;
     for (int k = 0; k < sp_cnt[i]; ++k) acc += vals[k] * v[cols[k]];
     return acc;
+  }
+  // out ← sg · aᵢ (n values), from the caller's compressed rows when given (A is then not read).
+  void dense_row(int i, double sg, Eigen::Ref<VecX> out) const {
+    if (!sp_given) {
+      out = sg * prob->A.row(i).transpose();
+      return;
+    }
+    out.setZero();
+    sparse_row_axpy(i, sg, out);
   }
   // out += alpha · aᵢ
   void sparse_row_axpy(int i, double alpha, Eigen::Ref<VecX> out) const {
@@ -724,7 +735,7 @@ struct DenseQpSolver::Workspace {
           sparse_linv_image(i, sg, bp.head(n));
           return;
         }
-        bp.head(n) = sg * prob->A.row(i).transpose();
+        dense_row(i, sg, bp.head(n));
         apply_linv(bp.head(n));
         return;
       }
@@ -1009,7 +1020,7 @@ void DenseQpSolver::begin_solve(const QpProblem& p, const CRefMatX* linv) {
   ws.set_blocks(p.blocks);
   std::fill(ws.state.begin(), ws.state.begin() + n + m, kInactive);
   std::fill(ws.sp_cnt.begin(), ws.sp_cnt.begin() + m, -1);
-  ws.sp_all = false;
+  ws.sp_all = ws.sp_given = false;
   ws.sp_rows = ws.sp_row_nnz = 0;
   ws.spc = ws.sp_col.data();
   ws.spv = ws.sp_val.data();

@@ -316,6 +316,38 @@ TEST(qp_kkt, CallerSparseRowsGiveTheSameSolution) {
   }
 }
 
+// With QpProblem::rows the compressed rows are all the solver reads of A (the translation MPC
+// keeps only those): a dense A of NaN gives the solution of the plain solve with the real A, on
+// dense and sparse rows alike (dense rows took the solver's dense paths before).
+TEST(qp_kkt, CallerSparseRowsAreAllOfATheSolverReads) {
+  std::mt19937_64 rng(31);
+  for (int k = 0; k < 90; ++k) {
+    RandomQpOptions o;
+    o.n = k % 3 == 0 ? rand_int(rng, 40, 100) : rand_int(rng, 2, 30);
+    o.m = k % 3 == 0 ? rand_int(rng, 40, 160) : rand_int(rng, 1, 60);
+    const double density = std::uniform_real_distribution<double>(0.05, 1.0)(rng);
+    const RandomQp q = sparsified(random_qp(o, rng), density, 0.0, rng);
+    const MatX L = Eigen::LLT<MatX>(q.H).matrixL();
+    const MatX Linv = L.triangularView<Eigen::Lower>().solve(MatX::Identity(o.n, o.n));
+    const ListedRows listed(q.A, rng);
+    const MatX nan_A = MatX::Constant(o.m, o.n, kNaN);
+    QpProblem rows_only{q.H, q.g, nan_A, q.lbA, q.ubA, q.lb, q.ub};
+    rows_only.rows = &listed.view;
+    QpSettings st;
+    st.max_iterations = 100000;
+    DenseQpSolver a(o.n, o.m, st), b(o.n, o.m, st);
+    for (int mode = 0; mode < 2; ++mode) {        // H given, then Linv given
+      const QpResult& ra = a.solve(q.problem());  // the oracle: plain dense solve, real A
+      const QpResult& rb =
+          mode == 0 ? b.solve(rows_only) : b.solve_with_inverse_factor(rows_only, Linv);
+      ASSERT_EQ(ra.status, QpStatus::kOptimal) << k;
+      ASSERT_EQ(rb.status, QpStatus::kOptimal) << k << " mode " << mode;
+      EXPECT_LE(kkt_residuals(q.problem(), rb).max(), kKktTol) << k;
+      EXPECT_LE(rel_diff(rb.x.head(o.n), ra.x.head(o.n)), 1e-9) << k << " mode " << mode;
+    }
+  }
+}
+
 TEST(qp_status, InvalidCallerSparseRows) {
   std::mt19937_64 rng(29);
   RandomQpOptions o;

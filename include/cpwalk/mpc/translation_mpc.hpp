@@ -19,8 +19,9 @@
 ///
 /// What depends only on the phase j is kept per phase (docs/performance.md): the Hessian and its
 /// inverse factor, whose ξ blocks a cycle never rewrites (only the rows and columns of the 2m
-/// footstep/ξ_N variables), and the CP reference matrices of eqs. (12)–(14). The CoP rows' matrix
-/// is zero except for the entries the last cycle wrote, which the next one clears.
+/// footstep/ξ_N variables), and the CP reference matrices of eqs. (12)–(14). The CoP rows are
+/// written only in compressed form (qp::SparseRows), the solver never reading A densely;
+/// last_problem() scatters them into a dense A for its callers.
 ///
 /// Positions are relative to the current footstep f_0 inside the QP (translation invariance).
 
@@ -160,8 +161,6 @@ class TranslationMpc {
   void build_phase(int j);
   void build_factor_basis(int j, const MatX& L0inv);
   void allocate_workspace();
-  void clear_cop_rows();
-  void record_row(int r, int i, bool footsteps);
   // build(): the phases of assembling the QP of one cycle, in this order.
   void build(const TranslationMpcInput& in);
   void build_cp_reference(const TranslationMpcInput& in);
@@ -174,6 +173,7 @@ class TranslationMpc {
   void build_cop_rows(const TranslationMpcInput& in);
   int add_cop_rows(const TranslationMpcInput& in, int i, const SupportRegion& reg, int s0, int s1,
                    double lambda, int r, int rows, int slab0 = 0);
+  void write_cop_row(int r, int i, const Vec2& nd, int s0, int s1, double lambda);
   void classify_step1(const TranslationMpcInput& in, const VecX& x);
   void write_plan(const TranslationMpcInput& in, const VecX& x);
   void warm_start_guess(const TranslationMpcInput& in);
@@ -196,18 +196,19 @@ class TranslationMpc {
   std::vector<VecX> Xi_Nj_;
   qp::DenseQpSolver solver_;
   // workspace
-  MatX Fx_, Fy_, Gx_, Gy_, Tx_, Ty_, ZT_, M_, S_, L22_, L22inv_, A_;
+  MatX Fx_, Fy_, Gx_, Gy_, Tx_, Ty_, ZT_, M_, S_, L22_, L22inv_;
+  // The dense CoP rows: written by last_problem() only, from the compressed rows (row_col_,
+  // row_val_) a cycle writes. The solver gets a view of the right shape, which it does not read.
+  mutable MatX A_;
   VecX g_, lb_, ub_, lbA_, ubA_, cc_x_, cc_y_, tmp_, brow_, cos_th_, sin_th_;
   std::vector<int> row_interval_, row_slab_;
-  std::vector<char> row_w_;  // row r of A_ has entries in the footstep columns
   // The non-zeros of the CoP rows for the solver (qp::SparseRows): at most 4 + nw a row.
   std::vector<int> row_count_, row_col_;
   std::vector<double> row_val_;
   qp::SparseRows sparse_rows_;
   // The zero blocks of H and L⁻¹ for the solver: [ξ_x; ξ_y; w], no ξ_x–ξ_y coupling.
   qp::BlockPattern blocks_;
-  int a_rows_ = 0, a_N_ = 0;  // the rows and N of the entries of A_ (zero elsewhere)
-  int j_ = 0;                 // the phase of the last build
+  int j_ = 0;  // the phase of the last build
   // The ZMP variation's reference increments (docs/formulation.md): interval i carries the
   // share `weight` of step st's displacement f_st − f_{st−1} (1 at the switch without a transfer;
   // 0.5/d, 1/d, …, 1/d, 0.5/d over a transfer of d samples).
