@@ -235,20 +235,10 @@ void TranslationMpc::build_cp_reference(const TranslationMpcInput& in) {
   // ξ*_h − f_0,h = G_h w: G_h = Ξ_f F_h(0:m) + Ξ_ξN F_h(m)
   auto Gx = Gx_.topLeftCorner(N, nw);
   auto Gy = Gy_.topLeftCorner(N, nw);
-  // Column by column, axpys over the N contiguous rows (depth m + 1: GEMM's packing and its
-  // zeroing of the destination cost more than the products).
-  for (int q = 0; q < nw; ++q) {
-    auto gx = Gx.col(q);
-    auto gy = Gy.col(q);
-    gx = Xi_f.col(0) * Fx_(0, q);
-    gy = Xi_f.col(0) * Fy_(0, q);
-    for (int k = 1; k < m_; ++k) {
-      gx += Xi_f.col(k) * Fx_(k, q);
-      gy += Xi_f.col(k) * Fy_(k, q);
-    }
-    gx += Xi_N * Fx_(m_, q);
-    gy += Xi_N * Fy_(m_, q);
-  }
+  Gx.noalias() = Xi_f * Fx_.topRows(m_);
+  Gy.noalias() = Xi_f * Fy_.topRows(m_);
+  Gx.noalias() += Xi_N * Fx_.row(m_);
+  Gy.noalias() += Xi_N * Fy_.row(m_);
 }
 
 void TranslationMpc::build_hessian(const TranslationMpcInput& in) {
@@ -328,15 +318,9 @@ void TranslationMpc::build_factor(const TranslationMpcInput& /*in*/) {
   MatX& Linv = Linvj_[j_];
   Linv(0, 0) = Linv(N, N);  // L0⁻¹(0, 0): a failed cycle of this phase may have left its NaN
   Linv.block(2 * N, 2 * N, nw, nw) = L22inv_;
-  const MatX& Zp = Zpj_[j_];
   for (int h = 0; h < 2; ++h) {
     M_.noalias() = L22inv_ * (h == 0 ? Tx_ : Ty_).transpose();
-    // −M_ (L0⁻ᵀZ)ᵀ column by column: axpys over the nw contiguous rows of each column of L⁻¹.
-    for (int c = 0; c < N; ++c) {
-      auto col = Linv.col(h * N + c).segment(2 * N, nw);
-      col = M_.col(0) * -Zp(c, 0);
-      for (int k = 1; k < 2 * m_; ++k) col -= M_.col(k) * Zp(c, k);
-    }
+    Linv.block(2 * N, h * N, nw, N).noalias() = -M_ * Zpj_[j_].transpose();
   }
   if (!pd) Linv(0, 0) = kNaN;  // reported by the solver as invalid input
 }
