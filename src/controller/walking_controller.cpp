@@ -18,6 +18,23 @@ bool finite_pose(const Pose2& p) {
   return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.yaw);
 }
 double mean_yaw(double a, double b) { return a + 0.5 * wrap_angle(b - a); }
+// What a kept timing-search candidate holds besides its results: the cycle's solve statistics
+// (fields of ControllerOutput) and the inputs candidates differ by (of SteppingCycle). One list
+// for both directions (keep_candidate, restore_candidate).
+template <class From, class To>
+void copy_solve_stats(const From& f, To& t) {
+  t.orientation_status = f.orientation_status;
+  t.translation_status = f.translation_status;
+  t.orientation_iterations = f.orientation_iterations;
+  t.translation_iterations = f.translation_iterations;
+  t.active_constraints = f.active_constraints;
+}
+template <class From, class To>
+void copy_candidate_inputs(const From& f, To& t) {
+  t.layout = f.layout;
+  t.oin = f.oin;
+  t.tin = f.tin;
+}
 }  // namespace
 
 double touchdown_offset(double J_minus, double J_best, double J_plus) {
@@ -551,14 +568,8 @@ void WalkingController::keep_candidate(const OrientationMpcResult* orr,
                                        SearchCandidate& k) const {
   // A copy into storage of the same sizes (made at construction): no allocation.
   k.solved = orr && tr;
-  k.orientation_status = out_.orientation_status;
-  k.translation_status = out_.translation_status;
-  k.orientation_iterations = out_.orientation_iterations;
-  k.translation_iterations = out_.translation_iterations;
-  k.active_constraints = out_.active_constraints;
-  k.layout = c.layout;
-  k.oin = c.oin;
-  k.tin = c.tin;
+  copy_solve_stats(out_, k);
+  copy_candidate_inputs(c, k);
   if (!k.solved) return;
   k.orientation = *orr;
   k.translation = *tr;
@@ -569,14 +580,8 @@ void WalkingController::restore_candidate(const SearchCandidate& k, SteppingCycl
                                           const TranslationMpcResult*& tr) {
   orr = k.solved ? &k.orientation : nullptr;
   tr = k.solved ? &k.translation : nullptr;
-  out_.orientation_status = k.orientation_status;
-  out_.translation_status = k.translation_status;
-  out_.orientation_iterations = k.orientation_iterations;
-  out_.translation_iterations = k.translation_iterations;
-  out_.active_constraints = k.active_constraints;
-  c.layout = k.layout;
-  c.oin = k.oin;
-  c.tin = k.tin;
+  copy_solve_stats(k, out_);
+  copy_candidate_inputs(k, c);
   if (orr) c.tin.trunk_yaw = orr->trunk_yaw.data();  // the kept copy's, not the MPC's
 }
 

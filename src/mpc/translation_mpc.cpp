@@ -76,7 +76,8 @@ TranslationMpc::TranslationMpc(const MpcSettings& s, const RobotDescription& rob
   DP_max_ = D * pred_.P_xi();
   // E G_c: stride-averaged CoM velocity (eq. 4) as a function of ξ.
   EG_max_ = stride_average_matrix(nmax_, ns_, s.step_duration) * pred_.G_c();
-  for (std::vector<MatX>* v : {&Hj_, &Linvj_, &Xi_fj_, &Zj_, &Zpj_, &ZtZj_}) v->resize(ns_);
+  for (std::vector<MatX>* v : {&Hj_, &Linvj_, &Xi_fj_, &Zj_, &Zpj_, &ZtZj_, &Sj_, &Wj_})
+    v->resize(ns_);
   Xi_Nj_.resize(ns_);
   for (int j = 0; j < ns_; ++j) build_phase(j);
   allocate_workspace();
@@ -109,7 +110,27 @@ void TranslationMpc::build_phase(int j) {
   Xi_Nj_[j].setZero(N);
   const HorizonLayout L{ns_, m_, j, s_.sampling_time, transfer_};
   cp_reference_matrices(robot_.omega(), s_.step_duration, L, Xi_fj_[j], Xi_Nj_[j]);
+  build_reference_sums(j);
   build_factor_basis(j, L0inv);
+}
+
+void TranslationMpc::build_reference_sums(int j) {
+  // G_h = Ξ_f F_h(0:m) + Ξ_ξN F_h(m) (build_cp_reference). By eq. (22) the column of Δf_q in F_h
+  // is constant on rows q..m (footstep_matrices) and zero above, so G_h's column is that constant
+  // times the suffix sum S_q = Σ_{r=q}^{m−1} Ξ_f(:, r) + Ξ_ξN (the ξ_N^rel columns: S_m = Ξ_ξN).
+  const MatX& Xi_f = Xi_fj_[j];
+  const VecX& Xi_N = Xi_Nj_[j];
+  MatX& S = Sj_[j];
+  S.setZero(Xi_f.rows(), m_);
+  S.col(m_ - 1) = Xi_N;
+  for (int q = m_ - 1; q >= 1; --q) S.col(q - 1) = S.col(q) + Xi_f.col(q);
+  // The Gram of [Ξ_f Ξ_ξN] (build_hessian), the same arithmetic as it had there.
+  MatX& W = Wj_[j];
+  W.setZero(m_ + 1, m_ + 1);
+  W.topLeftCorner(m_, m_).noalias() = Xi_f.transpose().lazyProduct(Xi_f);
+  W.col(m_).head(m_).noalias() = Xi_f.transpose() * Xi_N;
+  W.row(m_).head(m_) = W.col(m_).head(m_).transpose();
+  W(m_, m_) = Xi_N.squaredNorm();
 }
 
 void TranslationMpc::build_factor_basis(int j, const MatX& L0inv) {
@@ -229,16 +250,14 @@ void TranslationMpc::build_cp_reference(const TranslationMpcInput& in) {
   // CP reference, eqs. (8)–(14), and footsteps, eqs. (16)–(22).
   // Ξ_f and Ξ_ξN depend on the phase only (build_phase).
   const int N = N_, nw = nw_;
-  const MatX& Xi_f = Xi_fj_[j_];
-  const VecX& Xi_N = Xi_Nj_[j_];
   footstep_matrices(in.yaws.data(), m_, Fx_, Fy_);
-  // ξ*_h − f_0,h = G_h w: G_h = Ξ_f F_h(0:m) + Ξ_ξN F_h(m)
-  auto Gx = Gx_.topLeftCorner(N, nw);
-  auto Gy = Gy_.topLeftCorner(N, nw);
-  Gx.noalias() = Xi_f * Fx_.topRows(m_);
-  Gy.noalias() = Xi_f * Fy_.topRows(m_);
-  Gx.noalias() += Xi_N * Fx_.row(m_);
-  Gy.noalias() += Xi_N * Fy_.row(m_);
+  // ξ*_h − f_0,h = G_h w: G_h = Ξ_f F_h(0:m) + Ξ_ξN F_h(m), column k the phase's suffix sum
+  // S_{k/2+1} times F_h(m, k) (build_reference_sums): N nw products instead of N (m+1) nw.
+  const MatX& S = Sj_[j_];
+  for (int k = 0; k < nw; ++k) {
+    Gx_.col(k).head(N) = Fx_(m_, k) * S.col(k / 2);
+    Gy_.col(k).head(N) = Fy_(m_, k) * S.col(k / 2);
+  }
 }
 
 void TranslationMpc::build_hessian(const TranslationMpcInput& in) {
@@ -254,18 +273,14 @@ void TranslationMpc::build_hessian(const TranslationMpcInput& in) {
   H.block(2 * N, N, nw, N) = -gamma * Gy.transpose();
   auto Hw = H.block(2 * N, 2 * N, nw, nw);
   // γ G_hᵀ G_h with G_h = [Ξ_f Ξ_ξN] F_h (build_cp_reference): γ F_hᵀ W F_h with the Gram
-  // W = [Ξ_f Ξ_ξN]ᵀ[Ξ_f Ξ_ξN] ((m+1)², the same for both axes): N (m+1)² multiply-adds instead of
-  // 2 N nw², which grew as the cube of the steps in the horizon (docs/performance.md). On the
-  // stack (fixed maximal sizes), coefficient-based products (no GEMM packing at these sizes).
+  // W = [Ξ_f Ξ_ξN]ᵀ[Ξ_f Ξ_ξN] ((m+1)², the same for both axes, per phase): (m+1)² nw
+  // multiply-adds instead of 2 N nw², which grew as the cube of the steps in the horizon
+  // (docs/performance.md). On the stack (fixed maximal sizes), coefficient-based products (no
+  // GEMM packing at these sizes).
   using Small =
       Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxSteps + 1, 2 * kMaxSteps>;
-  const MatX& Xi_f = Xi_fj_[j_];
-  const VecX& Xi_N = Xi_Nj_[j_];
-  Small W(m_ + 1, m_ + 1), WF(m_ + 1, nw);
-  W.topLeftCorner(m_, m_).noalias() = Xi_f.transpose().lazyProduct(Xi_f);
-  W.col(m_).head(m_).noalias() = Xi_f.transpose() * Xi_N;
-  W.row(m_).head(m_) = W.col(m_).head(m_).transpose();
-  W(m_, m_) = Xi_N.squaredNorm();
+  const Small W = Wj_[j_];  // the phase's (build_reference_sums)
+  Small WF(m_ + 1, nw);
   WF.noalias() = W.lazyProduct(Fx_);
   Hw.noalias() = gamma * Fx_.transpose().lazyProduct(WF);
   WF.noalias() = W.lazyProduct(Fy_);

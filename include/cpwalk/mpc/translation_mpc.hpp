@@ -160,6 +160,7 @@ class TranslationMpc {
  private:
   void build_phase(int j);
   void build_factor_basis(int j, const MatX& L0inv);
+  void build_reference_sums(int j);
   void allocate_workspace();
   // build(): the phases of assembling the QP of one cycle, in this order.
   void build(const TranslationMpcInput& in);
@@ -193,6 +194,10 @@ class TranslationMpc {
   // same symmetric matrix), the solver reading the lower triangle.
   mutable std::vector<MatX> Hj_;
   std::vector<MatX> Linvj_, Xi_fj_, Zj_, Zpj_, ZtZj_;
+  // Per phase j (build_reference_sums): S (N × m), column q − 1 the suffix sum
+  // Σ_{r=q}^{m−1} Ξ_f(:, r) + Ξ_ξN, so that column 2(q−1)+c of G_h is F_h(m, 2(q−1)+c) times it;
+  // and the Gram W = [Ξ_f Ξ_ξN]ᵀ[Ξ_f Ξ_ξN] ((m+1)², build_hessian).
+  std::vector<MatX> Sj_, Wj_;
   std::vector<VecX> Xi_Nj_;
   qp::DenseQpSolver solver_;
   // workspace
