@@ -76,7 +76,8 @@ TranslationMpc::TranslationMpc(const MpcSettings& s, const RobotDescription& rob
   DP_max_ = D * pred_.P_xi();
   // E G_c: stride-averaged CoM velocity (eq. 4) as a function of ξ.
   EG_max_ = stride_average_matrix(nmax_, ns_, s.step_duration) * pred_.G_c();
-  for (std::vector<MatX>* v : {&Hj_, &Linvj_, &Xi_fj_, &Zj_, &Zpj_, &ZtZj_}) v->resize(ns_);
+  for (std::vector<MatX>* v : {&Hj_, &Linvj_, &Xi_fj_, &Zj_, &Zpj_, &ZtZj_, &Sj_, &Wj_})
+    v->resize(ns_);
   Xi_Nj_.resize(ns_);
   for (int j = 0; j < ns_; ++j) build_phase(j);
   allocate_workspace();
@@ -109,7 +110,27 @@ void TranslationMpc::build_phase(int j) {
   Xi_Nj_[j].setZero(N);
   const HorizonLayout L{ns_, m_, j, s_.sampling_time, transfer_};
   cp_reference_matrices(robot_.omega(), s_.step_duration, L, Xi_fj_[j], Xi_Nj_[j]);
+  build_reference_sums(j);
   build_factor_basis(j, L0inv);
+}
+
+void TranslationMpc::build_reference_sums(int j) {
+  // G_h = Ξ_f F_h(0:m) + Ξ_ξN F_h(m) (build_cp_reference). By eq. (22) the column of Δf_q in F_h
+  // is constant on rows q..m (footstep_matrices) and zero above, so G_h's column is that constant
+  // times the suffix sum S_q = Σ_{r=q}^{m−1} Ξ_f(:, r) + Ξ_ξN (the ξ_N^rel columns: S_m = Ξ_ξN).
+  const MatX& Xi_f = Xi_fj_[j];
+  const VecX& Xi_N = Xi_Nj_[j];
+  MatX& S = Sj_[j];
+  S.setZero(Xi_f.rows(), m_);
+  S.col(m_ - 1) = Xi_N;
+  for (int q = m_ - 1; q >= 1; --q) S.col(q - 1) = S.col(q) + Xi_f.col(q);
+  // The Gram of [Ξ_f Ξ_ξN] (build_hessian), the same arithmetic as it had there.
+  MatX& W = Wj_[j];
+  W.setZero(m_ + 1, m_ + 1);
+  W.topLeftCorner(m_, m_).noalias() = Xi_f.transpose().lazyProduct(Xi_f);
+  W.col(m_).head(m_).noalias() = Xi_f.transpose() * Xi_N;
+  W.row(m_).head(m_) = W.col(m_).head(m_).transpose();
+  W(m_, m_) = Xi_N.squaredNorm();
 }
 
 void TranslationMpc::build_factor_basis(int j, const MatX& L0inv) {
@@ -164,7 +185,6 @@ void TranslationMpc::allocate_workspace() {
   sin_th_.setZero(nmax_);
   row_interval_.assign(rows_max_, 0);
   row_slab_.assign(rows_max_, 0);
-  row_w_.assign(rows_max_, 0);
   row_count_.assign(rows_max_, 0);
   row_col_.assign(static_cast<size_t>(rows_max_) * (4 + nw_), 0);
   row_val_.assign(static_cast<size_t>(rows_max_) * (4 + nw_), 0.0);
@@ -183,6 +203,13 @@ qp::QpProblem TranslationMpc::last_problem() const {
   const int N = N_, nw = nw_;
   MatX& H = Hj_[j_];
   H.block(0, 2 * N, 2 * N, nw) = H.block(2 * N, 0, nw, 2 * N).transpose();
+  // The CoP rows are kept compressed only (write_cop_row): their dense A, in the view's corner
+  // (what lies outside it is never seen).
+  A_.topLeftCorner(rows_, n_).setZero();
+  for (int r = 0; r < rows_; ++r) {
+    const size_t base = static_cast<size_t>(r) * (4 + nw_);
+    for (int k = 0; k < row_count_[r]; ++k) A_(r, row_col_[base + k]) = row_val_[base + k];
+  }
   return problem_view();
 }
 
@@ -223,16 +250,14 @@ void TranslationMpc::build_cp_reference(const TranslationMpcInput& in) {
   // CP reference, eqs. (8)–(14), and footsteps, eqs. (16)–(22).
   // Ξ_f and Ξ_ξN depend on the phase only (build_phase).
   const int N = N_, nw = nw_;
-  const MatX& Xi_f = Xi_fj_[j_];
-  const VecX& Xi_N = Xi_Nj_[j_];
   footstep_matrices(in.yaws.data(), m_, Fx_, Fy_);
-  // ξ*_h − f_0,h = G_h w: G_h = Ξ_f F_h(0:m) + Ξ_ξN F_h(m)
-  auto Gx = Gx_.topLeftCorner(N, nw);
-  auto Gy = Gy_.topLeftCorner(N, nw);
-  Gx.noalias() = Xi_f * Fx_.topRows(m_);
-  Gy.noalias() = Xi_f * Fy_.topRows(m_);
-  Gx.noalias() += Xi_N * Fx_.row(m_);
-  Gy.noalias() += Xi_N * Fy_.row(m_);
+  // ξ*_h − f_0,h = G_h w: G_h = Ξ_f F_h(0:m) + Ξ_ξN F_h(m), column k the phase's suffix sum
+  // S_{k/2+1} times F_h(m, k) (build_reference_sums): N nw products instead of N (m+1) nw.
+  const MatX& S = Sj_[j_];
+  for (int k = 0; k < nw; ++k) {
+    Gx_.col(k).head(N) = Fx_(m_, k) * S.col(k / 2);
+    Gy_.col(k).head(N) = Fy_(m_, k) * S.col(k / 2);
+  }
 }
 
 void TranslationMpc::build_hessian(const TranslationMpcInput& in) {
@@ -248,18 +273,14 @@ void TranslationMpc::build_hessian(const TranslationMpcInput& in) {
   H.block(2 * N, N, nw, N) = -gamma * Gy.transpose();
   auto Hw = H.block(2 * N, 2 * N, nw, nw);
   // γ G_hᵀ G_h with G_h = [Ξ_f Ξ_ξN] F_h (build_cp_reference): γ F_hᵀ W F_h with the Gram
-  // W = [Ξ_f Ξ_ξN]ᵀ[Ξ_f Ξ_ξN] ((m+1)², the same for both axes): N (m+1)² multiply-adds instead of
-  // 2 N nw², which grew as the cube of the steps in the horizon (docs/performance.md). On the
-  // stack (fixed maximal sizes), coefficient-based products (no GEMM packing at these sizes).
+  // W = [Ξ_f Ξ_ξN]ᵀ[Ξ_f Ξ_ξN] ((m+1)², the same for both axes, per phase): (m+1)² nw
+  // multiply-adds instead of 2 N nw², which grew as the cube of the steps in the horizon
+  // (docs/performance.md). On the stack (fixed maximal sizes), coefficient-based products (no
+  // GEMM packing at these sizes).
   using Small =
       Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxSteps + 1, 2 * kMaxSteps>;
-  const MatX& Xi_f = Xi_fj_[j_];
-  const VecX& Xi_N = Xi_Nj_[j_];
-  Small W(m_ + 1, m_ + 1), WF(m_ + 1, nw);
-  W.topLeftCorner(m_, m_).noalias() = Xi_f.transpose().lazyProduct(Xi_f);
-  W.col(m_).head(m_).noalias() = Xi_f.transpose() * Xi_N;
-  W.row(m_).head(m_) = W.col(m_).head(m_).transpose();
-  W(m_, m_) = Xi_N.squaredNorm();
+  const Small W = Wj_[j_];  // the phase's (build_reference_sums)
+  Small WF(m_ + 1, nw);
   WF.noalias() = W.lazyProduct(Fx_);
   Hw.noalias() = gamma * Fx_.transpose().lazyProduct(WF);
   WF.noalias() = W.lazyProduct(Fy_);
@@ -447,7 +468,6 @@ void TranslationMpc::build_cop_rows(const TranslationMpcInput& in) {
     rows += regions[st].count + (moving(i, st) ? regions[st + 1].count : 0);
   }
   rows = std::min(rows, rows_max_);
-  clear_cop_rows();
   int r = 0;
   for (int i = 0; i < N; ++i) {
     const int st = L.step_of_interval(i);
@@ -460,43 +480,53 @@ void TranslationMpc::build_cop_rows(const TranslationMpcInput& in) {
     r = add_cop_rows(in, i, regions[st + 1], st, st + 1, lambda, r, rows, regions[st].count);
   }
   rows_ = r;
-  a_rows_ = r;
-  a_N_ = N;
 }
 
 int TranslationMpc::add_cop_rows(const TranslationMpcInput& in, int i, const SupportRegion& reg,
                                  int s0, int s1, double lambda, int r, int rows, int slab0) {
   // lo_d ≤ n_dᵀ (p_i − c_i) ≤ hi_d with p_i = a ξ_{i+1} + b ξ_i and the centre
-  // c_i = (1 − λ) f_{s0} + λ f_{s1} (relative to f_0; F_h row 0 is zero).
-  const int N = N_, nw = nw_, n = n_;
-  const double a = pred_.a(), b = pred_.b();
+  // c_i = (1 − λ) f_{s0} + λ f_{s1} (relative to f_0; F_h row 0 is zero). Written straight into
+  // the compressed rows the solver reads (last_problem() scatters them into the dense A).
+  const double b = pred_.b();
   const bool footsteps = s0 >= 1 || (s1 >= 1 && lambda > 0.0);
-  auto A = A_.topLeftCorner(rows, n);
   for (int d = 0; d < reg.count && r < rows; ++d, ++r) {
     const double nx = reg.normal[d].x(), ny = reg.normal[d].y();
-    A(r, i) = a * nx;
-    A(r, N + i) = a * ny;
     double off = 0.0;
-    if (i >= 1) {
-      A(r, i - 1) = b * nx;
-      A(r, N + i - 1) = b * ny;
-    } else {
-      off = b * (nx * (in.cp.x() - in.f0.x()) + ny * (in.cp.y() - in.f0.y()));
-    }
-    if (s0 == s1) {
-      if (s0 >= 1) A.row(r).segment(2 * N, nw) = -(nx * Fx_.row(s0) + ny * Fy_.row(s0));
-    } else {
-      A.row(r).segment(2 * N, nw) = -(1.0 - lambda) * (nx * Fx_.row(s0) + ny * Fy_.row(s0)) -
-                                    lambda * (nx * Fx_.row(s1) + ny * Fy_.row(s1));
-    }
-    row_w_[r] = footsteps;
-    record_row(r, i, footsteps);
+    if (i < 1) off = b * (nx * (in.cp.x() - in.f0.x()) + ny * (in.cp.y() - in.f0.y()));
+    write_cop_row(r, i, Vec2(nx, ny), footsteps ? s0 : -1, s1, lambda);
     lbA_(r) = reg.lo[d] - off;
     ubA_(r) = reg.hi[d] - off;
     row_interval_[r] = i;
     row_slab_[r] = slab0 + d;
   }
   return r;
+}
+
+void TranslationMpc::write_cop_row(int r, int i, const Vec2& nd, int s0, int s1, double lambda) {
+  // Row r's non-zeros in increasing column order: ξ_x (i−1, i), ξ_y (N+i−1, N+i), and unless
+  // s0 < 0 the footsteps, −n_dᵀ((1 − λ) F(s0) + λ F(s1)) (−n_dᵀ F(s0) when s0 = s1).
+  const int N = N_;
+  const double a = pred_.a(), b = pred_.b();
+  const size_t base = static_cast<size_t>(r) * (4 + nw_);
+  int* col = row_col_.data() + base;
+  double* val = row_val_.data() + base;
+  int k = 0;
+  const auto put = [&](int c, double v) {
+    col[k] = c;
+    val[k++] = v;
+  };
+  if (i >= 1) put(i - 1, b * nd.x());
+  put(i, a * nd.x());
+  if (i >= 1) put(N + i - 1, b * nd.y());
+  put(N + i, a * nd.y());
+  if (s0 >= 0) {
+    for (int q = 0; q < nw_; ++q) {
+      const double f0 = nd.x() * Fx_(s0, q) + nd.y() * Fy_(s0, q);
+      const double f1 = nd.x() * Fx_(s1, q) + nd.y() * Fy_(s1, q);
+      put(2 * N + q, s0 == s1 ? -f0 : -(1.0 - lambda) * f0 - lambda * f1);
+    }
+  }
+  row_count_[r] = k;
 }
 
 int TranslationMpc::switch_entries(const HorizonLayout& L, int st, SwitchEntry* out) const {
@@ -517,37 +547,6 @@ int TranslationMpc::switch_entries(const HorizonLayout& L, int st, SwitchEntry* 
     out[k++] = SwitchEntry{i, st, (q == 0 || q == d) ? 0.5 / d : 1.0 / d};
   }
   return k;
-}
-
-void TranslationMpc::record_row(int r, int i, bool footsteps) {
-  // Row r's non-zeros in increasing column order: ξ_x (i−1, i), ξ_y (N+i−1, N+i), the footsteps.
-  const int N = N_;
-  const size_t base = static_cast<size_t>(r) * (4 + nw_);
-  int k = 0;
-  const auto put = [&](int col) {
-    row_col_[base + k] = col;
-    row_val_[base + k] = A_(r, col);
-    ++k;
-  };
-  if (i >= 1) put(i - 1);
-  put(i);
-  if (i >= 1) put(N + i - 1);
-  put(N + i);
-  if (footsteps)
-    for (int q = 0; q < nw_; ++q) put(2 * N + q);
-  row_count_[r] = k;
-}
-
-void TranslationMpc::clear_cop_rows() {
-  // A_ is zero but for the entries build_cop_rows wrote last: clear those (not the whole matrix).
-  const int N = a_N_;
-  for (int r = 0; r < a_rows_; ++r) {
-    const int i = row_interval_[r];
-    A_(r, i) = A_(r, N + i) = 0.0;
-    if (i >= 1) A_(r, i - 1) = A_(r, N + i - 1) = 0.0;
-    if (row_w_[r]) A_.row(r).segment(2 * N, nw_).setZero();
-  }
-  a_rows_ = 0;
 }
 
 void TranslationMpc::warm_start_guess(const TranslationMpcInput& in) {
