@@ -71,6 +71,12 @@ void VelocityIntegralSettings::validate() const {
   require_range("velocity_integral.change_threshold", change_threshold, 0.0, 1.0);
 }
 
+void TransferLoadSettings::validate() const {
+  require_range("transfer.force_gain", force_gain, 0.0, 0.01);
+  require_range("transfer.leak", leak, 1e-3, 10.0);
+  require_range("transfer.limit", limit, 0.0, 0.05);
+}
+
 void MujocoSimSettings::validate() const {
   require_positive("ik_period", ik_period);
   require_range("state_feedback_gain", state_feedback_gain, 0.0, 1.0);
@@ -93,6 +99,7 @@ void MujocoSimSettings::validate() const {
   contact_hold.validate();
   velocity_integral.validate();
   push_trigger.validate();
+  transfer.validate();
   MeasurementFaults::validate();
 }
 

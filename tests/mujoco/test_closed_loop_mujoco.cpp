@@ -114,15 +114,35 @@ TEST(MujocoClosedLoop, WalksForwardAtTheFastestSpeedFor20s) {
   EXPECT_LE(deepest, sc.mujoco.touchdown_max_depth + 1e-12);
 }
 
-// Double support with a continuous ZMP transfer (docs/formulation.md, eqs. D1–D7) on the full
+// Table I on the full robot with double support share `share`, swing apex `apex` (m) and
+// MuJoCo's `integrator`.
+Scenario transfer_table1(double share, double apex, const char* integrator = "model") {
+  Scenario sc = shipped("table1");
+  sc.controller.double_support_share = share;
+  sc.controller.swing_apex = apex;
+  sc.mujoco.integrator = integrator;
+  return sc;
+}
+
+void expect_transfer_walks(const Scenario& sc) {
+  const RunLog log = mujoco::run_scenario_mujoco(sc);
+  ASSERT_FALSE(log.fallen) << sc.controller.double_support_share << " " << sc.controller.swing_apex
+                           << ": fell at " << log.fall_time;
+  expect_measured_zmp_inside(log, 1e-3, 0.95);
+  expect_measured_zmp_inside(log, 0.01, 1.0);
+  expect_segments_tracked(sc, log, 0.02);
+}
+
+// Double support with a continuous ZMP transfer (docs/formulation.md, eqs. D1–D8) on the full
 // robot: Table I within its tolerance (0.02 per segment), the measured ZMP inside the support,
 // the ZMP reference moving from foot to foot by at most one transfer cycle's share of the step
 // (plus 2 cm within a sole), the controller's support double for d cycles of every step. (The
-// measured ZMP is not checked for continuity: the landed sole carries little load in the transfer
-// on this robot, docs/formulation.md "Double support ... measured".)
+// measured ZMP is not checked for continuity: its largest change between cycles is still more
+// than twice the plan's, docs/formulation.md "The full robot's load transfer, eq. D8".)
 TEST(MujocoClosedLoop, DoubleSupportTransferTracksTableI) {
   Scenario sc = shipped("table1");
   sc.controller.double_support_share = 0.25;
+  ASSERT_GT(sc.mujoco.transfer.force_gain, 0.0) << "eq. D8 on by default";
   const int d = sc.controller.transfer_samples();
   const RunLog log = mujoco::run_scenario_mujoco(sc);
   ASSERT_FALSE(log.fallen) << "fell at " << log.fall_time;
@@ -141,6 +161,22 @@ TEST(MujocoClosedLoop, DoubleSupportTransferTracksTableI) {
   }
   EXPECT_LE(jump, step / d + 0.02);
   EXPECT_GT(transfer, 20 * d);
+}
+
+// Eq. D8 (mujoco.transfer, the force difference control in the transfer) makes the transfer
+// robust to the swing apex: Table I at two cells of the grid of docs/formulation.md where it fell
+// without it (share 0.25, apex 0.04 m: at 7.0 s; share 0.3, apex 0.032 m: at 5.5 s) walks at the
+// default gain, the measured ZMP inside the support, tracked within the full robot's 0.02.
+TEST(MujocoClosedLoop, DoubleSupportTransferHoldsAtHigherSwingApexes) {
+  ASSERT_GT(Scenario{}.mujoco.transfer.force_gain, 0.0);
+  expect_transfer_walks(transfer_table1(0.25, 0.04));
+  expect_transfer_walks(transfer_table1(0.3, 0.032));
+}
+
+// The same on MuJoCo's Euler integrator (the physics decision, docs/mujoco.md): without eq. D8
+// the test's cell (share 0.25, apex 0.028 m) falls at 5.2 s, and 20 of the grid's 21 runs fall.
+TEST(MujocoClosedLoop, DoubleSupportTransferHoldsOnTheEulerIntegrator) {
+  expect_transfer_walks(transfer_table1(0.25, 0.028, "Euler"));
 }
 
 TEST(MujocoClosedLoop, EarlyTouchdownHoldsTheFootAndFixesTheStep) {

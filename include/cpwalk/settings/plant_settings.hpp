@@ -276,6 +276,34 @@ void visit_fields(V& v, PushTriggerSettings& s) {
     "cycles, the allowance only in the first n cycles after a touch-down, 0 = in every cycle");
 }
 
+/// @brief The full robot's load transfer in the double support of a walking step
+/// (`controller.double_support_share` > 0; a scenario's `mujoco.transfer:` section;
+/// docs/formulation.md, eq. D8): the foot force difference control of Kajita et al. (IROS 2010,
+/// eq. 27) on the two soles' height targets, so that the measured normal forces split as the
+/// planned ZMP moves from the old stance sole to the landed one. Acts only in the transfer and
+/// when the stabilizer is not applied (its own law 4 then acts); σ = 0 is unchanged.
+struct TransferLoadSettings {
+  /** @brief m/(N·s), K of ż = K (Δf_m − Δf_d) − z / T_leak, Δf = f_left − f_right, the desired
+   *  split from the planned ZMP's position between the soles; the left sole's height target
+   *  rises by z/2, the right's sinks by z/2. 0: off. */
+  double force_gain = 1.0e-4;
+  double leak = 0.1;    ///< s, T_leak: z leaks back to zero with this time constant
+  double limit = 0.01;  ///< m, |z| bound
+  /** @brief Field-wise equality. */
+  bool operator==(const TransferLoadSettings&) const = default;
+  void validate() const;  ///< throws ConfigError naming the field
+};
+
+/// @brief Calls `v(key, field, description)` for every field of `s` (YAML I/O, bindings, docs).
+template <class V>
+void visit_fields(V& v, TransferLoadSettings& s) {
+  v("force_gain", s.force_gain,
+    "m/(N*s), K of z' = K (df_measured - df_planned) on the soles' heights in the double-support "
+    "transfer, 0 = off, in [0, 0.01]");
+  v("leak", s.leak, "s, z leaks back to zero with this time constant, in [0.001, 10]");
+  v("limit", s.limit, "m, bound of z (each sole moves by z/2), in [0, 0.05]");
+}
+
 /// @brief The values of `mujoco.integrator`: the MJCF's own, or MuJoCo's implicit or Euler.
 struct MujocoIntegratorNames {
   static constexpr std::array<std::string_view, 3> kNames{"model", "implicit", "Euler"};  ///< names
@@ -334,6 +362,7 @@ struct MujocoSimSettings : MeasurementFaults, ModelErrors {
   ContactHoldSettings contact_hold;            ///< contact loss (the robot lifted) stops stepping
   VelocityIntegralSettings velocity_integral;  ///< integral action on the walking velocity
   PushTriggerSettings push_trigger;  ///< push recovery's trigger against the normal deviation
+  TransferLoadSettings transfer;     ///< the load transfer in double support (eq. D8)
   /** @brief Field-wise equality. */
   bool operator==(const MujocoSimSettings&) const = default;
   void validate() const;  ///< throws ConfigError naming the field
@@ -408,6 +437,7 @@ void visit_fields(V& v, MujocoSimSettings& s) {
   v("contact_hold", s.contact_hold, "contact loss (robot lifted): stop stepping, hold, resume");
   v("velocity_integral", s.velocity_integral, "integral action on the walking velocity (odometry)");
   v("push_trigger", s.push_trigger, "push recovery's trigger relative to the normal CP error");
+  v("transfer", s.transfer, "the load transfer in a walking step's double support (eq. D8)");
   visit_fields(v, static_cast<ModelErrors&>(s));
   visit_fields(v, static_cast<MeasurementFaults&>(s));
 }

@@ -209,6 +209,7 @@ void MujocoPlant::set_up(const Scenario& sc) {
     foot_wrench_ = std::make_unique<FootWrenchEstimator>(m_);
   if (stab_settings_.enabled) set_up_stabilizer(robot_);
   set_up_contact_hold(sc);
+  set_up_transfer(sc);
   trigger_fixed_ = sc.controller.push_recovery_trigger;
   if (rs_.push_trigger.deviation_gain > 0)  // one bin per cycle of the nominal step
     trigger_ = std::make_unique<PushTriggerAllowance>(
@@ -296,6 +297,36 @@ void MujocoPlant::set_up_imu_noise() {
                              est_settings_.imu_acc_sensor};
   imu_noise_ = std::make_unique<ImuNoise>(m_, rs_.imu, rs_.seed + 0x1a2b3c4dULL, names);
   imu_noise_->apply(d_, dt_);
+}
+
+// The load transfer's force difference control (eq. D8), at the IK period, when the steps have
+// a double-support transfer and mujoco.transfer.force_gain > 0.
+void MujocoPlant::set_up_transfer(const Scenario& sc) {
+  sole_local_ = place_polygon(robot_.sole_polygon, Pose2{});
+  if (sc.controller.transfer_samples() == 0 || rs_.transfer.force_gain <= 0.0) return;
+  StabilizerSettings s;
+  s.force_difference_gain = rs_.transfer.force_gain;
+  s.force_difference_leak = rs_.transfer.leak;
+  s.force_difference_limit = rs_.transfer.limit;
+  transfer_fd_ = std::make_unique<ForceDifferenceControl>(s, ik_every_ * dt_);
+}
+
+// Eq. D8 at an IK tick: in the transfer, the soles' mean normal forces over the last IK period
+// against the split of the planned ZMP between the soles (law 2's α); elsewhere z leaks back.
+void MujocoPlant::update_transfer_load() {
+  if (!transfer_fd_) return;
+  const ControllerOutput& out = *cyc_.out;
+  if (in_transfer_ && !stab_apply_ && period_n_ > 0) {
+    const double fl = period_fz_[0] / period_n_, fr = period_fz_[1] / period_n_;
+    const double alpha =
+        distribute_wrench(out.zmp_ref, cyc_.lfoot0, cyc_.rfoot0, sole_local_, Support::kDouble)
+            .right_fraction;
+    transfer_z_ = transfer_fd_->update(fl - fr, (fl + fr) * (1.0 - 2.0 * alpha));
+  } else {
+    transfer_z_ = transfer_fd_->relax();
+  }
+  period_fz_[0] = period_fz_[1] = 0.0;
+  period_n_ = 0;
 }
 
 // The stabilizer at the IK rate, its measurements (the soles' F/T sensors; the fused estimate,
@@ -469,6 +500,8 @@ void MujocoPlant::begin_cycle(const ControllerInput& in, const ControllerOutput&
     est_->reanchor(out.support == Support::kLeft);
     if (est_tick_) est_tick_->reanchor(out.support == Support::kLeft);
   }
+  in_transfer_ = out.mode == GaitMode::kStepping && out.support == Support::kDouble &&
+                 (was_single_ || in_transfer_);
   prev_support_ = out.support;
   // Reference state at the start of the cycle (what the controller planned from); the
   // reference for the next cycle is its prediction.
@@ -545,6 +578,7 @@ void MujocoPlant::ik_step(double tau) {
         cyc_.sole_gap, polygon_distance(place_polygon(robot_.sole_polygon, site_pose(id_.lsite)),
                                         place_polygon(robot_.sole_polygon, site_pose(id_.rsite))));
   const double ta = std::min(tau + ik_every_ * dt_, T_);  // the setpoint's target time
+  update_transfer_load();
   const IkTargets tg = holding_ ? held_targets() : targets(tau, ta);
   last_tg_ = tg;
   const IkResult& ir = ik_->solve(tg, qseed_.data());
@@ -599,6 +633,8 @@ IkTargets MujocoPlant::targets(double tau, double ta) {
   // Late touch-down on time-driven switching: a stance sole without contact reaches down.
   if (cyc_.stance[0]) tg.left_sole.position.z() = -reach_[0];
   if (cyc_.stance[1]) tg.right_sole.position.z() = -reach_[1];
+  if (cyc_.stance[0]) tg.left_sole.position.z() += 0.5 * transfer_z_;  // eq. D8
+  if (cyc_.stance[1]) tg.right_sole.position.z() -= 0.5 * transfer_z_;
   if (stab_apply_ && cyc_.stance[0])
     tg.left_sole.position.z() += stab_->result().left.height_offset;
   if (stab_apply_ && cyc_.stance[1])
@@ -772,6 +808,9 @@ void MujocoPlant::read_contacts(double tau) {
   if (cyc_.zmp_last_valid) cyc_.zmp_last = mom / (fz_l + fz_r);
   cyc_.lfz = fz_l;
   cyc_.rfz = fz_r;
+  period_fz_[0] += fz_l;
+  period_fz_[1] += fz_r;
+  ++period_n_;
   // Early touch-down: the swing foot carries load late in the step; hold it where it landed
   // until the switch (the controller fixes the next footstep there).
   const double swing_fz = out.support == Support::kLeft ? fz_r : fz_l;

@@ -106,6 +106,13 @@ class MujocoPlant final : public Plant {
   int ankle_qadr_[4] = {-1, -1, -1, -1};      // qpos of l_ankle_pitch, l_ankle_roll, r_…, r_…
   double ankle_sign_[4] = {1, 1, 1, 1};       // joint angle per sole rotation (ankle_offset)
   bool stab_apply_ = false;                   // the last update's outputs are applied
+  // the load transfer in double support (mujoco.transfer, eq. D8): null when off or σ = 0
+  std::unique_ptr<ForceDifferenceControl> transfer_fd_;
+  Polygon2 sole_local_;               // the sole polygon in its own frame
+  bool in_transfer_ = false;          // this cycle is in a walking step's transfer
+  double transfer_z_ = 0.0;           // m, z of eq. D8 (left sole +z/2, right −z/2)
+  double period_fz_[2] = {0.0, 0.0};  // N, the soles' normal forces summed over the IK period
+  int period_n_ = 0;                  // physics steps in period_fz_
   // contact loss (mujoco.contact_hold, docs/stabilizer.md "Contact loss") and the lifts
   std::unique_ptr<ContactHold> hold_;              // null when disabled
   std::unique_ptr<PelvisLift> lift_;               // null without lifts
@@ -179,6 +186,8 @@ class MujocoPlant final : public Plant {
   void update_hold();
   void begin_hold();
   void set_up_stabilizer(const RobotDescription& robot);
+  void set_up_transfer(const Scenario& sc);
+  void update_transfer_load();
   void set_up_imu_noise();
   void apply_model_errors();
   double push_trigger_allowance(const ControllerOutput& last);  // mujoco.push_trigger
