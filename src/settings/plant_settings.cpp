@@ -83,6 +83,7 @@ void MujocoSimSettings::validate() const {
   require_range("touchdown_load_fraction", touchdown_load_fraction, 0.0, 1.0);
   require_range("swing_clearance_slope", swing_clearance_slope, 0.0, 5.0);
   require_range("swing_landing_speed", swing_landing_speed, 0.0, 2.0);
+  require_range("servo_velocity_lead", servo_velocity_lead, 0.0, 2.0);
   if (keyframe.empty()) fail_field("keyframe", "\"\"", "a keyframe name of the model");
   if (push_body.empty()) fail_field("push_body", "\"\"", "a body name of the model");
   estimation.validate();

@@ -149,3 +149,71 @@ TEST(ServoSetpoints, InterpolatedSetpointsReachTheTorqueLimitsLessOften) {
   std::printf("walk_forward 8 s: cycles at a torque limit %.0f %% held, %.0f %% interpolated\n",
               100 * at_limit(held), 100 * at_limit(moved));
 }
+
+// summary.json's torque_limit_share and torque_limit_by_joint (docs/log_columns.md): the share
+// of cycles with some servo at its limit is the log's torque_ratio at the limit, each joint's
+// share is at most it and the largest is the model's force-limited actuators, named; then
+// `mujoco.servo_velocity_lead: 0` with the interpolated setpoints (docs/mujoco.md, "Servo
+// setpoints between IK solves"): the servos no longer feed the differentiated IK noise of the
+// trailing knee near its stretch forward, so at 0.22 m/s every knee is at its limit in under
+// 20 % of the cycles (issue 14; measured 1 % over 20 s against 27 % with the whole lead), no
+// fall, the speed tracked.
+TEST(ServoSetpoints, WithoutTheVelocityLeadTheKneesStayOffTheirTorqueLimits) {
+  Scenario sc = load_scenario_file(std::string(CPWALK_SOURCE_DIR) + "/scenarios/walk_forward.yaml");
+  sc.duration = 8.0;
+  sc.mujoco.servo_interpolation = true;
+  const RunLog lead = mujoco::run_scenario_mujoco(sc);
+  sc.mujoco.servo_velocity_lead = 0.0;
+  const RunLog none = mujoco::run_scenario_mujoco(sc);
+  ASSERT_FALSE(lead.fallen);
+  ASSERT_FALSE(none.fallen) << "fell at " << none.fall_time;
+  int n = 0;
+  for (std::size_t k = 0; k < lead.rows(); ++k)
+    n += value(lead, k, "torque_ratio") >= kTorqueLimitRatio;
+  EXPECT_DOUBLE_EQ(lead.torque_limit_share, static_cast<double>(n) / lead.rows());
+  auto knee = [](const RunLog& log) {
+    double worst = 0.0;
+    int knees = 0;
+    for (const ServoLimitShare& j : log.torque_limit_by_joint) {
+      EXPECT_LE(j.share, log.torque_limit_share) << j.joint;
+      if (j.joint.find("knee") == std::string::npos) continue;
+      ++knees;
+      worst = std::max(worst, j.share);
+    }
+    EXPECT_EQ(knees, 2);
+    return worst;
+  };
+  EXPECT_EQ(lead.torque_limit_by_joint.size(), 23u);  // icub_like: every actuator is limited
+  EXPECT_LT(knee(none), 0.2);
+  EXPECT_LT(knee(none), 0.5 * knee(lead));
+  const double vx = (value(none, none.rows() - 1, "com_x") - value(none, 0, "com_x")) / 8.0;
+  EXPECT_GT(vx, 0.8 * sc.commands[0].vx);
+  std::printf(
+      "walk_forward 8 s, interpolated: knee at its limit %.0f %% with the lead, %.0f %% "
+      "without\n",
+      100 * knee(lead), 100 * knee(none));
+}
+
+// scenarios/walk_fast.yaml (issue 14): 0.30 m/s forward for 20 s with T_sp 0.56 s and 0.18 m step
+// bounds, on the servo settings of the test above: no fall, the stride-averaged speed within
+// 0.02 m/s of the command, the measured ZMP inside the support polygon in every cycle, every knee
+// at its torque limit in under 20 % of the cycles (measured 15 %; with the default servos it falls
+// at 16.6 s, docs/mujoco.md).
+TEST(ServoSetpoints, WalksThirtyCentimetresPerSecondForTwentySeconds) {
+  const Scenario sc =
+      load_scenario_file(std::string(CPWALK_SOURCE_DIR) + "/scenarios/walk_fast.yaml");
+  ASSERT_DOUBLE_EQ(sc.commands[0].vx, 0.30);
+  const RunLog log = mujoco::run_scenario_mujoco(sc);
+  ASSERT_FALSE(log.fallen) << "fell at " << log.fall_time;
+  EXPECT_DOUBLE_EQ(log.duration_s, 20.0);
+  const SegmentError e = tracking_error(log, 0.0, sc.duration, 0.30, 0.0, 0.0);
+  ASSERT_GT(e.samples, 0);
+  EXPECT_LT(std::abs(e.vx), 0.02);
+  EXPECT_LT(std::abs(e.vy), 0.02);
+  EXPECT_EQ(cycles_within(log, "zmp", 1e-6), static_cast<int>(log.rows()));
+  for (const ServoLimitShare& j : log.torque_limit_by_joint)
+    if (j.joint.find("knee") != std::string::npos) EXPECT_LT(j.share, 0.2) << j.joint;
+  std::printf(
+      "walk_fast 20 s: speed error %.4f m/s, some servo at its limit in %.0f %% of cycles\n", e.vx,
+      100 * log.torque_limit_share);
+}

@@ -80,6 +80,7 @@ TEST(RunSummaryJson, WritesEveryKeyWithNullForNonFinite) {
   s.sole_polygon = {{0.1, -0.05}, {0.1, 0.05}, {-0.1, 0.0}};
   s.pushes.push_back(Push{1.5, {2.0, 0.0, 0.0}, 0.1});
   s.extra = {{"ik_period", 0.005}};
+  s.torque_limit_by_joint.push_back(ServoLimitShare{"l_knee", 0.25});
   const std::string json = summary_json(s);
   std::vector<std::string> keys;
   auto visitor = [&](const char* name, auto&, const char*) { keys.emplace_back(name); };
@@ -91,6 +92,9 @@ TEST(RunSummaryJson, WritesEveryKeyWithNullForNonFinite) {
   EXPECT_NE(json.find("{\"t\": 1.5, \"impulse\": [2, 0, 0], \"duration\": 0.1}"),
             std::string::npos);
   EXPECT_NE(json.find("\"ik_period\": 0.005\n"), std::string::npos);
+  EXPECT_NE(json.find("\"torque_limit_share\": null"), std::string::npos);  // the ideal robot's
+  EXPECT_NE(json.find("\"torque_limit_by_joint\": [{\"joint\": \"l_knee\", \"share\": 0.25}]"),
+            std::string::npos);
   EXPECT_EQ(json.find("nan"), std::string::npos);
 }
 

@@ -321,6 +321,14 @@ struct MujocoSimSettings : MeasurementFaults, ModelErrors {
    *  whole motion as an error at its start (docs/mujoco.md, "Servo setpoints between IK solves").
    */
   bool servo_interpolation = false;
+  /** @brief Share ℓ of the joint setpoints' velocity fed forward to the PD servos, in [0, 2]:
+   *  the servo's command is q_ref + ℓ (kv/kp) q̇_ref, q̇_ref the change of the IK's setpoint over
+   *  its period (the stabilizer's ankle offsets keep ℓ = 1). 1: all of it (the servo does not
+   *  damp the planned motion); 0: none (its kv damps the joint's whole velocity), which keeps the
+   *  differentiated IK noise (e.g. the trailing knee near its stretch at lift-off) out of the
+   *  torques; above 1 more than the setpoint's velocity (docs/mujoco.md, "The servos' velocity
+   *  lead"). */
+  double servo_velocity_lead = 1.0;
   std::string push_body = "chest";  ///< body that receives pushes and `com` forces
   /** @brief Sliding friction coefficient between the soles and the floor (both geoms'; MuJoCo
    *  takes the larger of a pair's), 0: the model's own (0.9). */
@@ -400,6 +408,8 @@ void visit_fields(V& v, MujocoSimSettings& s) {
     "0 = off, in [0, 2]");
   v("servo_interpolation", s.servo_interpolation,
     "servo setpoints interpolated at each physics step between IK solves (false: held)");
+  v("servo_velocity_lead", s.servo_velocity_lead,
+    "share of the setpoints' velocity fed forward to the servos, 1 = all, 0 = none, in [0, 2]");
   v("push_body", s.push_body, "body receiving pushes and com forces");
   v("friction", s.friction, "sole-floor sliding friction, 0 = the model's, in [0, 5]");
   v("integrator", s.integrator, "MuJoCo integrator: model (the MJCF's), implicit or Euler");

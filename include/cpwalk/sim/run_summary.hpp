@@ -15,6 +15,10 @@
 
 namespace cpwalk {
 
+/// @brief |torque| / limit at or above which a servo counts as at its torque limit (MuJoCo clamps
+/// the force to the limit exactly; the margin absorbs rounding).
+inline constexpr double kTorqueLimitRatio = 0.999;
+
 /// @brief Median, 99th percentile and maximum of a cycle time (µs).
 struct CycleTimes {
   /**@{*/
@@ -28,6 +32,19 @@ void visit_fields(V& v, CycleTimes& s) {
   v("median", s.median, "us");
   v("p99", s.p99, "us, 99th percentile");
   v("max", s.max, "us");
+}
+
+/// @brief One servo's time at its torque limit (full robot; summary.json `torque_limit_by_joint`).
+struct ServoLimitShare {
+  std::string joint;   ///< the actuator's name in the model
+  double share = 0.0;  ///< cycles with this servo at its torque limit / cycles run
+};
+
+/// @brief Calls `v(key, field, description)` for every field of `s`.
+template <class V>
+void visit_fields(V& v, ServoLimitShare& s) {
+  v("joint", s.joint, "the actuator's name in the model");
+  v("share", s.share, "share of the cycles with this servo at its torque limit");
 }
 
 /// @brief What a run reports beyond its log (summary.json).
@@ -50,6 +67,12 @@ struct RunSummary {
   int saturated_cycles = 0;          ///< cycles with a saturated command
   double zmp_ref_max_outside = 0.0;  ///< m, worst distance of the ZMP reference outside support
   std::vector<Push> pushes;          ///< the run's pushes, for plots
+  /// @brief Share of the cycles with some servo at its torque limit (full robot; NaN, null in
+  /// summary.json, on the ideal robot). At the limit: |torque| ≥ kTorqueLimitRatio × the limit in
+  /// at least one physics step of the cycle.
+  double torque_limit_share = std::numeric_limits<double>::quiet_NaN();
+  /// @brief The same per force-limited servo, in the model's actuator order (empty: ideal robot).
+  std::vector<ServoLimitShare> torque_limit_by_joint;
   /// @brief Plant-specific numbers (e.g. the full robot's IK residuals), written as top-level keys
   /// after the fields (their meaning: the plant's documentation, docs/mujoco.md).
   std::vector<std::pair<std::string, double>> extra;
@@ -75,6 +98,13 @@ void visit_fields(V& v, RunSummary& s) {
   v("zmp_ref_max_outside_m", s.zmp_ref_max_outside,
     "m, worst distance of the ZMP reference outside the support polygon the controller assumed");
   v("pushes", s.pushes, "the run's pushes {t, impulse, duration}");
+  v("torque_limit_share", s.torque_limit_share,
+    "full robot: share of the cycles with some servo at its torque limit (torque magnitude >= "
+    "kTorqueLimitRatio of it, sim/run_summary.hpp, in at least one physics step); null on the "
+    "ideal robot");
+  v("torque_limit_by_joint", s.torque_limit_by_joint,
+    "full robot: {joint, share} of every force-limited servo, the share of the cycles with that "
+    "servo at its limit; [] on the ideal robot");
 }
 
 }  // namespace cpwalk

@@ -39,6 +39,11 @@ int require(const mjModel* m, int type, const std::string& name, const char* wha
   return id;
 }
 
+// The actuator has a torque limit (torque_ratio, summary torque_limit_*).
+bool torque_limited(const mjModel* m, int a) {
+  return m->actuator_forcelimited[a] && m->actuator_forcerange[2 * a + 1] > 0;
+}
+
 std::string model_path_of(const MujocoSimSettings& rs) {
   return rs.model.empty() ? default_model_path() : rs.model;
 }
@@ -139,6 +144,25 @@ Pose2 MujocoPlant::site_pose(int s) const {
                std::atan2(d_->site_xmat[9 * s + 3], d_->site_xmat[9 * s])};
 }
 
+// Actuator → qpos address of its joint; kv/kp of each PD servo (gain kp, bias −kp q − kv q̇),
+// 0 for a plain position servo; the setpoints and the torque-limit counts, allocated once.
+void MujocoPlant::set_up_servos() {
+  act_qadr_.resize(m_->nu);
+  servo_lead_.assign(m_->nu, 0.0);
+  setpoint_.assign(m_->nu, 0.0);  // the last joint setpoints (servo feedforward)
+  setpoint_from_.assign(m_->nu, 0.0);
+  setpoint_ik_.assign(m_->nu, 0.0);
+  ctrl_lead_.assign(m_->nu, 0.0);
+  at_limit_.assign(m_->nu, 0);
+  limit_cycles_.assign(m_->nu, 0);
+  for (int a = 0; a < m_->nu; ++a) {
+    act_qadr_[a] = m_->jnt_qposadr[m_->actuator_trnid[2 * a]];
+    const double kp = m_->actuator_gainprm[mjNGAIN * a];
+    const double kv = -m_->actuator_biasprm[mjNBIAS * a + 2];
+    if (kp > 0 && kv > 0) servo_lead_[a] = kv / kp;
+  }
+}
+
 void MujocoPlant::set_up(const Scenario& sc) {
   const int key = require(m_, mjOBJ_KEY, rs_.keyframe, "keyframe");
   apply_model_errors();
@@ -170,19 +194,7 @@ void MujocoPlant::set_up(const Scenario& sc) {
   if (rs_.imu.any()) set_up_imu_noise();
   ik_ = std::make_unique<WholeBodyIk>(m_, ik_settings_for(m_, options_.ik));
   est_->set_anchor(true, site_pose(id_.lsite));
-  // Actuator → qpos address of its joint; kv/kp of each PD servo (gain kp, bias −kp q − kv q̇),
-  // 0 for a plain position servo.
-  act_qadr_.resize(m_->nu);
-  servo_lead_.assign(m_->nu, 0.0);
-  setpoint_.assign(m_->nu, 0.0);  // the last joint setpoints (servo feedforward)
-  setpoint_from_.assign(m_->nu, 0.0);
-  ctrl_lead_.assign(m_->nu, 0.0);
-  for (int a = 0; a < m_->nu; ++a) {
-    act_qadr_[a] = m_->jnt_qposadr[m_->actuator_trnid[2 * a]];
-    const double kp = m_->actuator_gainprm[mjNGAIN * a];
-    const double kv = -m_->actuator_biasprm[mjNBIAS * a + 2];
-    if (kp > 0 && kv > 0) servo_lead_[a] = kv / kp;
-  }
+  set_up_servos();
   qseed_.assign(d_->qpos, d_->qpos + m_->nq);
   if (!options_.video_path.empty()) {
     video_ = std::make_unique<VideoRenderer>(m_, options_.video);
@@ -554,16 +566,7 @@ void MujocoPlant::ik_step(double tau) {
     std::fill(ctrl_lead_.begin(), ctrl_lead_.end(), 0.0);
   } else {
     std::copy(ir.qpos.data(), ir.qpos.data() + m_->nq, qseed_.begin());
-    for (int a = 0; a < m_->nu; ++a) {
-      // A PD servo (gain kp, bias −kp q − kv q̇) tracks the setpoint's velocity too: the
-      // command is q_ref + (kv / kp) q̇_ref, so the torque is kp (q_ref − q) + kv (q̇_ref − q̇).
-      const double q_ref = ir.qpos(act_qadr_[a]) + ankle_offset(act_qadr_[a]);
-      const double qd_ref = have_setpoint_ ? (q_ref - setpoint_[a]) / (ik_every_ * dt_) : 0.0;
-      setpoint_from_[a] = have_setpoint_ ? setpoint_[a] : q_ref;
-      setpoint_[a] = q_ref;
-      ctrl_lead_[a] = servo_lead_[a] * qd_ref;
-      d_->ctrl[a] = q_ref + ctrl_lead_[a];
-    }
+    set_servo_commands(ir.qpos.data());
     have_setpoint_ = true;
     if (ir.status != IkStatus::kConverged) ++ik_failures_;
   }
@@ -572,6 +575,27 @@ void MujocoPlant::ik_step(double tau) {
       std::max({cyc_.ik_foot, ir.left_foot_position_error, ir.right_foot_position_error});
   cyc_.ik_us += 1e6 * ir.solve_time;
   ik_us_.push_back(1e6 * ir.solve_time);
+}
+
+// The servos' commands from the IK's solution `qpos`. A PD servo (gain kp, bias −kp q − kv q̇)
+// tracks the setpoint's velocity too: the command is q_ref + (kv / kp) q̇_ref, so the torque is
+// kp (q_ref − q) + kv (q̇_ref − q̇). q̇_ref is the setpoint's change over the period times
+// mujoco.servo_velocity_lead ℓ, plus (1 − ℓ) times the stabilizer's ankle offset's change: the
+// offsets keep their whole lead (their admittance loop needs it; docs/mujoco.md).
+void MujocoPlant::set_servo_commands(const double* qpos) {
+  const double period = ik_every_ * dt_, lead = rs_.servo_velocity_lead;
+  for (int a = 0; a < m_->nu; ++a) {
+    const double offset = ankle_offset(act_qadr_[a]);
+    const double q_ref = qpos[act_qadr_[a]] + offset;
+    const double qd = have_setpoint_ ? (q_ref - setpoint_[a]) / period : 0.0;
+    const double qd_offset =
+        have_setpoint_ ? (offset - (setpoint_[a] - setpoint_ik_[a])) / period : 0.0;
+    setpoint_from_[a] = have_setpoint_ ? setpoint_[a] : q_ref;
+    setpoint_[a] = q_ref;
+    setpoint_ik_[a] = q_ref - offset;
+    ctrl_lead_[a] = servo_lead_[a] * (lead * qd + (1.0 - lead) * qd_offset);
+    d_->ctrl[a] = q_ref + ctrl_lead_[a];
+  }
 }
 
 // The IK's targets at the setpoint's time `ta`: the CoM (com_target), the stance and swing soles
@@ -820,12 +844,13 @@ void MujocoPlant::physics_step(int s) {
     hand_moment_sum_ += hw.vertical_moment;
   }
   for (int a = 0; a < m_->nu; ++a)
-    if (m_->actuator_forcelimited[a] && m_->actuator_forcerange[2 * a + 1] > 0) {
+    if (torque_limited(m_, a)) {
       const double r = std::abs(d_->actuator_force[a]) / m_->actuator_forcerange[2 * a + 1];
       if (r > cyc_.torque_ratio) {
         cyc_.torque_ratio = r;
         cyc_.torque_worst = a;
       }
+      if (r >= kTorqueLimitRatio) at_limit_[a] = 1;
     }
   read_contacts(tau);
   if (d_->xpos[3 * id_.root + 2] < rs_.fall_pelvis_height) fallen_ = true;
@@ -840,8 +865,21 @@ void MujocoPlant::physics_step(int s) {
   }
 }
 
+// The cycle's servos at their torque limit into the run's counts (summary torque_limit_*).
+void MujocoPlant::count_torque_limits() {
+  bool any = false;
+  for (int a = 0; a < m_->nu; ++a) {
+    limit_cycles_[a] += at_limit_[a];
+    any = any || at_limit_[a];
+    at_limit_[a] = 0;
+  }
+  any_limit_cycles_ += any ? 1 : 0;
+  ++limit_cycles_run_;
+}
+
 // The cycle's means (what the interaction feedback reads next cycle) and the true CoM.
 void MujocoPlant::end_cycle() {
+  count_torque_limits();
   hand_force_ = hand_force_sum_ / steps_per_cycle_;
   felt_contact_force_ = cyc_.contact_force_sum / steps_per_cycle_;
   felt_moment_ = moment_n_ > 0 ? moment_sum_ / moment_n_ : 0.0;
@@ -991,6 +1029,15 @@ void MujocoPlant::summarize(RunSummary& s) const {
              {"ik_us_p99", percentile(ik_us_, 0.99)},
              {"physics_time_step", dt_},
              {"ik_period", ik_every_ * dt_}};
+  const double n = std::max(1.0, static_cast<double>(limit_cycles_run_));
+  s.torque_limit_share = static_cast<double>(any_limit_cycles_) / n;
+  s.torque_limit_by_joint.clear();
+  for (int a = 0; a < m_->nu; ++a)
+    if (torque_limited(m_, a)) {
+      const char* name = mj_id2name(m_, mjOBJ_ACTUATOR, a);
+      s.torque_limit_by_joint.push_back(
+          {name ? name : std::to_string(a), static_cast<double>(limit_cycles_[a]) / n});
+    }
   if (!hold_) return;
   s.extra.emplace_back("contact_losses", static_cast<double>(hold_->losses()));
   s.extra.emplace_back("contact_hold_s", hold_->held_time());

@@ -125,11 +125,16 @@ class MujocoPlant final : public Plant {
   std::vector<double> qseed_, setpoint_, servo_lead_, ik_us_;
   // servo_interpolation: the previous solve's setpoint and the velocity feedforward of the period
   std::vector<double> setpoint_from_, ctrl_lead_;
+  std::vector<double> setpoint_ik_;  // the last setpoints without the stabilizer's ankle offsets
   bool have_setpoint_ = false;
   long k_ = 0;  // cycles measured
   // summary
   double ik_com_worst_ = 0.0, ik_foot_worst_ = 0.0;
   int ik_failures_ = 0;
+  // servos at their torque limit (summary torque_limit_*): in this cycle, and cycles counted
+  std::vector<char> at_limit_;
+  std::vector<long> limit_cycles_;
+  long any_limit_cycles_ = 0, limit_cycles_run_ = 0;
   // feet, contacts and the touch-down logic
   Pose2 lground_, rground_;
   Support prev_support_ = Support::kDouble;
@@ -168,10 +173,12 @@ class MujocoPlant final : public Plant {
   bool early_touchdown_ = false, contact_switch_ = false, fallen_ = false;
 
   void set_up(const Scenario& sc);
+  void set_up_servos();
   void apply_faults(double t);
   ControllerInput blend(double t);
   void begin_cycle(const ControllerInput& in, const ControllerOutput& out, PlantStep& ps);
   void ik_step(double tau);
+  void set_servo_commands(const double* qpos);
   IkTargets targets(double tau, double ta);
   double swing_clearance(const ControllerOutput& out, const SwingFootState& sw, double ta) const;
   int swing_foot() const;
@@ -190,6 +197,7 @@ class MujocoPlant final : public Plant {
   void read_contacts(double tau);
   void physics_step(int s);
   void interpolate_setpoints(int s);
+  void count_torque_limits();
   void end_cycle();
   Pose2 site_pose(int site) const;
   int force_body(const ExternalForce& f, std::size_t index) const;
