@@ -6,7 +6,7 @@ import { Plot } from './plots.js';
 const $ = id => document.getElementById(id);
 const QP = ['optimal', 'infeasible', 'iteration limit', 'time limit', 'numerical failure', 'invalid input'];
 const app = window.cpwalk = { hello: null, state: null, frames: 0, rateHz: 0, errors: [], sent: 0,
-  keyLatency: null, webgl: true, saved: null };
+  dropped: 0, connected: false, keyLatency: null, webgl: true, saved: null };
 
 let view;
 try { view = new View3D($('view')); } catch (e) { app.webgl = false; $('view').textContent = 'WebGL unavailable: ' + e; }
@@ -18,8 +18,14 @@ const plotVel = new Plot($('plot-vel'), 'velocity (m/s)', [
 
 // ---------- connection ----------
 let ws = null, seq = 0;
+// A message for a closed socket is not queued (a command or push from before a reconnect would
+// act on a robot the user no longer sees): it is counted in `dropped` and the page says so.
 function send(msg) {
-  if (!ws || ws.readyState !== 1) return -1;
+  if (!ws || ws.readyState !== 1) {
+    app.dropped++;
+    showMessage(`not connected: ${msg.type} not sent (${app.dropped} dropped); retrying…`);
+    return -1;
+  }
   msg.seq = ++seq; ws.send(JSON.stringify(msg)); app.sent++; return msg.seq;
 }
 function showMessage(text, bad = true) { const m = $('message'); m.textContent = text; m.style.color = bad ? '#f99' : '#9f9'; }
@@ -33,7 +39,14 @@ function connect() {
     else if (m.type === 'error') { app.errors.push(m); showMessage(m.error); }
     else if (m.type === 'saved') { app.saved = m.dir; showMessage('saved ' + m.dir, false); }
   };
-  ws.onclose = () => { showMessage('disconnected; retrying…'); setTimeout(connect, 1000); };
+  ws.onopen = () => {
+    app.connected = true; lastSent = null;  // the command is state: sent again once connected
+    document.body.classList.remove('disconnected');
+  };
+  ws.onclose = () => {
+    app.connected = false; document.body.classList.add('disconnected');
+    showMessage('disconnected; retrying…'); setTimeout(connect, 1000);
+  };
 }
 
 function onHello(m) {
@@ -104,7 +117,7 @@ function currentCommand() {
 }
 
 function pumpCommand(force = false) {
-  if (!app.hello || app.hello.mode !== 'live') return -1;
+  if (!app.hello || app.hello.mode !== 'live' || !app.connected) return -1;  // resent on reconnect
   const c = currentCommand(), now = performance.now();
   const changed = !lastSent || c.vx !== lastSent.vx || c.vy !== lastSent.vy || c.wz !== lastSent.wz;
   const moving = c.vx || c.vy || c.wz;

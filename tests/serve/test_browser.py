@@ -152,6 +152,18 @@ def hold_key(driver, key, seconds):
     ActionChains(driver).key_up(key).perform()
 
 
+def check_dropped_when_disconnected(driver, server):
+    """Stops the server; a click then must be counted as dropped and said on the page."""
+    server.terminate()
+    server.wait(timeout=10)
+    wait_until(lambda: not driver.execute_script("return window.cpwalk.connected"), 10,
+               "the page to see the socket closed")
+    driver.execute_script("document.getElementById('btn-pause').click()")
+    return driver.execute_script(
+        "return {dropped: window.cpwalk.dropped, connected: window.cpwalk.connected,"
+        " message: document.getElementById('message').textContent}")
+
+
 def main():
     binary, sim, out = sys.argv[1], sys.argv[2], sys.argv[3]
     if not shutil.which("chromium") or not shutil.which("chromedriver"):
@@ -212,6 +224,8 @@ def main():
                            "the saved run")
         run = check_run_dir(saved, sim, cycles_before_save)
         phases["save"] = round(time.time() - began, 1)
+        dropped = check_dropped_when_disconnected(driver, server)
+        phases["disconnected"] = round(time.time() - began, 1)
         replay_t = check_replay(driver, binary, saved, os.path.join(out, f"replay_{sim}.png"))
         phases["replay"] = round(time.time() - began, 1)
         errors = driver.execute_script("return window.cpwalk.errors")
@@ -224,7 +238,8 @@ def main():
             "screenshot": {"path": png, "colours": colours, "variance": var, "webgl": webgl},
             "step_us_no_viewer": {"median": no_view[0], "p99": no_view[1]},
             "step_us_with_viewer": {"median": with_view[0], "p99": with_view[1]},
-            "page_errors": errors, "test_seconds": round(time.time() - began, 1),
+            "page_errors": errors, "dropped_when_disconnected": dropped,
+            "test_seconds": round(time.time() - began, 1),
             "phases_s": phases}
         print(json.dumps(report, indent=1))
         with open(os.path.join(out, f"report_{sim}.json"), "w") as f:
@@ -246,6 +261,8 @@ def main():
             failures.append("the page has no WebGL")
         if errors:
             failures.append(f"the server rejected the page's messages: {errors}")
+        if dropped["dropped"] < 1 or "not sent" not in dropped["message"] or dropped["connected"]:
+            failures.append(f"a click on a closed socket was not reported: {dropped}")
         if s2["fallen"]:
             failures.append("the robot fell")
         for f in failures:
