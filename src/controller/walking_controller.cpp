@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <numbers>
 
 #include "cpwalk/core/check.hpp"
 
@@ -138,10 +139,13 @@ const ControllerOutput& WalkingController::step(const ControllerInput& in) {
     out_.cp_error = 0.0;
     out_.push_recovery = false;
   } else {
+    ControllerInput unwrapped;  // on the stack: no copy unless the yaws need it
+    const ControllerInput& x = needs_unwrap(in) ? (unwrapped = unwrap_yaws(in)) : in;
     if (model_.settings.measurement_delay_cycles > 0)
-      step_valid(compensate_delay(in));
+      step_valid(compensate_delay(x));
     else
-      step_valid(in);  // no copy of the input when there is nothing to compensate
+      step_valid(x);  // no copy of the input when there is nothing to compensate
+    yaw_known_ = true;
   }
   // The CP this cycle's plan predicts for the next one (push recovery).
   lap(prof_, CycleStage::kRest);
@@ -168,6 +172,22 @@ void WalkingController::begin_profile(std::chrono::steady_clock::time_point t0) 
   orientation_.set_profile(prof_);
   translation_.set_profile(prof_);
   if (prof_) prof_->begin(t0);
+}
+
+bool WalkingController::needs_unwrap(const ControllerInput& in) const {
+  const double ref = yaw_known_ ? out_.yaw_ref : in.yaw;
+  return std::abs(in.yaw - ref) > std::numbers::pi ||
+         std::abs(in.left_foot.yaw - in.yaw) > std::numbers::pi ||
+         std::abs(in.right_foot.yaw - in.yaw) > std::numbers::pi;
+}
+
+ControllerInput WalkingController::unwrap_yaws(const ControllerInput& in) const {
+  ControllerInput x = in;
+  const double ref = yaw_known_ ? out_.yaw_ref : in.yaw;
+  x.yaw = ref + wrap_angle(in.yaw - ref);
+  x.left_foot.yaw = x.yaw + wrap_angle(in.left_foot.yaw - x.yaw);
+  x.right_foot.yaw = x.yaw + wrap_angle(in.right_foot.yaw - x.yaw);
+  return x;
 }
 
 ControllerInput WalkingController::compensate_delay(const ControllerInput& in) const {

@@ -101,6 +101,28 @@ TEST_P(ShippedRobots, TurnsInPlace) {
               GetParam().name.c_str(), sc.duration, sc.commands[0].wz, e.wz);
 }
 
+// walk_turn (0.05 m/s turning 0.2 rad/s, issue 14) made for the robot: the yaw passes π, where the
+// estimator's wrapped yaws jump by 2π (before WalkingController::unwrap_yaws every robot fell
+// there, icub_like at 17.7 s). The reference robot walks it for 60 s, the others 20 s.
+TEST_P(ShippedRobots, WalksWhileTurningPastHalfATurn) {
+  Scenario sc = shipped("walk_turn");
+  ASSERT_GE(sc.duration, 60.0);
+  if (!reference()) sc.duration = 20.0;
+  const RunLog log = mujoco::run_scenario_mujoco(sc);
+  ASSERT_FALSE(log.fallen) << "fell at " << log.fall_time;
+  const std::vector<double> yaw = log.column("yaw");  // the estimator's: wrapped to (−π, π]
+  double turned = 0.0;
+  for (std::size_t i = 1; i < yaw.size(); ++i) turned += wrap_angle(yaw[i] - yaw[i - 1]);
+  EXPECT_GT(turned, 3.3);  // past π
+  EXPECT_EQ(overlapping_cycles(log), 0);
+  // One cycle in 500 may be a bounce with both soles unloaded (icub at 17.92 s: 0 N on both, no
+  // ZMP to measure); every other cycle within 1 cm.
+  expect_measured_zmp_inside(log, 0.01, 0.995);
+  const double worst = expect_segments_tracked(sc, log, 0.02);
+  std::printf("[ robot    ] %s: walk_turn %.0f s at %.3f m/s, %.2f rad/s, worst error %.4f\n",
+              GetParam().name.c_str(), sc.duration, sc.commands[0].vx, sc.commands[0].wz, worst);
+}
+
 // Table I with the speeds scaled to the robot's step bounds, each segment tracked within
 // 0.02 m/s and rad/s (as icub_like in PlantClosedLoop/Full).
 TEST_P(ShippedRobots, TableIScaled) {

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <string>
 
 #include "cpwalk/controller/walking_controller.hpp"
@@ -279,3 +280,37 @@ TEST(WalkingController, LandingPoseAndSwingFootContract) {
 }
 
 }  // namespace
+
+// A plant that reports its yaws wrapped to (−π, π] (a real robot's estimator does) gives the same
+// plan, modulo 2π, as one that reports them continuous: turning past ±π changes nothing. (Before
+// the unwrap, the stance foot's yaw jumped by 2π at the crossing and the orientation QP turned
+// the robot back: the full robot fell at 16–18 s walking 0.05 m/s turning 0.2 rad/s.)
+TEST(WalkingController, YawsInAnotherBranchOfTwoPiGiveTheSamePlan) {
+  Loop L;
+  WalkingController wrapped_ctrl{L.cs, L.robot};
+  const VelocityCommand cmd{0.05, 0.0, 0.3};
+  int crossings = 0;
+  double last_in_yaw = 0.0;
+  for (int i = 0; i < 600; ++i) {  // 24 s at 0.3 rad/s: past π and 2π
+    ControllerInput in = L.sim.measure();
+    in.time = L.k++ * L.cs.sampling_time;
+    in.command = cmd;
+    ControllerInput w = in;
+    w.yaw = wrap_angle(in.yaw);
+    w.left_foot.yaw = wrap_angle(in.left_foot.yaw) + 2.0 * std::numbers::pi;  // another branch
+    w.right_foot.yaw = wrap_angle(in.right_foot.yaw);
+    if (i > 0 && std::abs(w.yaw - last_in_yaw) > std::numbers::pi) ++crossings;
+    last_in_yaw = w.yaw;
+    const ControllerOutput& b = wrapped_ctrl.step(w);
+    const ControllerOutput& a = L.ctrl.step(in);
+    ASSERT_EQ(b.status, a.status) << "t " << in.time;
+    ASSERT_NEAR(wrap_angle(b.yaw_ref - a.yaw_ref), 0.0, 1e-6) << "t " << in.time;
+    ASSERT_NEAR(wrap_angle(b.landing.yaw - a.landing.yaw), 0.0, 1e-6) << "t " << in.time;
+    ASSERT_LT((b.zmp_ref - a.zmp_ref).norm(), 1e-6) << "t " << in.time;
+    ASSERT_LT((b.landing.position() - a.landing.position()).norm(), 1e-6) << "t " << in.time;
+    L.sim.advance(a, L.cs.sampling_time);
+  }
+  EXPECT_GE(crossings, 1);  // the wrapped yaw did jump by 2π
+  EXPECT_GT(L.sim.measure().yaw, 1.5 * std::numbers::pi);
+  EXPECT_FALSE(L.sim.state().fallen);
+}

@@ -138,6 +138,13 @@ class WalkingController {
 
   bool input_valid(const ControllerInput& in) const;
   void begin_profile(std::chrono::steady_clock::time_point t0);
+  /** @brief Whether the input's yaws are in another 2π branch than the plan (a plant that wraps
+   *  its angles to (−π, π]): the trunk yaw more than π from the last plan's, or a foot's more
+   *  than π from the trunk's. */
+  bool needs_unwrap(const ControllerInput& in) const;
+  /** @brief The input with its yaws brought within π of the plan's trunk yaw (the feet within π
+   *  of the trunk): the orientation QP's relative bounds never see a 2π jump. */
+  ControllerInput unwrap_yaws(const ControllerInput& in) const;
   /** @brief The input with its CoM state predicted `measurement_delay_cycles` forward. */
   ControllerInput compensate_delay(const ControllerInput& in) const;
   /** @brief One cycle on a validated input: command saturation, gait initiation, the MPCs. */
@@ -217,6 +224,7 @@ class WalkingController {
   PlanContinuity continuity_;
   ControllerOutput out_;
   bool solved_last_ = false;
+  bool yaw_known_ = false;        // out_.yaw_ref is a plan's (needs_unwrap's reference)
   bool resolve_best_ = false;     // set_search_resolves_best
   long search_kept_ = 0;          // search_kept_cycles
   bool variable_period_ = false;  // set_variable_period()
