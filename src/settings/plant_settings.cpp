@@ -76,6 +76,8 @@ void TransferLoadSettings::validate() const {
   require_range("transfer.force_gain", force_gain, 0.0, 0.01);
   require_range("transfer.leak", leak, 1e-3, 10.0);
   require_range("transfer.limit", limit, 0.0, 0.05);
+  require_range("transfer.landing_depth", landing_depth, 0.0, 0.02);
+  require_range("transfer.unload_height", unload_height, 0.0, 0.02);
 }
 
 void MujocoSimSettings::validate() const {

@@ -179,6 +179,62 @@ TEST(MujocoClosedLoop, DoubleSupportTransferHoldsOnTheEulerIntegrator) {
   expect_transfer_walks(transfer_table1(0.25, 0.028, "Euler"));
 }
 
+// The transfer's continuity on the full robot (eq. D9, docs/formulation.md): over the walking
+// cycles of `log` (from step 2), the largest change between consecutive cycles of the measured
+// cycle-mean ZMP and of the plan's ZMP, and the largest share of the load the old stance sole
+// still carries at the last cycle of a transfer (cycle means of the physics steps' forces are
+// not logged; the row's forces are those of the cycle's last physics step).
+struct TransferContinuity {
+  double measured_jump = 0.0, planned_jump = 0.0, old_share = 0.0;
+  int transfers = 0;
+};
+
+TransferContinuity transfer_continuity(const RunLog& log) {
+  TransferContinuity c;
+  int stance = -1;  // the single support's stance sole before the transfer (0 left, 1 right)
+  for (std::size_t k = 1; k + 1 < log.rows(); ++k) {
+    const int ps = static_cast<int>(value(log, k, "planned_support"));
+    if (ps != 2) stance = ps;
+    if (value(log, k, "mode") != 1.0 || value(log, k, "step") < 2.0 ||
+        value(log, k - 1, "mode") != 1.0)
+      continue;
+    c.measured_jump = std::max(
+        c.measured_jump, std::hypot(value(log, k, "zmp_avg_x") - value(log, k - 1, "zmp_avg_x"),
+                                    value(log, k, "zmp_avg_y") - value(log, k - 1, "zmp_avg_y")));
+    c.planned_jump = std::max(
+        c.planned_jump, std::hypot(value(log, k, "zmp_ref_x") - value(log, k - 1, "zmp_ref_x"),
+                                   value(log, k, "zmp_ref_y") - value(log, k - 1, "zmp_ref_y")));
+    if (ps != 2 || stance < 0 || value(log, k + 1, "step") == value(log, k, "step")) continue;
+    const double fl = value(log, k, "lfoot_fz"), fr = value(log, k, "rfoot_fz");
+    c.old_share = std::max(c.old_share, (stance == 0 ? fl : fr) / std::max(1.0, fl + fr));
+    ++c.transfers;
+  }
+  return c;
+}
+
+// Eq. D9 (mujoco.transfer.unload_height): the old stance sole is unloaded over the transfer, so
+// the measured ZMP follows the plan's from foot to foot. Table I's first segment (8 s) at share
+// 0.25: with h = 3 mm the old sole carries at most 30 % of the load at the transfer's last cycle
+// and the measured cycle-mean ZMP changes by at most twice the plan's largest change per cycle;
+// without it (h = 0, eq. D8 alone) the old sole lifts off loaded and the ZMP jumps (measured:
+// 94 % and 0.127 m against the plan's 0.052 m, docs/formulation.md).
+TEST(MujocoClosedLoop, DoubleSupportTransferUnloadsTheOldSoleBeforeItLifts) {
+  Scenario sc = shipped("table1");
+  sc.duration = 8.0;
+  sc.controller.double_support_share = 0.25;
+  sc.mujoco.transfer.unload_height = 0.003;
+  const RunLog with = mujoco::run_scenario_mujoco(sc);
+  ASSERT_FALSE(with.fallen) << "fell at " << with.fall_time;
+  const TransferContinuity c = transfer_continuity(with);
+  ASSERT_GT(c.transfers, 8);
+  EXPECT_LE(c.old_share, 0.3);
+  EXPECT_LE(c.measured_jump, 2.0 * c.planned_jump) << "plan " << c.planned_jump;
+  sc.mujoco.transfer.unload_height = 0.0;
+  const TransferContinuity off = transfer_continuity(mujoco::run_scenario_mujoco(sc));
+  EXPECT_GT(off.old_share, 0.3) << "the property fails without eq. D9";
+  EXPECT_GT(off.measured_jump, 2.0 * off.planned_jump);
+}
+
 TEST(MujocoClosedLoop, EarlyTouchdownHoldsTheFootAndFixesTheStep) {
   // With early touch-down on, the swing foot that carries load late in a step is reported as
   // such and the controller fixes the next footstep where it is (`early_touchdown`).

@@ -297,6 +297,15 @@ struct TransferLoadSettings {
   double force_gain = 1.0e-4;
   double leak = 0.1;    ///< s, T_leak: z leaks back to zero with this time constant
   double limit = 0.01;  ///< m, |z| bound
+  /** @brief m, e of eq. D9: with a transfer after it, the swing sole's height target ends its
+   *  descent e below the ground (a quintic blend over the descent), the landed sole holds −e
+   *  through the transfer and leaks back to the ground with T_leak in the next single support.
+   *  0: off (lands at the ground). */
+  double landing_depth = 0.0;
+  /** @brief m, h of eq. D9: over the transfer the old stance sole's height target rises to h
+   *  (a quintic of the transfer's progress), so that it carries no load when it lifts off; the
+   *  swing's height target then starts at h (max with its profile). 0: off. */
+  double unload_height = 0.0;
   /** @brief Field-wise equality. */
   bool operator==(const TransferLoadSettings&) const = default;
   void validate() const;  ///< throws ConfigError naming the field
@@ -310,6 +319,12 @@ void visit_fields(V& v, TransferLoadSettings& s) {
     "transfer, 0 = off, in [0, 0.01]");
   v("leak", s.leak, "s, z leaks back to zero with this time constant, in [0.001, 10]");
   v("limit", s.limit, "m, bound of z (each sole moves by z/2), in [0, 0.05]");
+  v("landing_depth", s.landing_depth,
+    "m, the swing sole's descent ends this far below the ground when a transfer follows, the "
+    "landed sole holds it through the transfer (eq. D9), 0 = off, in [0, 0.02]");
+  v("unload_height", s.unload_height,
+    "m, the old stance sole's height target rises to this over the transfer, so that it is "
+    "unloaded at lift-off (eq. D9), 0 = off, in [0, 0.02]");
 }
 
 /// @brief The values of `mujoco.integrator`: the MJCF's own, or MuJoCo's implicit or Euler.

@@ -323,6 +323,8 @@ void MujocoPlant::set_up_imu_noise() {
 // a double-support transfer and mujoco.transfer.force_gain > 0.
 void MujocoPlant::set_up_transfer(const Scenario& sc) {
   sole_local_ = place_polygon(robot_.sole_polygon, Pose2{});
+  if (rs_.transfer.landing_depth > 0.0 || rs_.transfer.unload_height > 0.0)
+    transfer_d_ = sc.controller.transfer_samples();  // eq. D9
   if (sc.controller.transfer_samples() == 0 || rs_.transfer.force_gain <= 0.0) return;
   StabilizerSettings s;
   s.force_difference_gain = rs_.transfer.force_gain;
@@ -347,6 +349,60 @@ void MujocoPlant::update_transfer_load() {
   }
   period_fz_[0] = period_fz_[1] = 0.0;
   period_n_ = 0;
+}
+
+// Eq. D9 at a cycle's start: a touch-down at the start of a transfer (at `t`) records the landed
+// sole and the offsets the transfer starts from; a new step, after a transfer (the old stance
+// sole lifts off), the old sole's offset, where its swing starts.
+void MujocoPlant::begin_transfer_cycle(double t, bool touchdown, bool stepped, bool was_transfer) {
+  if (transfer_d_ == 0) return;
+  if (touchdown) {
+    transfer_t0_ = t;
+    landed_ = prev_support_ == Support::kRight ? 0 : 1;
+    load_ff_from_[0] = load_ff_[0];
+    load_ff_from_[1] = load_ff_[1];
+  }
+  // the old sole's whole offset (with eq. D8's half of z), so that its height target is continuous
+  const double d8 = landed_ == 1 ? 0.5 * transfer_z_ : -0.5 * transfer_z_;
+  if (stepped) liftoff_z_ = was_transfer && landed_ >= 0 ? load_ff_[1 - landed_] + d8 : 0.0;
+}
+
+// Eq. D9 at an IK tick (the setpoint's time `ta` into the cycle): in the transfer the landed sole
+// holds −e and the old stance sole rises to h along the quintic s(λ) of the transfer's progress
+// λ; elsewhere the offsets leak back to the ground with T_leak.
+void MujocoPlant::update_transfer_feedforward(double ta) {
+  if (transfer_d_ == 0) return;
+  const TransferLoadSettings& s = rs_.transfer;
+  if (in_transfer_ && landed_ >= 0) {
+    const double lam = std::clamp((cyc_.t + ta - transfer_t0_) / (transfer_d_ * T_), 0.0, 1.0);
+    const double b = lam * lam * lam * (10.0 + lam * (6.0 * lam - 15.0));
+    const int old = 1 - landed_;
+    load_ff_[landed_] = -s.landing_depth;
+    load_ff_[old] = load_ff_from_[old] + b * (s.unload_height - load_ff_from_[old]);
+    return;
+  }
+  const double k = std::exp(-ik_every_ * dt_ / s.leak);
+  load_ff_[0] *= k;
+  load_ff_[1] *= k;
+}
+
+// Eq. D9: sole `f` is the old stance sole in a transfer, being unloaded: no late-contact reach
+// (it would send the sole down again each time its load falls below the contact threshold).
+bool MujocoPlant::unloading(int f) const {
+  return transfer_d_ > 0 && rs_.transfer.unload_height > 0.0 && in_transfer_ && landed_ >= 0 &&
+         f != landed_;
+}
+
+// Eq. D9 on the swing sole's height target `z` at the setpoint's time `ta`, when the steps have
+// a transfer: in the first half at least the old sole's offset at lift-off; in the descent
+// blended (s(u), u from the half to the touch-down) to e below the ground, and e below after.
+double MujocoPlant::transfer_swing_height(const SwingFootTrajectory& tr, double z,
+                                          double ta) const {
+  if (transfer_d_ == 0) return z;
+  const double t = cyc_.t + ta, mid = 0.5 * (tr.t_start() + tr.t_end());
+  if (t < mid) return std::max(z, liftoff_z_);
+  const double u = tr.t_end() > mid ? std::clamp((t - mid) / (tr.t_end() - mid), 0.0, 1.0) : 1.0;
+  return z - rs_.transfer.landing_depth * u * u * u * (10.0 + u * (6.0 * u - 15.0));
 }
 
 // The stabilizer at the IK rate, its measurements (the soles' F/T sensors; the fused estimate,
@@ -520,8 +576,11 @@ void MujocoPlant::begin_cycle(const ControllerInput& in, const ControllerOutput&
     est_->reanchor(out.support == Support::kLeft);
     if (est_tick_) est_tick_->reanchor(out.support == Support::kLeft);
   }
+  const bool was_transfer = in_transfer_;
   in_transfer_ = out.mode == GaitMode::kStepping && out.support == Support::kDouble &&
                  (was_single_ || in_transfer_);
+  begin_transfer_cycle(in.time, transfer && was_single_, out.step_index != prev_step_,
+                       was_transfer);
   prev_support_ = out.support;
   // Reference state at the start of the cycle (what the controller planned from); the
   // reference for the next cycle is its prediction.
@@ -599,6 +658,7 @@ void MujocoPlant::ik_step(double tau) {
                                         place_polygon(robot_.sole_polygon, site_pose(id_.rsite))));
   const double ta = std::min(tau + ik_every_ * dt_, T_);  // the setpoint's target time
   update_transfer_load();
+  update_transfer_feedforward(ta);
   const IkTargets tg = holding_ ? held_targets() : targets(tau, ta);
   last_tg_ = tg;
   const IkResult& ir = ik_->solve(tg, qseed_.data());
@@ -657,7 +717,9 @@ IkTargets MujocoPlant::targets(double tau, double ta) {
     if (cyc_.single && out.late_cycles > 0 && late > 0)
       swing.position.z() = -std::min(rs_.touchdown_max_depth, rs_.touchdown_descent_speed * late);
   }
-  if (!swing_held_ && cyc_.single) swing.position.z() = swing_clearance(out, sw, ta);
+  if (!swing_held_ && cyc_.single)
+    swing.position.z() =
+        transfer_swing_height(out.swing_trajectory, swing_clearance(out, sw, ta), ta);
   last_swing_target_ = swing;
   last_swing_foot_ = cyc_.single ? swing_foot() : -1;
   tg.left_sole = cyc_.stance[0] ? ground(cyc_.lfoot0) : swing;
@@ -667,6 +729,8 @@ IkTargets MujocoPlant::targets(double tau, double ta) {
   if (cyc_.stance[1]) tg.right_sole.position.z() = -reach_[1];
   if (cyc_.stance[0]) tg.left_sole.position.z() += 0.5 * transfer_z_;  // eq. D8
   if (cyc_.stance[1]) tg.right_sole.position.z() -= 0.5 * transfer_z_;
+  if (cyc_.stance[0]) tg.left_sole.position.z() += load_ff_[0];  // eq. D9
+  if (cyc_.stance[1]) tg.right_sole.position.z() += load_ff_[1];
   if (stab_apply_ && cyc_.stance[0])
     tg.left_sole.position.z() += stab_->result().left.height_offset;
   if (stab_apply_ && cyc_.stance[1])
@@ -862,6 +926,7 @@ void MujocoPlant::read_contacts(double tau) {
   const double fz[2] = {fz_l, fz_r};
   for (int f = 0; f < 2; ++f)
     reach_[f] = !cyc_.stance[f] || out.mode != GaitMode::kStepping ? 0.0
+                : unloading(f)                                     ? std::max(0.0, reach_[f] - rate)
                 : fz[f] > est_settings_.contact_threshold
                     ? std::max(0.0, reach_[f] - rate)
                     : std::min(rs_.touchdown_max_depth, reach_[f] + rate);

@@ -115,6 +115,13 @@ class MujocoPlant final : public Plant {
   double transfer_z_ = 0.0;           // m, z of eq. D8 (left sole +z/2, right −z/2)
   double period_fz_[2] = {0.0, 0.0};  // N, the soles' normal forces summed over the IK period
   int period_n_ = 0;                  // physics steps in period_fz_
+  // eq. D9 (mujoco.transfer.landing_depth, unload_height): the soles' height feedforward
+  int transfer_d_ = 0;                   // d: cycles of a step's transfer (0: no transfer)
+  double transfer_t0_ = 0.0;             // s, the current transfer's start (the touch-down)
+  int landed_ = -1;                      // the sole that landed at its start (0 left, 1 right)
+  double load_ff_[2] = {0.0, 0.0};       // m, the stance soles' height offsets
+  double load_ff_from_[2] = {0.0, 0.0};  // m, their values at the transfer's start
+  double liftoff_z_ = 0.0;  // m, the old sole's offset at the switch: the swing starts there
   // contact loss (mujoco.contact_hold, docs/stabilizer.md "Contact loss") and the lifts
   std::unique_ptr<ContactHold> hold_;              // null when disabled
   std::unique_ptr<PelvisLift> lift_;               // null without lifts
@@ -198,6 +205,10 @@ class MujocoPlant final : public Plant {
   void set_up_imu();
   void set_up_transfer(const Scenario& sc);
   void update_transfer_load();
+  void update_transfer_feedforward(double ta);
+  bool unloading(int f) const;
+  void begin_transfer_cycle(double t, bool touchdown, bool stepped, bool was_transfer);
+  double transfer_swing_height(const SwingFootTrajectory& tr, double z, double ta) const;
   void set_up_imu_noise();
   void apply_model_errors();
   double push_trigger_allowance(const ControllerOutput& last);  // mujoco.push_trigger
