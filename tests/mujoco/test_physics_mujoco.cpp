@@ -194,6 +194,41 @@ TEST(ServoSetpoints, WithoutTheVelocityLeadTheKneesStayOffTheirTorqueLimits) {
       100 * knee(lead), 100 * knee(none));
 }
 
+// `mujoco.servo_ankle_velocity_lead` (docs/mujoco.md, "The servos' velocity lead"): without
+// the lead a stance ankle's servo damps the body's rotation over the sole (an ankle torque kv q̇
+// that moves the ZMP), and the 6 N·s push early in a step to the swing side (the 4 × 2 sweep's
+// 90° cell, stepping in place) falls at 6 s with the interpolated setpoints and ℓ = 0, where the
+// held servos survive it; with half the lead on the ankles it is survived, and walk_forward's
+// knees stay off their torque limits (measured 3 % over 20 s; any servo 6 %).
+TEST(ServoSetpoints, AnkleVelocityLeadSurvivesTheEarlySwingSidePush) {
+  Scenario sc;
+  sc.duration = 6.5;
+  sc.commands = {CommandSegment{0.0, 0.0, 0.0, 0.0}};
+  Push p;
+  p.t = 4.0;  // the sweep's push_step 6 at phase 0.25: (6 + 0.25) 0.64 s
+  p.impulse = {0.0, 6.0, 0.0};
+  p.duration = 0.05;
+  sc.pushes = {p};
+  sc.mujoco.servo_interpolation = true;
+  sc.mujoco.servo_velocity_lead = 0.0;
+  ASSERT_EQ(sc.mujoco.servo_ankle_velocity_lead, -1.0) << "the others' share by default";
+  const RunLog none = mujoco::run_scenario_mujoco(sc);
+  sc.mujoco.servo_ankle_velocity_lead = 0.5;
+  const RunLog half = mujoco::run_scenario_mujoco(sc);
+  EXPECT_TRUE(none.fallen) << "ℓ = 0 on the ankles too";
+  ASSERT_FALSE(half.fallen) << "fell at " << half.fall_time;
+  Scenario walk =
+      load_scenario_file(std::string(CPWALK_SOURCE_DIR) + "/scenarios/walk_forward.yaml");
+  walk.duration = 8.0;
+  walk.mujoco = sc.mujoco;
+  const RunLog w = mujoco::run_scenario_mujoco(walk);
+  ASSERT_FALSE(w.fallen) << "fell at " << w.fall_time;
+  for (const ServoLimitShare& j : w.torque_limit_by_joint)
+    if (j.joint.find("knee") != std::string::npos) EXPECT_LT(j.share, 0.2) << j.joint;
+  const double vx = (value(w, w.rows() - 1, "com_x") - value(w, 0, "com_x")) / 8.0;
+  EXPECT_GT(vx, 0.8 * walk.commands[0].vx);
+}
+
 // scenarios/walk_fast.yaml (issue 14): 0.30 m/s forward for 20 s with T_sp 0.56 s and 0.18 m step
 // bounds, on the servo settings of the test above: no fall, the stride-averaged speed within
 // 0.02 m/s of the command, the measured ZMP inside the support polygon in every cycle, every knee

@@ -221,6 +221,15 @@ TEST(Touchdown, MujocoTouchdownSettingsNameTheBadField) {
             }).find("swing_landing_speed = 3"),
             std::string::npos);
   EXPECT_EQ(error([](MujocoSimSettings& s) { s.swing_landing_speed = 0.1; }), "no error");
+  EXPECT_NE(error([](MujocoSimSettings& s) {
+              s.servo_ankle_velocity_lead = -0.5;
+            }).find("servo_ankle_velocity_lead = -0.5"),
+            std::string::npos);
+  EXPECT_NE(error([](MujocoSimSettings& s) {
+              s.servo_ankle_velocity_lead = std::numeric_limits<double>::quiet_NaN();
+            }).find("servo_ankle_velocity_lead = nan"),
+            std::string::npos);
+  EXPECT_EQ(error([](MujocoSimSettings& s) { s.servo_ankle_velocity_lead = 0.5; }), "no error");
   EXPECT_EQ(error([](MujocoSimSettings&) {}), "no error");
 }
 

@@ -161,6 +161,14 @@ void MujocoPlant::set_up_servos() {
     const double kv = -m_->actuator_biasprm[mjNBIAS * a + 2];
     if (kp > 0 && kv > 0) servo_lead_[a] = kv / kp;
   }
+  // mujoco.servo_ankle_velocity_lead: the ankles' share of the lead (−1: the others').
+  const double ankle = rs_.servo_ankle_velocity_lead;
+  servo_lead_share_.assign(m_->nu, rs_.servo_velocity_lead);
+  for (const char* name : {"l_ankle_pitch", "l_ankle_roll", "r_ankle_pitch", "r_ankle_roll"}) {
+    const int jid = mj_name2id(m_, mjOBJ_JOINT, name);
+    for (int a = 0; a < m_->nu && jid >= 0 && ankle >= 0.0; ++a)
+      if (act_qadr_[a] == m_->jnt_qposadr[jid]) servo_lead_share_[a] = ankle;
+  }
 }
 
 void MujocoPlant::set_up(const Scenario& sc) {
@@ -622,11 +630,13 @@ void MujocoPlant::ik_step(double tau) {
 // The servos' commands from the IK's solution `qpos`. A PD servo (gain kp, bias −kp q − kv q̇)
 // tracks the setpoint's velocity too: the command is q_ref + (kv / kp) q̇_ref, so the torque is
 // kp (q_ref − q) + kv (q̇_ref − q̇). q̇_ref is the setpoint's change over the period times
-// mujoco.servo_velocity_lead ℓ, plus (1 − ℓ) times the stabilizer's ankle offset's change: the
-// offsets keep their whole lead (their admittance loop needs it; docs/mujoco.md).
+// mujoco.servo_velocity_lead ℓ (an ankle's: servo_ankle_velocity_lead), plus (1 − ℓ) times the
+// stabilizer's ankle offset's change: the offsets keep their whole lead (their admittance loop
+// needs it; docs/mujoco.md).
 void MujocoPlant::set_servo_commands(const double* qpos) {
-  const double period = ik_every_ * dt_, lead = rs_.servo_velocity_lead;
+  const double period = ik_every_ * dt_;
   for (int a = 0; a < m_->nu; ++a) {
+    const double lead = servo_lead_share_[a];  // ℓ, the ankles' own (servo_ankle_velocity_lead)
     const double offset = ankle_offset(act_qadr_[a]);
     const double q_ref = qpos[act_qadr_[a]] + offset;
     const double qd = have_setpoint_ ? (q_ref - setpoint_[a]) / period : 0.0;

@@ -132,6 +132,7 @@ class MujocoPlant final : public Plant {
   Markers markers_;
   std::vector<int> act_qadr_;
   std::vector<double> qseed_, setpoint_, servo_lead_, ik_us_;
+  std::vector<double> servo_lead_share_;  // ℓ per actuator (servo_ankle_velocity_lead)
   // servo_interpolation: the previous solve's setpoint and the velocity feedforward of the period
   std::vector<double> setpoint_from_, ctrl_lead_;
   std::vector<double> setpoint_ik_;  // the last setpoints without the stabilizer's ankle offsets
