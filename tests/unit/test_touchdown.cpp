@@ -222,8 +222,8 @@ TEST(Touchdown, MujocoTouchdownSettingsNameTheBadField) {
             std::string::npos);
   EXPECT_EQ(error([](MujocoSimSettings& s) { s.swing_landing_speed = 0.1; }), "no error");
   EXPECT_NE(error([](MujocoSimSettings& s) {
-              s.servo_ankle_velocity_lead = -0.5;
-            }).find("servo_ankle_velocity_lead = -0.5"),
+              s.servo_ankle_velocity_lead = 2.5;
+            }).find("servo_ankle_velocity_lead = 2.5"),
             std::string::npos);
   EXPECT_NE(error([](MujocoSimSettings& s) {
               s.servo_ankle_velocity_lead = std::numeric_limits<double>::quiet_NaN();

@@ -161,7 +161,7 @@ void MujocoPlant::set_up_servos() {
     const double kv = -m_->actuator_biasprm[mjNBIAS * a + 2];
     if (kp > 0 && kv > 0) servo_lead_[a] = kv / kp;
   }
-  // mujoco.servo_ankle_velocity_lead: the ankles' share of the lead (−1: the others').
+  // mujoco.servo_ankle_velocity_lead: the ankles' share of the lead (negative: the others').
   const double ankle = rs_.servo_ankle_velocity_lead;
   servo_lead_share_.assign(m_->nu, rs_.servo_velocity_lead);
   for (const char* name : {"l_ankle_pitch", "l_ankle_roll", "r_ankle_pitch", "r_ankle_roll"}) {
