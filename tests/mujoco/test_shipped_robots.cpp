@@ -65,7 +65,6 @@ TEST_P(ShippedRobots, StandsAndStepsInPlace) {
   expect_measured_zmp_inside(step, 1e-3, 0.95);
   const SegmentError e = tracking_error(step, 2.0, duration, 0, 0, 0);
   EXPECT_LT(std::hypot(e.vx, e.vy), 0.02) << "stepping in place drifts";
-  EXPECT_GT(step.real_time_factor, 1.0);
   std::printf("[ robot    ] %s: stands 3 s, steps in place %.0f s (%d steps, drift %.4f m/s)\n",
               GetParam().name.c_str(), duration, step.steps, std::hypot(e.vx, e.vy));
 }

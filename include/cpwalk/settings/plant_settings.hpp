@@ -386,8 +386,8 @@ struct MujocoSimSettings : MeasurementFaults, ModelErrors {
    *  torques; above 1 more than the setpoint's velocity (docs/mujoco.md, "The servos' velocity
    *  lead"). */
   double servo_velocity_lead = 1.0;
-  /** @brief The same share for the ankle joints (l_ankle_pitch, l_ankle_roll, r_…), in [0, 2], or
-   *  −1: the others' (servo_velocity_lead). Without the lead a stance ankle's servo damps the
+  /** @brief The same share for the ankle joints (l_ankle_pitch, l_ankle_roll, r_…), ≤ 2; negative
+   *  (the default −1): the others' (servo_velocity_lead). Without the lead a stance ankle's servo damps the
    *  body's planned rotation over the sole, an ankle torque kv q̇ that moves the ZMP by
    *  kv q̇ / (m g), several cm at a push's speeds (docs/mujoco.md, "The servos' velocity lead"):
    *  1 keeps the ankles' whole lead while the other joints go without. */
@@ -477,7 +477,7 @@ void visit_fields(V& v, MujocoSimSettings& s) {
   v("servo_velocity_lead", s.servo_velocity_lead,
     "share of the setpoints' velocity fed forward to the servos, 1 = all, 0 = none, in [0, 2]");
   v("servo_ankle_velocity_lead", s.servo_ankle_velocity_lead,
-    "the same share for the ankle joints, in [0, 2]; -1 = servo_velocity_lead's");
+    "the same share for the ankle joints, <= 2; negative = servo_velocity_lead's");
   v("push_body", s.push_body, "body receiving pushes and com forces");
   v("friction", s.friction, "sole-floor sliding friction, 0 = the model's, in [0, 5]");
   v("integrator", s.integrator, "MuJoCo integrator: model (the MJCF's), implicit or Euler");
