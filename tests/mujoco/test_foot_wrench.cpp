@@ -6,7 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <memory>
 #include <string>
 
@@ -88,6 +90,55 @@ TEST_F(FootWrenchTest, LeaningUnderASustainedPushTheCoPsFollowTheContacts) {
   EXPECT_LT((w.right.cop - cr).norm(), 2e-3);
   EXPECT_NEAR(w.left.normal_force, fl, 3.0);
   EXPECT_NEAR(w.right.normal_force, fr, 3.0);
+}
+
+// The IK's held setpoints (mujoco.servo_interpolation off): ankle setpoints moved in 5 ms stairs,
+// as the IK moves them while walking, make the soles' CoPs ramp within each period. The
+// stabilizer's measurement with mujoco.foot_wrench_period_mean, the mean of the period's samples,
+// is the contact forces' CoP over the period (the oracle: mj_contactForce at every physics step,
+// force-weighted over the period, in the sole frame and the world); the one sample at the tick,
+// what the stabilizer read before, is millimetres off it (docs/stabilizer.md, "stop_and_go's
+// 0.15 m/s segments at the candidate").
+TEST_F(FootWrenchTest, ThePeriodMeanIsTheContactCoPOverTheIkPeriodTheTickSampleIsNot) {
+  settle(1.0);
+  const int pitch[2] = {mj_name2id(m, mjOBJ_ACTUATOR, "l_ankle_pitch"),
+                        mj_name2id(m, mjOBJ_ACTUATOR, "r_ankle_pitch")};
+  const int site = mj_name2id(m, mjOBJ_SITE, "l_sole");
+  const FootWrenchEstimator est(m);
+  FootWrenchMean mean;
+  constexpr int kEvery = 5;  // physics steps per IK period (mujoco.ik_period 5 ms)
+  double worst_mean = 0.0, worst_local = 0.0, worst_sample = 0.0;
+  for (int period = 0; period < 40; ++period) {
+    for (int a : pitch) d->ctrl[a] += 0.2 * kEvery * m->opt.timestep;  // 0.2 rad/s, in stairs
+    mean.reset();
+    double fz = 0.0;
+    Vec2 fz_cop = Vec2::Zero(), fz_local = Vec2::Zero();
+    FootWrenches sample;
+    for (int s = 0; s < kEvery; ++s) {
+      mj_step(m, d);  // d's sensors and contacts are of the step's start state: one instant
+      sample = est.measure(d);
+      mean.add(sample);
+      const auto [f, c] = contact_cop("l_sole_geom");
+      const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(d->site_xmat +
+                                                                             9 * site);
+      const Vec3 rel =
+          Vec3(c.x(), c.y(), 0.0) - Vec3(d->site_xpos[3 * site], d->site_xpos[3 * site + 1], 0.0);
+      fz += f;
+      fz_cop += f * c;
+      fz_local += f * (R.transpose() * rel).head<2>();
+    }
+    ASSERT_GT(fz, kEvery * 50.0) << "the left sole is not loaded";
+    const FootWrench w = mean.mean().left;
+    ASSERT_EQ(mean.samples(), kEvery);
+    worst_mean = std::max(worst_mean, (w.cop - fz_cop / fz).norm());
+    worst_local = std::max(worst_local, (w.local_cop - fz_local / fz).norm());
+    worst_sample = std::max(worst_sample, (sample.left.local_cop - fz_local / fz).norm());
+  }
+  EXPECT_LT(worst_mean, 0.5e-3);
+  EXPECT_LT(worst_local, 0.5e-3);
+  EXPECT_GT(worst_sample, 3e-3) << "the stairs did not move the CoP within the periods";
+  mean.reset();
+  EXPECT_TRUE(std::isnan(mean.mean().left.local_cop.x()));
 }
 
 TEST_F(FootWrenchTest, LiftedSolesHaveNoCoPAndBadNamesAreConfigErrors) {

@@ -357,6 +357,13 @@ struct MujocoSimSettings : MeasurementFaults, ModelErrors {
    *  whole motion as an error at its start (docs/mujoco.md, "Servo setpoints between IK solves").
    */
   bool servo_interpolation = false;
+  /** @brief The stabilizer reads the soles' F/T wrenches averaged over the IK period (every
+   *  physics step since the last IK tick) instead of the one sample at the tick (false). Held
+   *  setpoints (servo_interpolation off) make a walking stance sole's CoP ramp by about 15 mm
+   *  within each period, and the tick's sample is the ramp's end: the ankle admittance then holds
+   *  the real CoP behind the desired one (docs/stabilizer.md, "stop_and_go's 0.15 m/s segments
+   *  at the candidate"). Without the stabilizer nothing changes. */
+  bool foot_wrench_period_mean = false;
   /** @brief The IMU's accelerometer reads the acceleration the integrator applied over each
    *  physics step (true), instead of MuJoCo's sensor, which is computed from the explicit
    *  acceleration and, under the implicit integrator, does not integrate to the simulated
@@ -451,6 +458,9 @@ void visit_fields(V& v, MujocoSimSettings& s) {
     "0 = off, in [0, 2]");
   v("servo_interpolation", s.servo_interpolation,
     "servo setpoints interpolated at each physics step between IK solves (false: held)");
+  v("foot_wrench_period_mean", s.foot_wrench_period_mean,
+    "the stabilizer reads the soles' F/T wrenches averaged over the IK period (false: the "
+    "tick's sample)");
   v("accelerometer_from_step", s.accelerometer_from_step,
     "the IMU's accelerometer reads each physics step's applied acceleration (false: MuJoCo's)");
   v("servo_velocity_lead", s.servo_velocity_lead,

@@ -77,4 +77,46 @@ FootWrenches FootWrenchEstimator::measure(const mjData* d) const {
   return {measure_foot(d, feet_[0]), measure_foot(d, feet_[1])};
 }
 
+FootWrenchMean::FootWrenchMean(double min_normal_force) : min_normal_force_(min_normal_force) {}
+
+void FootWrenchMean::reset() {
+  sums_[0] = sums_[1] = Sums{};
+  n_ = 0;
+}
+
+void FootWrenchMean::add_to(Sums& s, const FootWrench& w) {
+  s.force += w.force;
+  s.torque += w.torque;
+  s.local_force += w.local_force;
+  s.local_torque += w.local_torque;
+  if (w.cop.allFinite()) {
+    s.fz_cop += w.normal_force * w.cop;
+    s.fz_with_cop += w.normal_force;
+  }
+}
+
+void FootWrenchMean::add(const FootWrenches& w) {
+  add_to(sums_[0], w.left);
+  add_to(sums_[1], w.right);
+  ++n_;
+}
+
+FootWrench FootWrenchMean::mean_of(const Sums& s) const {
+  FootWrench w;
+  if (n_ == 0) return w;
+  const double k = 1.0 / n_;
+  w.force = k * s.force;
+  w.torque = k * s.torque;
+  w.local_force = k * s.local_force;
+  w.local_torque = k * s.local_torque;
+  w.normal_force = w.local_force.z();
+  if (w.normal_force > min_normal_force_) {
+    w.local_cop = Vec2(-w.local_torque.y(), w.local_torque.x()) / w.normal_force;
+    if (s.fz_with_cop > 0.0) w.cop = s.fz_cop / s.fz_with_cop;
+  }
+  return w;
+}
+
+FootWrenches FootWrenchMean::mean() const { return {mean_of(sums_[0]), mean_of(sums_[1])}; }
+
 }  // namespace cpwalk::mujoco

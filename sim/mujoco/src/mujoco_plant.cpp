@@ -600,6 +600,7 @@ void MujocoPlant::ik_step(double tau) {
   const double ta = std::min(tau + ik_every_ * dt_, T_);  // the setpoint's target time
   update_transfer_load();
   const IkTargets tg = holding_ ? held_targets() : targets(tau, ta);
+  foot_wrench_mean_.reset();  // the next period's samples
   last_tg_ = tg;
   const IkResult& ir = ik_->solve(tg, qseed_.data());
   if (ir.status == IkStatus::kInvalidInput || !ir.qpos.allFinite()) {
@@ -734,7 +735,9 @@ Vec2 MujocoPlant::stabilize(double tau) {
   for (int h = 0; h < 2; ++h)
     xi_ref(h) = lipm_propagate(omega_, Vec2(cyc_.c0(h), cyc_.xi0(h)), out.zmp_ref(h), tau)(1);
   const EstimatedState& e = est_tick_ ? est_tick_->update(d_) : est_->state();
-  const FootWrenches fw = foot_wrench_->measure(d_);
+  // The period's mean (mujoco.foot_wrench_period_mean) or the tick's sample.
+  const FootWrenches fw =
+      foot_wrench_mean_.samples() > 0 ? foot_wrench_mean_.mean() : foot_wrench_->measure(d_);
   StabilizerInput si;
   si.time = cyc_.t + tau;
   si.zmp_ref = out.zmp_ref;
@@ -886,6 +889,7 @@ void MujocoPlant::physics_step(int s) {
   if (step_acc_) step_acc_->apply(d_);
   if (imu_noise_) imu_noise_->apply(d_, dt_);
   if (est_settings_.estimation.fused) est_->update(d_);
+  if (stab_ && rs_.foot_wrench_period_mean) foot_wrench_mean_.add(foot_wrench_->measure(d_));
   if (hand_wrench_) {
     const HandWrench hw = hand_wrench_->measure(d_);
     hand_force_sum_ += hw.force;

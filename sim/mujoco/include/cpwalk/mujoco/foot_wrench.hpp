@@ -48,6 +48,41 @@ struct FootWrenches {
   FootWrench right;  ///< the right sole
 };
 
+/// @brief The soles' wrenches averaged over a period: the samples add()ed since reset(), e.g.
+/// every physics step of an IK period (`mujoco.foot_wrench_period_mean`, docs/stabilizer.md,
+/// "stop_and_go's 0.15 m/s segments at the candidate").
+///
+/// One sample per period aliases what the sole does within it: with the servo setpoints held for
+/// the IK period (`mujoco.servo_interpolation` off) a walking stance sole's CoP ramps by about
+/// 15 mm within each 5 ms period and the sample at the IK tick is the ramp's end. The mean wrench
+/// of the N samples is (1/N) Σ (F_k, τ_k); its CoP, (−τ̄_y, τ̄_x)/f̄_z in the sole frame, is the
+/// normal-force-weighted mean of the samples' CoPs, Σ f_k c_k / Σ f_k (f_k c_k = (−τ_y, τ_x)_k):
+/// the contact forces' CoP over the period (tests/mujoco/test_foot_wrench.cpp). `cop` (world) is
+/// the same weighted mean of the samples' world CoPs. No heap allocation.
+class FootWrenchMean {
+ public:
+  /// @brief `min_normal_force`: N, below it the mean's CoP is NaN (FootWrenchSettings').
+  explicit FootWrenchMean(double min_normal_force = FootWrenchSettings{}.min_normal_force);
+  void reset();                       ///< forget the samples
+  void add(const FootWrenches& w);    ///< one sample (e.g. one physics step)
+  int samples() const { return n_; }  ///< samples since reset()
+  /// @brief The mean of the samples (all zero, CoPs NaN, without samples).
+  FootWrenches mean() const;
+
+ private:
+  struct Sums {
+    Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
+    Vec3 local_force = Vec3::Zero(), local_torque = Vec3::Zero();
+    Vec2 fz_cop = Vec2::Zero();  // Σ f_z · cop (world) over the samples with a CoP
+    double fz_with_cop = 0.0;
+  };
+  static void add_to(Sums& s, const FootWrench& w);
+  FootWrench mean_of(const Sums& s) const;
+  double min_normal_force_;
+  Sums sums_[2];
+  int n_ = 0;
+};
+
 /// @brief Ankle F/T sensors → the ground's wrench on the soles.
 ///
 /// The sensors read the force f and torque τ (site frame, rotation R) that the ankle applies to

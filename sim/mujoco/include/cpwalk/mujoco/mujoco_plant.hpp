@@ -101,6 +101,7 @@ class MujocoPlant final : public Plant {
   StabilizerSettings stab_settings_;
   std::unique_ptr<Stabilizer> stab_;
   std::unique_ptr<FootWrenchEstimator> foot_wrench_;
+  FootWrenchMean foot_wrench_mean_;  // mujoco.foot_wrench_period_mean: this IK period's samples
   std::unique_ptr<StateEstimator> est_tick_;     // per-IK-tick estimate (anchored estimation only)
   std::unique_ptr<StepAccelerometer> step_acc_;  // mujoco.accelerometer_from_step, or none
   std::unique_ptr<ImuNoise> imu_noise_;   // errors of the IMU's readings (mujoco.imu), or none
