@@ -76,7 +76,7 @@ TranslationMpc::TranslationMpc(const MpcSettings& s, const RobotDescription& rob
   DP_max_ = D * pred_.P_xi();
   // E G_c: stride-averaged CoM velocity (eq. 4) as a function of ξ.
   EG_max_ = stride_average_matrix(nmax_, ns_, s.step_duration) * pred_.G_c();
-  for (std::vector<MatX>* v : {&Hj_, &Linvj_, &Xi_fj_, &Zj_, &Zpj_, &ZtZj_, &Sj_, &Wj_})
+  for (std::vector<MatX>* v : {&Hj_, &Linvj_, &Xi_fj_, &Z0j_, &Zj_, &Zpj_, &ZtZj_, &Sj_, &Wj_})
     v->resize(ns_);
   Xi_Nj_.resize(ns_);
   for (int j = 0; j < ns_; ++j) build_phase(j);
@@ -138,7 +138,8 @@ void TranslationMpc::build_factor_basis(int j, const MatX& L0inv) {
   // of Ξ_f and Ξ_ξN (C_h's −γ G_h, eq. 30) and, for each step s ≥ 1 whose first interval i is
   // inside the horizon, the ZMP variation's −κ (D P_ξ)ᵀ e_i (rows i, i−1, i−2; build_hessian).
   const int N = nmax_ - j;
-  MatX Z0 = MatX::Zero(N, 2 * m_);
+  MatX& Z0 = Z0j_[j];
+  Z0.setZero(N, 2 * m_);
   Z0.leftCols(m_) = Xi_fj_[j];
   Z0.col(m_) = Xi_Nj_[j];
   const HorizonLayout L{ns_, m_, j, s_.sampling_time, transfer_};
@@ -166,7 +167,14 @@ void TranslationMpc::allocate_workspace() {
   Gy_.setZero(nmax_, nw_);
   Tx_.setZero(2 * m_, nw_);
   Ty_.setZero(2 * m_, nw_);
-  M_.setZero(nw_, 2 * m_);
+  Ux_.setZero(nw_, 2 * m_);
+  HUx_.setZero(nw_, 2 * m_);
+  for (CopCache& c : cop_cache_) {
+    c.f0.assign(static_cast<size_t>(SupportRegion::kMax) * nw_, 0.0);
+    c.f1.assign(static_cast<size_t>(SupportRegion::kMax) * nw_, 0.0);
+  }
+  HUy_.setZero(nw_, 2 * m_);
+  Uy_.setZero(nw_, 2 * m_);
   ZT_.setZero(2 * m_, nw_);
   S_.setZero(nw_, nw_);
   L22_.setZero(nw_, nw_);
@@ -202,6 +210,8 @@ qp::QpProblem TranslationMpc::last_problem() const {
   // dump, a dense solver, the tests), is written here.
   const int N = N_, nw = nw_;
   MatX& H = Hj_[j_];
+  for (int h = 0; h < 2; ++h)  // the rows the solver takes in product form (build_hessian)
+    H.block(2 * N, h * N, nw, N).noalias() = (h == 0 ? HUx_ : HUy_) * Z0j_[j_].transpose();
   H.block(0, 2 * N, 2 * N, nw) = H.block(2 * N, 0, nw, 2 * N).transpose();
   // The CoP rows are kept compressed only (write_cop_row): their dense A, in the view's corner
   // (what lies outside it is never seen).
@@ -263,15 +273,29 @@ void TranslationMpc::build_cp_reference(const TranslationMpcInput& in) {
 void TranslationMpc::build_hessian(const TranslationMpcInput& in) {
   // Hessian (eq. 30 in the ξ variables). Its ξ–ξ blocks are the phase's (build_phase): only the
   // footstep/ξ_N rows of the lower triangle are written (last_problem writes their mirror).
+  // Its footstep rows −γ G_hᵀ + (the switches' −κ B_hᵀ D P_ξ) are C_hᵀ = T_hᵀ Z0ᵀ
+  // (build_factor_basis): given to the solver in product form U_h = T_hᵀ (nw × 2m), V = Z0 (the
+  // phase's, N × 2m) instead of written into H (qp::FactoredBlocks; last_problem() writes them).
   const HorizonLayout& L = in.layout;
   const int N = N_, nw = nw_;
   const double gamma = s_.weights.cp_tracking;
-  const auto Gx = Gx_.topLeftCorner(N, nw);
-  const auto Gy = Gy_.topLeftCorner(N, nw);
   MatX& H = Hj_[j_];
-  H.block(2 * N, 0, nw, N) = -gamma * Gx.transpose();
-  H.block(2 * N, N, nw, N) = -gamma * Gy.transpose();
   auto Hw = H.block(2 * N, 2 * N, nw, nw);
+  // The SS→SS switches inside the horizon (below), then T_h (fill_factor_coefficients).
+  nboundary_ = 0;
+  for (int st = 1; st < m_; ++st) {
+    if (in.feet[st - 1] == Support::kDouble) continue;
+    nboundary_ += switch_entries(L, st, boundary_.data() + nboundary_);
+  }
+  h_factored_.count = 2;
+  for (int h = 0; h < 2; ++h) {
+    MatX& T = h == 0 ? Tx_ : Ty_;
+    MatX& U = h == 0 ? HUx_ : HUy_;
+    fill_factor_coefficients(h == 0 ? Fx_ : Fy_, T);
+    U = T.transpose();
+    h_factored_.block[h] = qp::FactoredBlock{
+        2, h, 2 * m_, U.data(), nw, Z0j_[j_].data(), static_cast<int>(Z0j_[j_].rows())};
+  }
   // γ G_hᵀ G_h with G_h = [Ξ_f Ξ_ξN] F_h (build_cp_reference): γ F_hᵀ W F_h with the Gram
   // W = [Ξ_f Ξ_ξN]ᵀ[Ξ_f Ξ_ξN] ((m+1)², the same for both axes, per phase): (m+1)² nw
   // multiply-adds instead of 2 N nw², which grew as the cube of the steps in the horizon
@@ -288,25 +312,14 @@ void TranslationMpc::build_hessian(const TranslationMpcInput& in) {
   // ZMP variation relative to the footsteps: at a switch between two single-support steps the
   // ZMP's jump by the step itself, f_s − f_{s−1} = B_h w, is not penalised (docs/formulation.md):
   //   κ/2 ‖D P_ξ ξ_h + δ_h − B_h w‖²  adds −κ (DP)ᵀB_h to the ξ–w block and κ B_hᵀB_h to w–w.
-  // Only the first interval of each step s ≥ 1 has a row in B_h; D P_ξ row i has the entries
-  // a (col i), b − a (col i−1), −b (col i−2).
-  nboundary_ = 0;
-  for (int st = 1; st < m_; ++st) {
-    if (in.feet[st - 1] == Support::kDouble) continue;
-    nboundary_ += switch_entries(L, st, boundary_.data() + nboundary_);
-  }
+  // Only the first interval of each step s ≥ 1 has a row in B_h (its ξ–w part is in Z0's
+  // switch columns, build_factor_basis).
   const double kappa = s_.weights.zmp_variation;
-  const double dpv[3] = {pred_.a(), pred_.b() - pred_.a(), -pred_.b()};
   for (int k = 0; k < nboundary_; ++k) {
     const auto [i, st, wt] = boundary_[k];
     for (int h = 0; h < 2; ++h) {
       const MatX& F = h == 0 ? Fx_ : Fy_;
       brow_ = (F.row(st) - F.row(st - 1)).transpose();
-      for (int c = 0; c < 3; ++c) {
-        const int col = i - c;
-        if (col < 0) continue;
-        H.col(h * N + col).segment(2 * N, nw) -= (kappa * dpv[c] * wt) * brow_;
-      }
       Hw.noalias() += (kappa * wt * wt) * brow_ * brow_.transpose();
     }
   }
@@ -319,8 +332,7 @@ void TranslationMpc::build_factor(const TranslationMpcInput& /*in*/) {
   // phase's Z = L0⁻¹ Z0: Y_h = Z T_h, Y_hᵀ Y_h = T_hᵀ (ZᵀZ) T_h, Y_hᵀ L0⁻¹ = T_hᵀ (L0⁻ᵀ Z)ᵀ.
   const int N = N_, nw = nw_;
   const MatX& H = Hj_[j_];
-  const MatX& ZtZ = ZtZj_[j_];
-  for (int h = 0; h < 2; ++h) fill_factor_coefficients(h == 0 ? Fx_ : Fy_, h == 0 ? Tx_ : Ty_);
+  const MatX& ZtZ = ZtZj_[j_];  // T_h: build_hessian
   S_ = H.block(2 * N, 2 * N, nw, nw);
   ZT_.noalias() = ZtZ * Tx_;
   S_.noalias() -= Tx_.transpose() * ZT_;
@@ -329,13 +341,20 @@ void TranslationMpc::build_factor(const TranslationMpcInput& /*in*/) {
   L22_ = S_;
   const bool pd = small_cholesky(L22_, nw);
   small_lower_inverse(L22_, L22inv_, nw);
-  // The phase's factor has its ξ blocks (build_phase) and zeros above the last nw rows.
+  // The phase's factor has its ξ blocks (build_phase) and zeros above the last nw rows. Its
+  // footstep rows −L22⁻¹T_hᵀ(L0⁻ᵀZ)ᵀ stay in product form U_h V (qp::FactoredBlocks):
+  // U_h = −L22⁻¹T_hᵀ (nw × 2m), V = L0⁻ᵀZ (the phase's, N × 2m), so that a cycle forms nw × 2m
+  // products instead of nw × 2m × N a axis; the solver applies them (docs/qp.md).
   MatX& Linv = Linvj_[j_];
   Linv(0, 0) = Linv(N, N);  // L0⁻¹(0, 0): a failed cycle of this phase may have left its NaN
   Linv.block(2 * N, 2 * N, nw, nw) = L22inv_;
+  linv_factored_.count = 2;
   for (int h = 0; h < 2; ++h) {
-    M_.noalias() = L22inv_ * (h == 0 ? Tx_ : Ty_).transpose();
-    Linv.block(2 * N, h * N, nw, N).noalias() = -M_ * Zpj_[j_].transpose();
+    MatX& U = h == 0 ? Ux_ : Uy_;
+    U.noalias() = L22inv_ * (h == 0 ? Tx_ : Ty_).transpose();
+    U = -U;
+    linv_factored_.block[h] = qp::FactoredBlock{
+        2, h, 2 * m_, U.data(), nw, Zpj_[j_].data(), static_cast<int>(Zpj_[j_].rows())};
   }
   if (!pd) Linv(0, 0) = kNaN;  // reported by the solver as invalid input
 }
@@ -462,6 +481,7 @@ void TranslationMpc::build_cop_rows(const TranslationMpcInput& in) {
   const auto moving = [&](int i, int st) {
     return st < m_ - 1 && L.in_transfer(i) && !(st == 0 && in.feet[0] == Support::kDouble);
   };
+  for (CopCache& c : cop_cache_) c.reg = nullptr;  // the regions of this build (add_cop_rows)
   int rows = 0;
   for (int i = 0; i < N; ++i) {
     const int st = L.step_of_interval(i);
@@ -489,11 +509,28 @@ int TranslationMpc::add_cop_rows(const TranslationMpcInput& in, int i, const Sup
   // the compressed rows the solver reads (last_problem() scatters them into the dense A).
   const double b = pred_.b();
   const bool footsteps = s0 >= 1 || (s1 >= 1 && lambda > 0.0);
+  // n_dᵀF(s0) and n_dᵀF(s1) of every slab: the same for all intervals of a step (a transfer's
+  // second region in the second slot), computed once a build.
+  CopCache& cc = cop_cache_[slab0 == 0 ? 0 : 1];
+  if (footsteps && !(cc.reg == &reg && cc.s0 == s0 && cc.s1 == s1)) {
+    for (int d = 0; d < reg.count; ++d) {
+      const double nx = reg.normal[d].x(), ny = reg.normal[d].y();
+      double* f0 = cc.f0.data() + static_cast<size_t>(d) * nw_;
+      double* f1 = cc.f1.data() + static_cast<size_t>(d) * nw_;
+      for (int q = 0; q < nw_; ++q) {
+        f0[q] = nx * Fx_(s0, q) + ny * Fy_(s0, q);
+        f1[q] = nx * Fx_(s1, q) + ny * Fy_(s1, q);
+      }
+    }
+    cc.reg = &reg, cc.s0 = s0, cc.s1 = s1;
+  }
   for (int d = 0; d < reg.count && r < rows; ++d, ++r) {
     const double nx = reg.normal[d].x(), ny = reg.normal[d].y();
     double off = 0.0;
     if (i < 1) off = b * (nx * (in.cp.x() - in.f0.x()) + ny * (in.cp.y() - in.f0.y()));
-    write_cop_row(r, i, Vec2(nx, ny), footsteps ? s0 : -1, s1, lambda);
+    const size_t fd = static_cast<size_t>(d) * nw_;
+    write_cop_row(r, i, Vec2(nx, ny), footsteps ? s0 : -1, s1, lambda, cc.f0.data() + fd,
+                  cc.f1.data() + fd);
     lbA_(r) = reg.lo[d] - off;
     ubA_(r) = reg.hi[d] - off;
     row_interval_[r] = i;
@@ -502,9 +539,11 @@ int TranslationMpc::add_cop_rows(const TranslationMpcInput& in, int i, const Sup
   return r;
 }
 
-void TranslationMpc::write_cop_row(int r, int i, const Vec2& nd, int s0, int s1, double lambda) {
+void TranslationMpc::write_cop_row(int r, int i, const Vec2& nd, int s0, int s1, double lambda,
+                                   const double* ndF0, const double* ndF1) {
   // Row r's non-zeros in increasing column order: ξ_x (i−1, i), ξ_y (N+i−1, N+i), and unless
-  // s0 < 0 the footsteps, −n_dᵀ((1 − λ) F(s0) + λ F(s1)) (−n_dᵀ F(s0) when s0 = s1).
+  // s0 < 0 the footsteps, −n_dᵀ((1 − λ) F(s0) + λ F(s1)) (−n_dᵀ F(s0) when s0 = s1), from
+  // ndF0 = n_dᵀF(s0) and ndF1 = n_dᵀF(s1) (add_cop_rows).
   const int N = N_;
   const double a = pred_.a(), b = pred_.b();
   const size_t base = static_cast<size_t>(r) * (4 + nw_);
@@ -520,10 +559,10 @@ void TranslationMpc::write_cop_row(int r, int i, const Vec2& nd, int s0, int s1,
   if (i >= 1) put(N + i - 1, b * nd.y());
   put(N + i, a * nd.y());
   if (s0 >= 0) {
-    for (int q = 0; q < nw_; ++q) {
-      const double f0 = nd.x() * Fx_(s0, q) + nd.y() * Fy_(s0, q);
-      const double f1 = nd.x() * Fx_(s1, q) + nd.y() * Fy_(s1, q);
-      put(2 * N + q, s0 == s1 ? -f0 : -(1.0 - lambda) * f0 - lambda * f1);
+    if (s0 == s1) {
+      for (int q = 0; q < nw_; ++q) put(2 * N + q, -ndF0[q]);
+    } else {
+      for (int q = 0; q < nw_; ++q) put(2 * N + q, -(1.0 - lambda) * ndF0[q] - lambda * ndF1[q]);
     }
   }
   row_count_[r] = k;
@@ -619,9 +658,11 @@ const TranslationMpcResult& TranslationMpc::solve(const TranslationMpcInput& in)
   build(in);
   if (s_.qp.warm_start) warm_start_guess(in);
   lap(prof_, CycleStage::kTranslationRows);
-  qp::QpProblem prob = problem_view();  // the lower triangle of H only (last_problem)
-  prob.rows = &sparse_rows_;            // the solver never reads A densely
-  prob.blocks = &blocks_;               // nor the zero ξ_x–ξ_y blocks of H and L⁻¹
+  qp::QpProblem prob = problem_view();   // the lower triangle of H only (last_problem)
+  prob.rows = &sparse_rows_;             // the solver never reads A densely
+  prob.blocks = &blocks_;                // nor the zero ξ_x–ξ_y blocks of H and L⁻¹
+  prob.linv_factored = &linv_factored_;  // L⁻¹'s footstep rows in product form (build_factor)
+  prob.h_factored = &h_factored_;        // and H's (build_hessian)
   prob.objective_limit = in.cost_limit - constant_;  // result_.cost = objective + constant_
   const qp::QpResult& qr = solver_.solve_with_inverse_factor(prob, Linvj_[j_]);
   lap(prof_, CycleStage::kTranslationSolve);

@@ -216,12 +216,14 @@ struct DenseQpSolver::Workspace {
         sp_cnt(max_m),
         sp_col(static_cast<size_t>(max_m) * max_n),
         sp_val(static_cast<size_t>(max_m) * max_n),
-        guess(max_n + max_m) {
+        guess(max_n + max_m),
+        pacc(max_n, FactoredBlocks::kMax + 1) {
     L.setZero();
     Q.setZero();
     R.setZero();
     Nb.setZero();  // touched here, not at their first use in a cycle (page faults: tail latency)
     Bb.setZero();
+    pacc.setZero();
   }
 
   // ---- problem views for the current solve ----
@@ -256,6 +258,44 @@ struct DenseQpSolver::Workspace {
     for (int b = 0; b < nb; ++b) copy_of[b] = p->same_diagonal_as(b);
     for (int I = 0; I < nb; ++I)
       for (int J = 0; J < I; ++J) bnz[static_cast<size_t>(I) * kMaxB + J] = p->lower(I, J);
+  }
+
+  // ---- blocks in product form U Vᵀ (QpProblem::linv_factored, h_factored) ----
+  using CMap = Eigen::Map<const MatX, 0, Eigen::OuterStride<>>;
+  const FactoredBlocks* lf = nullptr;                       // of L⁻¹
+  const FactoredBlocks* hf = nullptr;                       // of H
+  std::array<signed char, kMaxB * kMaxB> lf_at{}, hf_at{};  // block (I, J): its entry, or −1
+  MatX pacc;  // rank-sized accumulators: column f for L⁻¹'s block f, the last a scratch
+  static void index_factored(const FactoredBlocks* f, std::array<signed char, kMaxB * kMaxB>& at) {
+    at.fill(-1);
+    if (!f) return;
+    for (int e = 0; e < f->count; ++e)
+      at[static_cast<size_t>(f->block[e].I) * kMaxB + f->block[e].J] = static_cast<signed char>(e);
+  }
+  const FactoredBlock* lfac(int I, int J) const {
+    const int e = lf_at[static_cast<size_t>(I) * kMaxB + J];
+    return e < 0 ? nullptr : &lf->block[e];
+  }
+  const FactoredBlock* hfac(int I, int J) const {
+    const int e = hf_at[static_cast<size_t>(I) * kMaxB + J];
+    return e < 0 ? nullptr : &hf->block[e];
+  }
+  CMap fU(const FactoredBlock& f) const {
+    return CMap(f.U, blen(f.I), f.rank, Eigen::OuterStride<>(f.ldu));
+  }
+  CMap fV(const FactoredBlock& f) const {
+    return CMap(f.V, blen(f.J), f.rank, Eigen::OuterStride<>(f.ldv));
+  }
+  // out += U (Vᵀ v) and out += V (Uᵀ v) through the scratch column of pacc.
+  void factored_times(const FactoredBlock& f, const double* v, double* out) {
+    auto t = pacc.col(FactoredBlocks::kMax).head(f.rank);
+    t.noalias() = fV(f).transpose() * Eigen::Map<const VecX>(v, blen(f.J));
+    Eigen::Map<VecX>(out, blen(f.I)).noalias() += fU(f) * t;
+  }
+  void factored_t_times(const FactoredBlock& f, const double* v, double* out) {
+    auto t = pacc.col(FactoredBlocks::kMax).head(f.rank);
+    t.noalias() = fU(f).transpose() * Eigen::Map<const VecX>(v, blen(f.I));
+    Eigen::Map<VecX>(out, blen(f.J)).noalias() += fV(f) * t;
   }
 
   // ---- factorisation ----
@@ -556,12 +596,14 @@ struct DenseQpSolver::Workspace {
     const int J = block_of(k);
     long len = bs[J + 1] - k;
     for (int I = J + 1; I < nb; ++I)
-      if (nz(I, J)) len += blen(I);
+      if (nz(I, J)) len += lfac(I, J) ? lfac(I, J)->rank : blen(I);
     return len;
   }
   // out ← alpha · Linv(:, k) (kAssign) or out += alpha · Linv(:, k), over those entries only.
+  // A block in product form U Vᵀ: out += alpha U V(k, :)ᵀ (kAssign: out ← …), or with `acc`
+  // the accumulator of that block (pacc) += alpha V(k, :)ᵀ, for one U product later.
   template <bool kAssign>
-  void linv_column(int k, double alpha, Eigen::Ref<VecX> out) const {
+  void linv_column(int k, double alpha, Eigen::Ref<VecX> out, bool acc = false) {
     const int J = block_of(k);
     const auto put = [&](int r0, int len) {
       if constexpr (kAssign)
@@ -570,8 +612,25 @@ struct DenseQpSolver::Workspace {
         out.segment(r0, len) += alpha * linv->col(k).segment(r0, len);
     };
     put(k, bs[J + 1] - k);
-    for (int I = J + 1; I < nb; ++I)
-      if (nz(I, J)) put(bs[I], blen(I));
+    for (int I = J + 1; I < nb; ++I) {
+      if (!nz(I, J)) continue;
+      const FactoredBlock* f = lfac(I, J);
+      if (!f) {
+        put(bs[I], blen(I));
+        continue;
+      }
+      const auto vk = fV(*f).row(k - bs[J]).transpose();
+      if (acc) {
+        pacc.col(lf_at[static_cast<size_t>(I) * kMaxB + J]).head(f->rank) += alpha * vk;
+        continue;
+      }
+      auto t = pacc.col(FactoredBlocks::kMax).head(f->rank);
+      t = alpha * vk;
+      if constexpr (kAssign)
+        out.segment(bs[I], blen(I)).noalias() = fU(*f) * t;
+      else
+        out.segment(bs[I], blen(I)).noalias() += fU(*f) * t;
+    }
   }
   // Multiply-adds of L⁻¹aᵢ formed column by column from Linv.
   long sparse_image_cost(int i) const {
@@ -579,14 +638,25 @@ struct DenseQpSolver::Workspace {
     long cost = 0;
     for (int k = 0; k < sp_cnt[i]; ++k)
       cost += structured ? linv_column_length(cols[k]) : n - cols[k];
+    if (lf)  // the U products of the blocks in product form
+      for (int e = 0; e < lf->count; ++e)
+        cost += static_cast<long>(blen(lf->block[e].I)) * lf->block[e].rank;
     return cost;
   }
   // out ← sg · Linv aᵢ = sg · Σ_k a_ik Linv(:, k) (Linv lower triangular: rows k..n−1).
-  void sparse_linv_image(int i, double sg, Eigen::Ref<VecX> out) const {
+  // With blocks in product form, their part is U (Σ_k a_ik V(k, :)ᵀ): one U product a block.
+  void sparse_linv_image(int i, double sg, Eigen::Ref<VecX> out) {
     const int* cols = row_cols(i);
     const double* vals = row_vals(i);
     out.setZero();
-    for (int k = 0; k < sp_cnt[i]; ++k) linv_column<false>(cols[k], sg * vals[k], out);
+    if (lf)
+      for (int e = 0; e < lf->count; ++e) pacc.col(e).head(lf->block[e].rank).setZero();
+    for (int k = 0; k < sp_cnt[i]; ++k) linv_column<false>(cols[k], sg * vals[k], out, lf);
+    if (!lf) return;
+    for (int e = 0; e < lf->count; ++e) {
+      const FactoredBlock& f = lf->block[e];
+      out.segment(bs[f.I], blen(f.I)).noalias() += fU(f) * pacc.col(e).head(f.rank);
+    }
   }
   // f(K, I0, I1) for the diagonal blocks: block K's storage serves blocks I0 and I1 (two
   // columns, I1 ≥ 0) or I0 alone (I1 = −1); every block once. Without copies f(I, I, −1).
@@ -626,6 +696,11 @@ struct DenseQpSolver::Workspace {
     for (int I = 1; I < nb; ++I)
       for (int J = 0; J < I; ++J) {
         if (!nz(I, J)) continue;
+        if (const FactoredBlock* f = hfac(I, J)) {
+          factored_times(*f, xv.data() + bs[J], hx.data() + bs[I]);
+          factored_t_times(*f, xv.data() + bs[I], hx.data() + bs[J]);
+          continue;
+        }
         const auto HIJ = H.block(bs[I], bs[J], blen(I), blen(J));
         hx.segment(bs[I], blen(I)).noalias() += HIJ * xv.segment(bs[J], blen(J));
         hx.segment(bs[J], blen(J)).noalias() += HIJ.transpose() * xv.segment(bs[I], blen(I));
@@ -636,6 +711,13 @@ struct DenseQpSolver::Workspace {
   // Linv: a small triangular block times a panel plus one general product below it. Every
   // piece is small enough for Eigen's stack-allocated blocking buffers (no heap).
   void linv_times_batch(int k) {
+    if (lf) {  // blocks in product form: column by column, by blocks (apply_linv)
+      for (int c = 0; c < k; ++c) {
+        Bb.col(c).head(n) = Nb.col(c).head(n);
+        apply_linv(Bb.col(c).head(n));
+      }
+      return;
+    }
     constexpr int kPanel = 32;
     auto B = Bb.topLeftCorner(n, k);
     B.setZero();
@@ -663,9 +745,13 @@ struct DenseQpSolver::Workspace {
       });
       for (int I = 1; I < nb; ++I) {
         auto oI = tmp2.segment(bs[I], blen(I));
-        for (int J = 0; J < I; ++J)
-          if (nz(I, J))
+        for (int J = 0; J < I; ++J) {
+          if (!nz(I, J)) continue;
+          if (const FactoredBlock* f = lfac(I, J))
+            factored_times(*f, v.data() + bs[J], tmp2.data() + bs[I]);
+          else
             oI.noalias() += linv->block(bs[I], bs[J], blen(I), blen(J)) * v.segment(bs[J], blen(J));
+        }
       }
       v = tmp2.head(n);
     } else {
@@ -687,10 +773,14 @@ struct DenseQpSolver::Workspace {
       for (int J = 0; J < nb; ++J) {
         const int sJ = bs[J], nJ = blen(J);
         auto oJ = tmp2.segment(sJ, nJ);
-        for (int I = J + 1; I < nb; ++I)
-          if (nz(I, J))
+        for (int I = J + 1; I < nb; ++I) {
+          if (!nz(I, J)) continue;
+          if (const FactoredBlock* f = lfac(I, J))
+            factored_t_times(*f, v.data() + bs[I], tmp2.data() + sJ);
+          else
             oJ.noalias() +=
                 linv->block(bs[I], sJ, blen(I), nJ).transpose() * v.segment(bs[I], blen(I));
+        }
       }
       v = tmp2.head(n);
     } else {
@@ -966,6 +1056,8 @@ bool DenseQpSolver::input_is_valid(const QpProblem& p, const CRefMatX* linv) con
   if (p.rows && !sparse_rows_valid(*p.rows, n, m)) return false;
   if (p.blocks && !block_pattern_valid(*p.blocks, n)) return false;
   if ((p.linv_g && !linv) || (p.unconstrained_x && !p.linv_g)) return false;
+  for (const FactoredBlocks* f : {p.linv_factored, p.h_factored})
+    if (f && (!linv || !p.blocks || !factored_blocks_valid(*f, *p.blocks))) return false;
   for (int i = 0; i < n; ++i) {
     const double l = p.lb[i], u = p.ub[i];
     if (std::isnan(l) || std::isnan(u) || l > u || l == kInf || u == -kInf) return false;
@@ -981,13 +1073,17 @@ bool DenseQpSolver::input_is_valid(const QpProblem& p, const CRefMatX* linv) con
 // checked like A's, through A x).
 bool DenseQpSolver::sparse_rows_valid(const SparseRows& r, int n, int m) {
   if (m > 0 && (!r.count || !r.col || !r.val || r.stride < 0)) return false;
+  // Strictly increasing from a first column ≥ 0 to a last < n: one branch-free pass a row.
+  bool bad = false;
   for (int i = 0; i < m; ++i) {
-    if (r.count[i] < 0 || r.count[i] > std::min(n, r.stride)) return false;
+    const int k = r.count[i];
+    if (k < 0 || k > std::min(n, r.stride)) return false;
+    if (k == 0) continue;
     const int* c = r.col + static_cast<size_t>(i) * r.stride;
-    for (int t = 0; t < r.count[i]; ++t)
-      if (c[t] < 0 || c[t] >= n || (t > 0 && c[t] <= c[t - 1])) return false;
+    bad |= c[0] < 0 || c[k - 1] >= n;
+    for (int t = 1; t < k; ++t) bad |= c[t] <= c[t - 1];
   }
-  return true;
+  return !bad;
 }
 
 // 1..kMaxBlocks blocks from 0 to n, each non-empty; a diagonal copy of an earlier block of its
@@ -1006,6 +1102,22 @@ bool DenseQpSolver::block_pattern_valid(const BlockPattern& b, int n) {
   return true;
 }
 
+// 0..kMax blocks, each (I, J) with J < I < count marked in the pattern and named once, rank
+// 1..n, U and V given with leading dimensions at least their rows.
+bool DenseQpSolver::factored_blocks_valid(const FactoredBlocks& f, const BlockPattern& b) {
+  if (f.count < 0 || f.count > FactoredBlocks::kMax) return false;
+  for (int e = 0; e < f.count; ++e) {
+    const FactoredBlock& x = f.block[e];
+    if (x.J < 0 || x.I <= x.J || x.I >= b.count || !b.lower(x.I, x.J)) return false;
+    const int li = b.start[x.I + 1] - b.start[x.I], lj = b.start[x.J + 1] - b.start[x.J];
+    if (x.rank < 1 || x.rank > b.start[b.count] || !x.U || !x.V || x.ldu < li || x.ldv < lj)
+      return false;
+    for (int d = 0; d < e; ++d)
+      if (f.block[d].I == x.I && f.block[d].J == x.J) return false;
+  }
+  return true;
+}
+
 // The workspace set up for a solve of the (valid) problem p.
 void DenseQpSolver::begin_solve(const QpProblem& p, const CRefMatX* linv) {
   Workspace& ws = *ws_;
@@ -1018,6 +1130,10 @@ void DenseQpSolver::begin_solve(const QpProblem& p, const CRefMatX* linv) {
   ws.q = 0;
   ws.have_h = p.H.rows() == n && p.H.cols() == n;
   ws.set_blocks(p.blocks);
+  ws.lf = p.linv_factored && p.linv_factored->count > 0 ? p.linv_factored : nullptr;
+  ws.hf = p.h_factored && p.h_factored->count > 0 ? p.h_factored : nullptr;
+  Workspace::index_factored(ws.lf, ws.lf_at);
+  Workspace::index_factored(ws.hf, ws.hf_at);
   std::fill(ws.state.begin(), ws.state.begin() + n + m, kInactive);
   std::fill(ws.sp_cnt.begin(), ws.sp_cnt.begin() + m, -1);
   ws.sp_all = ws.sp_given = false;

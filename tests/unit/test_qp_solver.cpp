@@ -554,6 +554,165 @@ TEST(qp_status, InvalidBlockPattern) {
   EXPECT_EQ(solver.solve(p).status, QpStatus::kOptimal);
 }
 
+// QpProblem::linv_factored / h_factored: L⁻¹ = [A 0 0; 0 B 0; X Y C] with X = U_x V_xᵀ and
+// Y = U_y V_yᵀ of rank r (1..len + 2: also above the block's size), so H = (L⁻ᵀL⁻¹)⁻¹ has
+// (2, h) blocks of the same rank, −C⁻¹U_h ((A⁻¹A⁻ᵀ or B⁻¹B⁻ᵀ) V_h)ᵀ (the translation MPC's
+// footstep rows). Those blocks of the dense Linv and H passed are NaN: the solver must not read
+// them. Against the plain solve (no pattern, the whole Linv and H), cold and from its exact
+// working set, with dense rows (the batch of forced adds) and sparse ones (column images).
+struct FactoredQp {
+  RandomQp q;
+  MatX Linv, Ux, Vx, Uy, Vy, HUx, HVx, HUy, HVy;
+  BlockPattern pattern;
+  int s1 = 0, s2 = 0;
+};
+
+MatX random_lower(int len, std::mt19937_64& rng) {
+  std::normal_distribution<double> nd;
+  MatX T = MatX::Zero(len, len);
+  for (int j = 0; j < len; ++j) {
+    T(j, j) = 1.0 + std::abs(nd(rng));
+    for (int i = j + 1; i < len; ++i) T(i, j) = 0.3 * nd(rng) / std::sqrt(len);
+  }
+  return T;
+}
+
+MatX random_dense(int r, int c, double sc, std::mt19937_64& rng) {
+  std::normal_distribution<double> nd;
+  MatX M(r, c);
+  for (int j = 0; j < c; ++j)
+    for (int i = 0; i < r; ++i) M(i, j) = sc * nd(rng);
+  return M;
+}
+
+FactoredQp factored_qp(std::mt19937_64& rng, int k) {
+  RandomQpOptions o;
+  const bool big = k % 3 == 0;
+  const int la = big ? rand_int(rng, 20, 64) : rand_int(rng, 1, 12);
+  const int lb = k % 2 == 0 ? la : rand_int(rng, 1, 12), lc = rand_int(rng, 1, 16);
+  o.n = la + lb + lc;
+  o.m = big ? rand_int(rng, 20, 200) : rand_int(rng, 0, 50);
+  o.pull = std::uniform_real_distribution<double>(0.5, 6.0)(rng);
+  const double density = k % 4 < 2 ? 1.0 : 0.1;
+  FactoredQp f{sparsified(random_qp(o, rng), density, 0.0, rng)};
+  const int n = o.n, s1 = la, s2 = la + lb;
+  f.s1 = s1, f.s2 = s2;
+  const int rx = rand_int(rng, 1, la + 2), ry = rand_int(rng, 1, lb + 2);
+  f.Ux = random_dense(lc, rx, 0.3 / std::sqrt(n), rng), f.Vx = random_dense(la, rx, 1.0, rng);
+  f.Uy = random_dense(lc, ry, 0.3 / std::sqrt(n), rng), f.Vy = random_dense(lb, ry, 1.0, rng);
+  MatX& Linv = f.Linv;
+  Linv = MatX::Zero(n, n);
+  Linv.block(0, 0, la, la) = random_lower(la, rng);
+  Linv.block(s1, s1, lb, lb) = k % 2 == 0 ? MatX(Linv.block(0, 0, la, la)) : random_lower(lb, rng);
+  Linv.block(s2, s2, lc, lc) = random_lower(lc, rng);
+  Linv.block(s2, 0, lc, la) = f.Ux * f.Vx.transpose();
+  Linv.block(s2, s1, lc, lb) = f.Uy * f.Vy.transpose();
+  const MatX L = Linv.triangularView<Eigen::Lower>().solve(MatX::Identity(n, n));
+  f.q.H = L * L.transpose();
+  f.q.H = 0.5 * (f.q.H + f.q.H.transpose()).eval();
+  f.q.H.block(s1, 0, lb, la).setZero();
+  f.q.H.block(0, s1, la, lb).setZero();
+  // H's (2, h) blocks: −C⁻¹ U_h (D_h V_h)ᵀ with D_h = A⁻¹A⁻ᵀ (B⁻¹B⁻ᵀ), C⁻¹ = L's (2, 2).
+  const MatX Ci = L.block(s2, s2, lc, lc), Ai = L.block(0, 0, la, la);
+  const MatX Bi = L.block(s1, s1, lb, lb);
+  f.HUx = -Ci * f.Ux, f.HVx = Ai * Ai.transpose() * f.Vx;
+  f.HUy = -Ci * f.Uy, f.HVy = Bi * Bi.transpose() * f.Vy;
+  f.pattern.count = 3;
+  f.pattern.start = {0, s1, s2, n};
+  f.pattern.set_lower(2, 0);
+  f.pattern.set_lower(2, 1);
+  if (k % 2 == 0) f.pattern.set_same_diagonal(1, 0);
+  return f;
+}
+
+TEST(qp_kkt, FactoredBlocksGiveTheSameSolution) {
+  std::mt19937_64 rng(43);
+  double worst = 0.0;
+  for (int k = 0; k < 120; ++k) {
+    const FactoredQp f = factored_qp(rng, k);
+    const int n = f.q.n(), s2 = f.s2, lc = n - s2, la = f.s1, lb = s2 - f.s1;
+    FactoredBlocks lf, hf;
+    lf.count = hf.count = 2;
+    lf.block[0] = FactoredBlock{2, 0, int(f.Vx.cols()), f.Ux.data(), lc, f.Vx.data(), la};
+    lf.block[1] = FactoredBlock{2, 1, int(f.Vy.cols()), f.Uy.data(), lc, f.Vy.data(), lb};
+    hf.block[0] = FactoredBlock{2, 0, int(f.Vx.cols()), f.HUx.data(), lc, f.HVx.data(), la};
+    hf.block[1] = FactoredBlock{2, 1, int(f.Vy.cols()), f.HUy.data(), lc, f.HVy.data(), lb};
+    MatX Lnan = f.Linv, Hnan = f.q.H;
+    Lnan.block(s2, 0, lc, s2).setConstant(kNaN);
+    Hnan.block(s2, 0, lc, s2).setConstant(kNaN);  // the lower triangle's blocks and their mirror
+    Hnan.block(0, s2, s2, lc).setConstant(kNaN);
+    QpProblem with = f.q.problem();
+    with.H = Hnan;
+    with.blocks = &f.pattern;
+    with.linv_factored = &lf;
+    with.h_factored = &hf;
+    QpSettings st;
+    st.max_iterations = 100000;
+    DenseQpSolver plain(n, std::max(1, f.q.m()), st), factored(n, std::max(1, f.q.m()), st);
+    const QpResult& ra = plain.solve_with_inverse_factor(f.q.problem(), f.Linv);
+    ASSERT_EQ(ra.status, QpStatus::kOptimal) << k;
+    const VecX xa = ra.x.head(n);
+    const std::vector<ActiveConstraint> exact(ra.active_set.begin(), ra.active_set.end());
+    for (int trial = 0; trial < 2; ++trial) {  // cold, then from the exact working set
+      std::vector<ActiveConstraint> guess;
+      if (trial == 1) guess = exact;
+      factored.set_working_set_guess(guess.data(), static_cast<int>(guess.size()));
+      const QpResult& rb = factored.solve_with_inverse_factor(with, Lnan);
+      ASSERT_EQ(rb.status, QpStatus::kOptimal) << k << " trial " << trial;
+      EXPECT_LE(kkt_residuals(f.q.problem(), rb).max(), kKktTol) << k << " trial " << trial;
+      EXPECT_LE(rel_diff(rb.x.head(n), xa), 1e-9) << k << " trial " << trial;
+      EXPECT_NEAR(rb.objective, ra.objective, 1e-9 * (1.0 + std::abs(ra.objective))) << k;
+      EXPECT_TRUE(std::isfinite(rb.stationarity_residual)) << k;
+      worst = std::max(worst, rel_diff(rb.x.head(n), xa));
+    }
+  }
+  std::printf("[ qp ] factored blocks: worst difference %.2e\n", worst);
+}
+
+TEST(qp_status, InvalidFactoredBlocks) {
+  std::mt19937_64 rng(47);
+  RandomQpOptions o;
+  o.n = 6;
+  o.m = 4;
+  const RandomQp q = random_qp(o, rng);
+  const MatX L = Eigen::LLT<MatX>(q.H).matrixL();
+  const MatX Linv = L.triangularView<Eigen::Lower>().solve(MatX::Identity(o.n, o.n));
+  const MatX U = MatX::Zero(3, 2), V = MatX::Zero(3, 2);
+  BlockPattern b;
+  b.count = 2;
+  b.start = {0, 3, 6};
+  b.set_lower(1, 0);
+  DenseQpSolver solver(o.n, o.m);
+  for (int bad = 0; bad < 8; ++bad) {
+    FactoredBlocks f;
+    f.count = 1;
+    f.block[0] = FactoredBlock{1, 0, 2, U.data(), 3, V.data(), 3};
+    QpProblem p = q.problem();
+    p.blocks = &b;
+    p.linv_factored = &f;
+    if (bad == 0) f.block[0].I = 0;                              // not below the diagonal
+    if (bad == 1) f.block[0].rank = 0;                           // no rank
+    if (bad == 2) f.block[0].ldv = 2;                            // leading dimension too small
+    if (bad == 3) f.block[0].U = nullptr;                        // no U
+    if (bad == 4) f.count = 2, f.block[1] = f.block[0];          // named twice
+    if (bad == 5) p.blocks = nullptr;                            // no pattern
+    if (bad == 6) f.count = FactoredBlocks::kMax + 1;            // too many
+    if (bad == 7) p.linv_factored = nullptr, p.h_factored = &f;  // H factored, solver factors H
+    const QpStatus s =
+        bad == 7 ? solver.solve(p).status : solver.solve_with_inverse_factor(p, Linv).status;
+    EXPECT_EQ(s, QpStatus::kInvalidInput) << bad;
+  }
+  BlockPattern unmarked = b;
+  unmarked.nonzero.fill(false);
+  FactoredBlocks f;
+  f.count = 1;
+  f.block[0] = FactoredBlock{1, 0, 2, U.data(), 3, V.data(), 3};
+  QpProblem p = q.problem();
+  p.blocks = &unmarked;  // the block is not marked non-zero
+  p.linv_factored = &f;
+  EXPECT_EQ(solver.solve_with_inverse_factor(p, Linv).status, QpStatus::kInvalidInput);
+}
+
 TEST(qp_kkt, FixedVariablesAndEqualityRowsMixed) {
   // lb = ub on variables and lbA = ubA on rows describing the same constraint (dependent
   // equalities, consistent): the duplicate must be skipped, not reported infeasible.

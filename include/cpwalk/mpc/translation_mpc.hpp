@@ -174,7 +174,8 @@ class TranslationMpc {
   void build_cop_rows(const TranslationMpcInput& in);
   int add_cop_rows(const TranslationMpcInput& in, int i, const SupportRegion& reg, int s0, int s1,
                    double lambda, int r, int rows, int slab0 = 0);
-  void write_cop_row(int r, int i, const Vec2& nd, int s0, int s1, double lambda);
+  void write_cop_row(int r, int i, const Vec2& nd, int s0, int s1, double lambda,
+                     const double* ndF0, const double* ndF1);
   void classify_step1(const TranslationMpcInput& in, const VecX& x);
   void write_plan(const TranslationMpcInput& in, const VecX& x);
   void warm_start_guess(const TranslationMpcInput& in);
@@ -194,6 +195,8 @@ class TranslationMpc {
   // same symmetric matrix), the solver reading the lower triangle.
   mutable std::vector<MatX> Hj_;
   std::vector<MatX> Linvj_, Xi_fj_, Zj_, Zpj_, ZtZj_;
+  // Per phase: Z0 (N × 2m, build_factor_basis), V of H's footstep rows in product form.
+  std::vector<MatX> Z0j_;
   // Per phase j (build_reference_sums): S (N × m), column q − 1 the suffix sum
   // Σ_{r=q}^{m−1} Ξ_f(:, r) + Ξ_ξN, so that column 2(q−1)+c of G_h is F_h(m, 2(q−1)+c) times it;
   // and the Gram W = [Ξ_f Ξ_ξN]ᵀ[Ξ_f Ξ_ξN] ((m+1)², build_hessian).
@@ -201,7 +204,21 @@ class TranslationMpc {
   std::vector<VecX> Xi_Nj_;
   qp::DenseQpSolver solver_;
   // workspace
-  MatX Fx_, Fy_, Gx_, Gy_, Tx_, Ty_, ZT_, M_, S_, L22_, L22inv_;
+  MatX Fx_, Fy_, Gx_, Gy_, Tx_, Ty_, ZT_, S_, L22_, L22inv_;
+  // L⁻¹'s footstep rows in product form for the solver: block (2, h) = U_h (L0⁻ᵀZ)ᵀ (build_factor).
+  MatX Ux_, Uy_;
+  qp::FactoredBlocks linv_factored_;
+  // H's footstep rows in product form: block (2, h) = T_hᵀ Z0ᵀ (build_hessian).
+  MatX HUx_, HUy_;
+  qp::FactoredBlocks h_factored_;
+  // n_dᵀF(s0), n_dᵀF(s1) of each slab d of a region (add_cop_rows), for the region and steps of
+  // the key; slot 1 a transfer's second region. Row d from d · nw.
+  struct CopCache {
+    const SupportRegion* reg = nullptr;
+    int s0 = -1, s1 = -1;
+    std::vector<double> f0, f1;
+  };
+  std::array<CopCache, 2> cop_cache_;
   // The dense CoP rows: written by last_problem() only, from the compressed rows (row_col_,
   // row_val_) a cycle writes. The solver gets a view of the right shape, which it does not read.
   mutable MatX A_;

@@ -154,6 +154,28 @@ struct BlockPattern {
   int same_diagonal_as(int I) const { return same_diagonal[static_cast<size_t>(I)] - 1; }
 };
 
+/// @brief One off-diagonal block (I, J), I > J, of the pattern given in product form U Vᵀ
+/// (QpProblem::linv_factored, QpProblem::h_factored; docs/qp.md "Blocks in product form"):
+/// U is len(I) × rank, V len(J) × rank, both column-major with leading dimensions ldu ≥ len(I),
+/// ldv ≥ len(J). The solver then never reads that block of the dense matrix.
+struct FactoredBlock {
+  int I = 0;                  ///< block row (of the BlockPattern), I > J
+  int J = 0;                  ///< block column
+  int rank = 0;               ///< columns of U and V, ≥ 1
+  const double* U = nullptr;  ///< len(I) × rank
+  int ldu = 0;                ///< leading dimension of U
+  const double* V = nullptr;  ///< len(J) × rank
+  int ldv = 0;                ///< leading dimension of V
+};
+
+/// @brief Off-diagonal blocks in product form (FactoredBlock), at most kMax, each marked in the
+/// BlockPattern and named once.
+struct FactoredBlocks {
+  static constexpr int kMax = 4;          ///< most blocks in product form
+  int count = 0;                          ///< blocks in use, 0..kMax
+  std::array<FactoredBlock, kMax> block;  ///< the blocks, [0, count)
+};
+
 /// @brief Problem data for one solve, as views (no copies). n = g.size(), m = A.rows() (m may be
 /// 0).
 struct QpProblem {
@@ -168,6 +190,13 @@ struct QpProblem {
   const SparseRows* rows = nullptr;
   /** @brief Optional: the zero blocks of H and L⁻¹ (BlockPattern); nullptr: dense. */
   const BlockPattern* blocks = nullptr;
+  /** @brief Optional, inverse-factor mode with `blocks`: off-diagonal blocks of L⁻¹ given as
+   *  U Vᵀ (FactoredBlocks); the solver never reads them in Linv (they may hold anything). For a
+   *  caller whose factor has low-rank blocks that cost more to form than to apply. */
+  const FactoredBlocks* linv_factored = nullptr;
+  /** @brief Optional, inverse-factor mode with `blocks`: off-diagonal blocks of H's lower
+   *  triangle given as U Vᵀ (their mirror is V Uᵀ); the solver never reads them in H. */
+  const FactoredBlocks* h_factored = nullptr;
   /** @brief Optional: stop with QpStatus::kObjectiveLimit as soon as the optimal objective
    *  ½xᵀHx + gᵀx is known to exceed this (by more than 1e-9 relative); +inf: never. For a caller
    *  that compares candidate problems and needs only those below a bound (docs/qp.md). */
@@ -236,6 +265,7 @@ class DenseQpSolver {
   bool input_is_valid(const QpProblem& problem, const CRefMatX* linv) const;
   static bool sparse_rows_valid(const SparseRows& rows, int n, int m);
   static bool block_pattern_valid(const BlockPattern& b, int n);
+  static bool factored_blocks_valid(const FactoredBlocks& f, const BlockPattern& b);
   void begin_solve(const QpProblem& problem, const CRefMatX* linv);
   bool factorize();
   bool start_unconstrained();
