@@ -641,8 +641,7 @@ TEST(qp_kkt, FactoredBlocksGiveTheSameSolution) {
     Lnan.block(s2, 0, lc, s2).setConstant(kNaN);
     Hnan.block(s2, 0, lc, s2).setConstant(kNaN);  // the lower triangle's blocks and their mirror
     Hnan.block(0, s2, s2, lc).setConstant(kNaN);
-    QpProblem with = f.q.problem();
-    with.H = Hnan;
+    QpProblem with{Hnan, f.q.g, f.q.A, f.q.lbA, f.q.ubA, f.q.lb, f.q.ub};
     with.blocks = &f.pattern;
     with.linv_factored = &lf;
     with.h_factored = &hf;
