@@ -394,10 +394,10 @@ struct MujocoSimSettings : MeasurementFaults, ModelErrors {
    *  lead"). */
   double servo_velocity_lead = 1.0;
   /** @brief The same share for the ankle joints (l_ankle_pitch, l_ankle_roll, r_…), ≤ 2; negative
-   *  (the default −1): the others' (servo_velocity_lead). Without the lead a stance ankle's servo damps the
-   *  body's planned rotation over the sole, an ankle torque kv q̇ that moves the ZMP by
-   *  kv q̇ / (m g), several cm at a push's speeds (docs/mujoco.md, "The servos' velocity lead"):
-   *  1 keeps the ankles' whole lead while the other joints go without. */
+   *  (the default −1): the others' (servo_velocity_lead). Without the lead a stance ankle's servo
+   * damps the body's planned rotation over the sole, an ankle torque kv q̇ that moves the ZMP by kv
+   * q̇ / (m g), several cm at a push's speeds (docs/mujoco.md, "The servos' velocity lead"): 1 keeps
+   * the ankles' whole lead while the other joints go without. */
   double servo_ankle_velocity_lead = -1.0;
   std::string push_body = "chest";  ///< body that receives pushes and `com` forces
   /** @brief Sliding friction coefficient between the soles and the floor (both geoms'; MuJoCo
