@@ -305,9 +305,14 @@ bool WalkingController::timing_search_applies(const SteppingCycle& c) const {
   // Where it can matter: in push recovery (a CP error above push_recovery_trigger within
   // push_recovery_time), or with the timing off nominal (so that it comes back). Otherwise the
   // nominal timing is kept, as the full search keeps it without a push (measured,
-  // docs/formulation.md); without push detection (trigger 0) the search runs every cycle.
+  // docs/formulation.md); without push detection (trigger 0) the search runs every cycle. With
+  // timing_search_active_constraints n > 0 also after a saturated plan (more than n active
+  // constraints in the last cycle's translation QP): a deviation below the trigger that keeps
+  // the ZMP on the sole's edge (docs/stabilizer.md, "The guided walk's sideways pull").
   const bool nominal = clock_.cycles_left() == model_.samples_per_step - clock_.elapsed();
-  return out_.push_recovery || !nominal || s.push_recovery_trigger <= 0.0;
+  const int n_sat = s.timing_search_active_constraints;
+  const bool saturated = n_sat > 0 && out_.active_constraints > n_sat;
+  return out_.push_recovery || !nominal || s.push_recovery_trigger <= 0.0 || saturated;
 }
 
 double WalkingController::timing_cost(const ControllerInput& in, SteppingCycle& c, int cycles,

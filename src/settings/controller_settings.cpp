@@ -66,6 +66,7 @@ void WalkingControllerSettings::validate() const {
   require_range("step_extension_max", step_extension_max, 0.0, kMaxStepExtension);
   require_range("step_time_min", step_time_min, 0.0, 10.0);
   require_nonnegative("step_timing_weight", step_timing_weight);
+  require_int_range("timing_search_active_constraints", timing_search_active_constraints, 0, 10000);
   // At or above sampling_time no check falls inside a cycle (none is made).
   require_range("push_check_interval", push_check_interval, 0.0, 1.0);
   require_range("push_recovery_max_width", push_recovery_max_width, 0.0, 1.0);

@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -373,4 +374,61 @@ TEST(MujocoStabilizer, PushTriggerDeadZoneSeesTheSmallSwingSidePush) {
   const RunLog w = mujoco::run_scenario_mujoco(walk);
   ASSERT_FALSE(w.fallen) << "fell at " << w.fall_time;
   EXPECT_LT(recovery_share(w, 4.0), 0.05) << "walking stays out of push recovery";
+}
+
+namespace {
+
+// The full robot's candidate default of issue 14 (docs/stabilizer.md, "The guided walk's sideways
+// pull at the candidate"): the measured state, the stabilizer, S6, the velocity integral, the
+// settling and trusted anchors, the step accelerometer and the relative push trigger with its
+// dead zone and initial deviation.
+Scenario candidate(const char* name, double duration) {
+  Scenario sc = shipped(name, duration);
+  sc.controller.contact_switch_window = 0.08;
+  sc.controller.step_timing_adaptation = true;
+  MujocoSimSettings& mj = sc.mujoco;
+  mj.state_feedback_gain = 1.0;
+  mj.estimation.fused = true;
+  mj.estimation.settle_speed = 0.02;
+  mj.estimation.trust_time = 0.04;
+  mj.accelerometer_from_step = true;
+  mj.push_trigger.deviation_gain = 3.0;
+  mj.push_trigger.dead_zone = 0.003;
+  mj.push_trigger.initial_deviation = 0.01;
+  mj.swing_clearance_slope = 0.32;
+  mj.swing_landing_speed = 0.1;
+  mj.velocity_integral.gain = 1.0;
+  mj.velocity_integral.settle_time = 2.56;
+  sc.stabilizer.enabled = true;
+  sc.stabilizer.dcm_gain = 3.0;
+  sc.stabilizer.ankle_admittance = 0.02;
+  return sc;
+}
+
+}  // namespace
+
+// controller.timing_search_active_constraints (docs/stabilizer.md, "The guided walk's sideways
+// pull at the candidate"): in guidance_mujoco's sideways pull (from 20 s) the candidate walks at
+// the lateral limit; a landing leaves the CP 1 cm outwards, under the learnt trigger of that
+// cycle, so push recovery stays off and the timing search does not run while the plan keeps the
+// ZMP on the sole's outer edge for the whole stance; at the step's end the saturated QP plans an
+// 11 cm backward landing, the swing leg is flung back and the robot falls (at 24.24 s, measured
+// on main b1f437d: a premise). With the search also after a saturated plan (more than 5 active
+// constraints: walking has at most 5) the step is retimed and the pull is walked.
+TEST(MujocoStabilizer, TimingSearchAfterASaturatedPlanWalksTheGuidedSidewaysPull) {
+  Scenario off = candidate("guidance_mujoco", 25.0);
+  Scenario on = off;
+  on.controller.timing_search_active_constraints = 5;
+  const RunLog a = mujoco::run_scenario_mujoco(off);
+  const RunLog b = mujoco::run_scenario_mujoco(on);
+  EXPECT_TRUE(a.fallen) << "premise: without the search after a saturated plan it falls";
+  ASSERT_FALSE(b.fallen) << "fell at " << b.fall_time;
+  int valid = 0;
+  EXPECT_LT(worst_zmp_outside(b, &valid), 0.01);
+  EXPECT_GT(valid, 0);
+  double most_active = 0.0;
+  for (std::size_t k = 0; k < b.rows(); ++k)
+    if (value(b, k, "t") >= 20.0)
+      most_active = std::max(most_active, value(b, k, "active_constraints"));
+  EXPECT_LT(most_active, 50.0) << "no saturated plan of the kind that fell";
 }

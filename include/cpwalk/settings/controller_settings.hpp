@@ -77,6 +77,13 @@ struct WalkingControllerSettings : MpcSettings {
    *  [step_time_min, step_time_max] and the cheapest plan is kept. false: fixed timing with the
    *  push-recovery step extension. */
   bool step_timing_adaptation = true;
+  /** @brief With step_timing_adaptation, the timing search also runs in a single-support cycle
+   *  that follows one whose translation QP had more than this many active constraints (its plan
+   *  saturated: the ZMP on the sole's edge over several samples, so another timing may be
+   *  cheaper), not only in push recovery or off the nominal timing (docs/formulation.md, "Step
+   *  timing"; docs/stabilizer.md, "The guided walk's sideways pull at the candidate"). 0 = off:
+   *  the search only where push recovery or the timing asks for it. In [0, 10000]. */
+  int timing_search_active_constraints = 0;
   /** @brief 1/s², weight of the step-duration change (T − step_duration)² added to the QP's
    *  cost when candidate timings are compared (≥ 0). */
   double step_timing_weight = 0.05;
@@ -178,6 +185,9 @@ void visit_fields(V& v, WalkingControllerSettings& s) {
   v("step_time_min", s.step_time_min, "s, shortest step with step_timing_adaptation");
   v("step_timing_adaptation", s.step_timing_adaptation,
     "choose the current step's duration in [T_min, T_max] every cycle (docs/formulation.md)");
+  v("timing_search_active_constraints", s.timing_search_active_constraints,
+    "with step_timing_adaptation, search the timing also after a plan with more active "
+    "constraints, 0 = off");
   v("step_timing_weight", s.step_timing_weight,
     "1/s^2, cost of (T - step_duration)^2 between candidate timings");
   v("continuous_touchdown", s.continuous_touchdown,
