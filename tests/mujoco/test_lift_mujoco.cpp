@@ -14,6 +14,7 @@
 #include <string>
 
 #include "../scenario/run_checks.hpp"
+#include "candidate_settings.hpp"
 #include "cpwalk/io/yaml_io.hpp"
 #include "cpwalk/mujoco/mujoco_plant.hpp"
 #include "cpwalk/sim/closed_loop.hpp"
@@ -189,25 +190,8 @@ TEST(MujocoDrift, SteppingInPlaceSixtySecondsThePelvisDriftsAtMostTwoCentimetres
 // anchor"); `fixed`: with the trusted anchors and the accelerometer read over each step.
 Scenario candidate_stepping(bool fixed) {
   Scenario sc = stepping_60s();
-  sc.controller.contact_switch_window = 0.08;
-  sc.controller.step_timing_adaptation = true;
-  MujocoSimSettings& mj = sc.mujoco;
-  mj.state_feedback_gain = 1.0;
-  mj.estimation.fused = true;
-  mj.estimation.settle_speed = 0.02;
-  mj.push_trigger.deviation_gain = 3.0;
-  mj.push_trigger.dead_zone = 0.003;
-  mj.swing_clearance_slope = 0.32;
-  mj.swing_landing_speed = 0.1;
-  mj.velocity_integral.gain = 1.0;
-  mj.velocity_integral.settle_time = 2.56;
-  sc.stabilizer.enabled = true;
-  sc.stabilizer.dcm_gain = 3.0;
-  sc.stabilizer.ankle_admittance = 0.02;
-  if (fixed) {
-    mj.estimation.trust_time = 0.04;
-    mj.accelerometer_from_step = true;
-  }
+  apply_candidate(sc);
+  if (fixed) apply_trusted_anchors(sc);
   return sc;
 }
 

@@ -18,6 +18,7 @@
 #include <utility>
 
 #include "../scenario/run_checks.hpp"
+#include "candidate_settings.hpp"
 #include "cpwalk/io/yaml_io.hpp"
 #include "cpwalk/mujoco/mujoco_runner.hpp"
 #include "cpwalk/sim/log_columns.hpp"
@@ -384,24 +385,9 @@ namespace {
 // dead zone and initial deviation.
 Scenario candidate(const char* name, double duration) {
   Scenario sc = shipped(name, duration);
-  sc.controller.contact_switch_window = 0.08;
-  sc.controller.step_timing_adaptation = true;
-  MujocoSimSettings& mj = sc.mujoco;
-  mj.state_feedback_gain = 1.0;
-  mj.estimation.fused = true;
-  mj.estimation.settle_speed = 0.02;
-  mj.estimation.trust_time = 0.04;
-  mj.accelerometer_from_step = true;
-  mj.push_trigger.deviation_gain = 3.0;
-  mj.push_trigger.dead_zone = 0.003;
-  mj.push_trigger.initial_deviation = 0.01;
-  mj.swing_clearance_slope = 0.32;
-  mj.swing_landing_speed = 0.1;
-  mj.velocity_integral.gain = 1.0;
-  mj.velocity_integral.settle_time = 2.56;
-  sc.stabilizer.enabled = true;
-  sc.stabilizer.dcm_gain = 3.0;
-  sc.stabilizer.ankle_admittance = 0.02;
+  apply_candidate(sc);
+  apply_trusted_anchors(sc);
+  sc.mujoco.push_trigger.initial_deviation = 0.01;
   return sc;
 }
 
