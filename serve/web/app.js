@@ -45,7 +45,8 @@ function connect() {
   };
   ws.onclose = () => {
     app.connected = false; document.body.classList.add('disconnected');
-    showMessage('disconnected; retrying…'); setTimeout(connect, 1000);
+    showMessage('disconnected; retrying…' + (app.dropped ? ` (${app.dropped} not sent)` : ''));
+    setTimeout(connect, 1000);
   };
 }
 

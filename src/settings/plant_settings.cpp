@@ -93,7 +93,7 @@ void MujocoSimSettings::validate() const {
   require_range("swing_clearance_slope", swing_clearance_slope, 0.0, 5.0);
   require_range("swing_landing_speed", swing_landing_speed, 0.0, 2.0);
   require_range("servo_velocity_lead", servo_velocity_lead, 0.0, 2.0);
-  if (const double a = servo_ankle_velocity_lead; !(a <= 2.0))  // NaN too
+  if (const double a = servo_ankle_velocity_lead; !(std::isfinite(a) && a <= 2.0))
     fail_field("servo_ankle_velocity_lead", format_number(a),
                "a number <= 2 (negative: servo_velocity_lead's)");
   if (keyframe.empty()) fail_field("keyframe", "\"\"", "a keyframe name of the model");
