@@ -174,8 +174,12 @@ void WalkingController::begin_profile(std::chrono::steady_clock::time_point t0) 
   if (prof_) prof_->begin(t0);
 }
 
+double WalkingController::unwrap_reference(const ControllerInput& in) const {
+  return yaw_known_ ? out_.yaw_ref : in.yaw;  // the last plan's trunk yaw, or the input's own
+}
+
 bool WalkingController::needs_unwrap(const ControllerInput& in) const {
-  const double ref = yaw_known_ ? out_.yaw_ref : in.yaw;
+  const double ref = unwrap_reference(in);
   return std::abs(in.yaw - ref) > std::numbers::pi ||
          std::abs(in.left_foot.yaw - in.yaw) > std::numbers::pi ||
          std::abs(in.right_foot.yaw - in.yaw) > std::numbers::pi;
@@ -183,7 +187,7 @@ bool WalkingController::needs_unwrap(const ControllerInput& in) const {
 
 ControllerInput WalkingController::unwrap_yaws(const ControllerInput& in) const {
   ControllerInput x = in;
-  const double ref = yaw_known_ ? out_.yaw_ref : in.yaw;
+  const double ref = unwrap_reference(in);
   x.yaw = ref + wrap_angle(in.yaw - ref);
   x.left_foot.yaw = x.yaw + wrap_angle(in.left_foot.yaw - x.yaw);
   x.right_foot.yaw = x.yaw + wrap_angle(in.right_foot.yaw - x.yaw);

@@ -142,6 +142,9 @@ class WalkingController {
    *  its angles to (−π, π]): the trunk yaw more than π from the last plan's, or a foot's more
    *  than π from the trunk's. */
   bool needs_unwrap(const ControllerInput& in) const;
+  /** @brief The yaw that the input's yaws are brought within π of (needs_unwrap, unwrap_yaws):
+   *  the last plan's trunk yaw, or the input's own before the first plan. */
+  double unwrap_reference(const ControllerInput& in) const;
   /** @brief The input with its yaws brought within π of the plan's trunk yaw (the feet within π
    *  of the trunk): the orientation QP's relative bounds never see a 2π jump. */
   ControllerInput unwrap_yaws(const ControllerInput& in) const;
