@@ -1,6 +1,7 @@
 #include "cpwalk/controller/command_limiter.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace cpwalk {
 
@@ -16,6 +17,21 @@ VelocityCommand CommandLimiter::limit(const VelocityCommand& c, const VelocityLi
   saturated = !(o == c);
   applied_ = o;
   return o;
+}
+
+VelocityLimits command_limits_with_margin(const WalkingControllerSettings& s,
+                                          const VelocityCommand& margin) {
+  VelocityLimits l = s.velocity_limits;
+  if (margin.vx == 0.0 && margin.vy == 0.0 && margin.wz == 0.0) return l;
+  const StepBounds& b = s.step_bounds;
+  const double T = s.step_duration;
+  auto raise = [](double limit, double m, double bound) {
+    return std::max(limit, std::min(limit + std::abs(m), bound));
+  };
+  l.vx = raise(l.vx, margin.vx, std::min(b.max_forward, b.max_backward) / T);
+  l.vy = raise(l.vy, margin.vy, (b.max_width - b.min_width) / (2.0 * T));
+  l.wz = raise(l.wz, margin.wz, b.max_turn / T);
+  return l;
 }
 
 }  // namespace cpwalk

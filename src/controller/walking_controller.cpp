@@ -213,8 +213,8 @@ void WalkingController::step_valid(const ControllerInput& in) {
   out_.cp_error = recovery_.measure(cp, in.time, s, in.push_trigger_allowance);
   out_.push_recovery = recovery_.active(clock_.stepping(), in.time);
   lap(prof_, CycleStage::kPushRecovery);
-  out_.command =
-      limiter_.limit(in.command, s.velocity_limits, s.sampling_time, out_.command_saturated);
+  out_.command = limiter_.limit(in.command, command_limits_with_margin(s, in.command_limit_margin),
+                                s.sampling_time, out_.command_saturated);
   if (!clock_.stepping() && in.walk) {
     // Gait initiation: a double-support step; the first swing foot is the one on the side of
     // the commanded lateral motion (or turn).

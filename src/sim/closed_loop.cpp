@@ -78,6 +78,22 @@ VelocityCommand ClosedLoop::feedback(double t, const ControllerInput& in) {
   return fb;
 }
 
+// The plant's command correction (the full robot's velocity integral) added to the command. With
+// `mujoco.velocity_integral.beyond_limits` the command is limited first and the controller's
+// limits are raised by the correction this cycle (command_limits_with_margin(): at most the step
+// bounds' speeds), so that a command at its limit is still corrected; without, the controller
+// limits the sum.
+void ClosedLoop::add_correction(ControllerInput& in, const VelocityCommand& vc) const {
+  if (sc_.mujoco.velocity_integral.beyond_limits) {
+    const VelocityLimits& l = sc_.controller.velocity_limits;
+    in.command = VelocityCommand{std::clamp(in.command.vx, -l.vx, l.vx),
+                                 std::clamp(in.command.vy, -l.vy, l.vy),
+                                 std::clamp(in.command.wz, -l.wz, l.wz)};
+    in.command_limit_margin = VelocityCommand{std::abs(vc.vx), std::abs(vc.vy), std::abs(vc.wz)};
+  }
+  in.command = VelocityCommand{in.command.vx + vc.vx, in.command.vy + vc.vy, in.command.wz + vc.wz};
+}
+
 bool ClosedLoop::step() {
   if (done()) return false;
   const auto wall0 = std::chrono::steady_clock::now();
@@ -93,8 +109,7 @@ bool ClosedLoop::step() {
     ctrl_.stop_stepping();
     in.walk = false;
   }
-  const VelocityCommand vc = plant_->command_correction(in);
-  in.command = VelocityCommand{in.command.vx + vc.vx, in.command.vy + vc.vy, in.command.wz + vc.wz};
+  add_correction(in, plant_->command_correction(in));
   const ControllerOutput& out = ctrl_.step(in);
   if (hook_) hook_(k_, t, ctrl_);
   double elapsed = period_;

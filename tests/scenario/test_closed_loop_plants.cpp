@@ -1,7 +1,12 @@
 // The closed-loop tests shared by both plants (tests/common/closed_loop_cases.hpp) on the ideal
 // robot; the full robot runs the same bodies in tests/mujoco/test_closed_loop_mujoco.cpp.
 
+#include <algorithm>
+#include <memory>
+#include <vector>
+
 #include "../common/closed_loop_cases.hpp"
+#include "cpwalk/sim/closed_loop.hpp"
 
 using namespace cpwalk;
 using namespace cpwalk::testing;
@@ -76,6 +81,58 @@ TEST(ClosedLoopWrapper, SetDurationAndWalkBetweenCycles) {
   const RunLog log = loop.run();
   EXPECT_EQ(log.rows(), 25u);
   for (double m : log.column("mode")) EXPECT_EQ(m, 0.0) << "stepping although not asked to";
+}
+
+// `mujoco.velocity_integral.beyond_limits` in the loop (ClosedLoop::add_correction): a plant whose
+// command correction is a constant (the ideal robot's, delegated to, is zero). Off, the
+// controller limits command plus correction, and a command at its limit is not corrected; on,
+// the command is limited first and the correction passes the limit, up to the step bound's speed.
+class CorrectedPlant final : public Plant {
+ public:
+  CorrectedPlant(const Scenario& sc, double vx) : lipm_(make_lipm_plant(sc)), vx_(vx) {}
+  std::string name() const override { return "corrected lipm"; }
+  const RobotDescription& robot() const override { return lipm_->robot(); }
+  std::size_t log_column_count() const override { return lipm_->log_column_count(); }
+  ControllerInput measure(double t, const ControllerOutput& last) override {
+    return lipm_->measure(t, last);
+  }
+  InteractionSensing sense_interaction(double t, const ControllerInput& in) override {
+    return lipm_->sense_interaction(t, in);
+  }
+  PlantStep advance(const ControllerInput& in, const ControllerOutput& out) override {
+    return lipm_->advance(in, out);
+  }
+  void write_log(LogRow& row) const override { lipm_->write_log(row); }
+  void add_push(const Push& push) override { lipm_->add_push(push); }
+  void add_force(const ExternalForce& force) override { lipm_->add_force(force); }
+  VelocityCommand command_correction(const ControllerInput&) override { return {vx_, 0, 0}; }
+
+ private:
+  std::unique_ptr<Plant> lipm_;
+  double vx_;
+};
+
+double largest_applied_vx(const Scenario& sc, double correction) {
+  const RunLog log = ClosedLoop(sc, std::make_unique<CorrectedPlant>(sc, correction)).run();
+  const std::vector<double> v = log.column("sat_vx");
+  return *std::max_element(v.begin(), v.end());
+}
+
+TEST(VelocityIntegralBeyondLimits, TheCorrectionPassesTheCommandLimitOnlyWhenOn) {
+  Scenario sc;
+  sc.duration = 2.0;
+  const double limit = sc.controller.velocity_limits.vx;
+  const StepBounds& b = sc.controller.step_bounds;
+  const double bound = std::min(b.max_forward, b.max_backward) / sc.controller.step_duration;
+  ASSERT_GT(bound, limit + 0.01);
+  sc.commands = {CommandSegment{0.0, limit, 0.0, 0.0}};
+  EXPECT_NEAR(largest_applied_vx(sc, 0.01), limit, 1e-12);  // off: clipped at the limit
+  sc.mujoco.velocity_integral.beyond_limits = true;
+  EXPECT_NEAR(largest_applied_vx(sc, 0.01), limit + 0.01, 1e-12);   // on: corrected
+  EXPECT_NEAR(largest_applied_vx(sc, 0.5), bound, 1e-12);           // at most the step bound
+  sc.commands = {CommandSegment{0.0, limit + 0.05, 0.0, 0.0}};      // a command over its limit
+  EXPECT_NEAR(largest_applied_vx(sc, -0.01), limit - 0.01, 1e-12);  // is limited first
+  EXPECT_NEAR(largest_applied_vx(sc, 0.0), limit, 1e-12);           // a zero correction: as off
 }
 
 }  // namespace

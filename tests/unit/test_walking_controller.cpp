@@ -178,6 +178,41 @@ TEST(WalkingController, SaturatesCommandsAndReportsIt) {
   EXPECT_FALSE(o2.command_saturated);
 }
 
+// ControllerInput::command_limit_margin (the full robot's velocity integral with
+// `mujoco.velocity_integral.beyond_limits`): the margin raises this cycle's limits, at most to the
+// step bounds' speeds; without it a command at its limit stays there.
+TEST(WalkingController, ACommandLimitMarginPassesTheLimitUpToTheStepBound) {
+  Loop L(/*rate_limits=*/false);
+  const VelocityLimits& l = L.cs.velocity_limits;
+  const StepBounds& b = L.cs.step_bounds;
+  const double bound_x = std::min(b.max_forward, b.max_backward) / L.cs.step_duration;
+  ASSERT_LT(l.vx + 0.005, bound_x);  // room between the limit and the step bound
+  EXPECT_DOUBLE_EQ(L.cycle({l.vx + 0.005, 0, 0}).command.vx, l.vx);  // no margin: the limit
+  auto with_margin = [&](double vx, double margin) {
+    ControllerInput in = L.sim.measure();
+    in.time = L.k++ * L.cs.sampling_time;
+    in.command = VelocityCommand{vx, 0.0, 0.0};
+    in.command_limit_margin = VelocityCommand{margin, 0.0, 0.0};
+    const ControllerOutput& out = L.ctrl.step(in);
+    L.sim.advance(out, L.cs.sampling_time);
+    return out;
+  };
+  const ControllerOutput& o = with_margin(l.vx + 0.005, 0.005);
+  EXPECT_NEAR(o.command.vx, l.vx + 0.005, 1e-12);  // within limit + margin: passed
+  EXPECT_FALSE(o.command_saturated);
+  const ControllerOutput& o2 = with_margin(1.0, 0.5);  // a margin beyond the step bound
+  EXPECT_NEAR(o2.command.vx, bound_x, 1e-12);
+  EXPECT_TRUE(o2.command_saturated);
+  // The other components: vy by the step widths, wz by max_turn; a negative margin counts by
+  // its magnitude; a zero margin is the limits themselves.
+  const VelocityLimits m = command_limits_with_margin(L.cs, VelocityCommand{0.0, -1.0, 1.0});
+  EXPECT_DOUBLE_EQ(m.vx, l.vx);
+  EXPECT_NEAR(m.vy, std::max(l.vy, (b.max_width - b.min_width) / (2.0 * L.cs.step_duration)),
+              1e-12);
+  EXPECT_NEAR(m.wz, std::max(l.wz, b.max_turn / L.cs.step_duration), 1e-12);
+  EXPECT_EQ(command_limits_with_margin(L.cs, VelocityCommand{0.0, 0.0, 0.0}), l);
+}
+
 TEST(WalkingController, BadInputGivesStatusAndFiniteOutputs) {
   Loop L;
   for (int i = 0; i < 60; ++i) L.cycle({0.05, 0, 0});

@@ -23,4 +23,12 @@ class CommandLimiter {
   VelocityCommand applied_{0, 0, 0};
 };
 
+/// @brief The velocity limits raised by `margin` (each component's magnitude), each at most the
+/// speed its step bound allows (the bounds of WalkingControllerSettings::validate(): vx by
+/// min(max_forward, max_backward) / T_sp, vy by (max_width − min_width) / (2 T_sp), wz by
+/// max_turn / T_sp) and never below the limit itself; the rate limits unchanged. A zero margin
+/// returns `s.velocity_limits` (ControllerInput::command_limit_margin).
+VelocityLimits command_limits_with_margin(const WalkingControllerSettings& s,
+                                          const VelocityCommand& margin);
+
 }  // namespace cpwalk

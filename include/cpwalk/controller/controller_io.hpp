@@ -38,6 +38,11 @@ struct ControllerInput {
    *  measured CP's normal deviation from the plan as the plant measures it (the full robot's
    *  `mujoco.push_trigger`; docs/stabilizer.md). 0: the fixed trigger (the ideal robot). */
   double push_trigger_allowance = 0.0;
+  /** @brief m/s (vx, vy) and rad/s (wz), ≥ 0: this cycle's command limits are
+   *  WalkingControllerSettings::velocity_limits plus these, at most the step bounds' speeds
+   *  (command_limits_with_margin(); the full robot's velocity integral with
+   *  `mujoco.velocity_integral.beyond_limits`, docs/stabilizer.md). 0: the limits. */
+  VelocityCommand command_limit_margin{0.0, 0.0, 0.0};
 };
 
 /// @brief Outcome of a control cycle (log.csv writes the integer value).

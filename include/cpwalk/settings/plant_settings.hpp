@@ -228,6 +228,12 @@ struct VelocityIntegralSettings {
    *  held and nothing is integrated, so a pushed robot is not walked back to where it was;
    *  false: the integral runs on. */
   bool freeze_in_push_recovery = true;
+  /** @brief true: the command is limited to `controller.velocity_limits` before the correction
+   *  is added, and the controller's limits are raised by the correction's magnitude this cycle
+   *  (at most the step bounds' speeds), so that a command at its limit (walk_forward's 0.22 m/s,
+   *  walk_fast's 0.30) is still corrected (docs/stabilizer.md, "The 0.22 m/s scenarios at the
+   *  candidate"); false: the controller limits command plus correction. */
+  bool beyond_limits = false;
   /** @brief Field-wise equality. */
   bool operator==(const VelocityIntegralSettings&) const = default;
   void validate() const;  ///< throws ConfigError naming the field
@@ -243,6 +249,8 @@ void visit_fields(V& v, VelocityIntegralSettings& s) {
     "m/s or rad/s per cycle, a larger command change re-bases the integral");
   v("freeze_in_push_recovery", s.freeze_in_push_recovery,
     "hold the correction in push recovery and a stride after (false: integrate on)");
+  v("beyond_limits", s.beyond_limits,
+    "the correction passes controller.velocity_limits (up to the step bounds' speeds)");
 }
 
 /// @brief The full robot's push-recovery trigger relative to the measured state's normal

@@ -90,6 +90,7 @@ class ClosedLoop {
   std::chrono::steady_clock::duration wall_{};
 
   VelocityCommand feedback(double t, const ControllerInput& in);
+  void add_correction(ControllerInput& in, const VelocityCommand& vc) const;
   PlantStep advance_plant(const ControllerInput& in, const ControllerOutput& out, double& elapsed);
   void count(const ControllerInput& in, const ControllerOutput& out, const PlantStep& ps,
              double elapsed);
