@@ -212,10 +212,10 @@ void WholeBodyIk::allocate_workspace() {
   data_.reset(mj_makeData(model_));
   if (!data_) throw ConfigError("WholeBodyIk: mj_makeData failed");
   kin_model_ = kinematic_view(model_, std::max(left_site_, right_site_) + 1);
-  com_jac_ = SubtreeComJacobian(model_, pelvis_);
   kin_qpos_.setZero(nq_);
+  subtree_mass_.assign(model_->nbody, 0.0);
+  resolve_task_supports();
 
-  sqrt_w_.resize(kRows);
   sqrt_w_.segment<3>(kRowCom).setConstant(std::sqrt(s.com_weight));
   sqrt_w_.segment<3>(kRowLeftPosition).setConstant(std::sqrt(s.foot_position_weight));
   sqrt_w_.segment<3>(kRowLeftOrientation).setConstant(std::sqrt(s.foot_orientation_weight));
@@ -223,19 +223,17 @@ void WholeBodyIk::allocate_workspace() {
   sqrt_w_.segment<3>(kRowRightOrientation).setConstant(std::sqrt(s.foot_orientation_weight));
   sqrt_w_.segment<3>(kRowPelvisOrientation).setConstant(std::sqrt(s.pelvis_orientation_weight));
 
-  jp_.setZero(3, nv_);
-  jr_.setZero(3, nv_);
   a_.setZero(kRows, nv_);
-  error_.setZero(kRows);
-  b_.setZero(kRows);
-  m_.setZero(kRows, kRows);
-  m_damped_.setZero(kRows, kRows);
-  llt_ = Eigen::LLT<MatX>(kRows);
-  y_.setZero(kRows);
-  rhs_.setZero(kRows);
+  error_.setZero();
+  b_.setZero();
+  m_.setZero();
+  m_damped_.setZero();
+  y_.setZero();
+  rhs_.setZero();
   fixed_step_.setZero(nv_);
   dq_.setZero(nv_);
   dq_posture_.setZero(nv_);
+  projected_.setZero(nv_);
   posture_err_.setZero(nv_);
   locked_.assign(nv_, 0);
   result_.qpos = posture_;
@@ -269,11 +267,12 @@ IkTargets WholeBodyIk::forward(const double* qpos) {
 
 void WholeBodyIk::evaluate(const IkTargets& t) {
   mjData* d = data_.get();
-  // The bodies and the sole sites only (kinematic_view: no geoms), bit for bit as on model_;
-  // not again for the qpos they are already of (the seed is usually the last call's solution).
+  // The bodies and the sole sites only (kinematic_view: no geoms; body_kinematics and
+  // com_positions: what the Jacobians and errors read, fast_kinematics.hpp); not again for the
+  // qpos they are already of (the seed is usually the last call's solution).
   if (!kin_valid_ || std::memcmp(kin_qpos_.data(), d->qpos, sizeof(mjtNum) * nq_) != 0) {
-    mj_kinematics(&kin_model_, d);
-    mj_comPos(&kin_model_, d);
+    if (!body_kinematics(&kin_model_, d)) mj_kinematics(&kin_model_, d);
+    com_positions(&kin_model_, d, subtree_mass_.data());  // mj_comPos less the inertias
     std::copy(d->qpos, d->qpos + nq_, kin_qpos_.data());
     kin_valid_ = true;
   }
@@ -285,11 +284,11 @@ void WholeBodyIk::evaluate(const IkTargets& t) {
       t.right_sole.position - Vec3::Map(d->site_xpos + 3 * right_site_);
   // Orientations (6-8, 12-14, 15-17): rotation vector of R_target Rᵀ, world frame.
   error_.segment<3>(kRowLeftOrientation) =
-      orientation_error(rot_z(t.left_sole.yaw), to_mat3(d->site_xmat + 9 * left_site_));
+      orientation_error(target_rotation_[0], to_mat3(d->site_xmat + 9 * left_site_));
   error_.segment<3>(kRowRightOrientation) =
-      orientation_error(rot_z(t.right_sole.yaw), to_mat3(d->site_xmat + 9 * right_site_));
+      orientation_error(target_rotation_[1], to_mat3(d->site_xmat + 9 * right_site_));
   error_.segment<3>(kRowPelvisOrientation) =
-      orientation_error(rot_z(t.pelvis_yaw), to_mat3(d->xmat + 9 * pelvis_));
+      orientation_error(target_rotation_[2], to_mat3(d->xmat + 9 * pelvis_));
   b_ = sqrt_w_.cwiseProduct(error_);
 
   result_.com_error = error_.segment<3>(kRowCom).norm();
@@ -335,6 +334,10 @@ void WholeBodyIk::seed(const IkTargets& t, const double* qpos_seed) {
     std::copy(result_.qpos.data(), result_.qpos.data() + nq_, d->qpos);
   mj_normalizeQuat(model_, d->qpos);
   clamp_to_limits(d->qpos);
+  // The targets' rotations (the same for every iteration of the call).
+  target_rotation_[0] = rot_z(t.left_sole.yaw);
+  target_rotation_[1] = rot_z(t.right_sole.yaw);
+  target_rotation_[2] = rot_z(t.pelvis_yaw);
   // Posture target: the torso-yaw joint follows the trunk yaw relative to the pelvis.
   if (torso_yaw_qadr_ >= 0)
     posture_target_[torso_yaw_qadr_] =
@@ -342,26 +345,137 @@ void WholeBodyIk::seed(const IkTargets& t, const double* qpos_seed) {
                     : posture_[torso_yaw_qadr_];
 }
 
+namespace {
+
+// The dofs of `body`'s chain (mj_jac's: from the first ancestor with dofs back to the root).
+std::vector<char> chain_dofs(const mjModel* m, int body) {
+  std::vector<char> in(m->nv, 0);
+  while (body && !m->body_dofnum[body]) body = m->body_parentid[body];
+  if (!body) return in;
+  for (int i = m->body_dofadr[body] + m->body_dofnum[body] - 1; i >= 0; i = m->dof_parentid[i])
+    in[i] = 1;
+  return in;
+}
+
+// The runs of consecutive dofs marked in `in`.
+template <class Range>
+std::vector<Range> runs_of(const std::vector<char>& in) {
+  std::vector<Range> runs;
+  for (int v = 0; v < static_cast<int>(in.size()); ++v) {
+    if (!in[v]) continue;
+    if (runs.empty() || runs.back().begin + runs.back().size != v) runs.push_back({v, 0});
+    ++runs.back().size;
+  }
+  return runs;
+}
+
+}  // namespace
+
+// Where each task block's Jacobian can be nonzero: the CoM on the pelvis subtree's dofs (its
+// bodies' chains), a sole site's and the pelvis's on their body's chain (mj_jac). A Aᵀ, Aᵀ y
+// and A p then skip the exact zeros (the arms are not in a sole's chain, the legs not in the
+// other sole's, the pelvis's is the free joint's): the same sums less their zero terms.
+void WholeBodyIk::resolve_task_supports() {
+  const mjModel* m = model_;
+  std::vector<char> com(nv_, 0);
+  for (int v = 0; v < nv_; ++v) {
+    int b = m->dof_bodyid[v];
+    while (b > pelvis_) b = m->body_parentid[b];
+    if (b != pelvis_) continue;
+    com[v] = 1;
+    com_dofs_.push_back(v);
+    com_mass_ratio_.push_back(m->body_subtreemass[m->dof_bodyid[v]] / m->body_subtreemass[pelvis_]);
+  }
+  const std::vector<char> left = chain_dofs(m, m->site_bodyid[left_site_]);
+  const std::vector<char> right = chain_dofs(m, m->site_bodyid[right_site_]);
+  const std::vector<char> pelvis = chain_dofs(m, pelvis_);
+  const std::vector<char>* in[kTaskBlocks] = {&com, &left, &left, &right, &right, &pelvis};
+  for (int i = 0; i < kTaskBlocks; ++i) support_[i] = runs_of<DofRange>(*in[i]);
+  for (int i = 0; i < kTaskBlocks; ++i)
+    for (int j = i; j < kTaskBlocks; ++j) {
+      std::vector<char> both(nv_, 0);
+      for (int v = 0; v < nv_; ++v) both[v] = (*in[i])[v] && (*in[j])[v];
+      for (const DofRange& r : runs_of<DofRange>(both)) shared_.push_back({i, j, r});
+    }
+}
+
+// The CoM rows (0-2) of J: mj_jacSubtreeCom's Σ_b m_b J_b(xipos_b) / M regrouped per dof. The
+// bodies whose chain holds dof v are the subtree of v's body k, so column v is
+// (M_k / M) (cdof_lin_v + cdof_ang_v × (subtree_com_k − c)), c the root's subtree CoM (cdof's
+// reference point): O(nv) instead of a sum over every body's chain.
+void WholeBodyIk::com_rows(const mjData* d) {
+  const Vec3 c = Vec3::Map(d->subtree_com + 3 * model_->body_rootid[pelvis_]);
+  const Vec3 w = sqrt_w_.segment<3>(kRowCom);
+  for (std::size_t k = 0; k < com_dofs_.size(); ++k) {
+    const int v = com_dofs_[k];
+    const mjtNum* cdof = d->cdof + 6 * v;
+    const Vec3 offset = Vec3::Map(d->subtree_com + 3 * model_->dof_bodyid[v]) - c;
+    const Vec3 lin = Vec3::Map(cdof + 3) + Vec3::Map(cdof).cross(offset);
+    a_.col(v).segment<3>(kRowCom) = (com_mass_ratio_[k] * lin).cwiseProduct(w) * mobility_[v];
+  }
+}
+
+// The rows of a point of `body` (mj_jac: cdof_lin + cdof_ang × (point − c) and cdof_ang, on the
+// body's dof chain), scaled: the position rows at `row_p` (-1: none), the rotation rows at
+// `row_r`.
+void WholeBodyIk::point_rows(const mjData* d, int body, const mjtNum* point, int row_p, int row_r) {
+  const Vec3 offset = Vec3::Map(point) - Vec3::Map(d->subtree_com + 3 * model_->body_rootid[body]);
+  const Vec3 wr = sqrt_w_.segment<3>(row_r);
+  for (const DofRange& r : support_[row_r / 3])
+    for (int v = r.begin; v < r.begin + r.size; ++v) {
+      const Vec3 ang = Vec3::Map(d->cdof + 6 * v);
+      a_.col(v).segment<3>(row_r) = ang.cwiseProduct(wr) * mobility_[v];
+      if (row_p < 0) continue;
+      const Vec3 lin = Vec3::Map(d->cdof + 6 * v + 3) + ang.cross(offset);
+      a_.col(v).segment<3>(row_p) = lin.cwiseProduct(sqrt_w_.segment<3>(row_p)) * mobility_[v];
+    }
+}
+
 void WholeBodyIk::build_jacobian() {
-  mjData* d = data_.get();
-  // ---- level-1 Jacobian A = √W J (18 × nv) ----
-  // CoM (rows 0-2): Jacobian of the subtree CoM of the root body.
-  com_jac_.compute(model_, d, jp_.data());
-  a_.middleRows<3>(kRowCom) = jp_;
-  // Left sole position (3-5) and orientation (6-8).
-  mj_jacSite(model_, d, jp_.data(), jr_.data(), left_site_);
-  a_.middleRows<3>(kRowLeftPosition) = jp_;
-  a_.middleRows<3>(kRowLeftOrientation) = jr_;
-  // Right sole position (9-11) and orientation (12-14).
-  mj_jacSite(model_, d, jp_.data(), jr_.data(), right_site_);
-  a_.middleRows<3>(kRowRightPosition) = jp_;
-  a_.middleRows<3>(kRowRightOrientation) = jr_;
+  const mjData* d = data_.get();
+  // ---- level-1 Jacobian A = √W J D (18 × nv): rows by the task weights, columns by the joint
+  // mobility, on the blocks' supports (the rest stays zero) ----
+  com_rows(d);  // CoM (rows 0-2): the subtree CoM of the root body
+  // Left sole position (3-5) and orientation (6-8); right sole (9-11, 12-14).
+  point_rows(d, model_->site_bodyid[left_site_], d->site_xpos + 3 * left_site_, kRowLeftPosition,
+             kRowLeftOrientation);
+  point_rows(d, model_->site_bodyid[right_site_], d->site_xpos + 3 * right_site_, kRowRightPosition,
+             kRowRightOrientation);
   // Pelvis orientation (15-17): rotational Jacobian of the pelvis body.
-  mj_jacBody(model_, d, jp_.data(), jr_.data(), pelvis_);
-  a_.middleRows<3>(kRowPelvisOrientation) = jr_;
-  // Scaled: A = √W J D (rows by the task weights, columns by the joint mobility).
-  for (int r = 0; r < kRows; ++r) a_.row(r) *= sqrt_w_[r];
-  for (int v = 0; v < nv_; ++v) a_.col(v) *= mobility_[v];
+  point_rows(d, pelvis_, d->xpos + 3 * pelvis_, -1, kRowPelvisOrientation);
+}
+
+// A Aᵀ over the blocks' common supports (the other terms are exact zeros).
+void WholeBodyIk::gram() {
+  m_.setZero();
+  for (const SharedRange& s : shared_)
+    m_.block<3, 3>(3 * s.i, 3 * s.j).noalias() +=
+        a_.block(3 * s.i, s.dofs.begin, 3, s.dofs.size)
+            .lazyProduct(a_.block(3 * s.j, s.dofs.begin, 3, s.dofs.size).transpose());
+  for (int i = 0; i < kTaskBlocks; ++i)
+    for (int j = i + 1; j < kTaskBlocks; ++j)
+      m_.block<3, 3>(3 * j, 3 * i) = m_.block<3, 3>(3 * i, 3 * j).transpose();
+}
+
+// out = Aᵀ y (nv), over the supports.
+void WholeBodyIk::transpose_times(const TaskVector& y, VecX& out) const {
+  out.setZero();
+  for (int i = 0; i < kTaskBlocks; ++i) {
+    const Vec3 yi = y.segment<3>(3 * i);
+    for (const DofRange& r : support_[i])
+      for (int v = r.begin; v < r.begin + r.size; ++v)
+        out[v] += a_.col(v).segment<3>(3 * i).dot(yi);
+  }
+}
+
+// out = A x (18), over the supports.
+void WholeBodyIk::times(const VecX& x, TaskVector& out) const {
+  for (int i = 0; i < kTaskBlocks; ++i) {
+    Vec3 sum = Vec3::Zero();
+    for (const DofRange& r : support_[i])
+      for (int v = r.begin; v < r.begin + r.size; ++v) sum += a_.col(v).segment<3>(3 * i) * x[v];
+    out.segment<3>(3 * i) = sum;
+  }
 }
 
 void WholeBodyIk::posture_error(double posture_scale) {
@@ -381,13 +495,13 @@ void WholeBodyIk::posture_error(double posture_scale) {
 
 void WholeBodyIk::two_level_step(double lambda2) {
   // Level 1: dq1 = D Aᵀ (A Aᵀ + λ²I)⁻¹ √W e.
-  m_.noalias() = a_ * a_.transpose();
+  gram();
   m_damped_ = m_;
   m_damped_.diagonal().array() += lambda2;
   llt_.compute(m_damped_);
   y_ = rhs_;
   llt_.solveInPlace(y_);
-  dq_.noalias() = a_.transpose() * y_;
+  transpose_times(y_, dq_);
   dq_.array() *= mobility_.array();
   dq_ += fixed_step_;
   // Level 2: posture p projected on the null space of J in the D⁻² metric:
@@ -398,9 +512,10 @@ void WholeBodyIk::two_level_step(double lambda2) {
   m_damped_ = m_;
   m_damped_.diagonal().array() += kProjectorEpsilon;
   llt_.compute(m_damped_);
-  y_.noalias() = a_ * dq_posture_;
+  times(dq_posture_, y_);
   llt_.solveInPlace(y_);
-  dq_posture_.noalias() -= a_.transpose() * y_;
+  transpose_times(y_, projected_);
+  dq_posture_ -= projected_;
   dq_posture_.array() *= mobility_.array();
   dq_ += dq_posture_;
 }

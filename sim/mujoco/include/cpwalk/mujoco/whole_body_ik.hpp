@@ -185,11 +185,11 @@ class WholeBodyIk {
   const mjModel* model_ = nullptr;
   WholeBodyIkSettings settings_;
   std::unique_ptr<mjData, Deleter> data_;
-  mjModel kin_model_{};         // model_ without geoms (fast_kinematics.hpp): evaluate()'s FK
-  SubtreeComJacobian com_jac_;  // the CoM rows, = mj_jacSubtreeCom bit for bit
+  mjModel kin_model_{};  // model_ without geoms (fast_kinematics.hpp): evaluate()'s FK
   // The qpos data_'s kinematics are of (evaluate() skips them when data_->qpos is bit for bit
   // the same: a seed that is the previous solution); kin_valid_ false: unknown.
   VecX kin_qpos_;
+  std::vector<double> subtree_mass_;  // nbody scratch of com_positions()
   bool kin_valid_ = false;
   int left_site_ = -1, right_site_ = -1, pelvis_ = -1, free_qadr_ = -1, free_vadr_ = -1;
   int torso_yaw_qadr_ = -1, torso_yaw_jnt_ = -1;
@@ -200,21 +200,52 @@ class WholeBodyIk {
   std::vector<int> lim_qadr_, lim_vadr_;
   std::vector<double> lim_lo_, lim_hi_;
 
+  // The level-1 stack's fixed row count and its matrices (docs/ik.md, "Speed").
+  static constexpr int kTaskRows = 18;
+  static constexpr int kTaskBlocks = kTaskRows / 3;  // CoM, left sole p/R, right sole p/R, pelvis
+  using TaskMatrix = Eigen::Matrix<double, kTaskRows, Eigen::Dynamic>;
+  using TaskSquare = Eigen::Matrix<double, kTaskRows, kTaskRows>;
+  using TaskVector = Eigen::Matrix<double, kTaskRows, 1>;
+  // A run of consecutive dofs.
+  struct DofRange {
+    int begin = 0, size = 0;
+  };
+  // Two task blocks (3 rows each, i <= j) and a run of dofs on which both can be nonzero.
+  struct SharedRange {
+    int i = 0, j = 0;
+    DofRange dofs;
+  };
+  void resolve_task_supports();    // support_, shared_, com_dofs_ (construction)
+  void com_rows(const mjData* d);  // a_'s CoM rows
+  void point_rows(const mjData* d, int body, const mjtNum* point, int row_p, int row_r);
+  void gram();                                                 // m_ = A Aᵀ
+  void transpose_times(const TaskVector& y, VecX& out) const;  // out = Aᵀ y
+  void times(const VecX& x, TaskVector& out) const;            // out = A x
+
   VecX posture_;
   VecX posture_target_;  // posture_ with the torso-yaw target applied (nq)
-  VecX sqrt_w_;          // 18 row weights √w
-  VecX mobility_;        // nv column scales D (1 for base and legs)
-  Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor> jp_, jr_;  // 3 × nv scratch
-  MatX a_;         // 18 × nv weighted level-1 Jacobian (locked columns zeroed)
-  VecX error_;     // 18 level-1 errors (unweighted)
-  VecX b_;         // 18 weighted errors
-  MatX m_;         // 18 × 18: A Aᵀ
-  MatX m_damped_;  // 18 × 18
-  Eigen::LLT<MatX> llt_;
-  VecX y_;    // 18
-  VecX rhs_;  // 18: b minus the motion of the joints fixed on a bound
-  VecX dq_, dq_posture_, posture_err_, fixed_step_;  // nv
-  std::vector<char> locked_;                         // nv
+  TaskVector sqrt_w_;    // 18 row weights √w
+  Mat3 target_rotation_[3] = {Mat3::Identity(), Mat3::Identity(),
+                              Mat3::Identity()};  // R_z(yaw): left, right sole, pelvis
+  VecX mobility_;                                 // nv column scales D (1 for base and legs)
+  // The dofs on which each task block's Jacobian can be nonzero (the CoM: the pelvis subtree's;
+  // a sole or the pelvis: its body's dof chain, as mj_jac), as runs; the rest of a_ stays zero.
+  std::vector<DofRange> support_[kTaskBlocks];
+  std::vector<SharedRange> shared_;  // the runs of two blocks' common support (A Aᵀ's blocks)
+  // The CoM Jacobian per dof v of the pelvis subtree (docs/ik.md): column v is
+  // (M_k / M) (cdof_lin_v + cdof_ang_v × (subtree_com_k − c)), k the dof's body.
+  std::vector<int> com_dofs_;           // the dofs of the pelvis subtree
+  std::vector<double> com_mass_ratio_;  // M_k / M per entry of com_dofs_
+  TaskMatrix a_;         // 18 × nv weighted level-1 Jacobian (locked columns zeroed)
+  TaskVector error_;     // 18 level-1 errors (unweighted)
+  TaskVector b_;         // 18 weighted errors
+  TaskSquare m_;         // 18 × 18: A Aᵀ
+  TaskSquare m_damped_;  // 18 × 18
+  Eigen::LLT<TaskSquare> llt_;
+  TaskVector y_;    // 18
+  TaskVector rhs_;  // 18: b minus the motion of the joints fixed on a bound
+  VecX dq_, dq_posture_, posture_err_, fixed_step_, projected_;  // nv
+  std::vector<char> locked_;                                     // nv
   IkResult result_;
   bool have_solution_ = false;
 };
