@@ -115,6 +115,12 @@ struct StateEstimationSettings {
    *  that a landing sole that bounces or slides under its first load is anchored where it comes to
    *  rest (docs/stabilizer.md, "The stance sole's motion under its anchor"). 0: at once. */
   double trust_time = 0.0;
+  /** @brief true: the pelvis's tilt (roll and pitch) is taken from the loaded soles, which lie
+   *  flat on the floor: the IMU's orientation is turned by the smallest rotation that levels the
+   *  soles' load-weighted normal (encoders only), keeping its yaw; with no sole loaded above
+   *  `anchor_force` the IMU's orientation alone (docs/stabilizer.md, "candidate12 as the
+   *  defaults"). false: the IMU's orientation, whose tilt error moves the estimated CoM. */
+  bool tilt_from_soles = false;
   /** @brief Field-wise equality. */
   bool operator==(const StateEstimationSettings&) const = default;
   void validate() const;  ///< throws ConfigError naming the field
@@ -134,6 +140,8 @@ void visit_fields(V& v, StateEstimationSettings& s) {
     "m/s, the lighter of two soles moving against each other faster is not anchored; 0 = off");
   v("trust_time", s.trust_time,
     "s, a sole is anchored once loaded above anchor_force this long unbroken; 0 = at once");
+  v("tilt_from_soles", s.tilt_from_soles,
+    "pelvis roll and pitch from the loaded soles (flat on the floor), yaw from the IMU");
 }
 
 /// @brief Errors of the full robot's simulated IMU (a scenario's `mujoco.imu:` section;

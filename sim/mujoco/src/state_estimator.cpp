@@ -104,6 +104,7 @@ void StateEstimator::load_kinematics(const mjData* sim, mjtNum* w_pelvis) {
   d_->qpos[0] = d_->qpos[1] = d_->qpos[2] = 0.0;
   std::memcpy(d_->qpos + 3, qp, sizeof(mjtNum) * 4);
   mj_kinematics(&kin_m_, d_);
+  if (s_.estimation.tilt_from_soles) level_on_soles(sim);
   mj_comPos(&kin_m_, d_);
   // Angular velocity: the gyro measures in the IMU site frame; the free joint's angular velocity
   // is in the pelvis frame: ω_pelvis = R_site_local · ω_site.
@@ -113,6 +114,35 @@ void StateEstimator::load_kinematics(const mjData* sim, mjtNum* w_pelvis) {
   mju_mulMatVec(w_pelvis, Rl, w_site, 3, 3);
   d_->qvel[0] = d_->qvel[1] = d_->qvel[2] = 0.0;
   for (int k = 0; k < 3; ++k) d_->qvel[3 + k] = w_pelvis[k];
+}
+
+void StateEstimator::level_on_soles(const mjData* sim) {
+  // The soles' normals in the world by the IMU's orientation, weighted by their loads (f − the
+  // release force, soles above anchor_force only); the loaded soles lie flat, so the IMU's tilt
+  // error is the rotation from that normal to the vertical: q ← q_c ⊗ q, q_c the smallest such
+  // rotation (it has no yaw component: its axis is horizontal).
+  const FootWrenches fw = foot_wrench_.measure(sim);
+  const StateEstimationSettings& e = s_.estimation;
+  const double f[2] = {fw.left.normal_force, fw.right.normal_force};
+  const int sites[2] = {lsite_, rsite_};
+  Vec3 n = Vec3::Zero();
+  for (int i = 0; i < 2; ++i) {
+    if (f[i] <= e.anchor_force) continue;
+    const mjtNum* R = d_->site_xmat + 9 * sites[i];
+    n += (f[i] - e.release_force) * Vec3(R[2], R[5], R[8]);  // the sole's z axis
+  }
+  if (n.norm() < 1e-9) return;
+  n.normalize();
+  const Vec3 axis = n.cross(Vec3::UnitZ());  // |axis| = sin(angle)
+  const double s = axis.norm(), c = n.z();
+  if (s < 1e-12) return;
+  const double angle = std::atan2(s, c);
+  mjtNum qc[4] = {std::cos(angle / 2), 0, 0, 0}, q[4];
+  for (int k = 0; k < 3; ++k) qc[1 + k] = std::sin(angle / 2) * axis(k) / s;
+  mju_mulQuat(q, qc, d_->qpos + 3);
+  mju_normalize4(q);
+  std::memcpy(d_->qpos + 3, q, sizeof q);
+  mj_kinematics(&kin_m_, d_);
 }
 
 void StateEstimator::anchored_base() {

@@ -127,6 +127,7 @@ class StateEstimator {
   };
   FootContact foot_contact(const mjData* sim, int geom) const;
   void load_kinematics(const mjData* sim, mjtNum* w_pelvis);
+  void level_on_soles(const mjData* sim);  // estimation.tilt_from_soles
   void anchored_base();
   void fused_base(const mjData* sim);
   void update_anchors(const FootWrenches& fw, double dt);
