@@ -82,6 +82,11 @@ Vec3 Quintic::evaluate(double t) const {
   return {p, v, a};
 }
 
+double Quintic::value(double t) const {
+  t = std::clamp(t, 0.0, std::max(duration, 0.0));
+  return c[0] + t * (c[1] + t * (c[2] + t * (c[3] + t * (c[4] + t * c[5]))));
+}
+
 Quintic Quintic::between(double p0, double v0, double a0, double p1, double v1, double a1,
                          double T) {
   Quintic q;
@@ -154,8 +159,7 @@ double SwingFootTrajectory::min_clearance(const SwingKeepOut& k, int& worst) con
   worst = 0;
   for (int j = 0; j < kClearanceSamples; ++j) {
     const double t = t_detour_ + detour_duration_ * (j + 1.0) / (kClearanceSamples + 1.0);
-    const SwingFootState s = evaluate(t);
-    const Pose2 p{s.position.x(), s.position.y(), s.yaw};
+    const Pose2 p = ground_pose(t);
     // Exact (S1) only where the cheap lower bound does not already show the margin.
     const double gap = axis_gap(k, p);
     const double c = gap >= k.margin ? gap : sole_clearance(k, p);
@@ -228,6 +232,21 @@ Vec3 SwingFootTrajectory::height(double t) const {
     return {z(0), z(1) * k, z(2) * k * k};
   }
   return height_profile(t - t_start_, profile_duration_, apex_);
+}
+
+Pose2 SwingFootTrajectory::ground_pose(double t) const {
+  // The same arithmetic as evaluate(t)'s position and yaw (min_clearance needs no more: the
+  // height profile builds two quintics an evaluation).
+  Pose2 p{x_.value(t - t_plan_), y_.value(t - t_plan_), yaw_.value(t - t_plan_)};
+  if (detour_ != 0.0) {  // eq. (S2): b(s) = 64 s³(1−s)³ (bump)
+    const double D = detour_duration_;
+    const double u = D > 0.0 ? (t - t_detour_) / D : 0.0;
+    const double v = 1.0 - u;
+    const double b = (u > 0.0 && u < 1.0) ? detour_ * (64.0 * u * u * u * v * v * v) : 0.0;
+    p.x += b * detour_dir_.x();
+    p.y += b * detour_dir_.y();
+  }
+  return p;
 }
 
 SwingFootState SwingFootTrajectory::evaluate(double t) const {

@@ -44,6 +44,46 @@ void small_lower_inverse(const MatX& L, MatX& Li, int n) {
   }
 }
 
+// The small dense products of the footstep block (sizes 2m ≤ 2 kMaxSteps; 8 at Table I), as
+// plain loops over column-major storage: Eigen's GEMM packs and its coefficient-based product
+// indexes, both costing several times the multiply-adds at these sizes (docs/performance.md).
+// C(i, j) += s Σ_p A(i, p) B(p, j), A r × k (leading dimension lda), B(p, j) = B[p bsr + j bsc],
+// C r × c (ldc). Zero entries of B are skipped (the footstep matrices F_h are block lower
+// triangular and the switch rows of T_h mostly zero): a skipped term adds an exact zero.
+void small_ab(int r, int k, int c, double s, const double* A, long lda, const double* B, long bsr,
+              long bsc, double* C, long ldc) {
+  for (int j = 0; j < c; ++j) {
+    double* Cj = C + j * ldc;
+    for (int p = 0; p < k; ++p) {
+      const double b = B[p * bsr + j * bsc];
+      if (b == 0.0) continue;
+      const double sb = s * b;
+      const double* Ap = A + p * lda;
+      for (int i = 0; i < r; ++i) Cj[i] += Ap[i] * sb;
+    }
+  }
+}
+
+// C(i, j) += s Σ_p A(p, i) B(p, j): A k × r (lda), B k × c (ldb), C r × c (ldc); only i ≥ j
+// when `lower` (a symmetric result's lower triangle). The sum runs over the rows between the
+// first and the last non-zero of A's column i (the same sum: the terms left out are exact zeros).
+void small_atb(int r, int k, int c, double s, const double* A, long lda, const double* B, long ldb,
+               double* C, long ldc, bool lower) {
+  for (int i = 0; i < r; ++i) {
+    const double* Ai = A + i * lda;
+    int p0 = 0, p1 = k;
+    while (p0 < p1 && Ai[p0] == 0.0) ++p0;
+    while (p1 > p0 && Ai[p1 - 1] == 0.0) --p1;
+    if (p0 == p1) continue;
+    for (int j = 0; j < (lower ? i + 1 : c); ++j) {
+      const double* Bj = B + j * ldb;
+      double acc = 0.0;
+      for (int p = p0; p < p1; ++p) acc += Ai[p] * Bj[p];
+      C[i + j * ldc] += s * acc;
+    }
+  }
+}
+
 }  // namespace
 
 TranslationMpc::TranslationMpc(const MpcSettings& s, const RobotDescription& robot)
@@ -163,8 +203,6 @@ void TranslationMpc::allocate_workspace() {
   const int n_max = 2 * nmax_ + nw_;
   Fx_.setZero(m_ + 1, nw_);
   Fy_.setZero(m_ + 1, nw_);
-  Gx_.setZero(nmax_, nw_);
-  Gy_.setZero(nmax_, nw_);
   Tx_.setZero(2 * m_, nw_);
   Ty_.setZero(2 * m_, nw_);
   Ux_.setZero(nw_, 2 * m_);
@@ -186,8 +224,10 @@ void TranslationMpc::allocate_workspace() {
   lbA_.setZero(rows_max_);
   ubA_.setZero(rows_max_);
   cc_x_.setZero(nmax_);
+  vel_y_.setZero(nmax_);
+  gct_.setZero(nmax_);
   cc_y_.setZero(nmax_);
-  tmp_.setZero(nmax_);
+  tmp_.setZero(std::max(nmax_, m_));
   brow_.setZero(nw_);
   cos_th_.setZero(nmax_);
   sin_th_.setZero(nmax_);
@@ -257,17 +297,12 @@ void TranslationMpc::build(const TranslationMpcInput& in) {
 }
 
 void TranslationMpc::build_cp_reference(const TranslationMpcInput& in) {
-  // CP reference, eqs. (8)–(14), and footsteps, eqs. (16)–(22).
-  // Ξ_f and Ξ_ξN depend on the phase only (build_phase).
-  const int N = N_, nw = nw_;
+  // CP reference, eqs. (8)–(14), and footsteps, eqs. (16)–(22): ξ*_h − f_0,h = G_h w with
+  // G_h = Ξ_f F_h(0:m) + Ξ_ξN F_h(m), column k the phase's suffix sum S_{k/2+1} times F_h(m, k)
+  // (build_reference_sums). Ξ_f, Ξ_ξN and S depend on the phase only (build_phase); G_h is never
+  // formed: the Hessian's −γ G_hᵀ is T_hᵀ Z0ᵀ in product form (build_hessian), γ G_hᵀG_h
+  // γ F_hᵀ W F_h, and the plan's G_h w is S times m numbers (write_plan).
   footstep_matrices(in.yaws.data(), m_, Fx_, Fy_);
-  // ξ*_h − f_0,h = G_h w: G_h = Ξ_f F_h(0:m) + Ξ_ξN F_h(m), column k the phase's suffix sum
-  // S_{k/2+1} times F_h(m, k) (build_reference_sums): N nw products instead of N (m+1) nw.
-  const MatX& S = Sj_[j_];
-  for (int k = 0; k < nw; ++k) {
-    Gx_.col(k).head(N) = Fx_(m_, k) * S.col(k / 2);
-    Gy_.col(k).head(N) = Fy_(m_, k) * S.col(k / 2);
-  }
 }
 
 void TranslationMpc::build_hessian(const TranslationMpcInput& in) {
@@ -301,14 +336,17 @@ void TranslationMpc::build_hessian(const TranslationMpcInput& in) {
   // multiply-adds instead of 2 N nw², which grew as the cube of the steps in the horizon
   // (docs/performance.md). On the stack (fixed maximal sizes), coefficient-based products (no
   // GEMM packing at these sizes).
-  using Small =
-      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxSteps + 1, 2 * kMaxSteps>;
-  const Small W = Wj_[j_];  // the phase's (build_reference_sums)
-  Small WF(m_ + 1, nw);
-  WF.noalias() = W.lazyProduct(Fx_);
-  Hw.noalias() = gamma * Fx_.transpose().lazyProduct(WF);
-  WF.noalias() = W.lazyProduct(Fy_);
-  Hw.noalias() += gamma * Fy_.transpose().lazyProduct(WF);
+  // Plain loops (small_ab, small_atb), W F_h on the stack ((m+1) × nw, at most 11 × 20).
+  const MatX& W = Wj_[j_];  // the phase's (build_reference_sums)
+  const int m1 = m_ + 1;
+  std::array<double, (kMaxSteps + 1) * 2 * kMaxSteps> WF;
+  Hw.setZero();
+  for (const MatX* F : {&Fx_, &Fy_}) {
+    std::fill_n(WF.begin(), m1 * nw, 0.0);
+    small_ab(m1, m1, nw, 1.0, W.data(), W.rows(), F->data(), 1, F->rows(), WF.data(), m1);
+    small_atb(nw, m1, nw, gamma, F->data(), F->rows(), WF.data(), m1, Hw.data(), Hw.outerStride(),
+              true);  // the lower triangle; the upper mirrored below
+  }
   // ZMP variation relative to the footsteps: at a switch between two single-support steps the
   // ZMP's jump by the step itself, f_s − f_{s−1} = B_h w, is not penalised (docs/formulation.md):
   //   κ/2 ‖D P_ξ ξ_h + δ_h − B_h w‖²  adds −κ (DP)ᵀB_h to the ξ–w block and κ B_hᵀB_h to w–w.
@@ -320,9 +358,14 @@ void TranslationMpc::build_hessian(const TranslationMpcInput& in) {
     for (int h = 0; h < 2; ++h) {
       const MatX& F = h == 0 ? Fx_ : Fy_;
       brow_ = (F.row(st) - F.row(st - 1)).transpose();
-      Hw.noalias() += (kappa * wt * wt) * brow_ * brow_.transpose();
+      // The rank-one update (k b) bᵀ column by column (Eigen's outer product costs more here).
+      const double k2 = kappa * wt * wt;
+      for (int c = 0; c < nw; ++c)
+        for (int r = c; r < nw; ++r) Hw(r, c) += (k2 * brow_(r)) * brow_(c);
     }
   }
+  for (int c = 1; c < nw; ++c)  // the whole block: the solver's H x reads it (qp::BlockPattern)
+    for (int r = 0; r < c; ++r) Hw(r, c) = Hw(c, r);
 }
 
 void TranslationMpc::build_factor(const TranslationMpcInput& /*in*/) {
@@ -333,11 +376,17 @@ void TranslationMpc::build_factor(const TranslationMpcInput& /*in*/) {
   const int N = N_, nw = nw_;
   const MatX& H = Hj_[j_];
   const MatX& ZtZ = ZtZj_[j_];  // T_h: build_hessian
+  // The products are 2m × 2m × nw (8 × 8 × 8 at Table I): plain loops (small_ab, small_atb),
+  // S's lower triangle only (its upper one is never read).
   S_ = H.block(2 * N, 2 * N, nw, nw);
-  ZT_.noalias() = ZtZ * Tx_;
-  S_.noalias() -= Tx_.transpose() * ZT_;
-  ZT_.noalias() = ZtZ * Ty_;
-  S_.noalias() -= Ty_.transpose() * ZT_;
+  const int w2 = 2 * m_;
+  for (const MatX* T : {&Tx_, &Ty_}) {
+    ZT_.setZero();
+    small_ab(w2, w2, nw, 1.0, ZtZ.data(), ZtZ.rows(), T->data(), 1, T->rows(), ZT_.data(),
+             ZT_.rows());
+    small_atb(nw, w2, nw, -1.0, T->data(), T->rows(), ZT_.data(), ZT_.rows(), S_.data(), S_.rows(),
+              true);  // the lower triangle, all small_cholesky reads
+  }
   L22_ = S_;
   const bool pd = small_cholesky(L22_, nw);
   small_lower_inverse(L22_, L22inv_, nw);
@@ -351,8 +400,10 @@ void TranslationMpc::build_factor(const TranslationMpcInput& /*in*/) {
   linv_factored_.count = 2;
   for (int h = 0; h < 2; ++h) {
     MatX& U = h == 0 ? Ux_ : Uy_;
-    U.noalias() = L22inv_ * (h == 0 ? Tx_ : Ty_).transpose();
-    U = -U;
+    const MatX& T = h == 0 ? Tx_ : Ty_;  // U(i, j) = −Σ_p L22⁻¹(i, p) T(j, p)
+    U.setZero();
+    small_ab(nw, nw, 2 * m_, -1.0, L22inv_.data(), L22inv_.rows(), T.data(), T.rows(), 1, U.data(),
+             U.rows());
     linv_factored_.block[h] = qp::FactoredBlock{
         2, h, 2 * m_, U.data(), nw, Zpj_[j_].data(), static_cast<int>(Zpj_[j_].rows())};
   }
@@ -379,11 +430,19 @@ void TranslationMpc::build_gradient(const TranslationMpcInput& in) {
   const int R = std::max(N - 2 * ns_ + 1, 0);
   const MatX& Sc = pred_.S_c();
   const MatX& Uc = pred_.U_c();
-  constant_ = 0.0;               // the cost's constant (result_.cost)
+  constant_ = 0.0;  // the cost's constant (result_.cost)
+  double th_prev = kNaN;
   for (int r = 0; r < R; ++r) {  // the stride-averaged trunk yaw of each row of eq. (4)
     const double th = 0.5 * (in.trunk_yaw[r] + in.trunk_yaw[r + 2 * ns_]);
+    // A constant yaw (straight walking): the same cos and sin (the same sign of a zero too).
+    if (th == th_prev && std::signbit(th) == std::signbit(th_prev)) {
+      cos_th_(r) = cos_th_(r - 1);
+      sin_th_(r) = sin_th_(r - 1);
+      continue;
+    }
     cos_th_(r) = std::cos(th);
     sin_th_(r) = std::sin(th);
+    th_prev = th;
   }
   for (int h = 0; h < 2; ++h) {
     const double c0 = in.com(h) - in.f0(h), xi0 = in.cp(h) - in.f0(h);
@@ -401,8 +460,7 @@ void TranslationMpc::build_gradient(const TranslationMpcInput& in) {
       const double prev = r >= 1 ? cc(r - 1) : c0;
       tmp_(r) = (cc(r + 2 * ns_ - 1) - prev) / (2 * Tsp) - vref;
     }
-    if (R > 0)
-      gh.noalias() += w.com_velocity * EG_max_.topLeftCorner(R, N).transpose() * tmp_.head(R);
+    if (R > 0) add_velocity_gradient(R, N, w.com_velocity, gh);
     constant_ += 0.5 * w.com_velocity * tmp_.head(R).squaredNorm() +
                  0.5 * w.zmp_variation * (d0 * d0 + d1 * d1);
   }
@@ -420,6 +478,22 @@ void TranslationMpc::build_gradient(const TranslationMpcInput& in) {
       g_.segment(2 * N, nw) -= (w.zmp_variation * delta * wt) * brow_;
     }
   }
+}
+
+void TranslationMpc::add_velocity_gradient(int R, int N, double beta, Eigen::Ref<VecX> gh) {
+  // gh += β (E G_c)ᵀ t, t = tmp_(0:R) (the velocity residuals of eq. 4's rows), in O(N):
+  // y = Eᵀ t (E: row r has +1/(2T_sp) at sample r + 2n − 1 and, for r ≥ 1, −1/(2T_sp) at
+  // r − 1; stride_average_matrix), then G_cᵀ y by the recursion of eq. (3)
+  // (CpPrediction::G_c_transpose_times) instead of the dense R × N product.
+  const double sc = 1.0 / (2.0 * s_.step_duration);
+  auto y = vel_y_.head(N);
+  y.setZero();
+  for (int r = 0; r < R; ++r) {
+    y(r + 2 * ns_ - 1) += sc * tmp_(r);
+    if (r >= 1) y(r - 1) -= sc * tmp_(r);
+  }
+  pred_.G_c_transpose_times(y.data(), N, gct_.data());
+  gh += beta * gct_.head(N);
 }
 
 void TranslationMpc::build_bounds(const TranslationMpcInput& in) {
@@ -489,17 +563,46 @@ void TranslationMpc::build_cop_rows(const TranslationMpcInput& in) {
   }
   rows = std::min(rows, rows_max_);
   int r = 0;
+  int prev_r0 = 0, prev_rows = 0, prev_st = -1;  // interval i − 1's rows (-1: not repeatable)
   for (int i = 0; i < N; ++i) {
-    const int st = L.step_of_interval(i);
+    const int st = L.step_of_interval(i), r0 = r;
     if (!moving(i, st)) {
-      r = add_cop_rows(in, i, regions[st], st, st, 0.0, r, rows);
+      // Interval i − 1 ≥ 1 of the same step, whole, outside a transfer: its rows again, the ξ
+      // columns one further (repeat_cop_rows) — the same numbers write_cop_row would write.
+      if (i >= 2 && prev_st == st && prev_rows == regions[st].count)
+        r = repeat_cop_rows(prev_r0, prev_rows, r, rows, i);
+      else
+        r = add_cop_rows(in, i, regions[st], st, st, 0.0, r, rows);
+      prev_r0 = r0, prev_rows = r - r0, prev_st = st;
       continue;
     }
     const double lambda = L.transfer_progress(i);
     r = add_cop_rows(in, i, regions[st], st, st + 1, lambda, r, rows, 0);
     r = add_cop_rows(in, i, regions[st + 1], st, st + 1, lambda, r, rows, regions[st].count);
+    prev_st = -1;
   }
   rows_ = r;
+}
+
+int TranslationMpc::repeat_cop_rows(int src, int count, int r, int rows, int i) {
+  // Rows src.. of interval i − 1 ≥ 1 (all four ξ entries: i − 2, i − 1, N + i − 2, N + i − 1,
+  // then the footsteps) as rows r.. of interval i: the same values, bounds (no offset after
+  // interval 0) and slabs (add_cop_rows, write_cop_row).
+  const size_t stride = static_cast<size_t>(4 + nw_);
+  for (int d = 0; d < count && r < rows; ++d, ++r) {
+    const int k = row_count_[src + d];
+    const int* sc = row_col_.data() + (src + d) * stride;
+    int* dc = row_col_.data() + r * stride;
+    for (int e = 0; e < 4; ++e) dc[e] = sc[e] + 1;
+    std::copy(sc + 4, sc + k, dc + 4);
+    std::copy_n(row_val_.data() + (src + d) * stride, k, row_val_.data() + r * stride);
+    row_count_[r] = k;
+    lbA_(r) = lbA_(src + d);
+    ubA_(r) = ubA_(src + d);
+    row_interval_[r] = i;
+    row_slab_[r] = row_slab_[src + d];
+  }
+  return r;
 }
 
 int TranslationMpc::add_cop_rows(const TranslationMpcInput& in, int i, const SupportRegion& reg,
@@ -509,17 +612,17 @@ int TranslationMpc::add_cop_rows(const TranslationMpcInput& in, int i, const Sup
   // the compressed rows the solver reads (last_problem() scatters them into the dense A).
   const double b = pred_.b();
   const bool footsteps = s0 >= 1 || (s1 >= 1 && lambda > 0.0);
-  // n_dᵀF(s0) and n_dᵀF(s1) of every slab: the same for all intervals of a step (a transfer's
-  // second region in the second slot), computed once a build.
+  // −n_dᵀF(s0) and −n_dᵀF(s1) of every slab: the same for all intervals of a step (a
+  // transfer's second region in the second slot), computed once a build.
   CopCache& cc = cop_cache_[slab0 == 0 ? 0 : 1];
   if (footsteps && !(cc.reg == &reg && cc.s0 == s0 && cc.s1 == s1)) {
     for (int d = 0; d < reg.count; ++d) {
       const double nx = reg.normal[d].x(), ny = reg.normal[d].y();
       double* f0 = cc.f0.data() + static_cast<size_t>(d) * nw_;
       double* f1 = cc.f1.data() + static_cast<size_t>(d) * nw_;
-      for (int q = 0; q < nw_; ++q) {
-        f0[q] = nx * Fx_(s0, q) + ny * Fy_(s0, q);
-        f1[q] = nx * Fx_(s1, q) + ny * Fy_(s1, q);
+      for (int q = 0; q < nw_; ++q) {  // negated: the rows' entries (write_cop_row)
+        f0[q] = -(nx * Fx_(s0, q) + ny * Fy_(s0, q));
+        f1[q] = -(nx * Fx_(s1, q) + ny * Fy_(s1, q));
       }
     }
     cc.reg = &reg, cc.s0 = s0, cc.s1 = s1;
@@ -543,27 +646,29 @@ void TranslationMpc::write_cop_row(int r, int i, const Vec2& nd, int s0, int s1,
                                    const double* ndF0, const double* ndF1) {
   // Row r's non-zeros in increasing column order: ξ_x (i−1, i), ξ_y (N+i−1, N+i), and unless
   // s0 < 0 the footsteps, −n_dᵀ((1 − λ) F(s0) + λ F(s1)) (−n_dᵀ F(s0) when s0 = s1), from
-  // ndF0 = n_dᵀF(s0) and ndF1 = n_dᵀF(s1) (add_cop_rows).
-  const int N = N_;
+  // ndF0 = −n_dᵀF(s0) and ndF1 = −n_dᵀF(s1) (add_cop_rows): (1 − λ) ndF0 + λ ndF1 is
+  // −(1 − λ) n_dᵀF(s0) − λ n_dᵀF(s1) bit for bit (negation is exact).
+  const int N = N_, nw = nw_;
   const double a = pred_.a(), b = pred_.b();
-  const size_t base = static_cast<size_t>(r) * (4 + nw_);
+  const size_t base = static_cast<size_t>(r) * (4 + nw);
   int* col = row_col_.data() + base;
   double* val = row_val_.data() + base;
   int k = 0;
-  const auto put = [&](int c, double v) {
-    col[k] = c;
-    val[k++] = v;
-  };
-  if (i >= 1) put(i - 1, b * nd.x());
-  put(i, a * nd.x());
-  if (i >= 1) put(N + i - 1, b * nd.y());
-  put(N + i, a * nd.y());
+  if (i >= 1) col[k] = i - 1, val[k++] = b * nd.x();
+  col[k] = i, val[k++] = a * nd.x();
+  if (i >= 1) col[k] = N + i - 1, val[k++] = b * nd.y();
+  col[k] = N + i, val[k++] = a * nd.y();
   if (s0 >= 0) {
+    int* c = col + k;
+    double* v = val + k;
+    for (int q = 0; q < nw; ++q) c[q] = 2 * N + q;
     if (s0 == s1) {
-      for (int q = 0; q < nw_; ++q) put(2 * N + q, -ndF0[q]);
+      std::copy_n(ndF0, nw, v);
     } else {
-      for (int q = 0; q < nw_; ++q) put(2 * N + q, -(1.0 - lambda) * ndF0[q] - lambda * ndF1[q]);
+      const double l0 = 1.0 - lambda;
+      for (int q = 0; q < nw; ++q) v[q] = l0 * ndF0[q] + lambda * ndF1[q];
     }
+    k += nw;
   }
   row_count_[r] = k;
 }
@@ -710,10 +815,16 @@ void TranslationMpc::write_plan(const TranslationMpcInput& in, const VecX& x) {
     const VecX& cc = h == 0 ? cc_x_ : cc_y_;
     for (int i = 0; i < N; ++i) zmp(i) = f0 + a * xi(i) + b * (i == 0 ? xi0 : xi(i - 1));
     cp.head(N) = xi.array() + f0;
-    com.head(N).noalias() = pred_.G_c().topLeftCorner(N, N).triangularView<Eigen::Lower>() * xi;
+    // c = G_c ξ + S_c x_k + U_c e₁ b ξ_k (cp_prediction.hpp), G_c ξ by eq. (3)'s CoM row: O(N).
+    pred_.G_c_times(xi.data(), N, com.data());
     com.head(N) += cc.head(N);
     com.head(N).array() += f0;
-    ref.head(N).noalias() = (h == 0 ? Gx_ : Gy_).topLeftCorner(N, nw_) * wv;
+    // ξ* − f_0 = G_h w (build_cp_reference): column k of G_h is F_h(m, k) S(:, k/2), so
+    // G_h w = S c with c_q = F_h(m, 2q) w_2q + F_h(m, 2q+1) w_2q+1 (N m products, not N nw).
+    const MatX& F = h == 0 ? Fx_ : Fy_;
+    for (int q = 0; q < m_; ++q)
+      tmp_(q) = F(m_, 2 * q) * wv(2 * q) + F(m_, 2 * q + 1) * wv(2 * q + 1);
+    ref.head(N).noalias() = Sj_[j_].topRows(N) * tmp_.head(m_);
     ref.head(N).array() += f0;
   }
   for (int st = 0; st < m_; ++st)

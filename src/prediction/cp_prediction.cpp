@@ -37,7 +37,40 @@ CpPrediction::CpPrediction(double omega, double T, int max_samples)
     P_xi_(i, i) = a_;
     if (i > 0) P_xi_(i, i - 1) = b_;
   }
-  G_c_.noalias() = U_c_ * P_xi_;
+  // c_{i+1} = A₀₀ c_i + A₀₁ ξ_i + B₀ p_i (eq. 3) with p_i = a ξ_{i+1} + b ξ_i.
+  decay_ = lipm_.A(0, 0);
+  alpha_ = lipm_.A(0, 1) + lipm_.B(0) * b_;
+  beta_ = lipm_.B(0) * a_;
+  // G_c = U_c P_ξ row by row from that recursion: row i = A₀₀ row (i−1) + α e_{i−1} + β e_i.
+  // The product U_c P_ξ itself cancels entries of U_c growing like e^{ωt}: its error is about
+  // eps e^{ωT N} (5e-12 at 64 samples of Table I, 2e-7 at 128 on entries ≤ 0.15;
+  // docs/performance.md, eighth round). The recursion is accurate to O(N eps).
+  G_c_.setZero(N, N);
+  for (int i = 0; i < N; ++i) {
+    if (i > 0) {
+      G_c_.row(i).head(i) = decay_ * G_c_.row(i - 1).head(i);
+      G_c_(i, i - 1) += alpha_;
+    }
+    G_c_(i, i) = beta_;
+  }
+}
+
+void CpPrediction::G_c_times(const double* xi, int N, double* out) const {
+  double c = 0.0, prev = 0.0;
+  for (int i = 0; i < N; ++i) {
+    c = decay_ * c + alpha_ * prev + beta_ * xi[i];
+    out[i] = c;
+    prev = xi[i];
+  }
+}
+
+void CpPrediction::G_c_transpose_times(const double* y, int N, double* out) const {
+  double next = 0.0;  // λ_{j+1}
+  for (int j = N - 1; j >= 0; --j) {
+    const double lambda = y[j] + decay_ * next;
+    out[j] = beta_ * lambda + alpha_ * next;
+    next = lambda;
+  }
 }
 
 MatX stride_average_matrix(int N, int n, double step_duration) {

@@ -1058,12 +1058,13 @@ bool DenseQpSolver::input_is_valid(const QpProblem& p, const CRefMatX* linv) con
   if ((p.linv_g && !linv) || (p.unconstrained_x && !p.linv_g)) return false;
   for (const FactoredBlocks* f : {p.linv_factored, p.h_factored})
     if (f && (!linv || !p.blocks || !factored_blocks_valid(*f, *p.blocks))) return false;
+  return bounds_valid(p.lb.data(), p.ub.data(), n) && bounds_valid(p.lbA.data(), p.ubA.data(), m);
+}
+
+// Neither side NaN, lo ≤ hi, lo < +inf, hi > −inf.
+bool DenseQpSolver::bounds_valid(const double* lo, const double* hi, int n) {
   for (int i = 0; i < n; ++i) {
-    const double l = p.lb[i], u = p.ub[i];
-    if (std::isnan(l) || std::isnan(u) || l > u || l == kInf || u == -kInf) return false;
-  }
-  for (int i = 0; i < m; ++i) {
-    const double l = p.lbA[i], u = p.ubA[i];
+    const double l = lo[i], u = hi[i];
     if (std::isnan(l) || std::isnan(u) || l > u || l == kInf || u == -kInf) return false;
   }
   return true;
@@ -1332,6 +1333,9 @@ bool DenseQpSolver::choose_violated() {
     if (ws.state[i] != kInactive) continue;
     const double xi = ws.x[i];
     const double vl = p.lb[i] - xi, vu = xi - p.ub[i];
+    // The tolerance ftol max(1, |bound|) is ≥ 0 (or NaN for an infinite bound): nothing to
+    // test unless a side is violated at all (most are not).
+    if (!(vl > 0.0) && !(vu > 0.0)) continue;
     if (vl > ftol * std::max(1.0, std::abs(p.lb[i])) && vl > best) {
       best = vl, pidx = i, pupper = false, s_p = -vl;
     } else if (vu > ftol * std::max(1.0, std::abs(p.ub[i])) && vu > best) {
@@ -1342,6 +1346,7 @@ bool DenseQpSolver::choose_violated() {
     if (ws.state[n + i] != kInactive) continue;
     const double ax = ws.s[i];
     const double vl = p.lbA[i] - ax, vu = ax - p.ubA[i];
+    if (!(vl > 0.0) && !(vu > 0.0)) continue;  // as for the bounds
     const bool low = vl > ftol * std::max(1.0, std::abs(p.lbA[i]));
     const bool up = !low && vu > ftol * std::max(1.0, std::abs(p.ubA[i]));
     if (!low && !up) continue;
@@ -1548,10 +1553,13 @@ bool DenseQpSolver::compute_residuals() {
   double pr = 0.0, cp = 0.0;
   const double ymax = std::max(res.y_bounds.head(n).lpNorm<Eigen::Infinity>(),
                                m > 0 ? res.y_rows.head(m).lpNorm<Eigen::Infinity>() : 0.0);
+  // An infinite side (lo = −inf, hi = +inf; the others are invalid input) gives lo − v or
+  // v − hi = −inf (or NaN for an infinite v), which std::max(viol, ·) ignores like the finite
+  // test did; a zero violation leaves pr ≥ 0 as it is. So the bound magnitude and the division
+  // are needed only for a violated or an active constraint (the same values as before).
   auto check = [&](double v, double lo, double hi, double y) {
-    double viol = 0.0;
-    if (std::isfinite(lo)) viol = std::max(viol, lo - v);
-    if (std::isfinite(hi)) viol = std::max(viol, v - hi);
+    const double viol = std::max(std::max(0.0, lo - v), v - hi);
+    if (!(viol > 0.0) && y == 0.0) return;
     const double bmag =
         std::max(std::isfinite(lo) ? std::abs(lo) : 0.0, std::isfinite(hi) ? std::abs(hi) : 0.0);
     pr = std::max(pr, viol / (1.0 + std::abs(v) + bmag));

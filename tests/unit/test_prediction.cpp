@@ -150,7 +150,11 @@ TEST(prediction, CpChangeOfVariables) {
     const double e = std::exp(c.omega * c.T);
     EXPECT_NEAR(pred.a(), 1.0 / (1.0 - e), 1e-12 * std::abs(pred.a()));
     EXPECT_NEAR(pred.b(), -e / (1.0 - e), 1e-12 * std::abs(pred.b()));
-    EXPECT_LT((pred.G_c() - pred.U_c() * pred.P_xi()).cwiseAbs().maxCoeff(), 1e-12);
+    // G_c is built by eq. (3)'s CoM recursion; the product U_c P_ξ is accurate to about
+    // N·eps·‖U_c‖·|a| (cancellation of entries growing like e^{ωt}).
+    const double gtol =
+        100 * N * 2.2e-16 * pred.U_c().cwiseAbs().maxCoeff() * std::abs(pred.a()) + 1e-15;
+    EXPECT_LT((pred.G_c() - pred.U_c() * pred.P_xi()).cwiseAbs().maxCoeff(), gtol);
     // p = P_ξ ξ + b ξ_k e_1 recovers the ZMPs from a simulated ξ trajectory
     std::mt19937_64 rng(4);
     std::uniform_real_distribution<double> u(-0.2, 0.2);
@@ -161,6 +165,30 @@ TEST(prediction, CpChangeOfVariables) {
     VecX prec = pred.P_xi() * xi;
     prec(0) += pred.b() * x(1);
     EXPECT_LT((prec - p).cwiseAbs().maxCoeff(), 1e-8);
+  }
+}
+
+// G_c ξ and G_cᵀ y by the O(N) recursions (CpPrediction::G_c_times, G_c_transpose_times) equal
+// the dense products with G_c = U_c P_ξ, for every horizon length up to N_max.
+TEST(prediction, GcRecursionsEqualDenseProducts) {
+  for (const auto& c : kCases) {
+    const int Nmax = 160;
+    const cpwalk::CpPrediction pred(c.omega, c.T, Nmax);
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> u(-0.3, 0.3);
+    for (int N : {1, 2, 17, 64, 128, 160}) {
+      // G_c (built row by row from eq. 3) and the recursions are accurate to O(N·eps).
+      const double tol = 100 * N * 2.2e-16;
+      VecX v(N), out(N);
+      for (int i = 0; i < N; ++i) v(i) = u(rng);
+      const auto G = pred.G_c().topLeftCorner(N, N);
+      const VecX dense = G * v, dense_t = G.transpose() * v;
+      pred.G_c_times(v.data(), N, out.data());
+      EXPECT_LT((out - dense).cwiseAbs().maxCoeff(), tol) << N;
+      EXPECT_GT((out - G * (v + VecX::Constant(N, 1e-6))).cwiseAbs().maxCoeff(), tol) << N;
+      pred.G_c_transpose_times(v.data(), N, out.data());
+      EXPECT_LT((out - dense_t).cwiseAbs().maxCoeff(), tol) << N;
+    }
   }
 }
 
@@ -176,7 +204,7 @@ TEST(prediction, PrefixProperty) {
     EXPECT_EQ(small.U_c(), big.U_c().topLeftCorner(N, N));
     EXPECT_EQ(small.U_xi(), big.U_xi().topLeftCorner(N, N));
     EXPECT_EQ(small.P_xi(), big.P_xi().topLeftCorner(N, N));
-    EXPECT_LT((small.G_c() - big.G_c().topLeftCorner(N, N)).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_EQ(small.G_c(), big.G_c().topLeftCorner(N, N));
     const cpwalk::YawPrediction ys(T, N);
     EXPECT_EQ(ys.S_theta(), ybig.S_theta().topRows(N));
     EXPECT_EQ(ys.S_dtheta(), ybig.S_dtheta().topRows(N));

@@ -348,6 +348,29 @@ TEST(swing_foot, DetourKeepsTheMarginAndStaysSmooth) {
   EXPECT_NEAR(e.velocity.norm() + e.acceleration.norm(), 0.0, 1e-6);
 }
 
+// ground_pose (the clearance check's cheap evaluation) is evaluate()'s x, y, yaw bit for bit,
+// with and without a detour, before, inside and after the swing.
+TEST(swing_foot, GroundPoseIsEvaluatesPose) {
+  const double Tsp = 0.64, t0 = 1.0, T = 0.04;
+  const SwingKeepOut k = sole_keep_out(Pose2{0.0, -0.038, 0.0}, 0.015);
+  SwingFootTrajectory sw;
+  sw.start(Pose2{-0.2, 0.04, 0.5}, Tsp, 0.028, t0);
+  int detoured = 0;
+  for (int c = 0; c < 16; ++c) {
+    const double t = t0 + c * T;
+    sw.replan(t, Pose2{0.2, 0.04 + 0.001 * c, -0.5}, c % 4 == 3 ? nullptr : &k);
+    detoured += sw.detour() != 0.0;
+    for (double tt = t - 0.1; tt <= t0 + Tsp + 0.1; tt += 0.0037) {
+      const SwingFootState s = sw.evaluate(tt);
+      const Pose2 p = sw.ground_pose(tt);
+      EXPECT_EQ(p.x, s.position.x()) << c << " " << tt;
+      EXPECT_EQ(p.y, s.position.y()) << c << " " << tt;
+      EXPECT_EQ(p.yaw, s.yaw) << c << " " << tt;
+    }
+  }
+  EXPECT_GT(detoured, 5);
+}
+
 // Where the path is clear by the margin, the keep-out changes nothing (bit for bit).
 TEST(swing_foot, ClearPathIsUnchangedByTheKeepOut) {
   const SwingKeepOut k = sole_keep_out(Pose2{0.0, -0.08, 0.1}, 0.015);

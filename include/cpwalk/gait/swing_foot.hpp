@@ -28,6 +28,8 @@ struct Quintic {
   double duration = 0.0;             ///< s
   /** @brief Position, velocity, acceleration at t (clamped to [0, duration]). */
   Vec3 evaluate(double t) const;
+  /** @brief Position at t (clamped), the first entry of evaluate(t), bit for bit. */
+  double value(double t) const;
   /// @brief Quintic from (p0, v0, a0) to (p1, v1, a1) in `duration` > 0 s. A non-positive duration
   /// gives the constant p1.
   static Quintic between(double p0, double v0, double a0, double p1, double v1, double a1,
@@ -85,6 +87,9 @@ class SwingFootTrajectory {
   /// @brief State at time t (s); before the start the lift-off pose, after the end the landing
   /// pose.
   SwingFootState evaluate(double t) const;
+  /// @brief evaluate(t)'s x, y and yaw, bit for bit, without the height and the rates (cheaper:
+  /// the sampled clearance check of eq. (S2) needs no more).
+  Pose2 ground_pose(double t) const;
   /// @brief Start time of the swing, s.
   double t_start() const { return t_start_; }
   /// @brief Touch-down time, s: t_start() + T_sp.

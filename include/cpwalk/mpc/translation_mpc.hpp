@@ -170,12 +170,14 @@ class TranslationMpc {
   void fill_factor_coefficients(const MatX& F, MatX& T) const;
   qp::QpProblem problem_view() const;  // the views of the QP, H's lower triangle only current
   void build_gradient(const TranslationMpcInput& in);
+  void add_velocity_gradient(int R, int N, double beta, Eigen::Ref<VecX> gh);
   void build_bounds(const TranslationMpcInput& in);
   void build_cop_rows(const TranslationMpcInput& in);
   int add_cop_rows(const TranslationMpcInput& in, int i, const SupportRegion& reg, int s0, int s1,
                    double lambda, int r, int rows, int slab0 = 0);
   void write_cop_row(int r, int i, const Vec2& nd, int s0, int s1, double lambda,
                      const double* ndF0, const double* ndF1);
+  int repeat_cop_rows(int src, int count, int r, int rows, int i);
   void classify_step1(const TranslationMpcInput& in, const VecX& x);
   void write_plan(const TranslationMpcInput& in, const VecX& x);
   void warm_start_guess(const TranslationMpcInput& in);
@@ -204,7 +206,7 @@ class TranslationMpc {
   std::vector<VecX> Xi_Nj_;
   qp::DenseQpSolver solver_;
   // workspace
-  MatX Fx_, Fy_, Gx_, Gy_, Tx_, Ty_, ZT_, S_, L22_, L22inv_;
+  MatX Fx_, Fy_, Tx_, Ty_, ZT_, S_, L22_, L22inv_;
   // L⁻¹'s footstep rows in product form for the solver: block (2, h) = U_h (L0⁻ᵀZ)ᵀ (build_factor).
   MatX Ux_, Uy_;
   qp::FactoredBlocks linv_factored_;
@@ -222,7 +224,7 @@ class TranslationMpc {
   // The dense CoP rows: written by last_problem() only, from the compressed rows (row_col_,
   // row_val_) a cycle writes. The solver gets a view of the right shape, which it does not read.
   mutable MatX A_;
-  VecX g_, lb_, ub_, lbA_, ubA_, cc_x_, cc_y_, tmp_, brow_, cos_th_, sin_th_;
+  VecX g_, lb_, ub_, lbA_, ubA_, cc_x_, cc_y_, tmp_, brow_, cos_th_, sin_th_, vel_y_, gct_;
   std::vector<int> row_interval_, row_slab_;
   // The non-zeros of the CoP rows for the solver (qp::SparseRows): at most 4 + nw a row.
   std::vector<int> row_count_, row_col_;

@@ -52,11 +52,21 @@ class CpPrediction {
   const MatX& G_c() const { return G_c_; }    ///< N_max×N_max, = U_c P_ξ
   double a() const { return a_; }             ///< diagonal of P_ξ
   double b() const { return b_; }             ///< sub-diagonal of P_ξ
+  /// @brief out = G_c(0:N, 0:N) ξ in O(N), by the CoM row of eq. (3) with p = P_ξ ξ:
+  /// (G_c ξ)_i = e^{−ωT} (G_c ξ)_{i−1} + α ξ_{i−1} + β ξ_i, α = A₀₁ + B₀ b, β = B₀ a (ξ_{−1}'s
+  /// term, the measured ξ_k, is in S_c x_k + U_c e₁ b ξ_k). The dense product's value up to
+  /// rounding. `xi`, `out`: N entries, distinct; N ≤ max_samples().
+  void G_c_times(const double* xi, int N, double* out) const;
+  /// @brief out = G_c(0:N, 0:N)ᵀ y in O(N), the adjoint of G_c_times: with
+  /// λ_i = y_i + e^{−ωT} λ_{i+1} (λ_N = 0), (G_cᵀ y)_j = β λ_j + α λ_{j+1}. `y`, `out`: N
+  /// entries, distinct.
+  void G_c_transpose_times(const double* y, int N, double* out) const;
 
  private:
   LipmDiscrete lipm_;
   int n_max_;
   double a_, b_;
+  double decay_, alpha_, beta_;  // e^{−ωT}, α, β of G_c_times
   MatX S_c_, S_xi_, U_c_, U_xi_, P_xi_, G_c_;
 };
 

@@ -264,6 +264,7 @@ class DenseQpSolver {
   void reset_result();
   bool input_is_valid(const QpProblem& problem, const CRefMatX* linv) const;
   static bool sparse_rows_valid(const SparseRows& rows, int n, int m);
+  static bool bounds_valid(const double* lo, const double* hi, int n);
   static bool block_pattern_valid(const BlockPattern& b, int n);
   static bool factored_blocks_valid(const FactoredBlocks& f, const BlockPattern& b);
   void begin_solve(const QpProblem& problem, const CRefMatX* linv);
