@@ -5,11 +5,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <vector>
 
 #include "../scenario/run_checks.hpp"
+#include "candidate_settings.hpp"
 #include "cpwalk/core/check.hpp"
 #include "cpwalk/io/yaml_io.hpp"
 #include "cpwalk/mujoco/mujoco_runner.hpp"
@@ -199,6 +202,42 @@ TEST(MujocoStateEstimator, FusedEstimateWalksAndTracksTheTruth) {
                                            cpwalk::testing::value(log, k - 1, "com_y")));
   std::printf("walk_forward, fused: |CoM estimate - truth| max %.1f mm\n", 1e3 * worst);
   EXPECT_LT(worst, 0.03);
+}
+
+// The largest |CoM estimate − truth| of a run (the estimate of a cycle against the truth logged
+// a cycle before, as above).
+double worst_com_error(const RunLog& log) {
+  double worst = 0.0;
+  for (std::size_t k = 1; k < log.rows(); ++k)
+    worst = std::max(worst, std::hypot(cpwalk::testing::value(log, k, "com_est_x") -
+                                           cpwalk::testing::value(log, k - 1, "com_x"),
+                                       cpwalk::testing::value(log, k, "com_est_y") -
+                                           cpwalk::testing::value(log, k - 1, "com_y")));
+  return worst;
+}
+
+// A MEMS IMU's orientation error (0.5°, docs/faults.md's imu_mems) tilts the estimated pelvis
+// and moves the estimated CoM; the candidate (L = 1) then corrects an offset that is not there
+// and falls at 1.16 s in Table I (docs/stabilizer.md, "candidate12 as the defaults").
+// estimation.tilt_from_soles takes the tilt from the loaded soles instead.
+TEST(MujocoStateEstimator, TiltFromSolesKeepsTheImuOrientationErrorOutOfTheCom) {
+  Scenario sc = load_scenario_file(std::string(CPWALK_SOURCE_DIR) + "/scenarios/table1.yaml");
+  cpwalk::testing::apply_candidate(sc);
+  cpwalk::testing::apply_trusted_anchors(sc);
+  sc.mujoco.foot_wrench_period_mean = true;
+  sc.mujoco.imu.gyro_noise = 0.005 * std::numbers::pi / 180 * std::sqrt(500.0);  // rad/s
+  sc.mujoco.imu.accelerometer_noise = 400e-6 * 9.80665 * std::sqrt(500.0);      // m/s²
+  sc.mujoco.imu.orientation_noise = 0.5 * std::numbers::pi / 180;                 // rad
+  sc.duration = 1.0;
+  const RunLog imu = mujoco::run_scenario_mujoco(sc);
+  sc.mujoco.estimation.tilt_from_soles = true;
+  const RunLog soles = mujoco::run_scenario_mujoco(sc);
+  ASSERT_FALSE(soles.fallen) << "fell at " << soles.fall_time;
+  const double e_imu = worst_com_error(imu), e_soles = worst_com_error(soles);
+  std::printf("MEMS IMU, 1 s of Table I: |CoM estimate - truth| max %.1f mm (IMU tilt), "
+              "%.1f mm (tilt from the soles)\n", 1e3 * e_imu, 1e3 * e_soles);
+  EXPECT_LT(e_soles, 0.012);
+  EXPECT_GT(e_imu, 1.5 * e_soles);
 }
 
 }  // namespace
