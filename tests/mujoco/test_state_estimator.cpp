@@ -226,16 +226,18 @@ TEST(MujocoStateEstimator, TiltFromSolesKeepsTheImuOrientationErrorOutOfTheCom) 
   cpwalk::testing::apply_trusted_anchors(sc);
   sc.mujoco.foot_wrench_period_mean = true;
   sc.mujoco.imu.gyro_noise = 0.005 * std::numbers::pi / 180 * std::sqrt(500.0);  // rad/s
-  sc.mujoco.imu.accelerometer_noise = 400e-6 * 9.80665 * std::sqrt(500.0);      // m/s²
-  sc.mujoco.imu.orientation_noise = 0.5 * std::numbers::pi / 180;                 // rad
+  sc.mujoco.imu.accelerometer_noise = 400e-6 * 9.80665 * std::sqrt(500.0);       // m/s²
+  sc.mujoco.imu.orientation_noise = 0.5 * std::numbers::pi / 180;                // rad
   sc.duration = 1.0;
   const RunLog imu = mujoco::run_scenario_mujoco(sc);
   sc.mujoco.estimation.tilt_from_soles = true;
   const RunLog soles = mujoco::run_scenario_mujoco(sc);
   ASSERT_FALSE(soles.fallen) << "fell at " << soles.fall_time;
   const double e_imu = worst_com_error(imu), e_soles = worst_com_error(soles);
-  std::printf("MEMS IMU, 1 s of Table I: |CoM estimate - truth| max %.1f mm (IMU tilt), "
-              "%.1f mm (tilt from the soles)\n", 1e3 * e_imu, 1e3 * e_soles);
+  std::printf(
+      "MEMS IMU, 1 s of Table I: |CoM estimate - truth| max %.1f mm (IMU tilt), "
+      "%.1f mm (tilt from the soles)\n",
+      1e3 * e_imu, 1e3 * e_soles);
   EXPECT_LT(e_soles, 0.012);
   EXPECT_GT(e_imu, 1.5 * e_soles);
 }
