@@ -17,6 +17,8 @@ struct ModelDeleter {
 struct DataDeleter {
   void operator()(mjData* d) const { mj_deleteData(d); }
 };
+using ModelPtr = std::unique_ptr<mjModel, ModelDeleter>;  ///< owns an mjModel
+using DataPtr = std::unique_ptr<mjData, DataDeleter>;     ///< owns an mjData
 
 /// @brief Loads models/icub_like/icub_like.xml, resets to walk_ready and runs mj_forward.
 class ShippedModelTest : public ::testing::Test {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "cpwalk/io/yaml_io.hpp"
+#include "shipped_model.hpp"
 
 namespace {
 
@@ -19,14 +20,8 @@ const std::string kModelDir = std::string(CPWALK_SOURCE_DIR) + "/models/icub_lik
 const std::string kXml = kModelDir + "/icub_like.xml";
 const std::string kYaml = kModelDir + "/robot.yaml";
 
-struct ModelDeleter {
-  void operator()(mjModel* m) const { mj_deleteModel(m); }
-};
-struct DataDeleter {
-  void operator()(mjData* d) const { mj_deleteData(d); }
-};
-using ModelPtr = std::unique_ptr<mjModel, ModelDeleter>;
-using DataPtr = std::unique_ptr<mjData, DataDeleter>;
+using cpwalk::mujoco::testing::DataPtr;
+using cpwalk::mujoco::testing::ModelPtr;
 
 const char* const kLegJoints[] = {"hip_pitch", "hip_roll",    "hip_yaw",
                                   "knee",      "ankle_pitch", "ankle_roll"};

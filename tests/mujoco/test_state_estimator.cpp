@@ -181,6 +181,18 @@ TEST(MujocoStateEstimator, SettingsValidateNameTheField) {
   }
 }
 
+// The largest |CoM estimate − truth| of a run: the estimate at each cycle's start against the
+// truth of the row before (logged at the end of the previous cycle).
+double worst_com_error(const RunLog& log) {
+  double worst = 0.0;
+  for (std::size_t k = 1; k < log.rows(); ++k)
+    worst = std::max(worst, std::hypot(cpwalk::testing::value(log, k, "com_est_x") -
+                                           cpwalk::testing::value(log, k - 1, "com_x"),
+                                       cpwalk::testing::value(log, k, "com_est_y") -
+                                           cpwalk::testing::value(log, k - 1, "com_y")));
+  return worst;
+}
+
 // The closed loop with the fused estimator (every physics step in MujocoPlant) walks
 // walk_forward, and the CoM it estimated at each cycle's start is the true one of that instant
 // (the previous row's, at the end of the previous cycle) within 3 cm (measured 19 mm at most
@@ -194,26 +206,9 @@ TEST(MujocoStateEstimator, FusedEstimateWalksAndTracksTheTruth) {
   sc.duration = 10.0;
   const RunLog log = mujoco::run_scenario_mujoco(sc);
   ASSERT_FALSE(log.fallen) << "fell at " << log.fall_time;
-  double worst = 0.0;
-  for (std::size_t k = 1; k < log.rows(); ++k)
-    worst = std::max(worst, std::hypot(cpwalk::testing::value(log, k, "com_est_x") -
-                                           cpwalk::testing::value(log, k - 1, "com_x"),
-                                       cpwalk::testing::value(log, k, "com_est_y") -
-                                           cpwalk::testing::value(log, k - 1, "com_y")));
+  const double worst = worst_com_error(log);
   std::printf("walk_forward, fused: |CoM estimate - truth| max %.1f mm\n", 1e3 * worst);
   EXPECT_LT(worst, 0.03);
-}
-
-// The largest |CoM estimate − truth| of a run (the estimate of a cycle against the truth logged
-// a cycle before, as above).
-double worst_com_error(const RunLog& log) {
-  double worst = 0.0;
-  for (std::size_t k = 1; k < log.rows(); ++k)
-    worst = std::max(worst, std::hypot(cpwalk::testing::value(log, k, "com_est_x") -
-                                           cpwalk::testing::value(log, k - 1, "com_x"),
-                                       cpwalk::testing::value(log, k, "com_est_y") -
-                                           cpwalk::testing::value(log, k - 1, "com_y")));
-  return worst;
 }
 
 // A MEMS IMU's orientation error (0.5°, docs/faults.md's imu_mems) tilts the estimated pelvis

@@ -18,6 +18,7 @@
 
 #include "cpwalk/mujoco/fast_kinematics.hpp"
 #include "cpwalk/mujoco/whole_body_ik.hpp"
+#include "shipped_model.hpp"
 
 namespace {
 
@@ -29,14 +30,8 @@ using cpwalk::mujoco::WholeBodyIk;
 using cpwalk::mujoco::WholeBodyIkSettings;
 using Mat3 = Eigen::Matrix3d;
 
-struct ModelDeleter {
-  void operator()(mjModel* m) const { mj_deleteModel(m); }
-};
-struct DataDeleter {
-  void operator()(mjData* d) const { mj_deleteData(d); }
-};
-using ModelPtr = std::unique_ptr<mjModel, ModelDeleter>;
-using DataPtr = std::unique_ptr<mjData, DataDeleter>;
+using cpwalk::mujoco::testing::DataPtr;
+using cpwalk::mujoco::testing::ModelPtr;
 
 const char* const kRobots[] = {"icub_like/icub_like.xml", "icub/model.xml",
                                "h1_2_like/h1_2_like.xml"};
