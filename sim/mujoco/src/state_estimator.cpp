@@ -91,7 +91,7 @@ Vec3 StateEstimator::site_position(int site) const {
   return Vec3(d_->site_xpos[3 * site], d_->site_xpos[3 * site + 1], d_->site_xpos[3 * site + 2]);
 }
 
-void StateEstimator::load_kinematics(const mjData* sim, mjtNum* w_pelvis) {
+void StateEstimator::load_kinematics(const mjData* sim, const FootWrenches& fw, mjtNum* w_pelvis) {
   const int nq = m_->nq, nv = m_->nv;
   // Joint encoders: every joint after the free joint.
   std::memcpy(d_->qpos + 7, sim->qpos + 7, sizeof(mjtNum) * (nq - 7));
@@ -104,7 +104,7 @@ void StateEstimator::load_kinematics(const mjData* sim, mjtNum* w_pelvis) {
   d_->qpos[0] = d_->qpos[1] = d_->qpos[2] = 0.0;
   std::memcpy(d_->qpos + 3, qp, sizeof(mjtNum) * 4);
   mj_kinematics(&kin_m_, d_);
-  if (s_.estimation.tilt_from_soles) level_on_soles(sim);
+  if (s_.estimation.tilt_from_soles) level_on_soles(fw);
   mj_comPos(&kin_m_, d_);
   // Angular velocity: the gyro measures in the IMU site frame; the free joint's angular velocity
   // is in the pelvis frame: ω_pelvis = R_site_local · ω_site.
@@ -116,12 +116,11 @@ void StateEstimator::load_kinematics(const mjData* sim, mjtNum* w_pelvis) {
   for (int k = 0; k < 3; ++k) d_->qvel[3 + k] = w_pelvis[k];
 }
 
-void StateEstimator::level_on_soles(const mjData* sim) {
+void StateEstimator::level_on_soles(const FootWrenches& fw) {
   // The soles' normals in the world by the IMU's orientation, weighted by their loads (f − the
   // release force, soles above anchor_force only); the loaded soles lie flat, so the IMU's tilt
   // error is the rotation from that normal to the vertical: q ← q_c ⊗ q, q_c the smallest such
   // rotation (it has no yaw component: its axis is horizontal).
-  const FootWrenches fw = foot_wrench_.measure(sim);
   const StateEstimationSettings& e = s_.estimation;
   const double f[2] = {fw.left.normal_force, fw.right.normal_force};
   const int sites[2] = {lsite_, rsite_};
@@ -307,8 +306,7 @@ Vec3 StateEstimator::anchored_base_position(double dt) const {
   return wsum > 0.0 ? Vec3(p / wsum) : Vec3(base_ + dt * base_velocity_);
 }
 
-void StateEstimator::fused_base(const mjData* sim) {
-  const FootWrenches fw = foot_wrench_.measure(sim);
+void StateEstimator::fused_base(const mjData* sim, const FootWrenches& fw) {
   const double dt = started_ ? std::max(0.0, sim->time - last_time_) : 0.0;
   if (!started_) {  // the initial anchor (set_anchor) places the base
     const int i = anchor_left_ ? 0 : 1;
@@ -370,9 +368,12 @@ void StateEstimator::com_and_feet(const mjtNum* w_pelvis) {
 
 const EstimatedState& StateEstimator::update(const mjData* sim) {
   mjtNum w_pelvis[3];
-  load_kinematics(sim, w_pelvis);
+  // The soles' wrenches, once: the tilt from the soles and the fused base read them.
+  const bool need_wrench = s_.estimation.fused || s_.estimation.tilt_from_soles;
+  const FootWrenches fw = need_wrench ? foot_wrench_.measure(sim) : FootWrenches{};
+  load_kinematics(sim, fw, w_pelvis);
   if (s_.estimation.fused)
-    fused_base(sim);
+    fused_base(sim, fw);
   else
     anchored_base();
   com_and_feet(w_pelvis);

@@ -126,10 +126,10 @@ class StateEstimator {
     double loaded_for = 0.0;  // s, carried more than anchor_force this long without a break
   };
   FootContact foot_contact(const mjData* sim, int geom) const;
-  void load_kinematics(const mjData* sim, mjtNum* w_pelvis);
-  void level_on_soles(const mjData* sim);  // estimation.tilt_from_soles
+  void load_kinematics(const mjData* sim, const FootWrenches& fw, mjtNum* w_pelvis);
+  void level_on_soles(const FootWrenches& fw);  // estimation.tilt_from_soles
   void anchored_base();
-  void fused_base(const mjData* sim);
+  void fused_base(const mjData* sim, const FootWrenches& fw);
   void update_anchors(const FootWrenches& fw, double dt);
   void settle_anchors(const double f[2], double dt);    // estimation.settle_speed > 0
   void follow_untrusted(const double f[2], double dt);  // estimation.trust_time > 0
