@@ -136,7 +136,10 @@ void OrientationMpc::build_constraints(const OrientationMpcInput& in, int N) {
     ub_(N) = lt;
   }
   rows_ = m_ > 2 ? m_ - 2 : 0;
-  A_.topLeftCorner(std::max(rows_, 1), N + nf).setZero();
+  // A_'s only non-zeros are these rows' two entries (it is zero from construction on): clear
+  // the previous build's instead of the whole block (a memset a column, 60 a cycle at Table I).
+  for (int q = 2; q < m_ && a_N_ >= 0; ++q) A_(q - 2, a_N_ + q - 1) = A_(q - 2, a_N_ + q - 2) = 0.0;
+  a_N_ = N;
   for (int q = 2; q < m_; ++q) {
     const int r = q - 2;
     A_(r, N + q - 1) = 1.0;

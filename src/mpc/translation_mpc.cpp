@@ -587,22 +587,25 @@ void TranslationMpc::build_cop_rows(const TranslationMpcInput& in) {
 int TranslationMpc::repeat_cop_rows(int src, int count, int r, int rows, int i) {
   // Rows src.. of interval i − 1 ≥ 1 (all four ξ entries: i − 2, i − 1, N + i − 2, N + i − 1,
   // then the footsteps) as rows r.. of interval i: the same values, bounds (no offset after
-  // interval 0) and slabs (add_cop_rows, write_cop_row).
-  const size_t stride = static_cast<size_t>(4 + nw_);
-  for (int d = 0; d < count && r < rows; ++d, ++r) {
-    const int k = row_count_[src + d];
-    const int* sc = row_col_.data() + (src + d) * stride;
-    int* dc = row_col_.data() + r * stride;
-    for (int e = 0; e < 4; ++e) dc[e] = sc[e] + 1;
-    std::copy(sc + 4, sc + k, dc + 4);
-    std::copy_n(row_val_.data() + (src + d) * stride, k, row_val_.data() + r * stride);
-    row_count_[r] = k;
-    lbA_(r) = lbA_(src + d);
-    ubA_(r) = ubA_(src + d);
-    row_interval_[r] = i;
-    row_slab_[r] = row_slab_[src + d];
+  // interval 0) and slabs (add_cop_rows, write_cop_row). The rows of an interval are adjacent
+  // and follow those of interval i − 1 (r = src + count), so each array is one block copy
+  // (whole strides: what lies past a row's count is never read), then the ξ columns one
+  // further: two copies an interval instead of two calls of memmove a row.
+  const int c = std::min(count, rows - r);
+  if (c <= 0) return r;
+  const size_t stride = static_cast<size_t>(4 + nw_), len = stride * static_cast<size_t>(c);
+  std::copy_n(row_col_.data() + src * stride, len, row_col_.data() + r * stride);
+  std::copy_n(row_val_.data() + src * stride, len, row_val_.data() + r * stride);
+  for (int d = 0; d < c; ++d) {  // c: the slabs of a region, at most SupportRegion::kMax
+    int* dc = row_col_.data() + (r + d) * stride;
+    for (int e = 0; e < 4; ++e) ++dc[e];
+    row_count_[r + d] = row_count_[src + d];
+    row_slab_[r + d] = row_slab_[src + d];
+    row_interval_[r + d] = i;
+    lbA_(r + d) = lbA_(src + d);
+    ubA_(r + d) = ubA_(src + d);
   }
-  return r;
+  return r + c;
 }
 
 int TranslationMpc::add_cop_rows(const TranslationMpcInput& in, int i, const SupportRegion& reg,

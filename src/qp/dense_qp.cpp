@@ -23,6 +23,9 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Jacobi>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "cpwalk/core/check.hpp"
 
@@ -65,6 +68,70 @@ bool all_finite(const M& a) {
   for (Eigen::Index j = 0; j < a.cols(); ++j)
     if (!((a.col(j).array() * 0.0).sum() == 0.0)) return false;
   return true;
+}
+
+// The scans of every constraint (input checks, residuals, GI step 1) two or four at a time.
+// SSE2 (x86-64's baseline) where the compiler has it, else the same tests one by one; GCC did
+// not vectorise these loops itself (docs/performance.md, ninth round). Comparisons only: the
+// results are the scalar tests' exactly.
+// Pairs i, i+1 for i < n − 1 (even count), the last one alone: f(i, two).
+template <class F>
+void for_pairs(int n, F&& f) {
+  int i = 0;
+  for (; i + 2 <= n; i += 2) f(i, true);
+  if (i < n) f(i, false);
+}
+// lo ≤ hi, lo < +inf, hi > −inf for both of a pair (false for a NaN on either side).
+inline bool bounds_ok2(const double* lo, const double* hi) {
+#if defined(__SSE2__)
+  const __m128d l = _mm_loadu_pd(lo), u = _mm_loadu_pd(hi);
+  const __m128d ok = _mm_and_pd(
+      _mm_cmple_pd(l, u),
+      _mm_and_pd(_mm_cmplt_pd(l, _mm_set1_pd(kInf)), _mm_cmpgt_pd(u, _mm_set1_pd(-kInf))));
+  return _mm_movemask_pd(ok) == 3;
+#else
+  return lo[0] <= hi[0] && lo[0] < kInf && hi[0] > -kInf && lo[1] <= hi[1] && lo[1] < kInf &&
+         hi[1] > -kInf;
+#endif
+}
+// lo − v > 0 or v − hi > 0 for either of a pair.
+inline bool violated2(const double* v, const double* lo, const double* hi) {
+#if defined(__SSE2__)
+  const __m128d x = _mm_loadu_pd(v), z = _mm_setzero_pd();
+  const __m128d viol = _mm_or_pd(_mm_cmpgt_pd(_mm_sub_pd(_mm_loadu_pd(lo), x), z),
+                                 _mm_cmpgt_pd(_mm_sub_pd(x, _mm_loadu_pd(hi)), z));
+  return _mm_movemask_pd(viol) != 0;
+#else
+  return lo[0] - v[0] > 0.0 || v[0] - hi[0] > 0.0 || lo[1] - v[1] > 0.0 || v[1] - hi[1] > 0.0;
+#endif
+}
+inline bool violated1(double v, double lo, double hi) { return lo - v > 0.0 || v - hi > 0.0; }
+// lo = hi for either of a pair.
+inline bool equal2(const double* lo, const double* hi) {
+#if defined(__SSE2__)
+  return _mm_movemask_pd(_mm_cmpeq_pd(_mm_loadu_pd(lo), _mm_loadu_pd(hi))) != 0;
+#else
+  return lo[0] == hi[0] || lo[1] == hi[1];
+#endif
+}
+// Some c[t] ≥ c[t+1] for t in [0, k − 1), k ≥ 5: four steps at a time, the last four steps
+// overlapping the ones before (a step tested twice gives the same answer).
+inline bool not_increasing(const int* c, int k) {
+#if defined(__SSE2__)
+  __m128i bad = _mm_setzero_si128();
+  const auto step = [&](int t) {
+    const __m128i a = _mm_loadu_si128(reinterpret_cast<const __m128i*>(c + t));
+    const __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(c + t + 1));
+    bad = _mm_or_si128(bad, _mm_or_si128(_mm_cmpgt_epi32(a, b), _mm_cmpeq_epi32(a, b)));
+  };
+  for (int t = 0; t + 5 <= k; t += 4) step(t);
+  step(k - 5);
+  return _mm_movemask_epi8(bad) != 0;
+#else
+  for (int t = 1; t < k; ++t)
+    if (c[t] <= c[t - 1]) return true;
+  return false;
+#endif
 }
 
 // Two-column kernels for a diagonal block shared by two blocks of the pattern
@@ -572,6 +639,8 @@ struct DenseQpSolver::Workspace {
     const int* cols = row_cols(i);
     const double* vals = row_vals(i);
     double acc = 0.0;
+    // Unrolled, not reassociated: the same sum in the same order, less loop overhead.
+#pragma GCC unroll 4
     for (int k = 0; k < sp_cnt[i]; ++k) acc += vals[k] * v[cols[k]];
     return acc;
   }
@@ -1061,27 +1130,34 @@ bool DenseQpSolver::input_is_valid(const QpProblem& p, const CRefMatX* linv) con
   return bounds_valid(p.lb.data(), p.ub.data(), n) && bounds_valid(p.lbA.data(), p.ubA.data(), m);
 }
 
-// Neither side NaN, lo ≤ hi, lo < +inf, hi > −inf.
+// Neither side NaN, lo ≤ hi, lo < +inf, hi > −inf (!(lo ≤ hi) covers NaN and lo > hi), a pair
+// at a time.
 bool DenseQpSolver::bounds_valid(const double* lo, const double* hi, int n) {
-  for (int i = 0; i < n; ++i) {
-    const double l = lo[i], u = hi[i];
-    if (std::isnan(l) || std::isnan(u) || l > u || l == kInf || u == -kInf) return false;
-  }
-  return true;
+  bool ok = true;
+  for_pairs(n, [&](int i, bool two) {
+    ok &= two ? bounds_ok2(lo + i, hi + i) : (lo[i] <= hi[i] && lo[i] < kInf && hi[i] > -kInf);
+  });
+  return ok;
 }
 
 // Counts within [0, min(n, stride)], columns strictly increasing within [0, n) (the values are
 // checked like A's, through A x).
 bool DenseQpSolver::sparse_rows_valid(const SparseRows& r, int n, int m) {
   if (m > 0 && (!r.count || !r.col || !r.val || r.stride < 0)) return false;
-  // Strictly increasing from a first column ≥ 0 to a last < n: one branch-free pass a row.
+  // Strictly increasing from a first column ≥ 0 to a last < n: one pass a row, four steps at a
+  // time from five entries on (not_increasing).
   bool bad = false;
+  const int kmax = std::min(n, r.stride);
   for (int i = 0; i < m; ++i) {
     const int k = r.count[i];
-    if (k < 0 || k > std::min(n, r.stride)) return false;
+    if (k < 0 || k > kmax) return false;
     if (k == 0) continue;
     const int* c = r.col + static_cast<size_t>(i) * r.stride;
     bad |= c[0] < 0 || c[k - 1] >= n;
+    if (k >= 5) {
+      bad |= not_increasing(c, k);
+      continue;
+    }
     for (int t = 1; t < k; ++t) bad |= c[t] <= c[t - 1];
   }
   return !bad;
@@ -1210,11 +1286,17 @@ void DenseQpSolver::collect_forced_candidates() {
   const int n = ws.n;
   const int m = ws.m;
   ws.ncand = 0;
-  // Equalities first (GI handle them before any inequality; never dropped).
-  for (int i = 0; i < n; ++i)
-    if (p.lb[i] == p.ub[i]) ws.push_candidate(i, false, true);
-  for (int i = 0; i < m; ++i)
-    if (p.lbA[i] == p.ubA[i]) ws.push_candidate(n + i, false, true);
+  // Equalities first (GI handle them before any inequality; never dropped), in index order, a
+  // pair tested at a time (equal2).
+  const auto equalities = [&](const double* lo, const double* hi, int count, int offset) {
+    for_pairs(count, [&](int i, bool two) {
+      if (two && !equal2(lo + i, hi + i)) return;
+      for (int t = i; t < i + (two ? 2 : 1); ++t)
+        if (lo[t] == hi[t]) ws.push_candidate(offset + t, false, true);
+    });
+  };
+  equalities(p.lb.data(), p.ub.data(), n, 0);
+  if (m > 0) equalities(p.lbA.data(), p.ubA.data(), m, n);
   if (settings_.warm_start) {
     for (int k = 0; k < ws.guess_count; ++k) {
       const int idx = ws.guess[k].index;
@@ -1329,7 +1411,14 @@ bool DenseQpSolver::choose_violated() {
   int pidx = -1;
   bool pupper = false;
   double best = 0.0, s_p = 0.0;
+  // The loops below in index order (ties keep the first), each constraint's tests entered only
+  // for a pair with a violated side (violated2; most constraints are satisfied): the same
+  // choice as the tests of every constraint.
   for (int i = 0; i < n; ++i) {
+    if (i % 2 == 0 && i + 2 <= n && !violated2(ws.x.data() + i, p.lb.data() + i, p.ub.data() + i)) {
+      ++i;
+      continue;
+    }
     if (ws.state[i] != kInactive) continue;
     const double xi = ws.x[i];
     const double vl = p.lb[i] - xi, vu = xi - p.ub[i];
@@ -1343,6 +1432,11 @@ bool DenseQpSolver::choose_violated() {
     }
   }
   for (int i = 0; i < m; ++i) {
+    if (i % 2 == 0 && i + 2 <= m &&
+        !violated2(ws.s.data() + i, p.lbA.data() + i, p.ubA.data() + i)) {
+      ++i;
+      continue;
+    }
     if (ws.state[n + i] != kInactive) continue;
     const double ax = ws.s[i];
     const double vl = p.lbA[i] - ax, vu = ax - p.ubA[i];
@@ -1568,8 +1662,32 @@ bool DenseQpSolver::compute_residuals() {
       cp = std::max(cp, std::abs(y) * std::abs(slack) / ((1.0 + ymax) * (1.0 + bmag)));
     }
   };
-  for (int i = 0; i < n; ++i) check(ws.x[i], p.lb[i], p.ub[i], res.y_bounds[i]);
-  for (int i = 0; i < m; ++i) check(ws.s[i], p.lbA[i], p.ubA[i], res.y_rows[i]);
+  // check() changes pr or cp only for a violated constraint or one with y ≠ 0, and y ≠ 0 only
+  // on the working set (fill_result). So: the violated ones from a scan of all, a pair at a
+  // time (viol > 0 is lo − v > 0 or v − hi > 0: violated2, violated1), then the rest of the
+  // working set. The same calls of check() in another order; pr and cp are maxima of non-NaN
+  // values (std::max(pr, NaN) is pr), the same in any order.
+  const auto scan = [&](const double* v, const double* lo, const double* hi, const double* y,
+                        int count) {
+    for_pairs(count, [&](int i, bool two) {
+      if (two && !violated2(v + i, lo + i, hi + i)) return;
+      for (int t = i; t < i + (two ? 2 : 1); ++t)
+        if (violated1(v[t], lo[t], hi[t])) check(v[t], lo[t], hi[t], y[t]);
+    });
+  };
+  scan(ws.x.data(), p.lb.data(), p.ub.data(), res.y_bounds.data(), n);
+  if (m > 0) scan(ws.s.data(), p.lbA.data(), p.ubA.data(), res.y_rows.data(), m);
+  for (int j = 0; j < ws.q; ++j) {
+    const int idx = ws.act_index[j];
+    if (idx < n) {
+      if (!violated1(ws.x[idx], p.lb[idx], p.ub[idx]))
+        check(ws.x[idx], p.lb[idx], p.ub[idx], res.y_bounds[idx]);
+    } else {
+      const int i = idx - n;
+      if (!violated1(ws.s[i], p.lbA[i], p.ubA[i]))
+        check(ws.s[i], p.lbA[i], p.ubA[i], res.y_rows[i]);
+    }
+  }
   double du = 0.0;
   for (int j = 0; j < ws.q; ++j)
     if (!ws.act_eq[j]) du = std::max(du, -ws.u[j]);

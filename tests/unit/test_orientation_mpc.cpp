@@ -159,6 +159,36 @@ TEST(orientation_mpc, KktAndDenseHessian) {
   }
 }
 
+// The step-to-step rows of eq. (28) (θ_f,q − θ_f,q−1 within ±max_turn, q ≥ 2) are the plain
+// dense rows at every phase, whatever the phases before: the MPC clears only the entries it wrote
+// the build before (OrientationMpc::build_constraints), so a stale ±1 of another horizon length
+// would show here. Phases in a random order, horizons of 3 to 7 steps.
+TEST(orientation_mpc, StepRowsAreTheDenseRowsAtEveryPhase) {
+  std::mt19937_64 rng(53);
+  for (int m = 3; m <= 7; ++m) {
+    WalkingControllerSettings s;
+    s.steps_in_horizon = m;
+    OrientationMpc om(s);
+    const int n = s.samples_per_step();
+    for (int trial = 0; trial < 3 * n; ++trial) {
+      OrientationMpcInput in;
+      const int j = std::uniform_int_distribution<int>(0, n - 1)(rng);
+      in.layout = HorizonLayout{n, m, j, s.sampling_time};
+      in.yaw_rate_ref = 0.1;
+      ASSERT_EQ(om.solve(in).status, qp::QpStatus::kOptimal);
+      const qp::QpProblem P = om.last_problem();
+      const int N = m * n - j, nu = N + m - 1;
+      MatX A = MatX::Zero(m - 2, nu);
+      for (int q = 2; q < m; ++q) A(q - 2, N + q - 1) = 1.0, A(q - 2, N + q - 2) = -1.0;
+      ASSERT_EQ(P.A.rows(), A.rows());
+      ASSERT_EQ(P.A.cols(), A.cols());
+      EXPECT_TRUE(MatX(P.A) == A) << "steps " << m << " trial " << trial << " phase " << j;
+      EXPECT_TRUE((P.lbA.array() == -s.step_bounds.max_turn).all());
+      EXPECT_TRUE((P.ubA.array() == s.step_bounds.max_turn).all());
+    }
+  }
+}
+
 // Zero command from rest, aligned with the current footstep: nothing turns.
 TEST(orientation_mpc, ZeroCommandKeepsFootstepYaws) {
   const WalkingControllerSettings s;

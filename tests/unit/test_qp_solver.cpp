@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cmath>
 #include <random>
 #include <string>
 #include <vector>
@@ -365,6 +367,126 @@ TEST(qp_status, InvalidCallerSparseRows) {
     p.rows = &listed.view;
     EXPECT_EQ(solver.solve(p).status, QpStatus::kInvalidInput) << bad;
   }
+}
+
+// The rows' check (columns strictly increasing, in range) wherever a fault is in a long row:
+// the check counts the non-increasing steps without a branch (dense_qp.cpp), so the fault is
+// put at every position of the row, in the vectorised body and in its tail.
+TEST(qp_status, CallerSparseRowsFaultAnywhereIsInvalid) {
+  std::mt19937_64 rng(31);
+  RandomQpOptions o;
+  o.n = 23;
+  o.m = 5;
+  const RandomQp q = random_qp(o, rng);
+  DenseQpSolver solver(o.n, o.m);
+  std::vector<int> count(o.m, o.n), col(static_cast<size_t>(o.m) * o.n);
+  std::vector<double> val(col.size());
+  for (int i = 0; i < o.m; ++i)
+    for (int j = 0; j < o.n; ++j)
+      col[static_cast<size_t>(i) * o.n + j] = j, val[i * o.n + j] = q.A(i, j);
+  SparseRows rows{count.data(), col.data(), val.data(), o.n};
+  QpProblem p = q.problem();
+  p.rows = &rows;
+  ASSERT_EQ(solver.solve(p).status, QpStatus::kOptimal);
+  for (int i = 0; i < o.m; ++i)
+    for (int t = 0; t < o.n; ++t)
+      for (int fault = 0; fault < 3; ++fault) {
+        int& c = col[static_cast<size_t>(i) * o.n + t];
+        const int keep = c;
+        if (fault == 0) c = t > 0 ? t - 1 : -1;         // repeats the previous column (or < 0)
+        if (fault == 1) c = t + 1 < o.n ? t + 2 : o.n;  // passes the next one (or ≥ n)
+        if (fault == 2) c = t == 0 ? o.n - 1 : 0;       // far out of order
+        EXPECT_EQ(solver.solve(p).status, QpStatus::kInvalidInput)
+            << "row " << i << " position " << t << " fault " << fault;
+        c = keep;
+      }
+  EXPECT_EQ(solver.solve(p).status, QpStatus::kOptimal);
+}
+
+// The bounds' check (no NaN, lo ≤ hi, lo < +inf, hi > −inf; one branch-free pass) at every
+// position of the bounds and of the rows' sides, each fault alone; the valid extremes stay valid.
+TEST(qp_status, InvalidBoundAnywhereIsInvalid) {
+  std::mt19937_64 rng(37);
+  RandomQpOptions o;
+  o.n = 11;
+  o.m = 9;
+  o.frac_fixed_vars = 0.0;
+  o.frac_eq_rows = 0.0;
+  const RandomQp q = random_qp(o, rng);
+  DenseQpSolver solver(o.n, o.m);
+  const std::array<std::pair<double, double>, 7> bad = {{{kNaN, 1.0},
+                                                         {-1.0, kNaN},
+                                                         {kNaN, kNaN},
+                                                         {1.0, -1.0},
+                                                         {kInf, kInf},
+                                                         {-kInf, -kInf},
+                                                         {kInf, -kInf}}};
+  for (int side = 0; side < 2; ++side) {
+    const int count = side == 0 ? o.n : o.m;
+    for (int i = 0; i < count; ++i) {
+      for (const auto& [lo, hi] : bad) {
+        RandomQp c = q;
+        (side == 0 ? c.lb : c.lbA)[i] = lo;
+        (side == 0 ? c.ub : c.ubA)[i] = hi;
+        EXPECT_EQ(solver.solve(c.problem()).status, QpStatus::kInvalidInput)
+            << (side == 0 ? "bound " : "row ") << i << ": " << lo << ", " << hi;
+      }
+      RandomQp c = q;  // free, and fixed at a value: valid
+      (side == 0 ? c.lb : c.lbA)[i] = -kInf;
+      (side == 0 ? c.ub : c.ubA)[i] = kInf;
+      EXPECT_NE(solver.solve(c.problem()).status, QpStatus::kInvalidInput) << side << " " << i;
+    }
+  }
+}
+
+// The reported primal and complementarity residuals are the plain formula over every bound and
+// row (docs/qp.md "Tolerances"), bit for bit: the solver evaluates it only for the violated
+// constraints and the working set (dense_qp.cpp, compute_residuals). Rows with one non-zero make
+// A x exact, so the test's s is the solver's; iteration caps of 1–3 leave many constraints
+// violated, the optimum only rounding-sized violations on the working set.
+TEST(qp_kkt, ReportedResidualsAreThePlainFormula) {
+  std::mt19937_64 rng(41);
+  int violated_seen = 0, active_seen = 0;
+  for (int k = 0; k < 300; ++k) {
+    RandomQpOptions o;
+    o.n = rand_int(rng, 1, 30);
+    o.m = rand_int(rng, 0, 40);
+    o.frac_free_rows = 0.1;
+    RandomQp q = random_qp(o, rng);
+    for (int i = 0; i < o.m; ++i) {  // one non-zero a row, at a random column
+      const int j = rand_int(rng, 0, o.n - 1);
+      const double a = q.A(i, j) != 0.0 ? q.A(i, j) : 1.0;
+      q.A.row(i).setZero();
+      q.A(i, j) = a;
+    }
+    QpSettings st;
+    st.max_iterations = k % 2 == 0 ? rand_int(rng, 1, 3) : 100000;
+    DenseQpSolver solver(o.n, std::max(1, o.m), st);
+    const QpResult& r = solver.solve(q.problem());
+    if (r.status == QpStatus::kInvalidInput || r.status == QpStatus::kNumericalFailure) continue;
+    const VecX x = r.x.head(o.n), s = q.A * x;
+    const double ymax = std::max(r.y_bounds.head(o.n).lpNorm<Eigen::Infinity>(),
+                                 o.m > 0 ? r.y_rows.head(o.m).lpNorm<Eigen::Infinity>() : 0.0);
+    double pr = 0.0, cp = 0.0;
+    const auto plain = [&](double v, double lo, double hi, double y) {
+      const double viol = std::max(std::max(0.0, lo - v), v - hi);
+      const double bmag =
+          std::max(std::isfinite(lo) ? std::abs(lo) : 0.0, std::isfinite(hi) ? std::abs(hi) : 0.0);
+      pr = std::max(pr, viol / (1.0 + std::abs(v) + bmag));
+      if (y != 0.0) {
+        const double slack = y > 0.0 ? hi - v : v - lo;
+        cp = std::max(cp, std::abs(y) * std::abs(slack) / ((1.0 + ymax) * (1.0 + bmag)));
+        ++active_seen;
+      }
+      violated_seen += viol > 0.0;
+    };
+    for (int i = 0; i < o.n; ++i) plain(x[i], q.lb[i], q.ub[i], r.y_bounds[i]);
+    for (int i = 0; i < o.m; ++i) plain(s[i], q.lbA[i], q.ubA[i], r.y_rows[i]);
+    EXPECT_EQ(r.primal_residual, pr) << k << " " << to_string(r.status);
+    EXPECT_EQ(r.complementarity_residual, cp) << k << " " << to_string(r.status);
+  }
+  EXPECT_GT(violated_seen, 100);
+  EXPECT_GT(active_seen, 100);
 }
 
 // QpProblem::blocks: H = M Mᵀ with M lower triangular by blocks [M00 0 0; 0 M11 0; M20 M21 M22]

@@ -87,6 +87,7 @@ class OrientationMpc {
   qp::DenseQpSolver solver_;
   VecX g_, linv_g_, x_free_, lb_, ub_, lbA_, ubA_, s_th_, s_dth_, tmp_;
   MatX A_;
+  int a_N_ = -1;  // the N whose step-to-step rows A_ holds (build_constraints); −1: none yet
   int n_ = 0, rows_ = 0, j_ = 0;
   OrientationMpcResult result_;
   CycleProfile* prof_ = nullptr;
