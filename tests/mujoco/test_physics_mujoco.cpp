@@ -6,11 +6,13 @@
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
 
 #include "../scenario/run_checks.hpp"
+#include "candidate_settings.hpp"
 #include "cpwalk/core/check.hpp"
 #include "cpwalk/io/robots.hpp"
 #include "cpwalk/io/yaml_io.hpp"
@@ -251,4 +253,65 @@ TEST(ServoSetpoints, WalksThirtyCentimetresPerSecondForTwentySeconds) {
   std::printf(
       "walk_fast 20 s: speed error %.4f m/s, some servo at its limit in %.0f %% of cycles\n", e.vx,
       100 * log.torque_limit_share);
+}
+
+namespace {
+
+// Issue 14's candidate default as docs/mujoco.md lists it ("The servo settings at the candidate
+// default"): candidate_settings.hpp's keys, the trusted anchors and the five keys added since
+// (timing search, F/T period mean, tilt from the soles, initial push deviation, velocity integral
+// past the limits).
+void apply_candidate14(Scenario& sc) {
+  apply_candidate(sc);
+  apply_trusted_anchors(sc);
+  sc.controller.timing_search_active_constraints = 5;
+  sc.mujoco.foot_wrench_period_mean = true;
+  sc.mujoco.estimation.tilt_from_soles = true;
+  sc.mujoco.push_trigger.initial_deviation = 0.01;
+  sc.mujoco.velocity_integral.beyond_limits = true;
+}
+
+double worst_knee_share(const RunLog& log) {
+  double worst = 0.0;
+  for (const ServoLimitShare& j : log.torque_limit_by_joint)
+    if (j.joint.find("knee") != std::string::npos) worst = std::max(worst, j.share);
+  return worst;
+}
+
+}  // namespace
+
+// The servo settings at the candidate default (docs/mujoco.md, "The servo settings at the
+// candidate default"): walk_forward (0.22 m/s) with the candidate and the held servos with the
+// whole lead puts a knee at its torque limit in more than 20 % of the cycles (measured 41 % over
+// these 8 s, 48 % over 20 s); interpolated setpoints, ℓ = 0 and ℓ_a = 0.5 keep every knee under
+// issue 14's 20 % (measured 1.5 %, 0.6 % over 20 s) and more than halve the share of cycles with
+// any servo at its limit (74 → 3.5 %), with no fall, the speed tracked within 0.02 m/s and the
+// measured ZMP inside in every cycle. The held run is the negative control.
+TEST(ServoSetpoints, AtTheCandidateDefaultTheKneesStayOffTheirTorqueLimits) {
+  Scenario sc = load_scenario_file(std::string(CPWALK_SOURCE_DIR) + "/scenarios/walk_forward.yaml");
+  sc.duration = 8.0;
+  apply_candidate14(sc);
+  sc.mujoco.servo_interpolation = false;
+  sc.mujoco.servo_velocity_lead = 1.0;
+  sc.mujoco.servo_ankle_velocity_lead = -1.0;
+  const RunLog held = mujoco::run_scenario_mujoco(sc);
+  sc.mujoco.servo_interpolation = true;
+  sc.mujoco.servo_velocity_lead = 0.0;
+  sc.mujoco.servo_ankle_velocity_lead = 0.5;
+  const RunLog moved = mujoco::run_scenario_mujoco(sc);
+  ASSERT_FALSE(held.fallen) << "fell at " << held.fall_time;
+  ASSERT_FALSE(moved.fallen) << "fell at " << moved.fall_time;
+  EXPECT_GT(worst_knee_share(held), 0.2) << "the held servos' knees, the negative control";
+  EXPECT_LT(worst_knee_share(moved), 0.2);
+  EXPECT_LT(moved.torque_limit_share, 0.5 * held.torque_limit_share);
+  const SegmentError e = tracking_error(moved, 0.0, sc.duration, sc.commands[0].vx, 0.0, 0.0);
+  ASSERT_GT(e.samples, 0);
+  EXPECT_LT(std::abs(e.vx), 0.02);
+  EXPECT_LT(std::abs(e.vy), 0.02);
+  EXPECT_EQ(cycles_within(moved, "zmp", 1e-6), static_cast<int>(moved.rows()));
+  std::printf(
+      "walk_forward 8 s at the candidate: knee at its limit %.0f %% held, %.0f %% interpolated "
+      "(any servo %.0f / %.0f %%), vx error %.4f m/s\n",
+      100 * worst_knee_share(held), 100 * worst_knee_share(moved), 100 * held.torque_limit_share,
+      100 * moved.torque_limit_share, e.vx);
 }
