@@ -63,6 +63,7 @@ void ContactHoldSettings::validate() const {
   require_range("contact_hold.cp_margin", cp_margin, 0.0, 0.1);
   require_positive("contact_hold.max_com_velocity", max_com_velocity);
   require_range("contact_hold.hold_speed", hold_speed, 1e-3, 10.0);
+  require_range("contact_hold.carried_acceleration", carried_acceleration, 0.0, 20.0);
 }
 
 void VelocityIntegralSettings::validate() const {

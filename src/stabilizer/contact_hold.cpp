@@ -28,10 +28,37 @@ bool ContactHold::balanced(const ContactHoldInput& in) const {
          in.com_velocity.norm() <= s_.max_com_velocity;
 }
 
+// Both soles unloaded for loss_time, and (carried_acceleration > 0) the robot carried: the mean
+// upward specific force since they unloaded at least carried_acceleration. Newton on the whole
+// robot, m (c̈ + g) = Σ external forces: with no sole loaded, a harness's force / m (≈ g when
+// it carries the robot) or 0 in a ballistic flight. The IMU at the pelvis reads the CoM's
+// specific force plus the pelvis's acceleration relative to the CoM (the legs' motion), which
+// the mean over the unloaded time keeps small against g. A non-finite sample makes the mean
+// non-finite: counted as carried (the force-only rule).
+bool ContactHold::lifted(const ContactHoldInput& in) {
+  const ContactEvents& ev = monitor_.events();
+  if (s_.carried_acceleration <= 0.0) return ev.contact_lost;
+  if (ev.left_contact || ev.right_contact) {
+    unloaded_sum_ = 0.0;
+    unloaded_n_ = 0;
+    flight_counted_ = false;
+    return false;
+  }
+  unloaded_sum_ += in.specific_force_z;
+  ++unloaded_n_;
+  if (!ev.contact_lost) return false;
+  const bool carried = !(unloaded_sum_ / unloaded_n_ < s_.carried_acceleration);
+  if (!carried && !flight_counted_) {
+    ++flights_;
+    flight_counted_ = true;
+  }
+  return carried;
+}
+
 // Put down: standing until balanced for settle_time (again lifted: back to the hold).
-void ContactHold::settle(const ContactHoldInput& in) {
+void ContactHold::settle(const ContactHoldInput& in, bool lifted) {
   since_down_ += dt_;
-  if (monitor_.events().contact_lost) {
+  if (lifted) {
     state_ = HoldState::kLifted;
     return;
   }
@@ -45,9 +72,10 @@ void ContactHold::settle(const ContactHoldInput& in) {
 HoldState ContactHold::update(const ContactHoldInput& in) {
   const ContactEvents& ev = monitor_.update(0.0, in.left_force, in.right_force, kNaN);
   if (!s_.enabled) return state_;  // always kContact
+  const bool up = lifted(in);
   switch (state_) {
     case HoldState::kContact:
-      if (ev.contact_lost) {
+      if (up) {
         state_ = HoldState::kLifted;
         ++losses_;
       }
@@ -59,7 +87,7 @@ HoldState ContactHold::update(const ContactHoldInput& in) {
       }
       break;
     case HoldState::kSettling:
-      settle(in);
+      settle(in, up);
       break;
   }
   if (state_ != HoldState::kContact) held_ += dt_;

@@ -4,7 +4,8 @@
 // the pelvis), no fall; put down: stepping again within 2 s. With the default settings and with
 // the stabilizer on (stabilizer_walk.yaml's settings, standing still). The lift's harness raises
 // the pelvis by its height. And stepping in place for 60 s with the default settings, the true
-// pelvis drifts at most 2 cm (issue 14).
+// pelvis drifts at most 2 cm (issue 14). The same lift with the candidate's settings, and a flight
+// phase between quick steps that must not be taken for a lift (contact_hold.carried_acceleration).
 
 #include <gtest/gtest.h>
 
@@ -146,6 +147,68 @@ TEST(MujocoLift, TheSameWithTheStabilizerAndTheFusedEstimate) {
   sc.lifts = lift.lifts;
   sc.duration = lift.duration;
   expect_holds_and_resumes(sc);
+}
+
+// The candidate of issue 14 as /work/candidate14.yaml has it (the sweep's file,
+// scenarios/sweep/mujoco_candidate.yaml, without `tilt`): apply_candidate with the trusted
+// anchors, the timing search after active constraints, the period-mean foot wrenches and the
+// push trigger's initial deviation; `tilt`: the soles' tilt and the velocity integral beyond the
+// limits too.
+Scenario candidate(Scenario sc, bool tilt) {
+  apply_candidate(sc);
+  apply_trusted_anchors(sc);
+  sc.controller.timing_search_active_constraints = 5;
+  sc.mujoco.foot_wrench_period_mean = true;
+  sc.mujoco.push_trigger.initial_deviation = 0.01;
+  sc.mujoco.estimation.tilt_from_soles = tilt;
+  sc.mujoco.velocity_integral.beyond_limits = tilt;
+  return sc;
+}
+
+TEST(MujocoLift, TheSameWithTheCandidate) {
+  const Scenario sc = candidate(load("lift"), true);
+  ASSERT_GT(sc.mujoco.contact_hold.carried_acceleration, 0.0) << "the carried test is on";
+  expect_holds_and_resumes(sc);
+}
+
+double extra(const RunLog& log, const std::string& key) {
+  for (const auto& [k, v] : log.extra)
+    if (k == key) return v;
+  return kNaN;
+}
+
+// The misfire of docs/sweep.md ("Which cells are worst, and why"): stepping in place with the
+// sweep's candidate settings, pushed forward 9.25 N·s late in a step (0° at phase 0.917, its
+// fell impulse), the robot steps fast and at 5.40 s hops off its stance sole while the swing
+// sole is still up: both soles below off_force for 0.06 s. Force-only (carried_acceleration 0)
+// that is a lift: the hold stops stepping at 5.48 s and the robot falls over its held feet
+// (6.56 s). The IMU reads the flight as ballistic (its upward specific force −4.0 to +2.5 m/s²
+// against ≈ g carried): with the carried test the robot steps on. Run to 5.6 s.
+Scenario flight_between_steps(double carried) {
+  Scenario sc;
+  sc.name = "flight_between_steps";
+  sc.duration = 5.6;
+  sc.commands = {CommandSegment{0.0, 0.0, 0.0, 0.0}};
+  sc.pushes = {Push{4.427, {9.25, 0.0, 0.0}, 0.05}};
+  sc = candidate(sc, false);
+  sc.mujoco.contact_hold.carried_acceleration = carried;
+  return sc;
+}
+
+TEST(MujocoLift, AFlightBetweenQuickStepsIsNoLift) {
+  const RunLog off = mujoco::run_scenario_mujoco(flight_between_steps(0.0));
+  EXPECT_GE(extra(off, "contact_losses"), 1.0)
+      << "force-only, the flight is taken for a lift (if not, the cell no longer has its flight: "
+         "choose another)";
+  const RunLog on = mujoco::run_scenario_mujoco(flight_between_steps(4.9));
+  ASSERT_FALSE(on.fallen) << "fell at " << on.fall_time;
+  EXPECT_EQ(extra(on, "contact_losses"), 0.0);
+  EXPECT_GE(extra(on, "contact_flights"), 1.0) << "the flight, unloaded for loss_time";
+  for (std::size_t k = 0; k < on.rows(); ++k)
+    ASSERT_EQ(value(on, k, "contact_hold"), 0.0) << "held at " << value(on, k, "t");
+  EXPECT_EQ(value(on, on.rows() - 1, "mode"), 1.0) << "still stepping";
+  EXPECT_GT(value(on, on.rows() - 1, "step"), value(off, off.rows() - 1, "step"))
+      << "it stepped on";
 }
 
 // The mean of the true pelvis position over one stride (2 T_sp) from row k.

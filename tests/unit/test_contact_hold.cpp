@@ -1,7 +1,8 @@
 // Contact loss → hold (issue 14, docs/stabilizer.md "Contact loss"): WalkingController's
 // stop_stepping() (back to standing, the counters go on, a new gait on request, no allocation),
 // GaitClock::stop(), and the ContactHold state machine (loss after loss_time, put down, balanced
-// for settle_time, lifted again, disabled, bad settings, no allocation).
+// for settle_time, lifted again, disabled, bad settings, no allocation; a ballistic flight is no
+// lift with carried_acceleration).
 
 #include <gtest/gtest.h>
 
@@ -171,6 +172,74 @@ TEST(ContactHold, LiftedAgainWhileSettlingAndDisabled) {
   EXPECT_TRUE(d.contact().contact_lost) << "detected, not acted upon";
 }
 
+// contact_hold.carried_acceleration: both soles unloaded for loss_time are a lift only if the
+// IMU's upward specific force since they unloaded averages at least the threshold. A ballistic
+// flight between two steps (about 0, here -2 m/s^2 as measured in the misfiring sweep cell) is
+// not held however long it lasts; carried (about g) it is, after loss_time as before; without
+// the setting (0) the same flight is held.
+ContactHoldInput unloaded(double specific_force) {
+  ContactHoldInput in = standing(0.0);
+  in.specific_force_z = specific_force;
+  return in;
+}
+
+TEST(ContactHold, AFlightBetweenStepsIsNoLiftUnlessTheRobotIsCarried) {
+  const ContactMonitorSettings c;
+  ContactHoldSettings s;
+  s.carried_acceleration = 4.9;
+  ContactHold h(s, c, kWeight, kPeriod);
+  for (int round = 0; round < 2; ++round) {
+    for (int k = 0; k < updates(0.1); ++k) h.update(standing());
+    for (int k = 0; k < updates(4.0 * c.loss_time); ++k)
+      EXPECT_EQ(h.update(unloaded(-2.0)), HoldState::kContact) << "ballistic: no lift";
+    EXPECT_TRUE(h.contact().contact_lost) << "unloaded for loss_time";
+  }
+  EXPECT_EQ(h.flights(), 2) << "one count per flight";
+  EXPECT_EQ(h.losses(), 0);
+  EXPECT_TRUE(std::isnan(h.unloaded_specific_force()) || h.unloaded_specific_force() < 0.0);
+  // Landed, then carried: held after loss_time, as without the setting.
+  for (int k = 0; k < updates(0.1); ++k) h.update(standing());
+  EXPECT_TRUE(std::isnan(h.unloaded_specific_force())) << "reset by the landing";
+  for (int k = 0; k < updates(c.loss_time) - 1; ++k)
+    EXPECT_EQ(h.update(unloaded(9.81)), HoldState::kContact) << "not before loss_time";
+  EXPECT_EQ(h.update(unloaded(9.81)), HoldState::kLifted);
+  EXPECT_EQ(h.losses(), 1);
+  EXPECT_NEAR(h.unloaded_specific_force(), 9.81, 1e-12);
+  // Put down and lifted again while settling: carried, held again; a flight there is not.
+  h.update(standing());
+  ASSERT_EQ(h.state(), HoldState::kSettling);
+  for (int k = 0; k < updates(2.0 * c.loss_time); ++k) h.update(unloaded(0.0));
+  EXPECT_EQ(h.state(), HoldState::kSettling) << "ballistic while settling";
+  for (int k = 0; k < updates(2.0 * c.loss_time); ++k) h.update(standing());
+  for (int k = 0; k < updates(2.0 * c.loss_time); ++k) h.update(unloaded(9.81));
+  EXPECT_EQ(h.state(), HoldState::kLifted);
+  // Without the setting the ballistic flight is a lift.
+  ContactHoldSettings force_only;
+  force_only.carried_acceleration = 0.0;
+  ContactHold old(force_only, c, kWeight, kPeriod);
+  for (int k = 0; k < updates(2.0 * c.loss_time); ++k) old.update(unloaded(-2.0));
+  EXPECT_EQ(old.state(), HoldState::kLifted);
+  EXPECT_EQ(old.flights(), 0);
+}
+
+// The mean is over the whole unloaded time: a robot that starts ballistic and is then carried is
+// held once the mean passes the threshold; a non-finite reading is counted as carried.
+TEST(ContactHold, TheCarriedTestAveragesSinceTheSolesUnloadedAndNaNIsCarried) {
+  const ContactMonitorSettings c;
+  ContactHoldSettings s;
+  s.carried_acceleration = 4.9;
+  ContactHold h(s, c, kWeight, kPeriod);
+  const int n = updates(c.loss_time);
+  for (int k = 0; k < n; ++k) h.update(unloaded(0.0));
+  int k = 0;
+  while (h.update(unloaded(9.8)) == HoldState::kContact && k < 1000) ++k;
+  EXPECT_EQ(h.state(), HoldState::kLifted);
+  EXPECT_NEAR(k + 1, n, 1) << "the mean 9.8 k / (n + k) reaches 4.9 at k = n";
+  ContactHold nan_imu(s, c, kWeight, kPeriod);
+  for (int j = 0; j < n; ++j) nan_imu.update(unloaded(kNaN));
+  EXPECT_EQ(nan_imu.state(), HoldState::kLifted) << "no IMU reading: the force-only rule";
+}
+
 TEST(ContactHold, NonFiniteIsUnloadedAndNothingAllocates) {
   ContactHold h(ContactHoldSettings{}, ContactMonitorSettings{}, kWeight, kPeriod);
   const ContactHoldInput bad = standing(kNaN);
@@ -198,6 +267,9 @@ TEST(ContactHold, BadSettingsNameTheField) {
   s = {};
   s.max_com_velocity = kNaN;
   EXPECT_NE(message(s, {}, kWeight).find("contact_hold.max_com_velocity"), std::string::npos);
+  s = {};
+  s.carried_acceleration = -1.0;
+  EXPECT_NE(message(s, {}, kWeight).find("contact_hold.carried_acceleration"), std::string::npos);
   ContactMonitorSettings c;
   c.off_force = 30.0;  // above on_force
   EXPECT_NE(message({}, c, kWeight).find("stabilizer.contact.off_force"), std::string::npos);

@@ -198,6 +198,15 @@ struct ContactHoldSettings {
   /** @brief m/s: in the held posture the swing sole is lowered to the stance sole's plane and the
    *  CoM target moved over the middle of the soles at this speed. */
   double hold_speed = 0.05;
+  /** @brief m/s²: both soles unloaded for `loss_time` are a lift only if the robot is carried:
+   *  the IMU's upward specific force (accelerometer, rotated to the world by the IMU's
+   *  orientation), averaged since both soles unloaded, is at least this. Carried by a harness it
+   *  reads about g; in a flight phase between quick steps the robot is ballistic and it reads
+   *  about 0 (Newton: m (c̈ + g) = the external forces, none but gravity in flight).
+   *  4.9 (g / 2) lies between the two (measured per 5 ms: 6.2 to 14.6 m/s² in the shipped
+   *  lift, −4.0 to +2.5 in a misfiring sweep cell's flight; docs/stabilizer.md, "Contact
+   *  loss"). 0: off (any unloading for `loss_time` is a lift, as before). */
+  double carried_acceleration = 4.9;
   /** @brief Field-wise equality. */
   bool operator==(const ContactHoldSettings&) const = default;
   void validate() const;  ///< throws ConfigError naming the field
@@ -213,6 +222,9 @@ void visit_fields(V& v, ContactHoldSettings& s) {
   v("cp_margin", s.cp_margin, "m, balanced: estimated CP this far inside the soles' hull");
   v("max_com_velocity", s.max_com_velocity, "m/s, balanced: estimated CoM slower than this");
   v("hold_speed", s.hold_speed, "m/s, held posture: swing sole lowered, CoM centred at this speed");
+  v("carried_acceleration", s.carried_acceleration,
+    "m/s^2, unloaded soles are a lift only if the IMU's upward specific force since they "
+    "unloaded averages this (carried ~g, flight ~0), 0 = off, in [0, 20]");
 }
 
 /// @brief The full robot's walking-velocity integral (a scenario's `mujoco.velocity_integral:`

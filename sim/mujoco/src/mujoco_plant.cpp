@@ -276,6 +276,12 @@ void MujocoPlant::set_up_contact_hold(const Scenario& sc) {
   if (rs_.contact_hold.enabled)
     hold_ = std::make_unique<ContactHold>(rs_.contact_hold, sc.stabilizer.contact,
                                           robot_.mass * robot_.gravity, ik_every_ * dt_);
+  if (hold_ && rs_.contact_hold.carried_acceleration > 0.0) {
+    hold_quat_adr_ =
+        m_->sensor_adr[require(m_, mjOBJ_SENSOR, est_settings_.imu_quat_sensor, "imu_quat_sensor")];
+    hold_acc_adr_ =
+        m_->sensor_adr[require(m_, mjOBJ_SENSOR, est_settings_.imu_acc_sensor, "imu_acc_sensor")];
+  }
   if (!sc.lifts.empty()) lift_ = std::make_unique<PelvisLift>(m_, id_.root, sc.lifts);
 }
 
@@ -638,6 +644,21 @@ IkTargets MujocoPlant::held_targets() {
   return h;
 }
 
+// contact_hold.carried_acceleration: the IMU's upward specific force after a physics step, the
+// world z of its accelerometer's reading (site frame) rotated by its orientation sensor's
+// quaternion: (R f)_z = 2 (q_x q_z − q_w q_y) f_x + 2 (q_y q_z + q_w q_x) f_y
+// + (q_w² − q_x² − q_y² + q_z²) f_z, as the robot's IMU gives them (with mujoco.imu's errors).
+void MujocoPlant::add_specific_force() {
+  const mjtNum* q = d_->sensordata + hold_quat_adr_;
+  const mjtNum* f = d_->sensordata + hold_acc_adr_;
+  const double n2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
+  hold_force_sum_ +=
+      (2.0 * (q[1] * q[3] - q[0] * q[2]) * f[0] + 2.0 * (q[2] * q[3] + q[0] * q[1]) * f[1] +
+       (q[0] * q[0] - q[1] * q[1] - q[2] * q[2] + q[3] * q[3]) * f[2]) /
+      n2;
+  ++hold_force_n_;
+}
+
 // The contact-loss state machine at an IK tick, from the soles' F/T sensors and the estimate.
 void MujocoPlant::update_hold() {
   if (!hold_) return;
@@ -650,6 +671,9 @@ void MujocoPlant::update_hold() {
   hi.com_velocity = e.com_velocity.head<2>();
   hi.support = hull_of(place_polygon(robot_.sole_polygon, e.left_foot),
                        place_polygon(robot_.sole_polygon, e.right_foot));
+  if (hold_force_n_ > 0) hi.specific_force_z = hold_force_sum_ / hold_force_n_;
+  hold_force_sum_ = 0.0;
+  hold_force_n_ = 0;
   const HoldState before = hold_->state();
   if (hold_->update(hi) == HoldState::kContact && before != HoldState::kContact) {
     reinit_blend_ = true;  // balanced: the controller starts again from the estimate
@@ -963,6 +987,7 @@ void MujocoPlant::physics_step(int s) {
   mj_step(m_, d_);
   if (step_acc_) step_acc_->apply(d_);
   if (imu_noise_) imu_noise_->apply(d_, dt_);
+  if (hold_acc_adr_ >= 0) add_specific_force();
   if (est_settings_.estimation.fused) est_->update(d_);
   if (stab_ && rs_.foot_wrench_period_mean) foot_wrench_mean_.add(foot_wrench_->measure(d_));
   if (hand_wrench_) {
@@ -1167,6 +1192,8 @@ void MujocoPlant::summarize(RunSummary& s) const {
     }
   if (!hold_) return;
   s.extra.emplace_back("contact_losses", static_cast<double>(hold_->losses()));
+  if (rs_.contact_hold.carried_acceleration > 0.0)
+    s.extra.emplace_back("contact_flights", static_cast<double>(hold_->flights()));
   s.extra.emplace_back("contact_hold_s", hold_->held_time());
   s.extra.emplace_back("resume_after_put_down_max_s", hold_->resume_delay_max());
 }

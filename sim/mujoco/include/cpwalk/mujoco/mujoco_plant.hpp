@@ -133,6 +133,11 @@ class MujocoPlant final : public Plant {
   double trigger_last_ = 0.0;   // m, the last cycle's trigger (fixed + allowance)
   bool push_recovery_ = false;  // the last output was in push recovery
   HoldState hold_state_ = HoldState::kContact;  // at the cycle's start (logged)
+  // contact_hold.carried_acceleration > 0: the IMU's upward specific force summed over the IK
+  // period (its quaternion and accelerometer sensors' data addresses; -1: not read)
+  int hold_quat_adr_ = -1, hold_acc_adr_ = -1;
+  double hold_force_sum_ = 0.0;
+  int hold_force_n_ = 0;
   bool holding_ = false;       // this cycle holds the posture (lifted at its start)
   bool reinit_blend_ = false;  // put down: the next blend starts from the estimate
   IkTargets last_tg_, held_tg_;
@@ -215,6 +220,7 @@ class MujocoPlant final : public Plant {
   void apply_model_errors();
   double push_trigger_allowance(const ControllerOutput& last);  // mujoco.push_trigger
   void set_up_contact_hold(const Scenario& sc);
+  void add_specific_force();  // contact_hold.carried_acceleration: this physics step's sample
   Vec2 stabilize(double tau);
   Vec3 com_target(double tau, double ta);
   double ankle_offset(int qadr) const;
