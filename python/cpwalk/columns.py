@@ -119,7 +119,7 @@ COLUMNS = (
     ("fb_wz", "rad/s", "all",
      "interaction feedback yaw rate"),
     ("cmd_sum_vx", "m/s", "all",
-     "the command given to the controller: feedforward `cmd_*` plus feedback `fb_*` (before saturation)"),
+     "the command given to the controller: feedforward `cmd_*` plus feedback `fb_*` plus the full robot's velocity integral `vint_*` (before saturation)"),
     ("cmd_sum_vy", "m/s", "all",
      "the command given to the controller, lateral"),
     ("cmd_sum_wz", "rad/s", "all",

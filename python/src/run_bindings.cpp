@@ -138,7 +138,8 @@ Returns a dict: one float64 numpy array per log.csv column (docs/log_columns.md)
 control cycle, and "summary": a dict with the keys of summary.json. A fall is a result (in
 the summary), not an error. Bad settings raise cpwalk.ConfigError naming the file or "<dict>"
 and the key path.)");
-  m.def("load_scenario", &load_scenario_file, py::arg("path"),
+  m.def("load_scenario", py::overload_cast<const std::string&>(&load_scenario_file),
+        py::arg("path"),
         "Scenario.load(path): reads, completes with defaults and validates a scenario file.");
   m.def("log_columns", &run_log_columns,
         "The log columns common to every simulator, in log.csv order.");

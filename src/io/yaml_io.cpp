@@ -402,10 +402,9 @@ YAML::Node load_document(std::string_view text, const Context& cx) {
 /// then validates it.
 template <class T, class Validate>
 T parse_settings(std::string_view yaml, std::string_view source_name, Validate validate,
-                 const std::string& root_path = "") {
+                 const std::string& root_path = "", T s = T{}) {
   const Context cx{std::string(source_name)};
   const YAML::Node root = load_document(yaml, cx);
-  T s{};
   try {
     read_struct(cx, root, root, root_path, s);
   } catch (const YAML::Exception& e) {  // not expected: the reader checks node kinds first
@@ -598,10 +597,17 @@ std::string md_cell(std::string_view s) {
 // ---------------------------------------------------------------- public API
 
 Scenario parse_scenario(std::string_view yaml, std::string_view source_name) {
-  return parse_settings<Scenario>(yaml, source_name, [](const Scenario& s) { s.validate(); });
+  return parse_scenario(yaml, source_name, Scenario{});
+}
+Scenario parse_scenario(std::string_view yaml, std::string_view source_name, const Scenario& base) {
+  return parse_settings<Scenario>(
+      yaml, source_name, [](const Scenario& s) { s.validate(); }, "", base);
 }
 Scenario load_scenario_file(const std::string& path) {
   return parse_scenario(read_file(path), path);
+}
+Scenario load_scenario_file(const std::string& path, const Scenario& base) {
+  return parse_scenario(read_file(path), path, base);
 }
 std::string to_yaml(const Scenario& s) { return emit(s); }
 

@@ -47,6 +47,7 @@ void StateEstimationSettings::validate() const {
   require_range("estimation.velocity_time_constant", velocity_time_constant, 0.0, 100.0);
   require_range("estimation.settle_speed", settle_speed, 0.0, 10.0);
   require_range("estimation.trust_time", trust_time, 0.0, 1.0);
+  require_range("estimation.tilt_time_constant", tilt_time_constant, 0.0, 100.0);
 }
 
 void PushTriggerSettings::validate() const {

@@ -97,9 +97,11 @@ TEST(MujocoCompensator, GuidanceFollowsThePullsAndTorquesAtTheFeltForcesSpeed) {
     EXPECT_LT(std::hypot(after.vx, after.vy), 0.02) << "force at t = " << f.t;
     EXPECT_LT(std::abs(after.wz), 0.02) << "force at t = " << f.t;
   }
-  // The sum column is the feedforward command plus the feedback.
-  const auto cmd = log.column("cmd_vx"), fbx = log.column("fb_vx"), sum = log.column("cmd_sum_vx");
-  for (std::size_t k = 0; k < cmd.size(); ++k) EXPECT_DOUBLE_EQ(sum[k], cmd[k] + fbx[k]);
+  // The sum column is the feedforward command plus the feedback plus the velocity integral's
+  // correction (0 when it is off; the guided speeds stay inside the command limits).
+  const auto cmd = log.column("cmd_vx"), fbx = log.column("fb_vx"), sum = log.column("cmd_sum_vx"),
+             vint = log.column("vint_vx");
+  for (std::size_t k = 0; k < cmd.size(); ++k) EXPECT_DOUBLE_EQ(sum[k], cmd[k] + fbx[k] + vint[k]);
 }
 
 TEST(MujocoCompensator, NoForceNoDrift) {

@@ -289,4 +289,18 @@ TEST(MujocoDrift, TheCandidateStaysWithinTwoCentimetresWithTrustedAnchors) {
   EXPECT_GE(after.steps, 80);
 }
 
+// The candidate with the pelvis's tilt from the soles (candidate14, /work's file: `candidate(…,
+// true)`) steps in place 60 s within the 2 cm too. The tilt is levelled on trusted soles only
+// (loaded for trust_time, not settling): on every loaded sole, a landing sole that still rocks
+// tilted the estimate and the pelvis drifted 39 mm (measured 2026-12-22, docs/stabilizer.md
+// "The switch tried again").
+TEST(MujocoDrift, TheCandidateWithTheTiltFromTheSolesStaysWithinTwoCentimetres) {
+  const Scenario sc = candidate(stepping_60s(), true);
+  ASSERT_TRUE(sc.mujoco.estimation.tilt_from_soles);
+  const RunLog log = mujoco::run_scenario_mujoco(sc);
+  ASSERT_FALSE(log.fallen) << "fell at " << log.fall_time;
+  EXPECT_LE(largest_drift(sc, log), 0.02) << "the pelvis's stride mean drifted (m)";
+  EXPECT_GE(log.steps, 80);
+}
+
 }  // namespace

@@ -126,6 +126,7 @@ TEST(VelocityIntegralBeyondLimits, TheCorrectionPassesTheCommandLimitOnlyWhenOn)
   const double bound = std::min(b.max_forward, b.max_backward) / sc.controller.step_duration;
   ASSERT_GT(bound, limit + 0.01);
   sc.commands = {CommandSegment{0.0, limit, 0.0, 0.0}};
+  sc.mujoco.velocity_integral.beyond_limits = false;
   EXPECT_NEAR(largest_applied_vx(sc, 0.01), limit, 1e-12);  // off: clipped at the limit
   sc.mujoco.velocity_integral.beyond_limits = true;
   EXPECT_NEAR(largest_applied_vx(sc, 0.01), limit + 0.01, 1e-12);   // on: corrected

@@ -368,6 +368,7 @@ TEST(HostileInputFixes, CornersOfTheValidatedRegionConstructAndRunFinite) {
       s.steps_in_horizon = c.steps;
       s.step_duration = c.samples_per_step * c.T;
       s.landing_freeze_time = 0.5 * s.step_duration;
+      s.contact_switch_window = std::min(s.contact_switch_window, 0.5 * s.step_duration);
       VelocityLimits& l = s.velocity_limits;
       l.vx = std::min(l.vx, 0.9 * s.step_bounds.max_forward / s.step_duration);
       l.vy = std::min(l.vy, 0.9 * 0.045 / (2 * s.step_duration));

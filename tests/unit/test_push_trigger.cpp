@@ -23,9 +23,12 @@ namespace {
 constexpr int kBins = 16;
 constexpr double kStep = 0.64;
 
+// Only the gain set: no initial deviation, no dead zone (the known answers below assume both 0).
 PushTriggerSettings gain(double k) {
   PushTriggerSettings s;
   s.deviation_gain = k;
+  s.initial_deviation = 0.0;
+  s.dead_zone = 0.0;
   return s;
 }
 

@@ -30,7 +30,8 @@ using ::testing::HasSubstr;
 // ------------------------------------------------------------------ field-generic helpers
 
 /// Changes every field from its default while keeping the settings valid: doubles scaled by
-/// 1 + 1e-6 (0 becomes 1e-3), integers + 1, booleans flipped, strings suffixed, choices set to
+/// 1 + 1e-6 (0 becomes 1e-3; 1, the top of the shares and gains in [0, 1], becomes 1 − 1e-6),
+/// integers + 1, booleans flipped, strings suffixed, choices set to
 /// their next allowed name, lists of
 /// structs given two perturbed elements. Covers fields added later automatically.
 struct Perturber {
@@ -38,7 +39,7 @@ struct Perturber {
   void operator()(const char*, T& m, const char*) {
     perturb(m);
   }
-  static void perturb(double& x) { x = x == 0.0 ? 1e-3 : x * (1.0 + 1e-6); }
+  static void perturb(double& x) { x = x == 0.0 ? 1e-3 : x * (x == 1.0 ? 1.0 - 1e-6 : 1.0 + 1e-6); }
   template <class T>
   static void perturb(T& m) {
     if constexpr (std::is_same_v<T, bool>) {
@@ -287,6 +288,25 @@ TEST(SettingsYamlSave, UnwritablePathIsAnError) {
 }
 
 // ------------------------------------------------------------------ defaults and overrides
+
+// parse_scenario over a base: what the YAML gives wins, what it leaves out keeps the base's value
+// (not the default), a list it gives replaces the base's, and the result is validated.
+TEST(ScenarioYaml, OverABaseTheFileWinsAndTheRestIsTheBases) {
+  Scenario base;
+  base.mujoco.state_feedback_gain = 0.5;
+  base.controller.step_duration = 0.6;
+  base.commands = {CommandSegment{0.0, 0.1, 0.0, 0.0}, CommandSegment{1.0, 0.0, 0.0, 0.0}};
+  const Scenario s = parse_scenario(
+      "controller: {step_duration: 0.64}\ncommands: [{t: 0, vx: 0.05}]\n", "over.yaml", base);
+  EXPECT_EQ(s.controller.step_duration, 0.64);
+  EXPECT_EQ(s.mujoco.state_feedback_gain, 0.5) << "the base's, not the default";
+  ASSERT_EQ(s.commands.size(), 1u);
+  EXPECT_EQ(s.commands[0].vx, 0.05);
+  EXPECT_EQ(parse_scenario("{}", "empty.yaml", base), base);
+  EXPECT_THAT(
+      error_of([&] { parse_scenario("mujoco: {state_feedback_gain: 2}", "bad.yaml", base); }),
+      HasSubstr("state_feedback_gain"));
+}
 
 TEST(ScenarioYaml, PartialOverrideKeepsDefaults) {
   const Scenario s = parse_scenario(R"(

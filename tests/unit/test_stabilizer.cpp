@@ -274,6 +274,7 @@ StabilizerInput standing_input() {
 TEST(Stabilizer, StageHoldsOnBadInputAndNeverAllocates) {
   StabilizerSettings s;
   s.enabled = true;
+  s.dcm_gain = 2.0;
   s.ankle_admittance = 0.05;
   s.force_difference_gain = 1e-4;
   s.com_admittance = 0.5;
@@ -307,6 +308,7 @@ TEST(Stabilizer, StageHoldsOnBadInputAndNeverAllocates) {
 
 TEST(Stabilizer, DisabledAndLiftedGiveZeroOffsets) {
   StabilizerSettings s;
+  s.enabled = false;
   s.ankle_admittance = 0.05;
   s.com_admittance = 0.5;
   Stabilizer off(s, RobotDescription{}, kDt);

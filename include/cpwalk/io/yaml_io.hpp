@@ -47,6 +47,11 @@ namespace cpwalk {
 Scenario load_scenario_file(const std::string& path);
 /// @brief Same from YAML text; `source_name` stands for the file name in messages.
 Scenario parse_scenario(std::string_view yaml, std::string_view source_name = "<string>");
+/// @brief The same over `base` instead of the defaults: what the YAML leaves out keeps `base`'s
+/// value (lists the YAML gives replace `base`'s).
+Scenario parse_scenario(std::string_view yaml, std::string_view source_name, const Scenario& base);
+/// @brief A scenario file read over `base` (see the `parse_scenario` overload with a base).
+Scenario load_scenario_file(const std::string& path, const Scenario& base);
 /// @brief Every field of the scenario, nested settings included, as YAML.
 std::string to_yaml(const Scenario& s);
 

@@ -117,10 +117,17 @@ struct StateEstimationSettings {
   double trust_time = 0.0;
   /** @brief true: the pelvis's tilt (roll and pitch) is taken from the loaded soles, which lie
    *  flat on the floor: the IMU's orientation is turned by the smallest rotation that levels the
-   *  soles' load-weighted normal (encoders only), keeping its yaw; with no sole loaded above
-   *  `anchor_force` the IMU's orientation alone (docs/stabilizer.md, "candidate12 as the
-   *  defaults"). false: the IMU's orientation, whose tilt error moves the estimated CoM. */
+   *  flat soles' load-weighted normal (encoders only; see `tilt_time_constant`), keeping its yaw;
+   *  before the first flat sole the IMU's orientation alone (docs/stabilizer.md, "candidate12 as
+   * the defaults"). false: the IMU's orientation, whose tilt error moves the estimated CoM. */
   bool tilt_from_soles = false;
+  /** @brief s, τ of the tilt from the soles: the IMU's tilt error is estimated as the rotation
+   *  that levels the flat soles, low-pass filtered with this time constant, and the correction
+   *  is applied to every reading (held while no sole is flat: in a lift or a flight, the last flat
+   *  reading's). Only trusted soles level it (above `anchor_force`; with the fused estimator also
+   *  loaded for `trust_time` and not settling). 0: each flat reading's rotation, unfiltered
+   *  (docs/stabilizer.md, "The switch tried again"). */
+  double tilt_time_constant = 0.0;
   /** @brief Field-wise equality. */
   bool operator==(const StateEstimationSettings&) const = default;
   void validate() const;  ///< throws ConfigError naming the field
@@ -142,6 +149,8 @@ void visit_fields(V& v, StateEstimationSettings& s) {
     "s, a sole is anchored once loaded above anchor_force this long unbroken; 0 = at once");
   v("tilt_from_soles", s.tilt_from_soles,
     "pelvis roll and pitch from the loaded soles (flat on the floor), yaw from the IMU");
+  v("tilt_time_constant", s.tilt_time_constant,
+    "s, low-pass of the soles' tilt correction of the IMU (held in the air); 0 = unfiltered");
 }
 
 /// @brief Errors of the full robot's simulated IMU (a scenario's `mujoco.imu:` section;

@@ -91,7 +91,7 @@ enum class ColumnPlants {
   X(fb_vy, "m/s", kAll, "interaction feedback velocity, lateral")                                 \
   X(fb_wz, "rad/s", kAll, "interaction feedback yaw rate")                                         \
   X(cmd_sum_vx, "m/s", kAll, "the command given to the controller: feedforward `cmd_*` plus "      \
-    "feedback `fb_*` (before saturation)")                                                         \
+    "feedback `fb_*` plus the full robot's velocity integral `vint_*` (before saturation)")      \
   X(cmd_sum_vy, "m/s", kAll, "the command given to the controller, lateral")                      \
   X(cmd_sum_wz, "rad/s", kAll, "the command given to the controller, yaw rate")                   \
   X(cp_error, "m", kAll, "distance of the measured CP from the CP the last cycle's plan "          \

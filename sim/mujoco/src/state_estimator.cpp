@@ -104,7 +104,7 @@ void StateEstimator::load_kinematics(const mjData* sim, const FootWrenches& fw, 
   d_->qpos[0] = d_->qpos[1] = d_->qpos[2] = 0.0;
   std::memcpy(d_->qpos + 3, qp, sizeof(mjtNum) * 4);
   mj_kinematics(&kin_m_, d_);
-  if (s_.estimation.tilt_from_soles) level_on_soles(fw);
+  if (s_.estimation.tilt_from_soles) level_on_soles(fw, sim->time);
   mj_comPos(&kin_m_, d_);
   // Angular velocity: the gyro measures in the IMU site frame; the free joint's angular velocity
   // is in the pelvis frame: ω_pelvis = R_site_local · ω_site.
@@ -116,28 +116,47 @@ void StateEstimator::load_kinematics(const mjData* sim, const FootWrenches& fw, 
   for (int k = 0; k < 3; ++k) d_->qvel[3 + k] = w_pelvis[k];
 }
 
-void StateEstimator::level_on_soles(const FootWrenches& fw) {
-  // The soles' normals in the world by the IMU's orientation, weighted by their loads (f − the
-  // release force, soles above anchor_force only); the loaded soles lie flat, so the IMU's tilt
-  // error is the rotation from that normal to the vertical: q ← q_c ⊗ q, q_c the smallest such
-  // rotation (it has no yaw component: its axis is horizontal).
+// A sole lies flat on the floor: loaded above anchor_force and, with the fused method, trusted
+// (loaded for trust_time without a break) and not settling.
+bool StateEstimator::flat_sole(int i, double force) const {
+  const StateEstimationSettings& e = s_.estimation;
+  if (force <= e.anchor_force) return false;
+  if (!e.fused) return true;
+  const Anchor& a = feet_[i];
+  return a.on && !a.settling && a.loaded_for >= e.trust_time;
+}
+
+void StateEstimator::level_on_soles(const FootWrenches& fw, double time) {
+  // The flat soles' normals in the world by the IMU's orientation, weighted by their loads
+  // (f − the release force); they lie flat, so the IMU's tilt error is the rotation from that
+  // normal to the vertical, r (a rotation vector with a horizontal axis: no yaw). Its low-pass
+  // b ← b + α (r − b), α = dt / (τ + dt) (α = 1 at τ = 0 and at the first reading), is applied to
+  // every reading, q ← exp(b) ⊗ q, and held while no sole is flat.
   const StateEstimationSettings& e = s_.estimation;
   const double f[2] = {fw.left.normal_force, fw.right.normal_force};
   const int sites[2] = {lsite_, rsite_};
   Vec3 n = Vec3::Zero();
   for (int i = 0; i < 2; ++i) {
-    if (f[i] <= e.anchor_force) continue;
+    if (!flat_sole(i, f[i])) continue;
     const mjtNum* R = d_->site_xmat + 9 * sites[i];
     n += (f[i] - e.release_force) * Vec3(R[2], R[5], R[8]);  // the sole's z axis
   }
-  if (n.norm() < 1e-9) return;
-  n.normalize();
-  const Vec3 axis = n.cross(Vec3::UnitZ());  // |axis| = sin(angle)
-  const double s = axis.norm(), c = n.z();
-  if (s < 1e-12) return;
-  const double angle = std::atan2(s, c);
+  if (n.norm() >= 1e-9) {
+    n.normalize();
+    const Vec3 axis = n.cross(Vec3::UnitZ());  // |axis| = sin(angle)
+    const double s = axis.norm();
+    const Vec3 r = s < 1e-12 ? Vec3::Zero() : Vec3(axis * (std::atan2(s, n.z()) / s));
+    const double dt = std::max(0.0, time - tilt_time_);
+    const double alpha =
+        !tilt_started_ || e.tilt_time_constant <= 0.0 ? 1.0 : dt / (e.tilt_time_constant + dt);
+    tilt_correction_ += alpha * (r - tilt_correction_);
+    tilt_started_ = true;
+  }
+  tilt_time_ = time;
+  const double angle = tilt_correction_.norm();
+  if (angle < 1e-12) return;
   mjtNum qc[4] = {std::cos(angle / 2), 0, 0, 0}, q[4];
-  for (int k = 0; k < 3; ++k) qc[1 + k] = std::sin(angle / 2) * axis(k) / s;
+  for (int k = 0; k < 3; ++k) qc[1 + k] = std::sin(angle / 2) * tilt_correction_(k) / angle;
   mju_mulQuat(q, qc, d_->qpos + 3);
   mju_normalize4(q);
   std::memcpy(d_->qpos + 3, q, sizeof q);

@@ -127,7 +127,8 @@ class StateEstimator {
   };
   FootContact foot_contact(const mjData* sim, int geom) const;
   void load_kinematics(const mjData* sim, const FootWrenches& fw, mjtNum* w_pelvis);
-  void level_on_soles(const FootWrenches& fw);  // estimation.tilt_from_soles
+  void level_on_soles(const FootWrenches& fw, double time);  // estimation.tilt_from_soles
+  bool flat_sole(int i, double force) const;
   void anchored_base();
   void fused_base(const mjData* sim, const FootWrenches& fw);
   void update_anchors(const FootWrenches& fw, double dt);
@@ -157,6 +158,9 @@ class StateEstimator {
   Vec3 base_velocity_ = Vec3::Zero();  // fused: the last base velocity (world)
   double last_time_ = 0.0;
   bool started_ = false;
+  Vec3 tilt_correction_ = Vec3::Zero();  // tilt from the soles: the filtered rotation vector
+  double tilt_time_ = 0.0;               // its last update's time
+  bool tilt_started_ = false;
   mjtNum* jac_;   // 3×nv
   mjtNum* jacr_;  // 3×nv
   EstimatedState state_;
