@@ -214,8 +214,10 @@ struct ContactHoldSettings {
    *  about 0 (Newton: m (c̈ + g) = the external forces, none but gravity in flight).
    *  4.9 (g / 2) lies between the two (measured per 5 ms: 6.2 to 14.6 m/s² in the shipped
    *  lift, −4.0 to +2.5 in a misfiring sweep cell's flight; docs/stabilizer.md, "Contact
-   *  loss"). 0: off (any unloading for `loss_time` is a lift, as before). */
-  double carried_acceleration = 4.9;
+   *  loss"); 4.9 is the value measured there). 0 (the default): off, any unloading for
+   *  `loss_time` is a lift: the faults product's crouched robot survives 12 more of its 56
+   *  pushes with the force-only hold (docs/faults.md). */
+  double carried_acceleration = 0.0;
   /** @brief Field-wise equality. */
   bool operator==(const ContactHoldSettings&) const = default;
   void validate() const;  ///< throws ConfigError naming the field
